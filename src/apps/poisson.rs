@@ -1,0 +1,78 @@
+//! Scalar Poisson problems L u = f with the polygon Laplacian (§7.1, Fig. 4):
+//! with Dirichlet values at some vertices, or on closed meshes (solution
+//! defined up to a constant, returned with zero mean).
+
+use crate::dec;
+use crate::error::{Error, Result};
+use crate::mesh::PolyMesh;
+use crate::solve::{solve_symmetric, PcgOptions, PcgSolution, PreconditionerKind};
+use crate::sparse::{csr_from_parts, Csr};
+
+/// Solves L u = `rhs` (an integrated right-hand side, e.g. star0 times point
+/// values) with u fixed to the given `(vertex, value)` pairs.
+///
+/// Without Dirichlet vertices the mesh must be connected; the right-hand side
+/// is then projected to zero sum (L is singular with constant kernel) and the
+/// solution returned has zero mean.
+pub fn solve_poisson(mesh: &PolyMesh, rhs: &[f64], dirichlet: &[(usize, f64)], lambda: f64, options: &PcgOptions) -> Result<PcgSolution> {
+    let n = mesh.vertex_count();
+    if rhs.len() != n {
+        return Err(Error::InvalidArgument(format!("right-hand side has length {}, expected one value per vertex ({n})", rhs.len())));
+    }
+    let l = dec::laplacian(mesh, lambda)?;
+    if dirichlet.is_empty() {
+        if mesh.topology().component_count() != 1 {
+            return Err(Error::UnsupportedMesh(format!(
+                "a Poisson problem without boundary values needs a connected mesh, but this one has {} components; fix a vertex in each",
+                mesh.topology().component_count()
+            )));
+        }
+        let options = PcgOptions { constant_nullspace: true, ..options.clone() };
+        return Ok(solve_symmetric(&l, rhs, None, PreconditionerKind::IncompleteCholesky, &options)?);
+    }
+    let mut fixed = vec![None; n];
+    for &(v, value) in dirichlet {
+        if v >= n {
+            return Err(Error::InvalidArgument(format!("Dirichlet vertex {v} does not exist (the mesh has {n} vertices)")));
+        }
+        if !value.is_finite() {
+            return Err(Error::InvalidArgument(format!("Dirichlet value at vertex {v} is not finite")));
+        }
+        fixed[v] = Some(value);
+    }
+    let (reduced, free, b) = reduce_dirichlet(&l, rhs, &fixed);
+    let solution = solve_symmetric(&reduced, &b, None, PreconditionerKind::IncompleteCholesky, options)?;
+    let mut x: Vec<f64> = fixed.iter().map(|v| v.unwrap_or(0.0)).collect();
+    for (k, &v) in free.iter().enumerate() {
+        x[v] = solution.x[k];
+    }
+    Ok(PcgSolution { x, ..solution })
+}
+
+/// The free–free block A_FF of A, the free vertex ids, and b_F − A_FB u_B.
+pub fn reduce_dirichlet(a: &Csr, rhs: &[f64], fixed: &[Option<f64>]) -> (Csr, Vec<usize>, Vec<f64>) {
+    let free: Vec<usize> = (0..fixed.len()).filter(|&v| fixed[v].is_none()).collect();
+    let mut new_index = vec![u32::MAX; fixed.len()];
+    for (k, &v) in free.iter().enumerate() {
+        new_index[v] = k as u32;
+    }
+    let mut indptr = vec![0u32];
+    let (mut indices, mut values, mut b) = (Vec::new(), Vec::new(), Vec::with_capacity(free.len()));
+    for &v in &free {
+        let mut bv = rhs[v];
+        if let Some(row) = a.outer_view(v) {
+            for (col, &value) in row.iter() {
+                match fixed[col] {
+                    Some(u) => bv -= value * u,
+                    None => {
+                        indices.push(new_index[col]);
+                        values.push(value);
+                    }
+                }
+            }
+        }
+        b.push(bv);
+        indptr.push(indices.len() as u32);
+    }
+    (csr_from_parts((free.len(), free.len()), indptr, indices, values), free, b)
+}

@@ -1,0 +1,103 @@
+//! Sparsity patterns of per-face blocks, built once per mesh, and the
+//! scatter-add assembly of Σ_f (local n_f × n_f block) into a global CSR matrix.
+//!
+//! A block pattern maps every face corner to a global index (a vertex for the
+//! Laplacian, an edge for star1). Row r holds every index that shares a face
+//! with r. For each face, `slots` records where each entry (i, j) of its block
+//! lands in the CSR value array, so re-assembly (a new λ, moved vertices) is a
+//! single pass of additions.
+
+use crate::sparse::{csr_from_parts, Csr};
+
+/// The CSR pattern and per-face scatter slots for blocks indexed by `items`.
+#[derive(Debug, Clone)]
+pub struct BlockPattern {
+    size: usize,
+    indptr: Vec<u32>,
+    indices: Vec<u32>,
+    slots: Vec<u32>,
+}
+
+impl BlockPattern {
+    /// Pattern for `size` global indices; face f's corners are
+    /// `items[face_offsets[f]..face_offsets[f + 1]]`.
+    pub fn new(size: usize, face_offsets: &[u32], items: &[u32]) -> Self {
+        let corner_face = {
+            let mut cf = vec![0u32; items.len()];
+            for (f, w) in face_offsets.windows(2).enumerate() {
+                cf[w[0] as usize..w[1] as usize].fill(f as u32);
+            }
+            cf
+        };
+        // Corners of each global index (counting sort).
+        let mut start = vec![0u32; size + 1];
+        for &it in items {
+            start[it as usize + 1] += 1;
+        }
+        for k in 0..size {
+            start[k + 1] += start[k];
+        }
+        let mut fill = start.clone();
+        let mut corners = vec![0u32; items.len()];
+        for (c, &it) in items.iter().enumerate() {
+            corners[fill[it as usize] as usize] = c as u32;
+            fill[it as usize] += 1;
+        }
+        drop(fill);
+        let mut indptr = Vec::with_capacity(size + 1);
+        indptr.push(0u32);
+        let mut indices: Vec<u32> = Vec::with_capacity(items.len() * 3);
+        for r in 0..size {
+            let row_start = indices.len();
+            for &c in &corners[start[r] as usize..start[r + 1] as usize] {
+                let f = corner_face[c as usize] as usize;
+                indices.extend_from_slice(&items[face_offsets[f] as usize..face_offsets[f + 1] as usize]);
+            }
+            let row = &mut indices[row_start..];
+            row.sort_unstable();
+            let mut kept = 0;
+            for k in 0..row.len() {
+                if k == 0 || row[k] != row[kept - 1] {
+                    row[kept] = row[k];
+                    kept += 1;
+                }
+            }
+            indices.truncate(row_start + kept);
+            indptr.push(indices.len() as u32);
+        }
+        let block_len: usize = face_offsets.windows(2).map(|w| ((w[1] - w[0]) as usize).pow(2)).sum();
+        let mut slots = Vec::with_capacity(block_len);
+        for w in face_offsets.windows(2) {
+            let face = &items[w[0] as usize..w[1] as usize];
+            for &r in face {
+                let (s, e) = (indptr[r as usize] as usize, indptr[r as usize + 1] as usize);
+                let row = &indices[s..e];
+                for &col in face {
+                    let k = row.partition_point(|&x| x < col);
+                    slots.push((s + k) as u32);
+                }
+            }
+        }
+        Self { size, indptr, indices, slots }
+    }
+
+    /// Σ_f block_f scattered into a `size × size` CSR matrix. `block(f, out)`
+    /// writes face f's row-major n_f × n_f block into `out`.
+    pub fn assemble(&self, face_offsets: &[u32], mut block: impl FnMut(usize, &mut [f64])) -> Csr {
+        let mut values = vec![0.0; self.indices.len()];
+        let mut local = Vec::new();
+        let mut cursor = 0usize;
+        for (f, w) in face_offsets.windows(2).enumerate() {
+            let n = (w[1] - w[0]) as usize;
+            local.clear();
+            local.resize(n * n, 0.0);
+            block(f, &mut local);
+            let slots = &self.slots[cursor..cursor + n * n];
+            for (&slot, &v) in slots.iter().zip(&local) {
+                values[slot as usize] += v;
+            }
+            cursor += n * n;
+        }
+        csr_from_parts((self.size, self.size), self.indptr.clone(), self.indices.clone(), values)
+    }
+}

@@ -1,0 +1,61 @@
+//! # polyddg
+//!
+//! Discrete differential operators on polygonal meshes, after de Goes, Butts
+//! and Desbrun, *Discrete Differential Operators on Polygonal Meshes*, ACM
+//! TOG 39(4), 2020. Every operator works on arbitrary simple polygons, planar
+//! or not, convex or not; nothing is ever triangulated.
+//!
+//! ```
+//! use polyddg::{dec, read_obj};
+//! // A unit square split into two quads.
+//! let mesh = read_obj("v 0 0 0\nv 1 0 0\nv 2 0 0\nv 0 1 0\nv 1 1 0\nv 2 1 0\nf 1 2 5 4\nf 2 3 6 5\n").unwrap();
+//! let l = dec::laplacian(&mesh, 1.0).unwrap(); // Σ_f D_fᵗ M_f D_f (Eq. 14)
+//! let ones = vec![1.0; mesh.vertex_count()];
+//! assert!(polyddg::sparse::mul_vec(&l, &ones).iter().all(|v| v.abs() < 1e-12));
+//! ```
+//!
+//! ## Where each part of the paper lives
+//!
+//! | paper | what | where |
+//! |---|---|---|
+//! | §2, Table 1 | X_f, D_f, A_f, E_f, B_f, c_f, a_f, n_f | [`local::Face`], [`local::FaceFrame`] |
+//! | Eq. 6 | polygonal vector area | [`local::FaceFrame::vector_area`], [`dec::face_vector_areas`] |
+//! | Eqs. 7–9 | gradient G_f, g_f^v, linear precision | [`local::Face::gradient`], [`local::Face::gradient_vector`], [`dec::gradient`] |
+//! | §4.1 | d0, d1 | [`dec::d0`], [`dec::d1`] |
+//! | Eq. 10 | flat V_f | [`local::Face::flat`] |
+//! | Eq. 11 | sharp U_f | [`local::Face::sharp`] |
+//! | Eq. 12 | projection P_f | [`local::Face::projection`] |
+//! | Eq. 13, §4.6 | 1-form inner product M_f (λ or Z_f) | [`local::Face::inner_product_1form`], [`local::Face::inner_product_1form_stabilized`], [`dec::star1`] |
+//! | §4.4 | 0- and 2-form inner products, degenerate faces | [`dec::star0`], [`dec::star2`], [`local::DEGENERATE_AREA_RATIO`] |
+//! | §4.5, Eqs. 14–15 | divergence, curl, Laplacian, Dirichlet energy | [`dec::divergence`], [`dec::curl`], [`dec::laplacian`], [`local::Face::dirichlet_energy`] |
+//! | §7.1, Fig. 2 | vertex mean curvature | [`apps::curvature::mean_curvature`] |
+//! | §7.1, Fig. 4 | Poisson problems | [`apps::poisson::solve_poisson`] |
+//! | §7.2 (Chen et al. 2008 in the paper) | linear solves | [`solve`]: our PCG with Jacobi and IC(0) |
+//!
+//! ## Conventions
+//!
+//! Faces are counter-clockwise seen from outside; global edges run from the
+//! lower to the higher vertex id; λ defaults to 1; the Laplacian is positive
+//! semi-definite; the vertex area is a_v = Σ_{f∋v} a_f / n_f.
+
+#![warn(missing_docs)]
+
+pub mod apps;
+mod assembly;
+pub mod dec;
+pub mod error;
+pub mod generate;
+pub mod local;
+pub mod mesh;
+pub mod solve;
+pub mod sparse;
+
+#[cfg(target_arch = "wasm32")]
+mod wasm;
+
+pub use error::{Error, MeshError, ObjError, ObjErrorKind, Result, SolveError};
+pub use mesh::{read_obj, write_obj, Diagnostics, PolyMesh, Topology};
+pub use sparse::Csr;
+
+/// The stabilization weight λ of Eq. 13 recommended by the paper (§7.1).
+pub const DEFAULT_LAMBDA: f64 = 1.0;

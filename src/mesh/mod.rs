@@ -1,0 +1,223 @@
+//! Polygon meshes: [`PolyMesh`] (positions and faces, validated), its
+//! [`Topology`], the OBJ reader and writer, and [`Diagnostics`].
+//!
+//! Faces are stored flat, CSR-like: `face_offsets[f]..face_offsets[f + 1]`
+//! indexes `face_vertices`. A *corner* is one entry of `face_vertices`; corner
+//! `c = face_offsets[f] + i` of face `f` owns the local edge `(v_i, v_{i+1})`.
+
+mod diagnostics;
+mod obj;
+mod topology;
+
+pub use diagnostics::{Diagnostics, ElementIssue};
+pub use obj::{read_obj, write_obj};
+pub use topology::Topology;
+
+use crate::assembly::BlockPattern;
+use crate::error::MeshError;
+use nalgebra::Vector3;
+use std::sync::OnceLock;
+
+/// A polygon mesh: vertex positions, polygonal faces of any degree (listed
+/// counter-clockwise seen from outside) and the topology derived from them.
+///
+/// Construction validates the data (indices in range, at least three distinct
+/// vertices per face, finite coordinates) and builds the [`Topology`] once.
+/// Polygon soups that are not manifold still load; see [`PolyMesh::diagnostics`].
+#[derive(Debug, Clone)]
+pub struct PolyMesh {
+    positions: Vec<Vector3<f64>>,
+    face_offsets: Vec<u32>,
+    face_vertices: Vec<u32>,
+    topology: Topology,
+    vertex_pattern: OnceLock<BlockPattern>,
+    edge_pattern: OnceLock<BlockPattern>,
+}
+
+impl PolyMesh {
+    /// Builds a mesh from positions and a list of faces (vertex ids, 0-based).
+    pub fn new(positions: Vec<Vector3<f64>>, faces: &[Vec<usize>]) -> Result<Self, MeshError> {
+        let sizes: Vec<u32> = faces.iter().map(|f| f.len() as u32).collect();
+        let ids: Vec<u32> = faces.iter().flatten().map(|&v| v.min(u32::MAX as usize) as u32).collect();
+        for (f, face) in faces.iter().enumerate() {
+            if let Some(&v) = face.iter().find(|&&v| v >= positions.len()) {
+                return Err(MeshError::VertexOutOfRange { face: f, vertex: v, count: positions.len() });
+            }
+        }
+        Self::from_parts(positions, &sizes, ids)
+    }
+
+    /// Builds a mesh from flat arrays: `positions` (3 per vertex), `face_sizes`
+    /// (one per face) and `face_vertices` (Σ face sizes vertex ids, 0-based).
+    pub fn from_flat(positions: &[f64], face_sizes: &[u32], face_vertices: &[u32]) -> Result<Self, MeshError> {
+        if positions.len() % 3 != 0 {
+            return Err(MeshError::PositionsLength(positions.len()));
+        }
+        let points = positions.chunks_exact(3).map(|p| Vector3::new(p[0], p[1], p[2])).collect();
+        Self::from_parts(points, face_sizes, face_vertices.to_vec())
+    }
+
+    /// Like [`Self::from_flat`], taking ownership of already-built arrays.
+    pub fn from_flat_vectors(positions: Vec<Vector3<f64>>, face_sizes: &[u32], face_vertices: Vec<u32>) -> Result<Self, MeshError> {
+        Self::from_parts(positions, face_sizes, face_vertices)
+    }
+
+    fn from_parts(positions: Vec<Vector3<f64>>, face_sizes: &[u32], face_vertices: Vec<u32>) -> Result<Self, MeshError> {
+        if face_sizes.is_empty() {
+            return Err(MeshError::NoFaces);
+        }
+        if positions.len() >= u32::MAX as usize {
+            return Err(MeshError::TooLarge(positions.len()));
+        }
+        let expected: usize = face_sizes.iter().map(|&s| s as usize).sum();
+        if expected != face_vertices.len() {
+            return Err(MeshError::FaceVerticesLength { expected, actual: face_vertices.len() });
+        }
+        if expected >= u32::MAX as usize {
+            return Err(MeshError::TooLarge(expected));
+        }
+        for (v, p) in positions.iter().enumerate() {
+            if let Some(&value) = p.iter().find(|c| !c.is_finite()) {
+                return Err(MeshError::NonFiniteCoordinate { vertex: v, value });
+            }
+        }
+        let mut face_offsets = Vec::with_capacity(face_sizes.len() + 1);
+        face_offsets.push(0u32);
+        let mut start = 0usize;
+        for (f, &size) in face_sizes.iter().enumerate() {
+            let size = size as usize;
+            if size < 3 {
+                return Err(MeshError::FaceTooSmall { face: f, size });
+            }
+            let face = &face_vertices[start..start + size];
+            for (i, &v) in face.iter().enumerate() {
+                if v as usize >= positions.len() {
+                    return Err(MeshError::VertexOutOfRange { face: f, vertex: v as usize, count: positions.len() });
+                }
+                if face[..i].contains(&v) {
+                    return Err(MeshError::RepeatedVertex { face: f, vertex: v as usize });
+                }
+            }
+            start += size;
+            face_offsets.push(start as u32);
+        }
+        let topology = Topology::build(positions.len(), &face_offsets, &face_vertices);
+        Ok(Self { positions, face_offsets, face_vertices, topology, vertex_pattern: OnceLock::new(), edge_pattern: OnceLock::new() })
+    }
+
+    /// Number of vertices.
+    pub fn vertex_count(&self) -> usize {
+        self.positions.len()
+    }
+
+    /// Number of faces.
+    pub fn face_count(&self) -> usize {
+        self.face_offsets.len() - 1
+    }
+
+    /// Number of (undirected) edges.
+    pub fn edge_count(&self) -> usize {
+        self.topology.edge_count()
+    }
+
+    /// Number of face corners, Σ_f n_f.
+    pub fn corner_count(&self) -> usize {
+        self.face_vertices.len()
+    }
+
+    /// Vertex positions x_v.
+    pub fn positions(&self) -> &[Vector3<f64>] {
+        &self.positions
+    }
+
+    /// Replaces the vertex positions, keeping the connectivity.
+    pub fn set_positions(&mut self, positions: Vec<Vector3<f64>>) -> Result<(), MeshError> {
+        if positions.len() != self.positions.len() {
+            return Err(MeshError::PositionsLength(positions.len() * 3));
+        }
+        for (v, p) in positions.iter().enumerate() {
+            if let Some(&value) = p.iter().find(|c| !c.is_finite()) {
+                return Err(MeshError::NonFiniteCoordinate { vertex: v, value });
+            }
+        }
+        self.positions = positions;
+        Ok(())
+    }
+
+    /// The vertex ids of face `f`, counter-clockwise.
+    pub fn face(&self, f: usize) -> &[u32] {
+        &self.face_vertices[self.face_offsets[f] as usize..self.face_offsets[f + 1] as usize]
+    }
+
+    /// Degree n_f of face `f`.
+    pub fn face_degree(&self, f: usize) -> usize {
+        (self.face_offsets[f + 1] - self.face_offsets[f]) as usize
+    }
+
+    /// Offsets of the faces into [`Self::face_vertices`] (length F + 1).
+    pub fn face_offsets(&self) -> &[u32] {
+        &self.face_offsets
+    }
+
+    /// All faces' vertex ids, concatenated.
+    pub fn face_vertices(&self) -> &[u32] {
+        &self.face_vertices
+    }
+
+    /// Iterator over the faces as vertex-id slices.
+    pub fn faces(&self) -> impl ExactSizeIterator<Item = &[u32]> + '_ {
+        self.face_offsets.windows(2).map(move |w| &self.face_vertices[w[0] as usize..w[1] as usize])
+    }
+
+    /// Fills `out` with the positions of face `f` (X_f, row i = x_{v_i}).
+    pub fn face_positions_into(&self, f: usize, out: &mut Vec<Vector3<f64>>) {
+        out.clear();
+        out.extend(self.face(f).iter().map(|&v| self.positions[v as usize]));
+    }
+
+    /// The positions of face `f` (X_f).
+    pub fn face_positions(&self, f: usize) -> Vec<Vector3<f64>> {
+        let mut out = Vec::with_capacity(self.face_degree(f));
+        self.face_positions_into(f, &mut out);
+        out
+    }
+
+    /// The mesh topology (edges, incidences, boundary, components).
+    pub fn topology(&self) -> &Topology {
+        &self.topology
+    }
+
+    /// Pattern of vertex-indexed face blocks (the Laplacian's), built on first use.
+    pub(crate) fn vertex_block_pattern(&self) -> &BlockPattern {
+        self.vertex_pattern.get_or_init(|| BlockPattern::new(self.vertex_count(), &self.face_offsets, &self.face_vertices))
+    }
+
+    /// Pattern of edge-indexed face blocks (star1's), built on first use.
+    pub(crate) fn edge_block_pattern(&self) -> &BlockPattern {
+        self.edge_pattern.get_or_init(|| BlockPattern::new(self.edge_count(), &self.face_offsets, self.topology.corner_edges()))
+    }
+
+    /// Mean length of the edges.
+    pub fn mean_edge_length(&self) -> f64 {
+        let edges = self.topology.edges();
+        let total: f64 = edges.iter().map(|&[a, b]| (self.positions[a as usize] - self.positions[b as usize]).norm()).sum();
+        total / edges.len().max(1) as f64
+    }
+
+    /// A report of everything that is not a clean oriented 2-manifold.
+    pub fn diagnostics(&self) -> Diagnostics {
+        Diagnostics::of(self)
+    }
+
+    /// Fails with a message naming the problem if some vertex belongs to no face.
+    pub fn require_no_isolated_vertices(&self, operation: &str) -> crate::Result<()> {
+        let topo = &self.topology;
+        if let Some(v) = (0..self.vertex_count()).find(|&v| topo.vertex_corners(v).is_empty()) {
+            let count = (0..self.vertex_count()).filter(|&v| topo.vertex_corners(v).is_empty()).count();
+            return Err(crate::Error::UnsupportedMesh(format!(
+                "{operation} needs every vertex to belong to a face, but {count} vertices are isolated (first: vertex {v})"
+            )));
+        }
+        Ok(())
+    }
+}

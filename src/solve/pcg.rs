@@ -1,0 +1,156 @@
+//! Preconditioned conjugate gradient for symmetric positive (semi-)definite
+//! CSR systems.
+//!
+//! References: Hestenes & Stiefel 1952; Saad, *Iterative Methods for Sparse
+//! Linear Systems*, Alg. 9.1. For a singular system whose kernel is the
+//! constant vector (the Laplacian of a closed connected mesh), the right-hand
+//! side and every preconditioned residual are projected to zero mean, so CG
+//! runs in the range of A and returns the zero-mean solution.
+
+use super::precond::Preconditioner;
+use crate::error::SolveError;
+use crate::sparse::{spmv, Csr};
+
+/// Options of [`pcg`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct PcgOptions {
+    /// Stop when |r| ≤ tolerance · |b| (relative residual). Default 1e-10.
+    pub tolerance: f64,
+    /// Or when |r| ≤ absolute_tolerance. Default 0.
+    pub absolute_tolerance: f64,
+    /// Iteration cap. Default: max(1000, 10 · n) — enough for any well-posed
+    /// mesh system with a reasonable preconditioner.
+    pub max_iterations: Option<usize>,
+    /// Treat the constant vector as the kernel of A (closed-mesh Laplacians).
+    pub constant_nullspace: bool,
+}
+
+impl Default for PcgOptions {
+    fn default() -> Self {
+        Self { tolerance: 1e-10, absolute_tolerance: 0.0, max_iterations: None, constant_nullspace: false }
+    }
+}
+
+/// The result of a converged solve.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PcgSolution {
+    /// The solution x.
+    pub x: Vec<f64>,
+    /// Iterations taken.
+    pub iterations: usize,
+    /// Final relative residual |b − A x| / |b| (the recurrence's value).
+    pub residual: f64,
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+fn remove_mean(v: &mut [f64]) {
+    let mean = v.iter().sum::<f64>() / v.len().max(1) as f64;
+    v.iter_mut().for_each(|x| *x -= mean);
+}
+
+/// Checks that `a` is square, finite and sized like `b`.
+pub fn check_system(a: &Csr, b: &[f64]) -> Result<(), SolveError> {
+    if a.rows() != a.cols() {
+        return Err(SolveError::DimensionMismatch(format!("the matrix is {}x{}, not square", a.rows(), a.cols())));
+    }
+    if b.len() != a.rows() {
+        return Err(SolveError::DimensionMismatch(format!(
+            "the matrix has {} rows but the right-hand side has length {}",
+            a.rows(),
+            b.len()
+        )));
+    }
+    if a.data().iter().any(|v| !v.is_finite()) {
+        return Err(SolveError::NonFinite("matrix"));
+    }
+    if b.iter().any(|v| !v.is_finite()) {
+        return Err(SolveError::NonFinite("right-hand side"));
+    }
+    Ok(())
+}
+
+/// Solves A x = b by preconditioned CG, starting from `x0` (zero if `None`).
+///
+/// ```
+/// use polyddg::solve::{pcg, Jacobi, PcgOptions};
+/// let a = polyddg::sparse::diagonal(&[2.0, 4.0]);
+/// let sol = pcg(&a, &[2.0, 2.0], None, &Jacobi::new(&a), &PcgOptions::default()).unwrap();
+/// assert!((sol.x[0] - 1.0).abs() < 1e-12 && (sol.x[1] - 0.5).abs() < 1e-12);
+/// ```
+pub fn pcg(
+    a: &Csr,
+    b: &[f64],
+    x0: Option<&[f64]>,
+    preconditioner: &dyn Preconditioner,
+    options: &PcgOptions,
+) -> Result<PcgSolution, SolveError> {
+    check_system(a, b)?;
+    let n = b.len();
+    let mut b = b.to_vec();
+    if options.constant_nullspace {
+        remove_mean(&mut b);
+    }
+    let mut x = match x0 {
+        Some(x0) if x0.len() != n => {
+            return Err(SolveError::DimensionMismatch(format!("the initial guess has length {}, expected {n}", x0.len())))
+        }
+        Some(x0) if x0.iter().any(|v| !v.is_finite()) => return Err(SolveError::NonFinite("initial guess")),
+        Some(x0) => x0.to_vec(),
+        None => vec![0.0; n],
+    };
+    if options.constant_nullspace {
+        remove_mean(&mut x);
+    }
+    let b_norm = dot(&b, &b).sqrt();
+    let threshold = (options.tolerance * b_norm).max(options.absolute_tolerance);
+    let max_iterations = options.max_iterations.unwrap_or((10 * n).max(1000));
+    let mut r = vec![0.0; n];
+    spmv(a, &x, &mut r);
+    r.iter_mut().zip(&b).for_each(|(r, b)| *r = b - *r);
+    let relative = |norm: f64| if b_norm > 0.0 { norm / b_norm } else { norm };
+    let mut r_norm = dot(&r, &r).sqrt();
+    if r_norm <= threshold {
+        return Ok(PcgSolution { x, iterations: 0, residual: relative(r_norm) });
+    }
+    let mut z = vec![0.0; n];
+    preconditioner.apply(&r, &mut z);
+    if options.constant_nullspace {
+        remove_mean(&mut z);
+    }
+    let mut p = z.clone();
+    let mut q = vec![0.0; n];
+    let mut rz = dot(&r, &z);
+    for iteration in 1..=max_iterations {
+        spmv(a, &p, &mut q);
+        let curvature = dot(&p, &q);
+        if !(curvature > 0.0) {
+            return Err(SolveError::NotPositiveDefinite { iteration, curvature });
+        }
+        let alpha = rz / curvature;
+        for i in 0..n {
+            x[i] += alpha * p[i];
+            r[i] -= alpha * q[i];
+        }
+        r_norm = dot(&r, &r).sqrt();
+        if r_norm <= threshold {
+            if options.constant_nullspace {
+                remove_mean(&mut x);
+            }
+            return Ok(PcgSolution { x, iterations: iteration, residual: relative(r_norm) });
+        }
+        preconditioner.apply(&r, &mut z);
+        if options.constant_nullspace {
+            remove_mean(&mut z);
+        }
+        let rz_next = dot(&r, &z);
+        let beta = rz_next / rz;
+        rz = rz_next;
+        for i in 0..n {
+            p[i] = z[i] + beta * p[i];
+        }
+    }
+    Err(SolveError::NotConverged { iterations: max_iterations, residual: relative(r_norm), tolerance: options.tolerance })
+}

@@ -1,0 +1,255 @@
+//! The WebAssembly bindings: thin conversions between typed arrays and the
+//! crate's types, and from [`crate::Error`] to JavaScript `Error`s. No
+//! mathematics lives here. Every entry point returns `Result`, so failures
+//! reach JavaScript as thrown `Error`s and never as traps.
+
+use crate::apps::curvature;
+use crate::solve::{solve_symmetric as solve, PcgOptions, PreconditionerKind};
+use crate::{dec, Csr, PolyMesh, DEFAULT_LAMBDA};
+use js_sys::{Float64Array, Object, Reflect, Uint32Array};
+use serde::Deserialize;
+use wasm_bindgen::prelude::*;
+
+fn js_error(e: impl std::fmt::Display) -> JsError {
+    JsError::new(&e.to_string())
+}
+
+fn set(object: &Object, key: &str, value: &JsValue) {
+    // Setting a property on a fresh plain object cannot fail.
+    let _ = Reflect::set(object, &JsValue::from_str(key), value);
+}
+
+/// A CSR matrix as a plain JS object `{ rows, cols, indptr, indices, values }`.
+fn csr_to_js(a: &Csr) -> JsValue {
+    let object = Object::new();
+    set(&object, "rows", &JsValue::from(a.rows() as u32));
+    set(&object, "cols", &JsValue::from(a.cols() as u32));
+    set(&object, "indptr", &Uint32Array::from(a.indptr().raw_storage()).into());
+    set(&object, "indices", &Uint32Array::from(a.indices()).into());
+    set(&object, "values", &Float64Array::from(a.data()).into());
+    object.into()
+}
+
+fn get(object: &JsValue, key: &str) -> Result<JsValue, JsError> {
+    if !object.is_object() {
+        return Err(JsError::new("the matrix must be an object { rows, cols, indptr, indices, values }"));
+    }
+    let value = Reflect::get(object, &JsValue::from_str(key)).map_err(|_| JsError::new(&format!("cannot read the matrix's '{key}'")))?;
+    if value.is_undefined() || value.is_null() {
+        return Err(JsError::new(&format!("the matrix has no '{key}' (expected {{ rows, cols, indptr, indices, values }})")));
+    }
+    Ok(value)
+}
+
+fn dimension(object: &JsValue, key: &str) -> Result<usize, JsError> {
+    let value = get(object, key)?.as_f64().ok_or_else(|| JsError::new(&format!("the matrix's '{key}' must be a number")))?;
+    if value < 0.0 || value.fract() != 0.0 || value > u32::MAX as f64 {
+        return Err(JsError::new(&format!("the matrix's '{key}' must be a non-negative integer, got {value}")));
+    }
+    Ok(value as usize)
+}
+
+/// Reads `{ rows, cols, indptr, indices, values }` into a validated CSR matrix.
+fn csr_from_js(object: &JsValue) -> Result<Csr, JsError> {
+    let (rows, cols) = (dimension(object, "rows")?, dimension(object, "cols")?);
+    let indptr = Uint32Array::new(&get(object, "indptr")?).to_vec();
+    let indices = Uint32Array::new(&get(object, "indices")?).to_vec();
+    let values = Float64Array::new(&get(object, "values")?).to_vec();
+    if indptr.len() != rows + 1 {
+        return Err(JsError::new(&format!("the matrix's indptr has length {}, expected rows + 1 = {}", indptr.len(), rows + 1)));
+    }
+    if indices.len() != values.len() {
+        return Err(JsError::new(&format!("the matrix has {} indices but {} values", indices.len(), values.len())));
+    }
+    Csr::try_new((rows, cols), indptr, indices, values).map_err(|(_, _, _, e)| JsError::new(&format!("invalid CSR matrix: {e}")))
+}
+
+/// A polygon mesh and its operators. Create with `Mesh.fromObj` or
+/// `Mesh.fromArrays`; release with `free()`.
+#[wasm_bindgen]
+pub struct Mesh {
+    inner: PolyMesh,
+}
+
+#[wasm_bindgen]
+impl Mesh {
+    /// Parses OBJ text; polygons are kept as they are. Throws with the line
+    /// number and the problem on malformed input.
+    #[wasm_bindgen(js_name = fromObj)]
+    pub fn from_obj(text: &str) -> Result<Mesh, JsError> {
+        crate::read_obj(text).map(|inner| Mesh { inner }).map_err(js_error)
+    }
+
+    /// Builds a mesh from flat arrays: positions (3V), face sizes (F) and the
+    /// faces' vertex ids (Σ sizes, 0-based).
+    #[wasm_bindgen(js_name = fromArrays)]
+    pub fn from_arrays(positions: &[f64], face_sizes: &[u32], face_vertices: &[u32]) -> Result<Mesh, JsError> {
+        PolyMesh::from_flat(positions, face_sizes, face_vertices).map(|inner| Mesh { inner }).map_err(js_error)
+    }
+
+    /// Number of vertices.
+    #[wasm_bindgen(getter, js_name = vertexCount)]
+    pub fn vertex_count(&self) -> usize {
+        self.inner.vertex_count()
+    }
+
+    /// Number of faces.
+    #[wasm_bindgen(getter, js_name = faceCount)]
+    pub fn face_count(&self) -> usize {
+        self.inner.face_count()
+    }
+
+    /// Number of edges.
+    #[wasm_bindgen(getter, js_name = edgeCount)]
+    pub fn edge_count(&self) -> usize {
+        self.inner.edge_count()
+    }
+
+    /// Vertex positions, Float64Array of length 3V (a copy).
+    pub fn positions(&self) -> Vec<f64> {
+        self.inner.positions().iter().flat_map(|p| [p.x, p.y, p.z]).collect()
+    }
+
+    /// Face sizes n_f, Uint32Array of length F.
+    #[wasm_bindgen(js_name = faceSizes)]
+    pub fn face_sizes(&self) -> Vec<u32> {
+        self.inner.face_offsets().windows(2).map(|w| w[1] - w[0]).collect()
+    }
+
+    /// The faces' vertex ids, concatenated (Uint32Array of length Σ n_f).
+    #[wasm_bindgen(js_name = faceVertices)]
+    pub fn face_vertices(&self) -> Vec<u32> {
+        self.inner.face_vertices().to_vec()
+    }
+
+    /// Edges as vertex pairs (low, high), Uint32Array of length 2E.
+    pub fn edges(&self) -> Vec<u32> {
+        self.inner.topology().edges().iter().flatten().copied().collect()
+    }
+
+    /// Vertex areas a_v = Σ_{f∋v} a_f / n_f, Float64Array of length V.
+    #[wasm_bindgen(js_name = vertexAreas)]
+    pub fn vertex_areas(&self) -> Vec<f64> {
+        dec::vertex_areas(&self.inner)
+    }
+
+    /// Face areas a_f = |a_f| (Eq. 6), Float64Array of length F.
+    #[wasm_bindgen(js_name = faceAreas)]
+    pub fn face_areas(&self) -> Vec<f64> {
+        dec::face_areas(&self.inner)
+    }
+
+    /// Vertex normals (normalized sums of vector areas), Float64Array of length 3V.
+    #[wasm_bindgen(js_name = vertexNormals)]
+    pub fn vertex_normals(&self) -> Vec<f64> {
+        dec::vertex_normals(&self.inner).iter().flat_map(|n| [n.x, n.y, n.z]).collect()
+    }
+
+    /// The Laplacian Σ_f D_fᵗ M_f D_f (Eq. 14) as a V×V CSR object; λ defaults to 1.
+    pub fn laplacian(&self, lambda: Option<f64>) -> Result<JsValue, JsError> {
+        dec::laplacian(&self.inner, lambda.unwrap_or(DEFAULT_LAMBDA)).map(|l| csr_to_js(&l)).map_err(js_error)
+    }
+
+    /// The stacked face gradient G_f (Eq. 7) as a 3F×V CSR object.
+    pub fn gradient(&self) -> JsValue {
+        csr_to_js(&dec::gradient(&self.inner))
+    }
+
+    /// Vertex mean curvature H_v = n_v·(L X)_v / (2 a_v), Float64Array of length V.
+    #[wasm_bindgen(js_name = meanCurvature)]
+    pub fn mean_curvature(&self, lambda: Option<f64>) -> Result<Vec<f64>, JsError> {
+        curvature::mean_curvature(&self.inner, lambda.unwrap_or(DEFAULT_LAMBDA)).map_err(js_error)
+    }
+
+    /// Statistics and problems (non-manifold edges, isolated vertices, …) as a plain object.
+    pub fn diagnostics(&self) -> JsValue {
+        let d = self.inner.diagnostics();
+        let object = Object::new();
+        let issue = |i: &crate::mesh::ElementIssue| {
+            let o = Object::new();
+            set(&o, "count", &JsValue::from(i.count as u32));
+            set(&o, "examples", &Uint32Array::from(&i.examples.iter().map(|&e| e as u32).collect::<Vec<_>>()[..]).into());
+            JsValue::from(o)
+        };
+        set(&object, "vertexCount", &JsValue::from(d.vertex_count as u32));
+        set(&object, "faceCount", &JsValue::from(d.face_count as u32));
+        set(&object, "edgeCount", &JsValue::from(d.edge_count as u32));
+        let degrees = js_sys::Array::new();
+        for &(degree, count) in &d.face_degrees {
+            degrees.push(&js_sys::Array::of2(&JsValue::from(degree as u32), &JsValue::from(count as u32)));
+        }
+        set(&object, "faceDegrees", &degrees);
+        set(&object, "boundaryEdges", &JsValue::from(d.boundary_edges as u32));
+        set(&object, "boundaryLoops", &JsValue::from(d.boundary_loops as u32));
+        set(&object, "components", &JsValue::from(d.components as u32));
+        set(&object, "eulerCharacteristic", &JsValue::from(d.euler_characteristic as f64));
+        set(&object, "nonManifoldEdges", &issue(&d.non_manifold_edges));
+        set(&object, "inconsistentlyOrientedEdges", &issue(&d.inconsistently_oriented_edges));
+        set(&object, "nonManifoldVertices", &issue(&d.non_manifold_vertices));
+        set(&object, "isolatedVertices", &issue(&d.isolated_vertices));
+        set(&object, "degenerateFaces", &issue(&d.degenerate_faces));
+        set(&object, "nonPlanarFaces", &issue(&d.non_planar_faces));
+        set(&object, "maxNonPlanarity", &JsValue::from(d.max_non_planarity));
+        set(&object, "isManifold", &JsValue::from(d.is_manifold()));
+        set(&object, "problems", &d.problems().into_iter().map(JsValue::from).collect::<js_sys::Array>());
+        object.into()
+    }
+
+    /// The mesh as OBJ text.
+    #[wasm_bindgen(js_name = toObj)]
+    pub fn to_obj(&self) -> String {
+        crate::write_obj(&self.inner)
+    }
+}
+
+#[derive(Deserialize, Default)]
+#[serde(rename_all = "camelCase", default, deny_unknown_fields)]
+struct SolveOptions {
+    tolerance: Option<f64>,
+    absolute_tolerance: Option<f64>,
+    max_iterations: Option<f64>,
+    preconditioner: Option<String>,
+    constant_nullspace: bool,
+    initial_guess: Option<Vec<f64>>,
+}
+
+/// Solves a symmetric positive (semi-)definite system A x = b with our
+/// preconditioned conjugate gradient. Returns `{ x, iterations, residual }`;
+/// throws when the solve does not converge or the input is invalid.
+#[wasm_bindgen(js_name = solveSymmetric)]
+pub fn solve_symmetric(matrix: JsValue, rhs: &[f64], options: JsValue) -> Result<JsValue, JsError> {
+    let a = csr_from_js(&matrix)?;
+    let options: SolveOptions = if options.is_undefined() || options.is_null() {
+        SolveOptions::default()
+    } else {
+        serde_wasm_bindgen::from_value(options).map_err(|e| JsError::new(&format!("invalid solver options: {e}")))?
+    };
+    let kind = match options.preconditioner.as_deref() {
+        None | Some("ic0") => PreconditionerKind::IncompleteCholesky,
+        Some("jacobi") => PreconditionerKind::Jacobi,
+        Some("none") => PreconditionerKind::None,
+        Some(other) => return Err(JsError::new(&format!("unknown preconditioner '{other}' (expected \"ic0\", \"jacobi\" or \"none\")"))),
+    };
+    let tolerance = options.tolerance.unwrap_or(1e-10);
+    if !(tolerance > 0.0 && tolerance.is_finite()) {
+        return Err(JsError::new(&format!("tolerance must be a positive number, got {tolerance}")));
+    }
+    let max_iterations = match options.max_iterations {
+        Some(m) if !(m >= 1.0 && m.fract() == 0.0) => {
+            return Err(JsError::new(&format!("maxIterations must be a positive integer, got {m}")))
+        }
+        m => m.map(|m| m as usize),
+    };
+    let pcg_options = PcgOptions {
+        tolerance,
+        absolute_tolerance: options.absolute_tolerance.unwrap_or(0.0),
+        max_iterations,
+        constant_nullspace: options.constant_nullspace,
+    };
+    let solution = solve(&a, rhs, options.initial_guess.as_deref(), kind, &pcg_options).map_err(js_error)?;
+    let result = Object::new();
+    set(&result, "x", &Float64Array::from(&solution.x[..]).into());
+    set(&result, "iterations", &JsValue::from(solution.iterations as u32));
+    set(&result, "residual", &JsValue::from(solution.residual));
+    Ok(result.into())
+}

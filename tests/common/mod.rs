@@ -1,0 +1,84 @@
+//! Shared helpers of the integration tests: a seeded RNG, random polygons,
+//! norms and log-log slopes.
+#![allow(dead_code)]
+
+use nalgebra::{DMatrix, Rotation3, Vector3};
+
+/// SplitMix64: small, seeded, reproducible.
+pub struct Rng(u64);
+
+impl Rng {
+    pub fn new(seed: u64) -> Self {
+        Self(seed)
+    }
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    /// Uniform in [0, 1).
+    pub fn uniform(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.uniform()
+    }
+    pub fn index(&mut self, n: usize) -> usize {
+        (self.next_u64() % n as u64) as usize
+    }
+    pub fn vector(&mut self, scale: f64) -> Vector3<f64> {
+        Vector3::new(self.range(-scale, scale), self.range(-scale, scale), self.range(-scale, scale))
+    }
+    pub fn rotation(&mut self) -> Rotation3<f64> {
+        let axis = self.vector(1.0);
+        Rotation3::new(axis.normalize() * self.range(0.0, std::f64::consts::PI))
+    }
+}
+
+/// A random simple polygon with 3..=12 vertices: star-shaped (radii in
+/// [0.25, 1], so usually non-convex), non-planar (heights up to ±0.4),
+/// randomly rotated, scaled by 10^[-3, 3] and translated.
+pub fn random_polygon(rng: &mut Rng) -> (Vec<Vector3<f64>>, f64) {
+    let n = 3 + rng.index(10);
+    let scale = 10f64.powf(rng.range(-3.0, 3.0));
+    let rotation = rng.rotation();
+    let offset = rng.vector(3.0 * scale);
+    let points = (0..n)
+        .map(|k| {
+            let angle = std::f64::consts::TAU * (k as f64 + rng.range(-0.3, 0.3)) / n as f64;
+            let radius = rng.range(0.25, 1.0);
+            let p = Vector3::new(radius * angle.cos(), radius * angle.sin(), rng.range(-0.4, 0.4));
+            rotation * p * scale + offset
+        })
+        .collect();
+    (points, scale)
+}
+
+/// Largest absolute entry.
+pub fn max_abs(m: &DMatrix<f64>) -> f64 {
+    m.iter().fold(0.0f64, |a, v| a.max(v.abs()))
+}
+
+/// Least-squares slope of log(error) against log(resolution).
+pub fn log_log_slope(resolution: &[f64], error: &[f64]) -> f64 {
+    let xs: Vec<f64> = resolution.iter().map(|r| r.ln()).collect();
+    let ys: Vec<f64> = error.iter().map(|e| e.ln()).collect();
+    let n = xs.len() as f64;
+    let (mx, my) = (xs.iter().sum::<f64>() / n, ys.iter().sum::<f64>() / n);
+    let cov: f64 = xs.iter().zip(&ys).map(|(x, y)| (x - mx) * (y - my)).sum();
+    let var: f64 = xs.iter().map(|x| (x - mx).powi(2)).sum();
+    -cov / var
+}
+
+/// Numerical rank by singular values above `tolerance` × the largest.
+pub fn rank(m: &DMatrix<f64>, tolerance: f64) -> usize {
+    let sv = m.clone().svd(false, false).singular_values;
+    let max = sv.iter().fold(0.0f64, |a, &b| a.max(b));
+    sv.iter().filter(|&&s| s > tolerance * max).count()
+}
+
+pub fn shared_mesh_dir() -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("meshes")
+}

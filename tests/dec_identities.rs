@@ -1,0 +1,194 @@
+//! Structural identities of the global operators (§4): d1 d0 = 0,
+//! L = d0ᵗ star1 d0, symmetry, zero row sums, positive semi-definiteness,
+//! cotan equality on triangles, linear precision on planar polygon meshes.
+
+mod common;
+
+use common::{max_abs, Rng};
+use nalgebra::{DMatrix, Vector3};
+use polyddg::{dec, generate, sparse, PolyMesh};
+
+fn dense(a: &polyddg::Csr) -> DMatrix<f64> {
+    let mut m = DMatrix::zeros(a.rows(), a.cols());
+    for (v, (i, j)) in a.iter() {
+        m[(i as usize, j as usize)] += *v;
+    }
+    m
+}
+
+/// A bumpy, non-planar, non-convex mixed mesh: the zigzag grid lifted by a height field and jittered.
+fn bumpy_zigzag() -> PolyMesh {
+    let mut mesh = generate::grid_zigzag(6, 5, 0.3);
+    let mut rng = Rng::new(77);
+    let moved = mesh
+        .positions()
+        .iter()
+        .map(|p| Vector3::new(p.x + rng.range(-0.01, 0.01), p.y, 0.3 * (3.0 * p.x).sin() * p.y + rng.range(-0.02, 0.02)))
+        .collect();
+    mesh.set_positions(moved).unwrap();
+    mesh
+}
+
+fn test_meshes() -> Vec<(&'static str, PolyMesh)> {
+    vec![
+        ("zigzag", bumpy_zigzag()),
+        ("hex sphere", generate::hexagon_sphere(1)),
+        ("quad sphere", generate::cube_sphere(3)),
+        ("sheared torus", generate::torus(1.0, 0.4, 9, 6, generate::TorusTiling::ShearedQuads)),
+        ("spot", polyddg::read_obj(&std::fs::read_to_string(common::shared_mesh_dir().join("spot_control_mesh.obj")).unwrap()).unwrap()),
+    ]
+}
+
+#[test]
+fn d1_d0_vanishes() {
+    for (name, mesh) in test_meshes() {
+        let product = &dec::d1(&mesh) * &dec::d0(&mesh);
+        assert!(product.data().iter().all(|v| *v == 0.0), "{name}: d1 d0 ≠ 0");
+    }
+}
+
+#[test]
+fn laplacian_is_d0t_star1_d0_and_divergence_of_gradient() {
+    for (name, mesh) in test_meshes() {
+        for lambda in [0.5, 1.0, 2.0] {
+            let l = dense(&dec::laplacian(&mesh, lambda).unwrap());
+            let d0 = dense(&dec::d0(&mesh));
+            let s1 = dense(&dec::star1(&mesh, lambda).unwrap());
+            let div = dense(&dec::divergence(&mesh, lambda).unwrap());
+            let scale = max_abs(&l);
+            assert!(max_abs(&(d0.transpose() * &s1 * &d0 - &l)) < 1e-12 * scale, "{name}: L ≠ d0ᵗ star1 d0");
+            assert!(max_abs(&(div * &d0 - &l)) < 1e-12 * scale, "{name}: L ≠ div d0");
+        }
+    }
+}
+
+#[test]
+fn laplacian_is_symmetric_psd_with_zero_row_sums() {
+    for (name, mesh) in test_meshes() {
+        let l = dec::laplacian(&mesh, 1.0).unwrap();
+        assert_eq!(sparse::asymmetry(&l), 0.0, "{name}: L not exactly symmetric");
+        let d = dense(&l);
+        let scale = max_abs(&d);
+        let ones = vec![1.0; mesh.vertex_count()];
+        assert!(sparse::mul_vec(&l, &ones).iter().all(|v| v.abs() < 1e-12 * scale), "{name}: rows do not sum to 0");
+        let eig = d.symmetric_eigenvalues();
+        let min = eig.iter().fold(f64::MAX, |a, &b| a.min(b));
+        assert!(min > -1e-12 * scale, "{name}: L has eigenvalue {min}");
+        // Connected: exactly one zero eigenvalue.
+        assert_eq!(eig.iter().filter(|&&e| e < 1e-9 * scale).count(), 1, "{name}");
+    }
+}
+
+#[test]
+fn star1_is_symmetric_positive_definite() {
+    for (name, mesh) in test_meshes() {
+        let s1 = dense(&dec::star1(&mesh, 1.0).unwrap());
+        assert!(max_abs(&(&s1 - s1.transpose())) < 1e-14 * max_abs(&s1));
+        let min = s1.symmetric_eigenvalues().iter().fold(f64::MAX, |a, &b| a.min(b));
+        assert!(min > 0.0, "{name}: star1 not positive definite ({min})");
+    }
+}
+
+/// The classic cotan Laplacian: L_ij = −½ (cot α_ij + cot β_ij), L_ii = −Σ_j L_ij.
+fn cotan_laplacian(mesh: &PolyMesh) -> DMatrix<f64> {
+    let n = mesh.vertex_count();
+    let x = mesh.positions();
+    let mut l = DMatrix::zeros(n, n);
+    for face in mesh.faces() {
+        for k in 0..3 {
+            let (i, j, o) = (face[k] as usize, face[(k + 1) % 3] as usize, face[(k + 2) % 3] as usize);
+            let (a, b) = (x[i] - x[o], x[j] - x[o]);
+            let cot = a.dot(&b) / a.cross(&b).norm();
+            l[(i, j)] -= 0.5 * cot;
+            l[(j, i)] -= 0.5 * cot;
+            l[(i, i)] += 0.5 * cot;
+            l[(j, j)] += 0.5 * cot;
+        }
+    }
+    l
+}
+
+#[test]
+fn laplacian_equals_cotan_on_triangles_for_any_lambda() {
+    let mut rng = Rng::new(5);
+    // A jittered, lifted triangle grid (many obtuse triangles) ...
+    let mut jittered = generate::grid_triangles(7, 6);
+    let moved = jittered
+        .positions()
+        .iter()
+        .map(|p| Vector3::new(p.x + rng.range(-0.06, 0.06), p.y + rng.range(-0.06, 0.06), rng.range(-0.1, 0.1)))
+        .collect();
+    jittered.set_positions(moved).unwrap();
+    // ... a sphere, and single triangles from very obtuse to nearly degenerate (area/edge² down to 1e-7).
+    let mut meshes = vec![jittered, generate::icosphere(2)];
+    for flatness in [1.0, 1e-2, 1e-4, 1e-7] {
+        for apex in [0.5, 0.97, 3.0] {
+            let p = vec![Vector3::new(0.0, 0.0, 0.0), Vector3::new(1.0, 0.0, 0.0), Vector3::new(apex, flatness, 0.3 * flatness)];
+            meshes.push(PolyMesh::new(p, &[vec![0, 1, 2]]).unwrap());
+        }
+    }
+    for mesh in &meshes {
+        let cotan = cotan_laplacian(mesh);
+        let scale = max_abs(&cotan);
+        for lambda in [0.0, 1.0, 5.0] {
+            let l = dense(&dec::laplacian(mesh, lambda).unwrap());
+            assert!(max_abs(&(l - &cotan)) < 1e-9 * scale, "polygon Laplacian ≠ cotan (λ = {lambda}, scale {scale})");
+        }
+    }
+}
+
+#[test]
+fn laplacian_is_linear_precise_on_planar_polygon_meshes() {
+    // (L φ)_v = 0 at interior vertices for linear φ, on non-convex planar polygons.
+    let mut rng = Rng::new(9);
+    let mut meshes = vec![generate::grid_zigzag(5, 4, 0.3), generate::grid_hexagons(6)];
+    let mut jittered = generate::grid_zigzag(4, 4, -0.2);
+    let moved = jittered.positions().iter().map(|p| p + Vector3::new(rng.range(-0.02, 0.02), rng.range(-0.02, 0.02), 0.0)).collect();
+    jittered.set_positions(moved).unwrap();
+    meshes.push(jittered);
+    meshes.push(polyddg::read_obj(&std::fs::read_to_string(common::shared_mesh_dir().join("tetris.obj")).unwrap()).unwrap());
+    for mesh in &meshes {
+        let boundary = mesh.topology().boundary_vertices(mesh.vertex_count());
+        let phi: Vec<f64> = mesh.positions().iter().map(|p| 0.7 * p.x - 1.3 * p.y + 0.4 * p.z + 2.0).collect();
+        for lambda in [0.5, 1.0, 2.0] {
+            let lphi = sparse::mul_vec(&dec::laplacian(mesh, lambda).unwrap(), &phi);
+            for v in (0..mesh.vertex_count()).filter(|&v| !boundary[v]) {
+                assert!(lphi[v].abs() < 1e-11, "vertex {v}: (Lφ)_v = {}", lphi[v]);
+            }
+        }
+    }
+}
+
+#[test]
+fn gradient_matrix_has_the_sign_of_eq7() {
+    // A linear function's gradient, row by row: sign errors cannot cancel here.
+    let mesh = bumpy_zigzag();
+    let g = dec::gradient(&mesh);
+    let s = Vector3::new(0.3, -1.1, 0.6);
+    let phi: Vec<f64> = mesh.positions().iter().map(|p| p.dot(&s) + 4.0).collect();
+    let grad = sparse::mul_vec(&g, &phi);
+    for (f, n) in dec::face_normals(&mesh).iter().enumerate() {
+        let expected = s - n * n.dot(&s);
+        let got = Vector3::new(grad[3 * f], grad[3 * f + 1], grad[3 * f + 2]);
+        assert!((got - expected).norm() < 1e-12);
+    }
+}
+
+#[test]
+fn areas_normals_and_stars() {
+    let sphere = generate::cube_sphere(8);
+    let total: f64 = dec::vertex_areas(&sphere).iter().sum();
+    let face_total: f64 = dec::face_areas(&sphere).iter().sum();
+    assert!((total - face_total).abs() < 1e-12 * total);
+    // Inscribed polygons: the area approaches 4π from below (1% short at n = 8).
+    assert!(total < 4.0 * std::f64::consts::PI && total > 0.985 * 4.0 * std::f64::consts::PI, "area {total}");
+    for (n, p) in dec::vertex_normals(&sphere).iter().zip(sphere.positions()) {
+        assert!((n - p).norm() < 0.05, "vertex normal far from radial");
+    }
+    let star2 = dec::star2(&sphere);
+    let areas = dec::face_areas(&sphere);
+    assert!(sparse::diagonal_of(&star2).iter().zip(&areas).all(|(s, a)| (s * a - 1.0).abs() < 1e-14));
+    assert_eq!(dec::star0(&sphere).nnz(), sphere.vertex_count());
+    assert!(dec::laplacian(&sphere, -1.0).is_err());
+    assert!(dec::star1(&sphere, f64::NAN).is_err());
+}
