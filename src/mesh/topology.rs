@@ -158,12 +158,10 @@ impl Topology {
         }
         for w in face_offsets.windows(2) {
             let face = &face_vertices[w[0] as usize..w[1] as usize];
-            let r0 = find(&mut parent, face[0]);
             for &v in &face[1..] {
-                let r = find(&mut parent, v);
+                let (r0, r) = (find(&mut parent, face[0]), find(&mut parent, v));
                 if r != r0 {
-                    let (a, b) = if r < r0 { (r0, r) } else { (r, r0) };
-                    parent[a as usize] = b;
+                    parent[r.max(r0) as usize] = r.min(r0);
                 }
             }
         }

@@ -1,0 +1,121 @@
+//! PolyMesh validation, topology and diagnostics.
+
+use nalgebra::Vector3;
+use polyddg::{dec, generate, MeshError, PolyMesh};
+
+fn points(n: usize) -> Vec<f64> {
+    (0..n).flat_map(|i| [i as f64, (i * i % 7) as f64, (i % 3) as f64]).collect()
+}
+
+#[test]
+fn flat_array_validation_names_the_problem() {
+    let p = points(4);
+    assert_eq!(PolyMesh::from_flat(&p[..11], &[3], &[0, 1, 2]).unwrap_err(), MeshError::PositionsLength(11));
+    assert_eq!(PolyMesh::from_flat(&p, &[], &[]).unwrap_err(), MeshError::NoFaces);
+    assert_eq!(PolyMesh::from_flat(&p, &[3, 3], &[0, 1, 2]).unwrap_err(), MeshError::FaceVerticesLength { expected: 6, actual: 3 });
+    assert_eq!(PolyMesh::from_flat(&p, &[2], &[0, 1]).unwrap_err(), MeshError::FaceTooSmall { face: 0, size: 2 });
+    assert_eq!(
+        PolyMesh::from_flat(&p, &[3, 3], &[0, 1, 2, 0, 2, 4]).unwrap_err(),
+        MeshError::VertexOutOfRange { face: 1, vertex: 4, count: 4 }
+    );
+    assert_eq!(PolyMesh::from_flat(&p, &[4], &[0, 1, 2, 1]).unwrap_err(), MeshError::RepeatedVertex { face: 0, vertex: 1 });
+    let mut bad = p.clone();
+    bad[7] = f64::NAN;
+    assert!(matches!(PolyMesh::from_flat(&bad, &[3], &[0, 1, 2]).unwrap_err(), MeshError::NonFiniteCoordinate { vertex: 2, .. }));
+    assert_eq!(
+        PolyMesh::from_flat(&p, &[3, 3], &[0, 1, 2, 0, 2, 4]).unwrap_err().to_string(),
+        "face 1 refers to vertex 4, but only 4 vertices exist"
+    );
+}
+
+#[test]
+fn edges_are_oriented_low_to_high_with_consistent_corner_signs() {
+    let mesh = generate::torus(1.0, 0.4, 7, 5, generate::TorusTiling::Hexagons);
+    let topo = mesh.topology();
+    let offsets = mesh.face_offsets();
+    for f in 0..mesh.face_count() {
+        let face = mesh.face(f);
+        for i in 0..face.len() {
+            let c = offsets[f] as usize + i;
+            let [lo, hi] = topo.edges()[topo.corner_edge(c)];
+            let (a, b) = (face[i], face[(i + 1) % face.len()]);
+            assert!(lo < hi);
+            assert_eq!((lo, hi), (a.min(b), a.max(b)));
+            assert_eq!(topo.corner_sign(c), if a < b { 1.0 } else { -1.0 });
+        }
+    }
+    // Closed manifold: every edge has two corners of opposite sign.
+    for e in 0..mesh.edge_count() {
+        let c = topo.edge_corners(e);
+        assert_eq!(c.len(), 2);
+        assert_eq!(topo.corner_sign(c[0] as usize), -topo.corner_sign(c[1] as usize));
+    }
+    assert!(topo.boundary_loops().is_empty());
+    assert_eq!(mesh.diagnostics().genus(), Some(1));
+}
+
+#[test]
+fn boundary_loops_follow_the_boundary() {
+    let mesh = generate::grid_quads(4, 3);
+    let loops = mesh.topology().boundary_loops();
+    assert_eq!(loops.len(), 1);
+    assert_eq!(loops[0].len(), 2 * (4 + 3));
+    let annulus = generate::grid_hexagons(6);
+    assert_eq!(annulus.topology().boundary_loops().len(), 1);
+    assert_eq!(annulus.diagnostics().genus(), Some(0));
+}
+
+#[test]
+fn components_union_find_keeps_links_when_the_first_root_moves() {
+    // Regression: the union-find once compared against a stale root of the
+    // face's first vertex and split this single strip into two components.
+    // Face [4, 0, 1]: 4's root moves under 0, then 1 must join 0's set too.
+    let positions: Vec<Vector3<f64>> = (0..7).map(|i| Vector3::new(i as f64, (i * i % 5) as f64, 0.0)).collect();
+    let mesh = PolyMesh::new(positions, &[vec![4, 5, 6], vec![0, 2, 3], vec![4, 0, 1]]).unwrap();
+    assert_eq!(mesh.topology().component_count(), 1);
+    let two =
+        PolyMesh::new((0..6).map(|i| Vector3::new(i as f64, (i * i) as f64, 0.0)).collect(), &[vec![0, 1, 2], vec![3, 4, 5]]).unwrap();
+    assert_eq!(two.topology().component_count(), 2);
+}
+
+#[test]
+fn non_manifold_soups_load_and_diagnostics_report_them() {
+    let p: Vec<Vector3<f64>> = [
+        [0.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [0.0, -1.0, 0.0],
+        [0.0, 0.0, 1.0],
+        [5.0, 5.0, 5.0],
+        [2.0, 0.0, 0.0],
+        [3.0, 0.0, 0.0],
+        [4.0, 0.0, 0.0],
+    ]
+    .iter()
+    .map(|a| Vector3::new(a[0], a[1], a[2]))
+    .collect();
+    // Three faces on edge (0,1); face 3 is flipped against face 0 on edge (0,2); a collinear (zero-area) face; vertex 5 unused.
+    let faces = vec![vec![0, 1, 2], vec![1, 0, 3], vec![0, 1, 4], vec![0, 2, 4], vec![6, 7, 8]];
+    let mesh = PolyMesh::new(p, &faces).unwrap();
+    let d = mesh.diagnostics();
+    assert_eq!(d.non_manifold_edges.count, 1);
+    assert_eq!(d.inconsistently_oriented_edges.count, 1);
+    assert_eq!(d.isolated_vertices.examples, vec![5]);
+    assert_eq!(d.degenerate_faces.examples, vec![4]);
+    assert!(!d.is_manifold());
+    assert_eq!(d.problems().len(), 4, "{:?}", d.problems());
+    // Operators still run on the soup; those that need every vertex in a face say so.
+    assert!(dec::laplacian(&mesh, 1.0).is_ok());
+    let err = polyddg::apps::curvature::mean_curvature(&mesh, 1.0).unwrap_err().to_string();
+    assert!(err.contains("isolated") && err.contains("vertex 5"), "{err}");
+}
+
+#[test]
+fn bowtie_vertex_is_non_manifold() {
+    let p: Vec<Vector3<f64>> = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [-1.0, 0.0, 0.0], [-1.0, -1.0, 0.0]]
+        .iter()
+        .map(|a| Vector3::new(a[0], a[1], a[2]))
+        .collect();
+    let mesh = PolyMesh::new(p, &[vec![0, 1, 2], vec![0, 3, 4]]).unwrap();
+    assert_eq!(mesh.diagnostics().non_manifold_vertices.examples, vec![0]);
+}
