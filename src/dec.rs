@@ -188,10 +188,10 @@ pub fn gradient(mesh: &PolyMesh) -> Csr {
         order.clear();
         order.extend(0..face.len());
         order.sort_unstable_by_key(|&i| face[i]);
-        for k in 0..3 {
+        for axis in [0, 1, 2] {
             for &i in &order {
                 indices.push(face[i]);
-                values.push(g[i][k]);
+                values.push(g[i][axis]);
             }
             indptr.push(indices.len() as u32);
         }

@@ -1,4 +1,4 @@
-//! Typed errors. Every fallible function of the crate returns [`Error`] (or one
+//! Typed errors. Every fallible function of the crate returns [`enum@Error`] (or one
 //! of the more specific enums it wraps); each message names the problem and,
 //! where there is one, the offending element or line.
 
@@ -120,7 +120,7 @@ pub enum SolveError {
         tolerance: f64,
     },
     /// A direction of non-positive curvature pᵗAp ≤ 0 was met.
-    #[error("the matrix is not positive definite (pᵗAp = {curvature:.3e} at iteration {iteration})")]
+    #[error("the matrix is not positive definite (pᵗAp = {curvature:.3e} at iteration {iteration}); if it is the singular Laplacian of a closed mesh, enable the constant nullspace")]
     NotPositiveDefinite {
         /// Iteration at which it was detected.
         iteration: usize,

@@ -13,7 +13,7 @@ fn build(positions: Vec<Vector3<f64>>, faces: &[Vec<usize>]) -> PolyMesh {
     PolyMesh::new(positions, faces).unwrap_or_else(|e| unreachable!("generator produced an invalid mesh: {e}"))
 }
 
-/// The unit square [0,1]² tiled by nx × ny quads in the plane z = 0.
+/// The unit square \[0,1\]² tiled by nx × ny quads in the plane z = 0.
 pub fn grid_quads(nx: usize, ny: usize) -> PolyMesh {
     let id = |i: usize, j: usize| j * (nx + 1) + i;
     let positions = (0..=ny).flat_map(|j| (0..=nx).map(move |i| Vector3::new(i as f64 / nx as f64, j as f64 / ny as f64, 0.0))).collect();
@@ -129,9 +129,9 @@ pub fn dual(mesh: &PolyMesh, position: impl Fn(usize) -> Vector3<f64>) -> PolyMe
     let mut used = vec![u32::MAX; mesh.face_count()];
     let mut positions = Vec::new();
     let mut faces = Vec::new();
-    for v in 0..mesh.vertex_count() {
+    for (v, &on_boundary) in boundary.iter().enumerate() {
         let corners = topo.vertex_corners(v);
-        if boundary[v] || corners.is_empty() {
+        if on_boundary || corners.is_empty() {
             continue;
         }
         let mut polygon = Vec::with_capacity(corners.len());

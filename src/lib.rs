@@ -39,6 +39,8 @@
 //! semi-definite; the vertex area is a_v = Σ_{f∋v} a_f / n_f.
 
 #![warn(missing_docs)]
+// `!(x > y)` is used on purpose: it is true for NaN, which must fail the test.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod apps;
 mod assembly;
@@ -51,7 +53,7 @@ pub mod solve;
 pub mod sparse;
 
 #[cfg(target_arch = "wasm32")]
-mod wasm;
+pub mod wasm;
 
 pub use error::{Error, MeshError, ObjError, ObjErrorKind, Result, SolveError};
 pub use mesh::{read_obj, write_obj, Diagnostics, PolyMesh, Topology};

@@ -17,7 +17,7 @@ use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 /// degenerate (§4.4): zero gradient and sharp, P_f = I.
 pub const DEGENERATE_AREA_RATIO: f64 = 1e-12;
 
-/// [p]: the skew-symmetric matrix with [p] q = p × q (§2).
+/// `[p]`: the skew-symmetric matrix with `[p] q = p × q` (§2).
 pub fn cross_matrix(p: &Vector3<f64>) -> Matrix3<f64> {
     p.cross_matrix()
 }
@@ -169,7 +169,7 @@ impl Face {
         DMatrix::from_fn(3, 3, |i, j| m[(i, j)])
     }
 
-    /// G_f = −(1/a_f) [n_f] E_fᵗ A_f, 3 × n_f (Eq. 7); zero for degenerate faces (§4.4).
+    /// G_f = −(1/a_f) \[n_f\] E_fᵗ A_f, 3 × n_f (Eq. 7); zero for degenerate faces (§4.4).
     pub fn gradient(&self) -> DMatrix<f64> {
         if self.frame.degenerate {
             return DMatrix::zeros(3, self.degree());
@@ -193,7 +193,7 @@ impl Face {
         self.edge_vectors() * Self::to_dense3(&self.tangent_projector())
     }
 
-    /// U_f = (1/a_f) [n_f] (B_fᵗ − c_f 1ᵗ), the discrete sharp, 3 × n_f (Eq. 11);
+    /// U_f = (1/a_f) \[n_f\] (B_fᵗ − c_f 1ᵗ), the discrete sharp, 3 × n_f (Eq. 11);
     /// zero for degenerate faces (§4.4).
     pub fn sharp(&self) -> DMatrix<f64> {
         let n = self.degree();

@@ -9,6 +9,7 @@ use crate::{dec, Csr, PolyMesh, DEFAULT_LAMBDA};
 use js_sys::{Float64Array, Object, Reflect, Uint32Array};
 use serde::Deserialize;
 use wasm_bindgen::prelude::*;
+use wasm_bindgen::JsCast;
 
 fn js_error(e: impl std::fmt::Display) -> JsError {
     JsError::new(&e.to_string())
@@ -203,7 +204,7 @@ impl Mesh {
 }
 
 #[derive(Deserialize, Default)]
-#[serde(rename_all = "camelCase", default, deny_unknown_fields)]
+#[serde(rename_all = "camelCase", default)]
 struct SolveOptions {
     tolerance: Option<f64>,
     absolute_tolerance: Option<f64>,
@@ -222,6 +223,12 @@ pub fn solve_symmetric(matrix: JsValue, rhs: &[f64], options: JsValue) -> Result
     let options: SolveOptions = if options.is_undefined() || options.is_null() {
         SolveOptions::default()
     } else {
+        const KNOWN: [&str; 6] = ["tolerance", "absoluteTolerance", "maxIterations", "preconditioner", "constantNullspace", "initialGuess"];
+        if let Some(object) = options.dyn_ref::<Object>() {
+            if let Some(key) = Object::keys(object).iter().filter_map(|k| k.as_string()).find(|k| !KNOWN.contains(&k.as_str())) {
+                return Err(JsError::new(&format!("invalid solver options: unknown option '{key}' (known: {})", KNOWN.join(", "))));
+            }
+        }
         serde_wasm_bindgen::from_value(options).map_err(|e| JsError::new(&format!("invalid solver options: {e}")))?
     };
     let kind = match options.preconditioner.as_deref() {

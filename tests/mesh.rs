@@ -33,10 +33,9 @@ fn edges_are_oriented_low_to_high_with_consistent_corner_signs() {
     let mesh = generate::torus(1.0, 0.4, 7, 5, generate::TorusTiling::Hexagons);
     let topo = mesh.topology();
     let offsets = mesh.face_offsets();
-    for f in 0..mesh.face_count() {
-        let face = mesh.face(f);
+    for (face, &start) in mesh.faces().zip(offsets) {
         for i in 0..face.len() {
-            let c = offsets[f] as usize + i;
+            let c = start as usize + i;
             let [lo, hi] = topo.edges()[topo.corner_edge(c)];
             let (a, b) = (face[i], face[(i + 1) % face.len()]);
             assert!(lo < hi);

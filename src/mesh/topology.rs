@@ -168,13 +168,13 @@ impl Topology {
         let mut label = vec![u32::MAX; vertex_count];
         let mut count = 0u32;
         let mut component = vec![0u32; vertex_count];
-        for v in 0..vertex_count {
+        for (v, slot) in component.iter_mut().enumerate() {
             let r = find(&mut parent, v as u32) as usize;
             if label[r] == u32::MAX {
                 label[r] = count;
                 count += 1;
             }
-            component[v] = label[r];
+            *slot = label[r];
         }
         (component, count as usize)
     }

@@ -1,0 +1,107 @@
+// Type declarations of the polyddg package (hand-written: the generated ones are vaguer).
+
+/** A sparse matrix in compressed sparse row form. */
+export interface Csr {
+  rows: number;
+  cols: number;
+  /** Row pointers, length rows + 1. */
+  indptr: Uint32Array;
+  /** Column index of each stored entry, sorted within each row. */
+  indices: Uint32Array;
+  values: Float64Array;
+}
+
+export interface ElementIssue {
+  count: number;
+  /** Up to 8 element indices. */
+  examples: Uint32Array;
+}
+
+export interface Diagnostics {
+  vertexCount: number;
+  faceCount: number;
+  edgeCount: number;
+  /** [degree, number of faces] pairs. */
+  faceDegrees: [number, number][];
+  boundaryEdges: number;
+  boundaryLoops: number;
+  components: number;
+  eulerCharacteristic: number;
+  nonManifoldEdges: ElementIssue;
+  inconsistentlyOrientedEdges: ElementIssue;
+  nonManifoldVertices: ElementIssue;
+  isolatedVertices: ElementIssue;
+  degenerateFaces: ElementIssue;
+  nonPlanarFaces: ElementIssue;
+  /** Largest vertex height over a face's plane, relative to its mean edge length. */
+  maxNonPlanarity: number;
+  isManifold: boolean;
+  /** One sentence per problem found. */
+  problems: string[];
+}
+
+export interface SolveOptions {
+  /** Relative residual |b − Ax| / |b| to reach. Default 1e-10. */
+  tolerance?: number;
+  /** Absolute residual that also counts as converged. Default 0. */
+  absoluteTolerance?: number;
+  /** Iteration cap. Default max(1000, 10 n). */
+  maxIterations?: number;
+  /** Default "ic0". */
+  preconditioner?: "ic0" | "jacobi" | "none";
+  /** Treat constants as the kernel (Laplacian of a closed connected mesh). */
+  constantNullspace?: boolean;
+  /** Warm start. */
+  initialGuess?: Float64Array | number[];
+}
+
+export interface SolveResult {
+  x: Float64Array;
+  iterations: number;
+  /** Final relative residual. */
+  residual: number;
+}
+
+/** Loads the WebAssembly module once; later calls return at once. */
+export function init(input?: string | URL | Response | BufferSource | WebAssembly.Module): Promise<void>;
+
+/** Preconditioned conjugate gradient on a symmetric positive (semi-)definite matrix. Throws when it does not converge. */
+export function solveSymmetric(matrix: Csr, rhs: Float64Array | number[], options?: SolveOptions): SolveResult;
+
+/** A polygon mesh (faces of any degree, planar or not) and its operators. */
+export class Mesh {
+  private constructor();
+  /** Parses OBJ text, keeping polygons. Throws an Error naming the line and the problem. */
+  static fromObj(text: string): Mesh;
+  /** positions: 3V coordinates; faceSizes: F sizes; faceVertices: Σ sizes vertex ids (0-based). */
+  static fromArrays(positions: Float64Array | number[], faceSizes: Uint32Array | number[], faceVertices: Uint32Array | number[]): Mesh;
+  readonly vertexCount: number;
+  readonly faceCount: number;
+  readonly edgeCount: number;
+  /** Vertex positions, 3V (copy). */
+  positions(): Float64Array;
+  /** Face sizes n_f, F. */
+  faceSizes(): Uint32Array;
+  /** Faces' vertex ids, concatenated. */
+  faceVertices(): Uint32Array;
+  /** Edges as (low, high) vertex pairs, 2E. */
+  edges(): Uint32Array;
+  /** a_v = Σ_{f∋v} a_f / n_f, V. */
+  vertexAreas(): Float64Array;
+  /** a_f = |a_f| (Eq. 6), F. */
+  faceAreas(): Float64Array;
+  /** Normalized sums of incident vector areas, 3V. */
+  vertexNormals(): Float64Array;
+  /** L = Σ_f D_fᵗ M_f D_f (Eq. 14), V×V, positive semi-definite. λ defaults to 1. */
+  laplacian(lambda?: number): Csr;
+  /** 3F×V; rows 3f..3f+2 are G_f (Eq. 7). */
+  gradient(): Csr;
+  /** H_v = n_v·(L X)_v / (2 a_v), V. */
+  meanCurvature(lambda?: number): Float64Array;
+  /** Statistics and problems of the mesh. */
+  diagnostics(): Diagnostics;
+  /** The mesh as OBJ text. */
+  toObj(): string;
+  /** Releases the WebAssembly memory of this mesh. */
+  free(): void;
+}

@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Runs every test: formatting, lints, docs, native tests, wasm tests in
+# headless Chromium, and the node tests of the packed npm package.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup.sh
+step() { printf '\n== %s\n' "$*"; }
+
+step "cargo fmt --check"
+cargo fmt --check
+step "cargo clippy --all-targets -- -D warnings"
+cargo clippy --all-targets -- -D warnings
+step "cargo clippy --target wasm32-unknown-unknown -- -D warnings"
+cargo clippy --target wasm32-unknown-unknown --all-targets -- -D warnings
+step "cargo doc (warnings are errors)"
+RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --quiet
+step "cargo test"
+cargo test
+step "wasm-pack test --headless --chrome (tests/web.rs)"
+wasm-pack test --headless --chrome -- --test web
+step "npm run build"
+bash scripts/build-wasm.sh
+step "node tests of the packed package"
+node tests/node/run.mjs

@@ -1,0 +1,130 @@
+// The installed npm package, imported by name as users do.
+import { test } from "node:test";
+import assert from "node:assert/strict";
+import { readFileSync } from "node:fs";
+import { init, Mesh, solveSymmetric } from "polyddg";
+
+const spot = readFileSync(new URL("./meshes/spot_control_mesh.obj", import.meta.url), "utf8");
+await init();
+
+test("init is idempotent", async () => {
+  const a = init();
+  const b = init();
+  assert.equal(a, b);
+  await a;
+});
+
+test("fromObj keeps polygons and reports counts", () => {
+  const mesh = Mesh.fromObj(spot);
+  assert.equal(mesh.vertexCount, 188);
+  assert.equal(mesh.faceCount, 180);
+  assert.equal(mesh.edgeCount, 366);
+  assert.equal(mesh.positions().length, 3 * 188);
+  assert.ok(mesh.positions() instanceof Float64Array);
+  assert.equal(mesh.faceSizes().filter((n) => n === 5).length, 16);
+  mesh.free();
+});
+
+test("fromArrays builds a quad and areas are right", () => {
+  const mesh = Mesh.fromArrays(new Float64Array([0, 0, 0, 2, 0, 0, 2, 1, 0, 0, 1, 0]), new Uint32Array([4]), new Uint32Array([0, 1, 2, 3]));
+  assert.deepEqual(Array.from(mesh.faceAreas()), [2]);
+  assert.deepEqual(Array.from(mesh.vertexAreas()), [0.5, 0.5, 0.5, 0.5]);
+  assert.deepEqual(Array.from(mesh.vertexNormals()), [0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1]);
+  mesh.free();
+});
+
+test("laplacian is a symmetric CSR with zero row sums; lambda matters on quads", () => {
+  const mesh = Mesh.fromObj(spot);
+  const L = mesh.laplacian();
+  assert.equal(L.rows, 188);
+  assert.equal(L.cols, 188);
+  assert.ok(L.indptr instanceof Uint32Array && L.indices instanceof Uint32Array && L.values instanceof Float64Array);
+  const entry = new Map();
+  for (let r = 0; r < L.rows; r++) {
+    let sum = 0;
+    for (let k = L.indptr[r]; k < L.indptr[r + 1]; k++) {
+      sum += L.values[k];
+      entry.set(`${r},${L.indices[k]}`, L.values[k]);
+    }
+    assert.ok(Math.abs(sum) < 1e-12);
+  }
+  for (const [key, v] of entry) {
+    const [r, c] = key.split(",");
+    assert.equal(entry.get(`${c},${r}`), v);
+  }
+  const L2 = mesh.laplacian(2);
+  assert.notDeepEqual(Array.from(L2.values), Array.from(L.values));
+  mesh.free();
+});
+
+test("gradient is 3F x V and exact on linear functions of a planar mesh", () => {
+  const mesh = Mesh.fromArrays([0, 0, 0, 1, 0, 0, 2, 0, 0, 0, 1, 0, 1.2, 1, 0, 2, 1, 0], [4, 4], [0, 1, 4, 3, 1, 2, 5, 4]);
+  const G = mesh.gradient();
+  assert.equal(G.rows, 6);
+  assert.equal(G.cols, 6);
+  const p = mesh.positions();
+  const phi = [0, 1, 2, 3, 4, 5].map((v) => 3 * p[3 * v] - 2 * p[3 * v + 1]);
+  for (let r = 0; r < G.rows; r++) {
+    let g = 0;
+    for (let k = G.indptr[r]; k < G.indptr[r + 1]; k++) g += G.values[k] * phi[G.indices[k]];
+    assert.ok(Math.abs(g - [3, -2, 0][r % 3]) < 1e-12);
+  }
+  mesh.free();
+});
+
+test("mean curvature is positive on a closed outward mesh", () => {
+  const mesh = Mesh.fromObj(spot);
+  const H = mesh.meanCurvature();
+  assert.equal(H.length, 188);
+  const areas = mesh.vertexAreas();
+  let total = 0;
+  for (let v = 0; v < H.length; v++) total += H[v] * areas[v];
+  assert.ok(total > 0);
+  mesh.free();
+});
+
+test("diagnostics describe the mesh", () => {
+  const mesh = Mesh.fromObj("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 5 5 5\nf 1 2 3\n");
+  const d = mesh.diagnostics();
+  assert.equal(d.isolatedVertices.count, 1);
+  assert.deepEqual(Array.from(d.isolatedVertices.examples), [3]);
+  assert.equal(d.boundaryLoops, 1);
+  assert.equal(d.isManifold, false);
+  assert.match(d.problems[0], /belong to no face/);
+  assert.throws(() => mesh.meanCurvature(), /isolated/);
+  mesh.free();
+});
+
+test("bad input throws Errors that name the problem, and nothing breaks", () => {
+  const good = Mesh.fromObj(spot);
+  assert.throws(() => Mesh.fromObj("v 0 0 0\nv 1 0 0\nf 1 2 3\n"), { name: "Error", message: "line 3: face refers to vertex 3, but only 2 vertices are defined" });
+  assert.throws(() => Mesh.fromObj("v 0 0 0\nv 1 x 0\n"), /line 2: cannot read 'x' as a number/);
+  assert.throws(() => Mesh.fromObj("v 0 0 0\n"), /no faces/);
+  assert.throws(() => Mesh.fromArrays([0, 0, 0, 1], [3], [0, 1, 2]), /not a multiple of 3/);
+  assert.throws(() => Mesh.fromArrays([0, 0, 0, 1, 0, 0, 0, 1, 0], [3], [0, 1, 7]), /refers to vertex 7/);
+  assert.throws(() => Mesh.fromArrays([0, 0, 0, 1, 0, NaN, 0, 1, 0], [3], [0, 1, 2]), /non-finite/);
+  assert.throws(() => good.laplacian(-1), /lambda/);
+  assert.equal(good.meanCurvature().length, 188);
+  assert.equal(Mesh.fromObj(spot).vertexCount, 188);
+  good.free();
+});
+
+test("solveSymmetric solves a closed-mesh Poisson problem and reports failures", () => {
+  const mesh = Mesh.fromObj(spot);
+  const L = mesh.laplacian();
+  const areas = mesh.vertexAreas();
+  const p = mesh.positions();
+  const b = Float64Array.from(areas, (a, v) => a * p[3 * v + 2]);
+  const { x, iterations, residual } = solveSymmetric(L, b, { constantNullspace: true, tolerance: 1e-10 });
+  assert.equal(x.length, 188);
+  assert.ok(iterations > 0 && residual <= 1e-10);
+  const jacobi = solveSymmetric(L, b, { constantNullspace: true, preconditioner: "jacobi" });
+  assert.ok(jacobi.iterations > iterations);
+  assert.throws(() => solveSymmetric(L, b, { constantNullspace: true, maxIterations: 2 }), /did not converge/);
+  assert.throws(() => solveSymmetric(L, b.subarray(1)), /right-hand side has length 187/);
+  assert.throws(() => solveSymmetric({ rows: 2, cols: 2, indptr: [0, 1], indices: [0], values: [1] }, [1, 1]), /indptr has length 2/);
+  assert.throws(() => solveSymmetric(L, b, { preconditioner: "magic" }), /unknown preconditioner/);
+  assert.throws(() => solveSymmetric(L, b, { tolerence: 1e-3 }), /invalid solver options/);
+  assert.equal(solveSymmetric(L, b, { constantNullspace: true }).x.length, 188);
+  mesh.free();
+});

@@ -1,0 +1,102 @@
+//! The wasm bindings in headless Chromium (`wasm-pack test --headless --chrome -- --test web`).
+#![cfg(target_arch = "wasm32")]
+
+use js_sys::{Float64Array, Reflect, Uint32Array};
+use polyddg::wasm::{solve_symmetric, Mesh};
+use wasm_bindgen::{JsCast, JsValue};
+use wasm_bindgen_test::*;
+
+wasm_bindgen_test_configure!(run_in_browser);
+
+const SPOT: &str = include_str!("../meshes/spot_control_mesh.obj");
+
+fn field(object: &JsValue, key: &str) -> JsValue {
+    Reflect::get(object, &JsValue::from_str(key)).unwrap()
+}
+
+fn message(e: wasm_bindgen::JsError) -> String {
+    let value: JsValue = e.into();
+    value.dyn_into::<js_sys::Error>().unwrap().message().into()
+}
+
+#[wasm_bindgen_test]
+fn loads_an_obj_and_keeps_its_polygons() {
+    let mesh = Mesh::from_obj(SPOT).unwrap();
+    assert_eq!((mesh.vertex_count(), mesh.face_count(), mesh.edge_count()), (188, 180, 366));
+    assert_eq!(mesh.face_sizes().iter().filter(|&&n| n == 5).count(), 16);
+    assert_eq!(mesh.positions().len(), 3 * 188);
+    let total: f64 = mesh.vertex_areas().iter().sum();
+    let faces: f64 = mesh.face_areas().iter().sum();
+    assert!((total - faces).abs() < 1e-12 * faces);
+}
+
+#[wasm_bindgen_test]
+fn laplacian_is_symmetric_with_zero_row_sums() {
+    let mesh = Mesh::from_obj(SPOT).unwrap();
+    let l = mesh.laplacian(None).unwrap();
+    let n = field(&l, "rows").as_f64().unwrap() as usize;
+    assert_eq!(n, 188);
+    let indptr = Uint32Array::new(&field(&l, "indptr")).to_vec();
+    let indices = Uint32Array::new(&field(&l, "indices")).to_vec();
+    let values = Float64Array::new(&field(&l, "values")).to_vec();
+    let mut dense = vec![0.0; n * n];
+    for row in 0..n {
+        let sum: f64 = values[indptr[row] as usize..indptr[row + 1] as usize].iter().sum();
+        assert!(sum.abs() < 1e-12);
+        for k in indptr[row] as usize..indptr[row + 1] as usize {
+            dense[row * n + indices[k] as usize] = values[k];
+        }
+    }
+    for i in 0..n {
+        for j in 0..n {
+            assert_eq!(dense[i * n + j], dense[j * n + i]);
+        }
+    }
+}
+
+#[wasm_bindgen_test]
+fn mean_curvature_of_a_hexagon_sphere_is_about_one() {
+    let text = polyddg::write_obj(&polyddg::generate::hexagon_sphere(3));
+    let mesh = Mesh::from_obj(&text).unwrap();
+    let h = mesh.mean_curvature(Some(1.0)).unwrap();
+    let areas = mesh.vertex_areas();
+    let mean = h.iter().zip(&areas).map(|(h, a)| h * a).sum::<f64>() / areas.iter().sum::<f64>();
+    assert!((mean - 1.0).abs() < 0.01, "mean H = {mean}");
+}
+
+#[wasm_bindgen_test]
+fn errors_are_thrown_as_messages_and_everything_keeps_working() {
+    let good = Mesh::from_obj(SPOT).unwrap();
+    let bad = Mesh::from_obj("v 0 0 0\nv 1 0 0\nf 1 2 3\n").err().unwrap();
+    assert_eq!(message(bad), "line 3: face refers to vertex 3, but only 2 vertices are defined");
+    let arrays = Mesh::from_arrays(&[0.0; 8], &[3], &[0, 1, 2]).err().unwrap();
+    assert!(message(arrays).contains("not a multiple of 3"));
+    assert!(message(good.laplacian(Some(-1.0)).err().unwrap()).contains("lambda"));
+    // The instance and the earlier mesh still work.
+    assert_eq!(good.mean_curvature(None).unwrap().len(), 188);
+    let again = Mesh::from_obj(SPOT).unwrap();
+    assert_eq!(again.vertex_count(), 188);
+}
+
+#[wasm_bindgen_test]
+fn solve_symmetric_solves_a_poisson_problem_and_reports_failures() {
+    let mesh = Mesh::from_obj(SPOT).unwrap();
+    let l = mesh.laplacian(None).unwrap();
+    let areas = mesh.vertex_areas();
+    let p = mesh.positions();
+    let b: Vec<f64> = (0..188).map(|v| areas[v] * p[3 * v + 1]).collect();
+    let options = js_sys::Object::new();
+    Reflect::set(&options, &"constantNullspace".into(), &JsValue::TRUE).unwrap();
+    let result = solve_symmetric(l.clone(), &b, options.into()).unwrap();
+    assert!(field(&result, "residual").as_f64().unwrap() <= 1e-10);
+    assert!(field(&result, "iterations").as_f64().unwrap() > 0.0);
+    let capped = js_sys::Object::new();
+    Reflect::set(&capped, &"maxIterations".into(), &JsValue::from(2)).unwrap();
+    Reflect::set(&capped, &"constantNullspace".into(), &JsValue::TRUE).unwrap();
+    assert!(message(solve_symmetric(l.clone(), &b, capped.into()).err().unwrap()).contains("did not converge"));
+    assert!(message(solve_symmetric(l.clone(), &b[1..], JsValue::UNDEFINED).err().unwrap()).contains("right-hand side has length 187"));
+    assert!(message(solve_symmetric(JsValue::from(3), &b, JsValue::UNDEFINED).err().unwrap()).contains("must be an object"));
+    let unknown = js_sys::Object::new();
+    Reflect::set(&unknown, &"preconditioner".into(), &"magic".into()).unwrap();
+    assert!(message(solve_symmetric(l, &b, unknown.into()).err().unwrap()).contains("unknown preconditioner"));
+}
