@@ -1,1 +1,106 @@
-fn main() {}
+//! Native benchmarks: OBJ loading, Laplacian assembly, SpMV against the memory
+//! bandwidth bound, and PCG Poisson solves on quad and hexagon meshes of 10k,
+//! 100k and 1M faces. Run with `cargo bench`; prints a Markdown table of
+//! medians. `POLYDDG_BENCH_SIZES=10k,100k` restricts the sizes.
+
+use polyddg::solve::{solve_symmetric, PcgOptions, PreconditionerKind};
+use polyddg::{dec, generate, read_obj, sparse, write_obj, PolyMesh};
+use std::hint::black_box;
+use std::time::Instant;
+
+/// Median wall time in seconds of `runs` calls.
+fn median(runs: usize, mut f: impl FnMut()) -> f64 {
+    let mut times: Vec<f64> = (0..runs)
+        .map(|_| {
+            let t = Instant::now();
+            f();
+            t.elapsed().as_secs_f64()
+        })
+        .collect();
+    times.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    times[times.len() / 2]
+}
+
+/// STREAM-style triad a = b + s c; returns GB/s counting 24 bytes per element.
+fn triad_bandwidth() -> f64 {
+    let n = 1 << 24;
+    let (b, c) = (vec![1.0f64; n], vec![2.0f64; n]);
+    let mut a = vec![0.0f64; n];
+    let t = median(7, || {
+        for i in 0..n {
+            a[i] = b[i] + 3.0 * c[i];
+        }
+        black_box(&mut a);
+    });
+    24.0 * n as f64 / t / 1e9
+}
+
+fn ms(seconds: f64) -> String {
+    if seconds < 1.0 {
+        format!("{:.1} ms", seconds * 1e3)
+    } else {
+        format!("{seconds:.2} s")
+    }
+}
+
+fn main() {
+    let sizes: Vec<(&str, usize)> = vec![("10k", 10_000), ("100k", 100_000), ("1M", 1_000_000)];
+    let wanted = std::env::var("POLYDDG_BENCH_SIZES").unwrap_or_else(|_| "10k,100k,1M".into());
+    let bandwidth = triad_bandwidth();
+    println!("triad bandwidth: {bandwidth:.2} GB/s\n");
+    println!("| mesh | V | F | OBJ load | Laplacian (first, with pattern) | Laplacian (again) | SpMV | SpMV vs bandwidth bound | PCG IC(0) Poisson 1e-8 (setup + solve) |");
+    println!("|---|---|---|---|---|---|---|---|---|");
+    for (label, faces) in sizes.into_iter().filter(|(l, _)| wanted.split(',').any(|w| w == *l)) {
+        let side = (faces as f64).sqrt().round() as usize;
+        let hex_n = ((faces as f64) / 1.155).sqrt().round() as usize;
+        for (kind, mesh) in [("quads", generate::grid_quads(side, side)), ("hexagons", generate::grid_hexagons(hex_n))] {
+            let runs = if faces >= 1_000_000 { 3 } else { 7 };
+            let text = write_obj(&mesh);
+            let load = median(runs, || {
+                black_box(read_obj(&text).unwrap());
+            });
+            let first = median(runs, || {
+                let fresh =
+                    PolyMesh::from_flat_vectors(mesh.positions().to_vec(), &sizes_of(&mesh), mesh.face_vertices().to_vec()).unwrap();
+                black_box(dec::laplacian(&fresh, 1.0).unwrap());
+            }) - median(runs, || {
+                black_box(PolyMesh::from_flat_vectors(mesh.positions().to_vec(), &sizes_of(&mesh), mesh.face_vertices().to_vec()).unwrap());
+            });
+            let l = dec::laplacian(&mesh, 1.0).unwrap();
+            let again = median(runs, || {
+                black_box(dec::laplacian(&mesh, 1.0).unwrap());
+            });
+            let x = vec![1.0; mesh.vertex_count()];
+            let mut y = vec![0.0; mesh.vertex_count()];
+            let spmv = median(runs * 3, || {
+                sparse::spmv(&l, &x, &mut y);
+                black_box(&mut y);
+            });
+            // Bytes that must stream: values + column indices + row pointers + x + y.
+            let bytes = (l.nnz() * 12 + l.rows() * 4 + 2 * 8 * l.rows()) as f64;
+            let bound = bytes / (bandwidth * 1e9);
+            // Neumann Poisson L u = a_v (x − ½): constant kernel, as in benches/wasm.mjs.
+            let rhs: Vec<f64> = dec::vertex_areas(&mesh).iter().zip(mesh.positions()).map(|(a, p)| a * (p.x - 0.5)).collect();
+            let mut iterations = 0;
+            let options = PcgOptions { tolerance: 1e-8, constant_nullspace: true, ..PcgOptions::default() };
+            let solve = median(if faces >= 1_000_000 { 1 } else { 3 }, || {
+                iterations = solve_symmetric(&l, &rhs, None, PreconditionerKind::IncompleteCholesky, &options).unwrap().iterations;
+            });
+            println!(
+                "| {label} {kind} | {} | {} | {} | {} | {} | {} | {:.2}× | {} ({iterations} it.) |",
+                mesh.vertex_count(),
+                mesh.face_count(),
+                ms(load),
+                ms(first.max(again)),
+                ms(again),
+                ms(spmv),
+                spmv / bound,
+                ms(solve)
+            );
+        }
+    }
+}
+
+fn sizes_of(mesh: &PolyMesh) -> Vec<u32> {
+    mesh.face_offsets().windows(2).map(|w| w[1] - w[0]).collect()
+}

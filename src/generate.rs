@@ -290,10 +290,14 @@ pub fn torus_point(major: f64, minor: f64, u: f64, v: f64) -> Vector3<f64> {
 }
 
 /// The torus of radii (R, r) with `nu` cells around the axis and `nv` around
-/// the tube, in the given tiling. Outward normals.
+/// the tube (even for sheared quads), in the given tiling. Outward normals.
 pub fn torus(major: f64, minor: f64, nu: usize, nv: usize, tiling: TorusTiling) -> PolyMesh {
-    let id = |i: usize, j: usize| (j % nv) * nu + (i % nu);
-    let shear = |j: usize| if tiling == TorusTiling::ShearedQuads { 0.5 * j as f64 } else { 0.0 };
+    // Sheared rings shift by half a cell each; after nv rings (nv even) the shift
+    // is nv/2 whole cells, so ring nv is ring 0 renumbered by that amount.
+    let sheared = tiling == TorusTiling::ShearedQuads;
+    let wrap = if sheared { nv / 2 } else { 0 };
+    let id = |i: usize, j: usize| if j == nv { (i + wrap) % nu } else { j * nu + (i % nu) };
+    let shear = |j: usize| if sheared { 0.5 * j as f64 } else { 0.0 };
     let param = |i: usize, j: usize| ((i as f64 + shear(j)) / nu as f64 * TAU, j as f64 / nv as f64 * TAU);
     let positions: Vec<Vector3<f64>> = (0..nv)
         .flat_map(|j| (0..nu).map(move |i| (i, j)))

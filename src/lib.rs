@@ -28,6 +28,11 @@
 //! | Eq. 13, §4.6 | 1-form inner product M_f (λ or Z_f) | [`local::Face::inner_product_1form`], [`local::Face::inner_product_1form_stabilized`], [`dec::star1`] |
 //! | §4.4 | 0- and 2-form inner products, degenerate faces | [`dec::star0`], [`dec::star2`], [`local::DEGENERATE_AREA_RATIO`] |
 //! | §4.5, Eqs. 14–15 | divergence, curl, Laplacian, Dirichlet energy | [`dec::divergence`], [`dec::curl`], [`dec::laplacian`], [`local::Face::dirichlet_energy`] |
+//! | §5.1, Eq. 16 | frames T_v, T_f, Q_f^v, connection R_f^v (and Rⁿ) | [`vector::Connection`], [`vector::minimal_rotation`], [`vector::rotation_power`] |
+//! | §5.2, Eqs. 17–19 | covariant derivative, divergence, curl, Killing, directional derivative, covariant projection | [`vector::covariant_derivative`], [`vector::covariant_projection`] |
+//! | §5.3, Eq. 20 | vector Laplacian (n-direction fields) | [`vector::vector_laplacian`] |
+//! | §6.2, Eq. 23 | shape operator, face curvatures | [`shape::shape_operator`], [`shape::face_curvatures`] |
+//! | §6.3, Eqs. 24–26 | adjoint gradient, covariant derivative, shape operator | [`shape::adjoint_gradient`], [`shape::adjoint_covariant_derivative`], [`shape::adjoint_shape_operator`] |
 //! | §7.1, Fig. 2 | vertex mean curvature | [`apps::curvature::mean_curvature`] |
 //! | §7.1, Fig. 4 | Poisson problems | [`apps::poisson::solve_poisson`] |
 //! | §7.2 (Chen et al. 2008 in the paper) | linear solves | [`solve`]: our PCG with Jacobi and IC(0) |
@@ -49,8 +54,10 @@ pub mod error;
 pub mod generate;
 pub mod local;
 pub mod mesh;
+pub mod shape;
 pub mod solve;
 pub mod sparse;
+pub mod vector;
 
 #[cfg(target_arch = "wasm32")]
 pub mod wasm;

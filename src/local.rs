@@ -47,7 +47,7 @@ impl FaceFrame {
         let mut vector_area = Vector3::zeros();
         let mut perimeter = 0.0;
         for i in 0..n {
-            let (p, q) = (x[i] - center, x[(i + 1) % n] - center);
+            let (p, q) = (x[i] - center, x[next(i, n)] - center);
             vector_area += p.cross(&q);
             perimeter += (q - p).norm();
         }
@@ -254,6 +254,26 @@ impl Face {
     }
 }
 
+/// i + 1 mod n, for i < n.
+#[inline]
+fn next(i: usize, n: usize) -> usize {
+    if i + 1 == n {
+        0
+    } else {
+        i + 1
+    }
+}
+
+/// i − 1 mod n, for i < n.
+#[inline]
+fn previous(i: usize, n: usize) -> usize {
+    if i == 0 {
+        n - 1
+    } else {
+        i - 1
+    }
+}
+
 /// Reusable buffers for the allocation-free face kernels.
 #[derive(Debug, Default, Clone)]
 pub struct Scratch {
@@ -271,7 +291,7 @@ pub fn gradient_vectors(x: &[Vector3<f64>], frame: &FaceFrame, out: &mut Vec<Vec
         return;
     }
     let scale = 0.5 / frame.area;
-    out.extend((0..n).map(|i| frame.normal.cross(&(x[(i + n - 1) % n] - x[(i + 1) % n])) * scale));
+    out.extend((0..n).map(|i| frame.normal.cross(&(x[previous(i, n)] - x[next(i, n)])) * scale));
 }
 
 /// Columns u_i = (1/a_f) n_f × (m_i − c_f) of the sharp U_f (Eq. 11), m_i the
@@ -284,7 +304,7 @@ pub fn sharp_columns(x: &[Vector3<f64>], frame: &FaceFrame, out: &mut Vec<Vector
         return;
     }
     let scale = 1.0 / frame.area;
-    out.extend((0..n).map(|i| frame.normal.cross(&((x[i] + x[(i + 1) % n]) * 0.5 - frame.center)) * scale));
+    out.extend((0..n).map(|i| frame.normal.cross(&((x[i] + x[next(i, n)]) * 0.5 - frame.center)) * scale));
 }
 
 /// Writes a_f CᵗC + λ WᵗW into the row-major n×n block `out`, where C holds the
@@ -304,14 +324,14 @@ fn stabilized_gram(
     residual.clear();
     residual.resize(n * n, 0.0);
     for i in 0..n {
-        let e = x[(i + 1) % n] - x[i];
+        let e = x[next(i, n)] - x[i];
         let row = &mut residual[i * n..(i + 1) * n];
-        for (j, c) in columns.iter().enumerate() {
-            row[j] = -e.dot(c);
+        for (r, c) in row.iter_mut().zip(columns) {
+            *r = -e.dot(c);
         }
         if base_is_difference {
             row[i] -= 1.0;
-            row[(i + 1) % n] += 1.0;
+            row[next(i, n)] += 1.0;
         } else {
             row[i] += 1.0;
         }

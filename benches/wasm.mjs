@@ -1,0 +1,103 @@
+// WebAssembly benchmarks in Node: the same cases as `cargo bench` (OBJ load,
+// Laplacian assembly, Neumann Poisson by IC(0)-PCG) through the npm package's
+// JavaScript API. Run `npm run build` first, then `npm run bench`
+// (POLYDDG_BENCH_SIZES=10k,100k restricts the sizes). Prints a Markdown table.
+import { init, Mesh, solveSymmetric } from "../index.js";
+
+await init();
+
+function median(runs, f) {
+  const times = [];
+  for (let r = 0; r < runs; r++) {
+    const t = performance.now();
+    f();
+    times.push((performance.now() - t) / 1e3);
+  }
+  times.sort((a, b) => a - b);
+  return times[Math.floor(times.length / 2)];
+}
+
+const fmt = (s) => (s < 1 ? `${(s * 1e3).toFixed(1)} ms` : `${s.toFixed(2)} s`);
+
+function quads(n) {
+  const positions = new Float64Array(3 * (n + 1) * (n + 1));
+  for (let j = 0; j <= n; j++) for (let i = 0; i <= n; i++) positions.set([i / n, j / n, 0], 3 * (j * (n + 1) + i));
+  const sizes = new Uint32Array(n * n).fill(4);
+  const faces = new Uint32Array(4 * n * n);
+  let k = 0;
+  for (let j = 0; j < n; j++)
+    for (let i = 0; i < n; i++) {
+      const v = j * (n + 1) + i;
+      faces.set([v, v + 1, v + n + 2, v + n + 1], k);
+      k += 4;
+    }
+  return { positions, sizes, faces };
+}
+
+// A honeycomb of about n² pointy-top hexagons.
+function hexagons(n) {
+  const ids = new Map();
+  const positions = [];
+  const faces = [];
+  const h = 1 / n;
+  for (let j = 0; j < n; j++)
+    for (let i = 0; i < n; i++) {
+      const cx = Math.sqrt(3) * h * (i + (j % 2) / 2);
+      const cy = 1.5 * h * j;
+      for (let k = 0; k < 6; k++) {
+        const a = (Math.PI / 180) * (30 + 60 * k);
+        const x = cx + h * Math.cos(a);
+        const y = cy + h * Math.sin(a);
+        const key = `${Math.round(x * 1e6 / h)},${Math.round(y * 1e6 / h)}`;
+        let id = ids.get(key);
+        if (id === undefined) {
+          id = positions.length / 3;
+          ids.set(key, id);
+          positions.push(x, y, 0);
+        }
+        faces.push(id);
+      }
+    }
+  return { positions: Float64Array.from(positions), sizes: new Uint32Array(faces.length / 6).fill(6), faces: Uint32Array.from(faces) };
+}
+
+function toObj({ positions, sizes, faces }) {
+  const lines = [];
+  for (let v = 0; v < positions.length; v += 3) lines.push(`v ${positions[v]} ${positions[v + 1]} ${positions[v + 2]}`);
+  let k = 0;
+  for (const s of sizes) {
+    lines.push("f " + Array.from(faces.subarray(k, k + s), (x) => x + 1).join(" "));
+    k += s;
+  }
+  return lines.join("\n") + "\n";
+}
+
+const wanted = (process.env.POLYDDG_BENCH_SIZES ?? "10k,100k,1M").split(",");
+const sizes = [["10k", 1e4], ["100k", 1e5], ["1M", 1e6]].filter(([l]) => wanted.includes(l));
+console.log("| mesh (wasm) | V | F | OBJ load | Laplacian (first, with pattern) | Laplacian (again) | PCG IC(0) Poisson 1e-8 (setup + solve) |");
+console.log("|---|---|---|---|---|---|---|");
+for (const [label, faces] of sizes) {
+  for (const [kind, data] of [["quads", quads(Math.round(Math.sqrt(faces)))], ["hexagons", hexagons(Math.round(Math.sqrt(faces)))]]) {
+    const runs = faces >= 1e6 ? 3 : 7;
+    const text = toObj(data);
+    const load = median(runs, () => Mesh.fromObj(text).free());
+    const build = median(runs, () => Mesh.fromArrays(data.positions, data.sizes, data.faces).free());
+    const first = median(runs, () => {
+      const m = Mesh.fromArrays(data.positions, data.sizes, data.faces);
+      m.laplacian();
+      m.free();
+    }) - build;
+    const mesh = Mesh.fromArrays(data.positions, data.sizes, data.faces);
+    const L = mesh.laplacian();
+    const again = median(runs, () => mesh.laplacian());
+    const areas = mesh.vertexAreas();
+    const p = mesh.positions();
+    const b = Float64Array.from(areas, (a, v) => a * (p[3 * v] - 0.5));
+    let iterations = 0;
+    const solve = median(faces >= 1e6 ? 1 : 3, () => {
+      iterations = solveSymmetric(L, b, { tolerance: 1e-8, constantNullspace: true }).iterations;
+    });
+    console.log(`| ${label} ${kind} | ${mesh.vertexCount} | ${mesh.faceCount} | ${fmt(load)} | ${fmt(Math.max(first, again))} | ${fmt(again)} | ${fmt(solve)} (${iterations} it.) |`);
+    mesh.free();
+  }
+}

@@ -1,0 +1,154 @@
+//! The shape operator and curvatures (§6.2, Eq. 23) and the adjoint,
+//! vertex-based operators (§6.3, Eqs. 24–26).
+
+use crate::error::{Error, Result};
+use crate::local;
+use crate::mesh::PolyMesh;
+use crate::vector::Connection;
+use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
+
+/// Curvatures from a symmetric 2×2 shape operator in a tangent frame T.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Curvatures {
+    /// H = tr(S) / 2.
+    pub mean: f64,
+    /// K = det(S).
+    pub gaussian: f64,
+    /// Principal curvatures κ₁ ≥ κ₂.
+    pub principal: [f64; 2],
+    /// Unit world-space principal directions d₁ (of κ₁), d₂ (of κ₂).
+    pub directions: [Vector3<f64>; 2],
+}
+
+/// Eigen-decomposition of the symmetric 2×2 `s` expressed in frame `t`.
+pub fn curvatures(s: &Matrix2<f64>, t: &crate::vector::Frame) -> Curvatures {
+    let (a, b, c) = (s[(0, 0)], 0.5 * (s[(0, 1)] + s[(1, 0)]), s[(1, 1)]);
+    let mean = 0.5 * (a + c);
+    let radius = (0.25 * (a - c).powi(2) + b * b).sqrt();
+    let (k1, k2) = (mean + radius, mean - radius);
+    // Direction of κ₁: angle θ with tan 2θ = 2b / (a − c).
+    let theta = 0.5 * (2.0 * b).atan2(a - c);
+    let d1 = Vector2::new(theta.cos(), theta.sin());
+    let d2 = Vector2::new(-theta.sin(), theta.cos());
+    Curvatures { mean, gaussian: a * c - b * b, principal: [k1, k2], directions: [t * d1, t * d2] }
+}
+
+/// S_f = ½ T_fᵗ (G_f N_f + N_fᵗ G_fᵗ) T_f per face (Eq. 23), with N_f the
+/// vertex normals of the face stacked row-wise. Positive on a sphere with
+/// outward normals.
+pub fn shape_operator(mesh: &PolyMesh, connection: &Connection) -> Vec<Matrix2<f64>> {
+    let (mut x, mut g) = (Vec::new(), Vec::new());
+    (0..mesh.face_count())
+        .map(|f| {
+            mesh.face_positions_into(f, &mut x);
+            local::gradient_vectors(&x, &connection.faces[f], &mut g);
+            let gn: Matrix3<f64> = mesh.face(f).iter().zip(&g).map(|(&v, gi)| gi * connection.vertex_normals[v as usize].transpose()).sum();
+            let t = connection.face_frames[f];
+            (t.transpose() * (gn + gn.transpose()) * t) * 0.5
+        })
+        .collect()
+}
+
+/// The skew part ½‖G_f N_f − (G_f N_f)ᵗ‖_F restricted to the tangent plane, per
+/// face: the asymmetry that Eq. 23 removes (Fig. 8 right; tends to 0).
+pub fn shape_operator_asymmetry(mesh: &PolyMesh, connection: &Connection) -> Vec<f64> {
+    let (mut x, mut g) = (Vec::new(), Vec::new());
+    (0..mesh.face_count())
+        .map(|f| {
+            mesh.face_positions_into(f, &mut x);
+            local::gradient_vectors(&x, &connection.faces[f], &mut g);
+            let gn: Matrix3<f64> = mesh.face(f).iter().zip(&g).map(|(&v, gi)| gi * connection.vertex_normals[v as usize].transpose()).sum();
+            let t = connection.face_frames[f];
+            ((t.transpose() * (gn - gn.transpose()) * t) * 0.5).norm()
+        })
+        .collect()
+}
+
+/// Face curvatures from [`shape_operator`]: mean = tr/2, Gaussian = det, principal values and directions.
+pub fn face_curvatures(mesh: &PolyMesh, connection: &Connection) -> Vec<Curvatures> {
+    shape_operator(mesh, connection).iter().zip(&connection.face_frames).map(|(s, t)| curvatures(s, t)).collect()
+}
+
+/// Per-vertex sums Σ_{f∋v} a_f (Q_f^v)ᵗ g_f^v ⊗ w_f / a_v, the common core of Eqs. 24–26.
+/// `accumulate(v, f, corner, a_f g_f^v, value_f)` is called for every corner.
+fn adjoint_sum<W: Copy>(
+    mesh: &PolyMesh,
+    connection: &Connection,
+    values: &[W],
+    mut accumulate: impl FnMut(usize, usize, usize, Vector3<f64>, W),
+) -> Result<Vec<f64>> {
+    let areas = crate::dec::vertex_areas(mesh);
+    if let Some(v) = areas.iter().position(|&a| !(a > 0.0)) {
+        return Err(Error::UnsupportedMesh(format!("vertex {v} has zero area; adjoint operators are undefined there")));
+    }
+    let (mut x, mut g) = (Vec::new(), Vec::new());
+    let offsets = mesh.face_offsets();
+    for f in 0..mesh.face_count() {
+        mesh.face_positions_into(f, &mut x);
+        local::gradient_vectors(&x, &connection.faces[f], &mut g);
+        for (i, &v) in mesh.face(f).iter().enumerate() {
+            accumulate(v as usize, f, offsets[f] as usize + i, g[i] * connection.faces[f].area, values[f]);
+        }
+    }
+    Ok(areas)
+}
+
+/// Vertex-based gradient of face values (Eq. 24), a world vector ⟂ n_v per vertex:
+/// G̃_v φ = −(1/a_v) Σ_{f∋v} a_f (Q_f^v)ᵗ g_f^v φ(c_f).
+///
+/// Sign: Σ_f a_f g_f^v φ_f is the integrated ∫ ∇ψ_v φ = −∫ ψ_v ∇φ, so Eq. 24
+/// as printed approximates −∇φ; we negate it so that G̃ approximates +∇φ and
+/// the adjoint shape operator has the sign of Eq. 23 (positive on spheres).
+pub fn adjoint_gradient(mesh: &PolyMesh, connection: &Connection, face_values: &[f64]) -> Result<Vec<Vector3<f64>>> {
+    if face_values.len() != mesh.face_count() {
+        return Err(Error::InvalidArgument(format!("expected one value per face ({}), got {}", mesh.face_count(), face_values.len())));
+    }
+    let mut out = vec![Vector3::zeros(); mesh.vertex_count()];
+    // (Q_f^v)ᵗ transports the face vector back to the vertex's tangent plane.
+    let areas = adjoint_sum(mesh, connection, face_values, |v, _, corner, ag, phi| {
+        out[v] -= connection.vertex_to_face[corner].transpose() * ag * phi
+    })?;
+    out.iter_mut().zip(&areas).for_each(|(g, a)| *g /= *a);
+    Ok(out)
+}
+
+/// Adjoint covariant derivative of face vectors u_f (2D in T_f) (Eq. 25), a 2×2
+/// tensor per vertex in T_v, with the sign convention of [`adjoint_gradient`]:
+/// G̃_v^∇ u = −(1/a_v) Σ_f a_f ((R_f^v)ᵗ T_fᵗ g_f^v)((R_f^v)ᵗ u_f)ᵗ.
+pub fn adjoint_covariant_derivative(mesh: &PolyMesh, connection: &Connection, face_vectors: &[Vector2<f64>]) -> Result<Vec<Matrix2<f64>>> {
+    if face_vectors.len() != mesh.face_count() {
+        return Err(Error::InvalidArgument(format!("expected one vector per face ({}), got {}", mesh.face_count(), face_vectors.len())));
+    }
+    let mut out = vec![Matrix2::zeros(); mesh.vertex_count()];
+    let areas = adjoint_sum(mesh, connection, face_vectors, |v, f, corner, ag, u| {
+        let r = connection.rotations[corner];
+        let g = connection.face_frames[f].transpose() * ag;
+        out[v] -= (r.transpose() * g) * (r.transpose() * u).transpose();
+    })?;
+    out.iter_mut().zip(&areas).for_each(|(m, a)| *m /= *a);
+    Ok(out)
+}
+
+/// Adjoint shape operator per vertex (Eq. 26): S̃_v = ½ T_vᵗ (G̃_v N_v + N_vᵗ G̃_vᵗ) T_v,
+/// N_v the normals of the faces around v; with the sign of [`adjoint_gradient`].
+pub fn adjoint_shape_operator(mesh: &PolyMesh, connection: &Connection) -> Result<Vec<Matrix2<f64>>> {
+    let mut gn = vec![Matrix3::zeros(); mesh.vertex_count()];
+    let normals: Vec<Vector3<f64>> = connection.faces.iter().map(|f| f.normal).collect();
+    let areas = adjoint_sum(mesh, connection, &normals, |v, _, corner, ag, n| {
+        gn[v] -= connection.vertex_to_face[corner].transpose() * ag * n.transpose()
+    })?;
+    Ok(gn
+        .iter()
+        .zip(&areas)
+        .zip(&connection.vertex_frames)
+        .map(|((m, a), t)| {
+            let m = m / *a;
+            (t.transpose() * (m + m.transpose()) * t) * 0.5
+        })
+        .collect())
+}
+
+/// Vertex curvatures from [`adjoint_shape_operator`].
+pub fn vertex_curvatures(mesh: &PolyMesh, connection: &Connection) -> Result<Vec<Curvatures>> {
+    Ok(adjoint_shape_operator(mesh, connection)?.iter().zip(&connection.vertex_frames).map(|(s, t)| curvatures(s, t)).collect())
+}

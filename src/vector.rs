@@ -1,0 +1,213 @@
+//! Operators on tangent vector fields and n-direction fields (§5): tangent
+//! frames, the discrete Levi-Civita connection (Eq. 16), the covariant
+//! derivative (Eqs. 17–18) and its decompositions, the covariant projection
+//! (Eq. 19) and the vector Laplacian (Eq. 20).
+//!
+//! A tangent vector at vertex v is stored as 2D coordinates u_v in the frame
+//! T_v (3×2, orthonormal, ⟂ n_v); at face f in T_f (⟂ n_f).
+
+use crate::assembly::BlockPattern;
+use crate::dec::{self, check_lambda};
+use crate::error::{Error, Result};
+use crate::local::{self, FaceFrame, Scratch};
+use crate::mesh::PolyMesh;
+use crate::sparse::Csr;
+use nalgebra::{Matrix2, Matrix3, Matrix3x2, Vector2, Vector3};
+
+/// An orthonormal tangent frame: columns t₁, t₂ with t₁ × t₂ = n.
+pub type Frame = Matrix3x2<f64>;
+
+/// The deterministic frame T of a unit normal n: t₁ is the coordinate axis least
+/// aligned with n, made orthogonal to n; t₂ = n × t₁. For n = 0 it is the xy frame.
+pub fn tangent_frame(n: &Vector3<f64>) -> Frame {
+    if n.norm_squared() == 0.0 {
+        return Frame::new(1.0, 0.0, 0.0, 1.0, 0.0, 0.0);
+    }
+    let axis = if n.x.abs() <= n.y.abs() && n.x.abs() <= n.z.abs() {
+        Vector3::x()
+    } else if n.y.abs() <= n.z.abs() {
+        Vector3::y()
+    } else {
+        Vector3::z()
+    };
+    let t1 = (axis - n * n.dot(&axis)).normalize();
+    let t2 = n.cross(&t1);
+    Frame::from_columns(&[t1, t2])
+}
+
+/// Q: the smallest rotation taking the unit vector `from` to the unit vector
+/// `to` (§5.1, Q_f^v from n_v to n_f). Opposite vectors get the half-turn about
+/// an axis orthogonal to `from`.
+pub fn minimal_rotation(from: &Vector3<f64>, to: &Vector3<f64>) -> Matrix3<f64> {
+    let c = from.dot(to);
+    let v = from.cross(to);
+    if 1.0 + c < 1e-10 {
+        let k = tangent_frame(from).column(0).into_owned();
+        return 2.0 * k * k.transpose() - Matrix3::identity();
+    }
+    let k = v.cross_matrix();
+    Matrix3::identity() + k + k * k / (1.0 + c)
+}
+
+/// The 2×2 rotation by angle θ.
+pub fn rotation2(theta: f64) -> Matrix2<f64> {
+    let (s, c) = theta.sin_cos();
+    Matrix2::new(c, -s, s, c)
+}
+
+/// Angle of a 2×2 rotation.
+pub fn rotation_angle(r: &Matrix2<f64>) -> f64 {
+    r[(1, 0)].atan2(r[(0, 0)])
+}
+
+/// Rⁿ for a 2×2 rotation R: the connection of n-direction fields (§5.4).
+pub fn rotation_power(r: &Matrix2<f64>, n: i32) -> Matrix2<f64> {
+    rotation2(rotation_angle(r) * n as f64)
+}
+
+/// The discrete Levi-Civita connection of a mesh (§5.1).
+#[derive(Debug, Clone)]
+pub struct Connection {
+    /// Vertex normals n_v (normalized sums of vector areas).
+    pub vertex_normals: Vec<Vector3<f64>>,
+    /// Vertex frames T_v.
+    pub vertex_frames: Vec<Frame>,
+    /// Face frames (c_f, a_f, n_f).
+    pub faces: Vec<FaceFrame>,
+    /// Face tangent frames T_f.
+    pub face_frames: Vec<Frame>,
+    /// Per corner (vertex v of face f): Q_f^v, n_v → n_f.
+    pub vertex_to_face: Vec<Matrix3<f64>>,
+    /// Per corner: R_f^v = T_fᵗ Q_f^v T_v (Eq. 16).
+    pub rotations: Vec<Matrix2<f64>>,
+}
+
+impl Connection {
+    /// Builds frames and R_f^v for every corner. Fails on vertices without a
+    /// normal (isolated, or whose vector areas cancel).
+    pub fn levi_civita(mesh: &PolyMesh) -> Result<Self> {
+        mesh.require_no_isolated_vertices("the vertex-to-face connection")?;
+        let vertex_normals = dec::vertex_normals(mesh);
+        if let Some(v) = vertex_normals.iter().position(|n| n.norm_squared() == 0.0) {
+            return Err(Error::UnsupportedMesh(format!("vertex {v} has no normal: the vector areas of its faces cancel")));
+        }
+        let vertex_frames: Vec<Frame> = vertex_normals.iter().map(tangent_frame).collect();
+        let faces = dec::face_frames(mesh);
+        let face_frames: Vec<Frame> = faces.iter().map(|f| tangent_frame(&f.normal)).collect();
+        let mut vertex_to_face = Vec::with_capacity(mesh.corner_count());
+        let mut rotations = Vec::with_capacity(mesh.corner_count());
+        for (f, face) in mesh.faces().enumerate() {
+            let nf = if faces[f].degenerate { None } else { Some(faces[f].normal) };
+            for &v in face {
+                let v = v as usize;
+                // Degenerate faces have no normal: transport them as if flat at the vertex.
+                let q = nf.map_or(Matrix3::identity(), |nf| minimal_rotation(&vertex_normals[v], &nf));
+                let tf = if nf.is_some() { face_frames[f] } else { vertex_frames[v] };
+                vertex_to_face.push(q);
+                rotations.push(tf.transpose() * q * vertex_frames[v]);
+            }
+        }
+        Ok(Self { vertex_normals, vertex_frames, faces, face_frames, vertex_to_face, rotations })
+    }
+
+    /// 2D coordinates T_vᵗ u of world-space vectors, one per vertex (the
+    /// normal component is dropped).
+    pub fn to_vertex_coordinates(&self, world: &[Vector3<f64>]) -> Vec<Vector2<f64>> {
+        world.iter().zip(&self.vertex_frames).map(|(u, t)| t.transpose() * u).collect()
+    }
+
+    /// World-space vectors T_v u_v from 2D vertex coordinates.
+    pub fn to_world(&self, coordinates: &[Vector2<f64>]) -> Vec<Vector3<f64>> {
+        coordinates.iter().zip(&self.vertex_frames).map(|(u, t)| t * u).collect()
+    }
+}
+
+/// G_f^∇ u_f = Σ_{v∈f} (T_fᵗ g_f^v)(R_f^v u_v)ᵗ (Eq. 17; = T_fᵗ G_f u_f^∇, Eq. 18):
+/// a 2×2 matrix per face, row = derivative direction, column = vector
+/// component, both in T_f.
+pub fn covariant_derivative(mesh: &PolyMesh, connection: &Connection, u: &[Vector2<f64>]) -> Result<Vec<Matrix2<f64>>> {
+    if u.len() != mesh.vertex_count() {
+        return Err(Error::InvalidArgument(format!("expected one tangent vector per vertex ({}), got {}", mesh.vertex_count(), u.len())));
+    }
+    let (mut x, mut g) = (Vec::new(), Vec::new());
+    let offsets = mesh.face_offsets();
+    Ok((0..mesh.face_count())
+        .map(|f| {
+            mesh.face_positions_into(f, &mut x);
+            local::gradient_vectors(&x, &connection.faces[f], &mut g);
+            let tf = connection.face_frames[f];
+            let mut m = Matrix2::zeros();
+            for (i, &v) in mesh.face(f).iter().enumerate() {
+                let transported = connection.rotations[offsets[f] as usize + i] * u[v as usize];
+                m += (tf.transpose() * g[i]) * transported.transpose();
+            }
+            m
+        })
+        .collect())
+}
+
+/// The world-space 3×3 tensor T_f M T_fᵗ of a face tensor M (row = derivative direction).
+pub fn face_tensor_to_world(connection: &Connection, f: usize, m: &Matrix2<f64>) -> Matrix3<f64> {
+    let t = connection.face_frames[f];
+    t * m * t.transpose()
+}
+
+/// Divergence of a vertex vector field on a face: tr(G_f^∇ u) (§5.2).
+pub fn divergence(covariant: &Matrix2<f64>) -> f64 {
+    covariant.trace()
+}
+
+/// Curl (vorticity) on a face: ∂₁u₂ − ∂₂u₁ of G_f^∇ u, twice its skew part (§5.2).
+pub fn curl(covariant: &Matrix2<f64>) -> f64 {
+    covariant[(0, 1)] - covariant[(1, 0)]
+}
+
+/// Killing operator: the symmetric part ½(G + Gᵗ) of G_f^∇ u (§5.2).
+pub fn killing(covariant: &Matrix2<f64>) -> Matrix2<f64> {
+    (covariant + covariant.transpose()) * 0.5
+}
+
+/// Directional derivative of the field along the face-tangent vector s: sᵗ (G_f^∇ u) (§5.2).
+pub fn directional_derivative(covariant: &Matrix2<f64>, s: &Vector2<f64>) -> Vector2<f64> {
+    covariant.transpose() * s
+}
+
+/// The vector Laplacian (Eq. 20) of n-direction fields (`degree` = n; 1 for
+/// vector fields): 2V×2V, symmetric positive semi-definite, assembled from
+/// L_f^∇ whose 2×2 block (j, k) is (L_f)_jk (R_j)ᵗ R_k with R = (R_f^v)ⁿ,
+/// since a_f ‖G_f^∇ u‖²_F + λ ‖P_f^∇ u‖²_F = Σ_jk (L_f)_jk (R_j u_j)·(R_k u_k).
+pub fn vector_laplacian(mesh: &PolyMesh, connection: &Connection, lambda: f64, degree: i32) -> Result<Csr> {
+    check_lambda(lambda)?;
+    let doubled_offsets: Vec<u32> = mesh.face_offsets().iter().map(|&o| 2 * o).collect();
+    let items: Vec<u32> = mesh.face_vertices().iter().flat_map(|&v| [2 * v, 2 * v + 1]).collect();
+    let pattern = BlockPattern::new(2 * mesh.vertex_count(), &doubled_offsets, &items);
+    let offsets = mesh.face_offsets();
+    let (mut x, mut scalar, mut rotations) = (Vec::new(), Vec::new(), Vec::new());
+    let mut scratch = Scratch::default();
+    Ok(pattern.assemble(&doubled_offsets, |f, block| {
+        mesh.face_positions_into(f, &mut x);
+        let n = x.len();
+        scalar.clear();
+        scalar.resize(n * n, 0.0);
+        local::laplacian_block(&x, lambda, &mut scratch, &mut scalar);
+        rotations.clear();
+        rotations.extend((0..n).map(|i| rotation_power(&connection.rotations[offsets[f] as usize + i], degree)));
+        for j in 0..n {
+            for k in 0..n {
+                let b = rotations[j].transpose() * rotations[k] * scalar[j * n + k];
+                for (a, c) in [(0, 0), (0, 1), (1, 0), (1, 1)] {
+                    block[(2 * j + a) * 2 * n + 2 * k + c] = b[(a, c)];
+                }
+            }
+        }
+    }))
+}
+
+/// The covariant projection P_f^∇ u_f = P_f D_f u_f^∇ (Eq. 19) of one face, n_f × 2.
+pub fn covariant_projection(mesh: &PolyMesh, connection: &Connection, f: usize, u: &[Vector2<f64>]) -> Result<nalgebra::DMatrix<f64>> {
+    let face = local::Face::new(mesh.face_positions(f))?;
+    let base = mesh.face_offsets()[f] as usize;
+    let transported =
+        nalgebra::DMatrix::from_fn(face.degree(), 2, |i, k| (connection.rotations[base + i] * u[mesh.face(f)[i] as usize])[k]);
+    Ok(face.projection() * face.difference() * transported)
+}

@@ -1,0 +1,278 @@
+//! §5–§6 operators: connection, covariant derivative, vector Laplacian, shape
+//! operator and adjoint operators.
+
+mod common;
+
+use common::log_log_slope;
+use nalgebra::{DMatrix, Matrix2, Matrix3, Vector3};
+use polyddg::generate::{self, TorusTiling};
+use polyddg::shape::{adjoint_gradient, face_curvatures, shape_operator_asymmetry, vertex_curvatures};
+use polyddg::vector::{self, covariant_derivative, face_tensor_to_world, minimal_rotation, rotation_angle, vector_laplacian, Connection};
+use polyddg::{dec, sparse, PolyMesh};
+use std::f64::consts::PI;
+
+#[test]
+fn minimal_rotation_takes_from_to_to_and_handles_opposites() {
+    let mut rng = common::Rng::new(3);
+    for k in 0..200 {
+        let a = rng.vector(1.0).normalize();
+        let b = if k % 10 == 0 {
+            -a
+        } else if k % 10 == 1 {
+            (-a + rng.vector(1e-9)).normalize()
+        } else {
+            rng.vector(1.0).normalize()
+        };
+        let q = minimal_rotation(&a, &b);
+        assert!((q * a - b).norm() < 1e-7, "{k}");
+        assert!((q.transpose() * q - Matrix3::identity()).norm() < 1e-9);
+        assert!((q.determinant() - 1.0).abs() < 1e-9);
+        // Minimal: the axis a × b is fixed.
+        let axis = a.cross(&b);
+        if axis.norm() > 1e-6 {
+            assert!((q * axis - axis).norm() < 1e-9);
+        }
+    }
+}
+
+#[test]
+fn connection_rotations_are_rotations_and_flat_meshes_have_trivial_holonomy() {
+    let sphere = generate::hexagon_sphere(2);
+    let c = Connection::levi_civita(&sphere).unwrap();
+    for r in &c.rotations {
+        assert!((r.transpose() * r - Matrix2::identity()).norm() < 1e-12);
+        assert!((r.determinant() - 1.0).abs() < 1e-12);
+    }
+    // Flat mesh: transporting vertex → face → vertex around any interior vertex's faces changes nothing.
+    let flat = generate::grid_zigzag(5, 5, 0.3);
+    let c = Connection::levi_civita(&flat).unwrap();
+    for r in &c.rotations {
+        // All frames live in the same plane; R only expresses the frame change, and all frames are equal here.
+        assert!(rotation_angle(r).abs() < 1e-12);
+    }
+}
+
+/// Angle defect around v from the connection: Σ over the faces of v of the
+/// rotation from T_v to T_v through each face and its successor.
+fn holonomy(mesh: &PolyMesh, c: &Connection, v: usize) -> f64 {
+    // Transport a vector to each face, then across the shared edge to the next face via the vertex:
+    // equivalently, sum angle differences of R_f^v for consecutive faces measured in a common face frame.
+    let topo = mesh.topology();
+    let offsets = mesh.face_offsets();
+    let corners = topo.vertex_corners(v);
+    let mut total = 0.0;
+    let mut c0 = corners[0] as usize;
+    for _ in 0..corners.len() {
+        let f = topo.corner_face(c0);
+        let (s, e) = (offsets[f] as usize, offsets[f + 1] as usize);
+        let previous = if c0 == s { e - 1 } else { c0 - 1 };
+        let edge = topo.corner_edge(previous);
+        let other = *topo.edge_corners(edge).iter().find(|&&o| topo.corner_face(o as usize) != f).unwrap() as usize;
+        let g = topo.corner_face(other);
+        let c1 = (offsets[g] as usize..offsets[g + 1] as usize).find(|&k| mesh.face_vertices()[k] as usize == v).unwrap();
+        // Face-to-face transport across the edge (minimal rotation n_f → n_g), in the frames T_f, T_g.
+        let q = minimal_rotation(&c.faces[f].normal, &c.faces[g].normal);
+        let r_fg = c.face_frames[g].transpose() * q * c.face_frames[f];
+        // Loop v → f → g → v: R_g^vᵀ · R_fg · R_f^v.
+        let loop_rotation = c.rotations[c1].transpose() * r_fg * c.rotations[c0];
+        total += rotation_angle(&loop_rotation);
+        c0 = c1;
+    }
+    total
+}
+
+#[test]
+fn holonomy_around_a_vertex_of_the_sphere_approximates_the_enclosed_curvature() {
+    let sphere = generate::cube_sphere(12);
+    let c = Connection::levi_civita(&sphere).unwrap();
+    let areas = dec::vertex_areas(&sphere);
+    let holonomies: Vec<f64> = (0..sphere.vertex_count()).map(|v| holonomy(&sphere, &c, v)).collect();
+    let total: f64 = holonomies.iter().sum();
+    // Gauss–Bonnet: the holonomies add up to 4π exactly; each approximates K·a_v = a_v.
+    assert!((total - 4.0 * PI).abs() < 1e-9, "total holonomy {total}");
+    let mut relative: Vec<f64> = holonomies.iter().zip(&areas).map(|(h, a)| (h - a).abs() / a).collect();
+    relative.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    let (median, worst) = (relative[relative.len() / 2], relative[relative.len() - 1]);
+    eprintln!("holonomy vs a_v: median relative error {median:.4}, worst {worst:.4}");
+    // Barycentric a_v is not the area a vertex's holonomy encloses at the 8 irregular
+    // corners (cf. mean curvature), so the bound on the worst vertex is loose.
+    assert!(median < 0.05, "median relative holonomy error {median}");
+    assert!(worst < 0.5, "worst relative holonomy error {worst}");
+}
+
+#[test]
+fn covariant_derivative_is_linear_precise_on_planar_meshes() {
+    for mesh in [generate::grid_zigzag(6, 5, 0.3), generate::grid_hexagons(6)] {
+        let c = Connection::levi_civita(&mesh).unwrap();
+        let a = Matrix3::new(0.3, -1.2, 0.0, 0.8, 0.5, 0.0, 0.0, 0.0, 0.0);
+        let field: Vec<Vector3<f64>> = mesh.positions().iter().map(|p| a * p + Vector3::new(0.2, -0.1, 0.0)).collect();
+        let u = c.to_vertex_coordinates(&field);
+        let grad = covariant_derivative(&mesh, &c, &u).unwrap();
+        for (f, m) in grad.iter().enumerate() {
+            // World tensor: row = derivative direction, column = component: ∂_i u_j = A_ji.
+            let world = face_tensor_to_world(&c, f, m);
+            assert!((world - a.transpose()).norm() < 1e-12, "face {f}");
+        }
+    }
+}
+
+fn sphere_field(p: &Vector3<f64>) -> Vector3<f64> {
+    (1.0 - p.z * p.z).sqrt() * Vector3::new(-p.y, p.x, 0.0)
+}
+
+/// Analytic covariant derivative of u = √(1−z²)[−y, x, 0] on the unit sphere,
+/// as a world tensor (row = direction): P ∇u P with the extrinsic part removed.
+fn sphere_field_derivative(p: &Vector3<f64>) -> Matrix3<f64> {
+    let n = p.normalize();
+    let s = (1.0 - p.z * p.z).sqrt();
+    let w = Vector3::new(-p.y, p.x, 0.0);
+    // Euclidean Jacobian J_ij = ∂_i u_j of the extension u(x) = √(1−z²) (−y, x, 0).
+    let mut j = Matrix3::zeros();
+    j[(0, 1)] = s;
+    j[(1, 0)] = -s;
+    let dz = if s > 1e-12 { -p.z / s } else { 0.0 };
+    for k in 0..3 {
+        j[(2, k)] = dz * w[k];
+    }
+    let proj = Matrix3::identity() - n * n.transpose();
+    proj * j * proj
+}
+
+#[test]
+fn fig3_covariant_derivative_converges_on_spheres() {
+    let families: Vec<(&str, Vec<PolyMesh>)> = vec![
+        ("quad sphere", [4, 8, 16, 32].map(generate::cube_sphere).to_vec()),
+        ("hex sphere", (1..=4).map(generate::hexagon_sphere).collect()),
+        ("triangle sphere", (1..=4).map(generate::icosphere).collect()),
+    ];
+    for (name, meshes) in families {
+        let resolution: Vec<f64> = meshes.iter().map(|m| 1.0 / m.mean_edge_length()).collect();
+        let errors: Vec<f64> = meshes
+            .iter()
+            .map(|m| {
+                let c = Connection::levi_civita(m).unwrap();
+                let field: Vec<Vector3<f64>> = m.positions().iter().map(sphere_field).collect();
+                let u = c.to_vertex_coordinates(&field);
+                let grad = covariant_derivative(m, &c, &u).unwrap();
+                let mut sum = 0.0;
+                for (f, g) in grad.iter().enumerate() {
+                    let center = c.faces[f].center.normalize();
+                    sum += c.faces[f].area * (face_tensor_to_world(&c, f, g) - sphere_field_derivative(&center)).norm_squared();
+                }
+                sum.sqrt()
+            })
+            .collect();
+        let slope = log_log_slope(&resolution, &errors);
+        eprintln!("{name}: covariant derivative errors {errors:?}, slope {slope:.3}");
+        assert!(slope >= 0.9, "{name}: slope {slope}");
+    }
+}
+
+#[test]
+fn vector_laplacian_is_symmetric_psd_and_parallel_fields_cost_nothing() {
+    let flat = generate::grid_zigzag(5, 4, 0.3);
+    let c = Connection::levi_civita(&flat).unwrap();
+    for degree in [1, 2, 4] {
+        let l = vector_laplacian(&flat, &c, 1.0, degree).unwrap();
+        assert!(sparse::asymmetry(&l) < 1e-14);
+        let parallel: Vec<f64> = (0..flat.vertex_count()).flat_map(|_| [0.6, -0.8]).collect();
+        let lu = sparse::mul_vec(&l, &parallel);
+        assert!(lu.iter().all(|v| v.abs() < 1e-12), "degree {degree}");
+    }
+    let sphere = generate::hexagon_sphere(1);
+    let c = Connection::levi_civita(&sphere).unwrap();
+    let l = vector_laplacian(&sphere, &c, 1.0, 1).unwrap();
+    let mut dense = DMatrix::zeros(l.rows(), l.cols());
+    for (v, (i, j)) in l.iter() {
+        dense[(i as usize, j as usize)] = *v;
+    }
+    let min = dense.symmetric_eigenvalues().iter().fold(f64::MAX, |a, &b| a.min(b));
+    assert!(min > 0.0, "no parallel vector field exists on a sphere: min eigenvalue {min}");
+}
+
+#[test]
+fn vector_laplacian_of_degree_n_uses_nth_powers() {
+    // Flat mesh: all connection angles vanish, so every degree gives the same matrix.
+    let flat = generate::grid_hexagons(5);
+    let c = Connection::levi_civita(&flat).unwrap();
+    let (l1, l4) = (vector_laplacian(&flat, &c, 1.0, 1).unwrap(), vector_laplacian(&flat, &c, 1.0, 4).unwrap());
+    assert!((&l1 - &l4).data().iter().all(|v| v.abs() < 1e-14));
+    // Curved: the degree changes the energy of the same field.
+    let mesh = generate::torus(1.0, 0.4, 10, 6, TorusTiling::Hexagons);
+    let c = Connection::levi_civita(&mesh).unwrap();
+    let u: Vec<f64> = (0..mesh.vertex_count()).flat_map(|v| [(v as f64 * 0.37).cos(), (v as f64 * 0.37).sin()]).collect();
+    let energy = |l: &polyddg::Csr| u.iter().zip(sparse::mul_vec(l, &u)).map(|(a, b)| a * b).sum::<f64>();
+    let (e1, e4) = (energy(&vector_laplacian(&mesh, &c, 1.0, 1).unwrap()), energy(&vector_laplacian(&mesh, &c, 1.0, 4).unwrap()));
+    assert!(e1 > 0.0 && e4 > 0.0 && (e1 - e4).abs() > 1e-6 * e1);
+    let r4 = vector::rotation_power(&vector::rotation2(0.3), 4);
+    assert!((rotation_angle(&r4) - 1.2).abs() < 1e-12);
+}
+
+fn torus_curvatures(p: &Vector3<f64>) -> (f64, f64) {
+    let (major, minor) = (1.0, 0.4);
+    let rho = (p.x * p.x + p.y * p.y).sqrt();
+    let cos_v = ((rho - major) / minor).clamp(-1.0, 1.0);
+    let (k1, k2) = (1.0 / minor, cos_v / (major + minor * cos_v));
+    ((k1 + k2) / 2.0, k1 * k2)
+}
+
+#[test]
+fn fig8_shape_operator_converges_on_tori() {
+    let tilings =
+        [(TorusTiling::Triangles, 0.9), (TorusTiling::Hexagons, 1.8), (TorusTiling::Quads, 1.8), (TorusTiling::ShearedQuads, 1.8)];
+    for (tiling, required) in tilings {
+        let meshes: Vec<PolyMesh> = [1, 2, 4, 8].iter().map(|&k| generate::torus(1.0, 0.4, 12 * k, 6 * k, tiling)).collect();
+        let resolution: Vec<f64> = meshes.iter().map(|m| 1.0 / m.mean_edge_length()).collect();
+        let (mut mean_errors, mut gauss_errors, mut skew) = (Vec::new(), Vec::new(), Vec::new());
+        for m in &meshes {
+            let c = Connection::levi_civita(m).unwrap();
+            let curv = face_curvatures(m, &c);
+            let (mut em, mut eg, mut area) = (0.0, 0.0, 0.0);
+            for (f, k) in curv.iter().enumerate() {
+                // Exact values at the face center projected to the torus.
+                let (h, g) = torus_curvatures(&c.faces[f].center);
+                em += c.faces[f].area * (k.mean - h).powi(2);
+                eg += c.faces[f].area * (k.gaussian - g).powi(2);
+                area += c.faces[f].area;
+            }
+            mean_errors.push(em.sqrt());
+            gauss_errors.push(eg.sqrt());
+            let asym = shape_operator_asymmetry(m, &c);
+            skew.push((asym.iter().zip(&c.faces).map(|(s, f)| f.area * s * s).sum::<f64>() / area).sqrt());
+        }
+        let (sm, sg) = (log_log_slope(&resolution, &mean_errors), log_log_slope(&resolution, &gauss_errors));
+        eprintln!("{tiling:?}: mean {mean_errors:?} slope {sm:.2}; gaussian {gauss_errors:?} slope {sg:.2}; skew {skew:?}");
+        assert!(sm >= required && sg >= required, "{tiling:?}: slopes {sm:.2}, {sg:.2} < {required}");
+        assert!(skew.last().unwrap() < &(skew[0] * 0.5 + 1e-12), "{tiling:?}: skew part does not decrease");
+    }
+}
+
+#[test]
+fn unit_sphere_face_and_vertex_curvatures_are_one() {
+    // Cube sphere with 6144 quads: area-weighted mean errors of the face H and K
+    // below 1 % (measured 0.37 % and 0.71 %); the faces at the 8 valence-3
+    // corners stay off by up to 9 %, like every estimate that uses vertex normals there.
+    let mesh = generate::cube_sphere(32);
+    let c = Connection::levi_civita(&mesh).unwrap();
+    let total: f64 = c.faces.iter().map(|f| f.area).sum();
+    let k = face_curvatures(&mesh, &c);
+    let mean_h = k.iter().zip(&c.faces).map(|(k, f)| f.area * (k.mean - 1.0).abs()).sum::<f64>() / total;
+    let mean_k = k.iter().zip(&c.faces).map(|(k, f)| f.area * (k.gaussian - 1.0).abs()).sum::<f64>() / total;
+    assert!(mean_h < 0.01 && mean_k < 0.01, "face curvature errors H {mean_h}, K {mean_k}");
+    // Adjoint (vertex) shape operator: within 1 % everywhere.
+    let vertex = vertex_curvatures(&mesh, &c).unwrap();
+    let worst = vertex.iter().map(|k| (k.mean - 1.0).abs().max((k.gaussian - 1.0).abs() / 2.0)).fold(0.0, f64::max);
+    assert!(worst < 0.01, "adjoint curvature off by {worst}");
+}
+
+#[test]
+fn adjoint_gradient_approximates_the_gradient() {
+    let mesh = generate::grid_quads(10, 10);
+    let c = Connection::levi_civita(&mesh).unwrap();
+    let phi: Vec<f64> = c.faces.iter().map(|f| 2.0 * f.center.x - f.center.y).collect();
+    let g = adjoint_gradient(&mesh, &c, &phi).unwrap();
+    let boundary = mesh.topology().boundary_vertices(mesh.vertex_count());
+    for (v, gv) in g.iter().enumerate().filter(|(v, _)| !boundary[*v]) {
+        assert!((gv - Vector3::new(2.0, -1.0, 0.0)).norm() < 1e-12, "vertex {v}: {gv:?}");
+    }
+}
