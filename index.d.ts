@@ -98,6 +98,12 @@ export class Mesh {
   gradient(): Csr;
   /** H_v = n_v·(L X)_v / (2 a_v), V. */
   meanCurvature(lambda?: number): Float64Array;
+  /** Face mean (trace/2) and Gaussian (determinant) curvature of S_f (Eq. 23), F each. */
+  faceCurvatures(): { mean: Float64Array; gaussian: Float64Array };
+  /** Vertex curvatures of the adjoint shape operator (Eq. 26): V each; directions 3V. */
+  principalCurvatures(): { mean: Float64Array; gaussian: Float64Array; k1: Float64Array; k2: Float64Array; d1: Float64Array; d2: Float64Array };
+  /** Covariant derivative (Eq. 17) of a tangent vector field u (3V): per face the world 3×3 tensor T_f(G_f^∇u)T_fᵗ, row-major, row = derivative direction (9F). */
+  covariantDerivative(u: Float64Array | number[]): Float64Array;
   /** Statistics and problems of the mesh. */
   diagnostics(): Diagnostics;
   /** The mesh as OBJ text. */

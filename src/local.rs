@@ -284,27 +284,43 @@ pub struct Scratch {
 /// Gradient vectors g_f^v of every corner (Eq. 8) into `out`; zeros for
 /// degenerate faces (§4.4).
 pub fn gradient_vectors(x: &[Vector3<f64>], frame: &FaceFrame, out: &mut Vec<Vector3<f64>>) {
-    let n = x.len();
     out.clear();
+    out.resize(x.len(), Vector3::zeros());
+    gradient_vectors_into(x, frame, out);
+}
+
+/// [`gradient_vectors`] into a slice of length n_f.
+fn gradient_vectors_into(x: &[Vector3<f64>], frame: &FaceFrame, out: &mut [Vector3<f64>]) {
+    let n = x.len();
     if frame.degenerate {
-        out.resize(n, Vector3::zeros());
+        out.fill(Vector3::zeros());
         return;
     }
     let scale = 0.5 / frame.area;
-    out.extend((0..n).map(|i| frame.normal.cross(&(x[previous(i, n)] - x[next(i, n)])) * scale));
+    for (i, g) in out.iter_mut().enumerate() {
+        *g = frame.normal.cross(&(x[previous(i, n)] - x[next(i, n)])) * scale;
+    }
 }
 
 /// Columns u_i = (1/a_f) n_f × (m_i − c_f) of the sharp U_f (Eq. 11), m_i the
 /// edge midpoints; zeros for degenerate faces.
 pub fn sharp_columns(x: &[Vector3<f64>], frame: &FaceFrame, out: &mut Vec<Vector3<f64>>) {
-    let n = x.len();
     out.clear();
+    out.resize(x.len(), Vector3::zeros());
+    sharp_columns_into(x, frame, out);
+}
+
+/// [`sharp_columns`] into a slice of length n_f.
+fn sharp_columns_into(x: &[Vector3<f64>], frame: &FaceFrame, out: &mut [Vector3<f64>]) {
+    let n = x.len();
     if frame.degenerate {
-        out.resize(n, Vector3::zeros());
+        out.fill(Vector3::zeros());
         return;
     }
     let scale = 1.0 / frame.area;
-    out.extend((0..n).map(|i| frame.normal.cross(&((x[i] + x[next(i, n)]) * 0.5 - frame.center)) * scale));
+    for (i, u) in out.iter_mut().enumerate() {
+        *u = frame.normal.cross(&((x[i] + x[next(i, n)]) * 0.5 - frame.center)) * scale;
+    }
 }
 
 /// Writes a_f CᵗC + λ WᵗW into the row-major n×n block `out`, where C holds the
@@ -317,12 +333,10 @@ fn stabilized_gram(
     lambda: f64,
     columns: &[Vector3<f64>],
     base_is_difference: bool,
-    residual: &mut Vec<f64>,
+    residual: &mut [f64],
     out: &mut [f64],
 ) {
     let n = x.len();
-    residual.clear();
-    residual.resize(n * n, 0.0);
     for i in 0..n {
         let e = x[next(i, n)] - x[i];
         let row = &mut residual[i * n..(i + 1) * n];
@@ -352,16 +366,43 @@ fn stabilized_gram(
 /// L_f = a_f G_fᵗ G_f + λ (P_f D_f)ᵗ (P_f D_f) = D_fᵗ M_f D_f (Eqs. 14–15) into the
 /// row-major n×n block `out`, without allocating once `scratch` has grown.
 pub fn laplacian_block(x: &[Vector3<f64>], lambda: f64, scratch: &mut Scratch, out: &mut [f64]) -> FaceFrame {
-    let frame = FaceFrame::new(x);
-    gradient_vectors(x, &frame, &mut scratch.columns);
-    stabilized_gram(x, frame.area, lambda, &scratch.columns, true, &mut scratch.residual, out);
-    frame
+    face_block(x, lambda, scratch, out, gradient_vectors_into, true)
 }
 
 /// M_f = a_f U_fᵗ U_f + λ P_fᵗ P_f (Eq. 13) into the row-major n×n block `out`.
 pub fn inner_product_block(x: &[Vector3<f64>], lambda: f64, scratch: &mut Scratch, out: &mut [f64]) -> FaceFrame {
+    face_block(x, lambda, scratch, out, sharp_columns_into, false)
+}
+
+/// Faces up to this degree use stack buffers in [`face_block`].
+const STACK_DEGREE: usize = 8;
+
+/// Computes the tangent columns (G_f or U_f) of a face into a slice.
+type ColumnsOf = fn(&[Vector3<f64>], &FaceFrame, &mut [Vector3<f64>]);
+
+/// Shared driver of the block kernels: columns C, then a_f CᵗC + λ WᵗW.
+fn face_block(
+    x: &[Vector3<f64>],
+    lambda: f64,
+    scratch: &mut Scratch,
+    out: &mut [f64],
+    columns_of: ColumnsOf,
+    base_is_difference: bool,
+) -> FaceFrame {
+    let n = x.len();
     let frame = FaceFrame::new(x);
-    sharp_columns(x, &frame, &mut scratch.columns);
-    stabilized_gram(x, frame.area, lambda, &scratch.columns, false, &mut scratch.residual, out);
+    if n <= STACK_DEGREE {
+        let mut columns = [Vector3::zeros(); STACK_DEGREE];
+        let mut residual = [0.0; STACK_DEGREE * STACK_DEGREE];
+        columns_of(x, &frame, &mut columns[..n]);
+        stabilized_gram(x, frame.area, lambda, &columns[..n], base_is_difference, &mut residual[..n * n], out);
+    } else {
+        scratch.columns.clear();
+        scratch.columns.resize(n, Vector3::zeros());
+        scratch.residual.clear();
+        scratch.residual.resize(n * n, 0.0);
+        columns_of(x, &frame, &mut scratch.columns);
+        stabilized_gram(x, frame.area, lambda, &scratch.columns, base_is_difference, &mut scratch.residual, out);
+    }
     frame
 }

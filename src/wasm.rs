@@ -5,8 +5,10 @@
 
 use crate::apps::curvature;
 use crate::solve::{solve_symmetric as solve, PcgOptions, PreconditionerKind};
-use crate::{dec, Csr, PolyMesh, DEFAULT_LAMBDA};
+use crate::vector::{self, Connection};
+use crate::{dec, shape, Csr, PolyMesh, DEFAULT_LAMBDA};
 use js_sys::{Float64Array, Object, Reflect, Uint32Array};
+use nalgebra::Vector3;
 use serde::Deserialize;
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
@@ -160,6 +162,58 @@ impl Mesh {
     #[wasm_bindgen(js_name = meanCurvature)]
     pub fn mean_curvature(&self, lambda: Option<f64>) -> Result<Vec<f64>, JsError> {
         curvature::mean_curvature(&self.inner, lambda.unwrap_or(DEFAULT_LAMBDA)).map_err(js_error)
+    }
+
+    /// Face curvatures from the shape operator S_f (Eq. 23):
+    /// `{ mean, gaussian }`, Float64Arrays of length F (trace/2 and determinant).
+    #[wasm_bindgen(js_name = faceCurvatures)]
+    pub fn face_curvatures(&self) -> Result<JsValue, JsError> {
+        let connection = Connection::levi_civita(&self.inner).map_err(js_error)?;
+        let k = shape::face_curvatures(&self.inner, &connection);
+        let object = Object::new();
+        set(&object, "mean", &Float64Array::from(&k.iter().map(|k| k.mean).collect::<Vec<_>>()[..]).into());
+        set(&object, "gaussian", &Float64Array::from(&k.iter().map(|k| k.gaussian).collect::<Vec<_>>()[..]).into());
+        Ok(object.into())
+    }
+
+    /// Vertex curvatures from the adjoint shape operator (Eq. 26): `{ mean,
+    /// gaussian, k1, k2 }` (length V) and principal directions `d1, d2` (3V).
+    #[wasm_bindgen(js_name = principalCurvatures)]
+    pub fn principal_curvatures(&self) -> Result<JsValue, JsError> {
+        let connection = Connection::levi_civita(&self.inner).map_err(js_error)?;
+        let k = shape::vertex_curvatures(&self.inner, &connection).map_err(js_error)?;
+        let object = Object::new();
+        let column = |f: &dyn Fn(&shape::Curvatures) -> f64| JsValue::from(Float64Array::from(&k.iter().map(f).collect::<Vec<_>>()[..]));
+        set(&object, "mean", &column(&|k| k.mean));
+        set(&object, "gaussian", &column(&|k| k.gaussian));
+        set(&object, "k1", &column(&|k| k.principal[0]));
+        set(&object, "k2", &column(&|k| k.principal[1]));
+        for (key, i) in [("d1", 0), ("d2", 1)] {
+            let d: Vec<f64> = k.iter().flat_map(|k| [k.directions[i].x, k.directions[i].y, k.directions[i].z]).collect();
+            set(&object, key, &Float64Array::from(&d[..]).into());
+        }
+        Ok(object.into())
+    }
+
+    /// Covariant derivative (Eq. 17) of a tangent vector per vertex (3V, world
+    /// coordinates; normal parts are dropped): per face the world-space 3×3 tensor
+    /// T_f (G_f^∇ u_f) T_fᵗ, row-major, row = derivative direction (9F).
+    #[wasm_bindgen(js_name = covariantDerivative)]
+    pub fn covariant_derivative(&self, u: &[f64]) -> Result<Vec<f64>, JsError> {
+        if u.len() != 3 * self.inner.vertex_count() {
+            return Err(JsError::new(&format!("expected 3 values per vertex ({}), got {}", 3 * self.inner.vertex_count(), u.len())));
+        }
+        let connection = Connection::levi_civita(&self.inner).map_err(js_error)?;
+        let world: Vec<Vector3<f64>> = u.chunks_exact(3).map(|c| Vector3::new(c[0], c[1], c[2])).collect();
+        let grad = vector::covariant_derivative(&self.inner, &connection, &connection.to_vertex_coordinates(&world)).map_err(js_error)?;
+        Ok(grad
+            .iter()
+            .enumerate()
+            .flat_map(|(f, g)| {
+                let m = vector::face_tensor_to_world(&connection, f, g);
+                [m[(0, 0)], m[(0, 1)], m[(0, 2)], m[(1, 0)], m[(1, 1)], m[(1, 2)], m[(2, 0)], m[(2, 1)], m[(2, 2)]]
+            })
+            .collect())
     }
 
     /// Statistics and problems (non-manifold edges, isolated vertices, …) as a plain object.

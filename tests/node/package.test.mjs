@@ -128,3 +128,38 @@ test("solveSymmetric solves a closed-mesh Poisson problem and reports failures",
   assert.equal(solveSymmetric(L, b, { constantNullspace: true }).x.length, 188);
   mesh.free();
 });
+
+test("shape operator curvatures and the covariant derivative", () => {
+  const mesh = Mesh.fromObj(readFileSync(new URL("./meshes/hexaSphere.obj", import.meta.url), "utf8"));
+  const { mean, gaussian } = mesh.faceCurvatures();
+  assert.equal(mean.length, mesh.faceCount);
+  const areas = mesh.faceAreas();
+  const totalArea = areas.reduce((s, a) => s + a, 0);
+  const avg = (q) => q.reduce((s, v, f) => s + v * areas[f], 0) / totalArea; // area-weighted
+  // hexaSphere is a sphere of radius r ≈ 0.996: H ≈ 1/r, K ≈ 1/r².
+  const pos = mesh.positions();
+  let r = 0;
+  for (let v = 0; v < mesh.vertexCount; v++) r += Math.hypot(pos[3 * v], pos[3 * v + 1], pos[3 * v + 2]) / mesh.vertexCount;
+  assert.ok(Math.abs(avg(mean) * r - 1) < 0.01 && Math.abs(avg(gaussian) * r * r - 1) < 0.02, `${avg(mean) * r} ${avg(gaussian) * r * r}`);
+  const vertex = mesh.principalCurvatures();
+  assert.equal(vertex.k1.length, mesh.vertexCount);
+  assert.equal(vertex.d1.length, 3 * mesh.vertexCount);
+  assert.ok(vertex.k1.every((k, i) => k >= vertex.k2[i]));
+  // A rotation field about z: its covariant derivative is antisymmetric (a Killing field).
+  const p = mesh.positions();
+  const u = new Float64Array(p.length);
+  for (let v = 0; v < mesh.vertexCount; v++) u.set([-p[3 * v + 1], p[3 * v], 0], 3 * v);
+  const grad = mesh.covariantDerivative(u);
+  assert.equal(grad.length, 9 * mesh.faceCount);
+  let sym = 0, total = 0;
+  for (let f = 0; f < mesh.faceCount; f++) {
+    const m = grad.subarray(9 * f, 9 * f + 9);
+    for (let i = 0; i < 3; i++) for (let j = 0; j < 3; j++) {
+      sym += (m[3 * i + j] + m[3 * j + i]) ** 2 / 4;
+      total += m[3 * i + j] ** 2;
+    }
+  }
+  assert.ok(sym < 0.01 * total, `symmetric part ${sym} of ${total}`);
+  assert.throws(() => mesh.covariantDerivative(u.subarray(3)), /expected 3 values per vertex/);
+  mesh.free();
+});
