@@ -62,6 +62,28 @@ export interface SolveResult {
   residual: number;
 }
 
+export interface DirectionConstraint {
+  vertex: number;
+  direction: [number, number, number];
+}
+
+export interface DirectionFieldOptions {
+  /** n: 1 vector field, 2 line field, 4 cross field, 6 … (1 to 12). Default 1. */
+  degree?: number;
+  constraints?: DirectionConstraint[];
+  /** Stabilization λ of the vector Laplacian. Default 1. */
+  lambda?: number;
+  /** Soft alignment weight; omitted: constraints are met exactly. */
+  alignmentWeight?: number;
+}
+
+export interface GeodesicOptions {
+  /** Heat time t = timeFactor · h², h the longest polygon diagonal. Default 1. */
+  timeFactor?: number;
+  /** Stabilization λ. Default 1. */
+  lambda?: number;
+}
+
 /** Loads the WebAssembly module once; later calls return at once. */
 export function init(input?: string | URL | Response | BufferSource | WebAssembly.Module): Promise<void>;
 
@@ -104,6 +126,16 @@ export class Mesh {
   principalCurvatures(): { mean: Float64Array; gaussian: Float64Array; k1: Float64Array; k2: Float64Array; d1: Float64Array; d2: Float64Array };
   /** Covariant derivative (Eq. 17) of a tangent vector field u (3V): per face the world 3×3 tensor T_f(G_f^∇u)T_fᵗ, row-major, row = derivative direction (9F). */
   covariantDerivative(u: Float64Array | number[]): Float64Array;
+  /** Smoothest n-direction field (Knöppel et al. 2013, vector Laplacian of Eq. 20): one unit tangent representative per vertex (3V). Constrained vertices take the given direction (projected to the tangent plane) exactly, unless alignmentWeight asks for soft alignment. */
+  smoothestDirectionField(options?: DirectionFieldOptions): Float64Array;
+  /** Faces around which an n-direction field (one representative per vertex, 3V) turns; indices are multiples of 1/n and add up to the Euler characteristic. */
+  directionFieldSingularities(directions: Float64Array | number[], degree: number): { faces: Uint32Array; indices: Float64Array };
+  /** Heat-method geodesic distance from the sources (V), 0 at the sources. */
+  geodesicDistance(sources: Uint32Array | number[], options?: GeodesicOptions): Float64Array;
+  /** Harmonic interpolation of values given at some vertices (V). */
+  interpolateScalars(vertices: Uint32Array | number[], values: Float64Array | number[], lambda?: number): Float64Array;
+  /** Vector Poisson interpolation of tangent vectors (3 per given vertex) to all vertices (3V). */
+  interpolateVectors(vertices: Uint32Array | number[], vectors: Float64Array | number[], lambda?: number): Float64Array;
   /** Statistics and problems of the mesh. */
   diagnostics(): Diagnostics;
   /** The mesh as OBJ text. */

@@ -119,6 +119,18 @@ pub enum SolveError {
         /// Requested tolerance.
         tolerance: f64,
     },
+    /// The eigen-solver reached its iteration cap.
+    #[error(
+        "the eigen-solver did not converge: relative residual {residual:.3e} after {iterations} iterations (tolerance {tolerance:.1e})"
+    )]
+    EigenNotConverged {
+        /// Iterations done.
+        iterations: usize,
+        /// Largest relative eigen-residual reached.
+        residual: f64,
+        /// Requested tolerance.
+        tolerance: f64,
+    },
     /// A direction of non-positive curvature pᵗAp ≤ 0 was met.
     #[error("the matrix is not positive definite (pᵗAp = {curvature:.3e} at iteration {iteration}); if it is the singular Laplacian of a closed mesh, enable the constant nullspace")]
     NotPositiveDefinite {

@@ -3,7 +3,9 @@
 //! mathematics lives here. Every entry point returns `Result`, so failures
 //! reach JavaScript as thrown `Error`s and never as traps.
 
-use crate::apps::curvature;
+use crate::apps::direction_field::{self, DirectionFieldOptions};
+use crate::apps::geodesic::{self, GeodesicOptions};
+use crate::apps::{curvature, interpolation};
 use crate::solve::{solve_symmetric as solve, PcgOptions, PreconditionerKind};
 use crate::vector::{self, Connection};
 use crate::{dec, shape, Csr, PolyMesh, DEFAULT_LAMBDA};
@@ -216,6 +218,81 @@ impl Mesh {
             .collect())
     }
 
+    /// The smoothest n-direction field (Knöppel et al. 2013 with the vector
+    /// Laplacian of Eq. 20): options `{ degree = 1 (1, 2, 4, 6, …), constraints:
+    /// [{ vertex, direction: [x, y, z] }], lambda = 1, alignmentWeight }`.
+    /// Returns one unit tangent representative vector per vertex (3V).
+    #[wasm_bindgen(js_name = smoothestDirectionField)]
+    pub fn smoothest_direction_field(&self, options: JsValue) -> Result<Vec<f64>, JsError> {
+        let options = DirectionFieldInput::parse(options)?;
+        let field = direction_field::smoothest_direction_field(&self.inner, &options).map_err(js_error)?;
+        Ok(flatten(&field.directions))
+    }
+
+    /// Singular faces of an n-direction field given by one representative per
+    /// vertex (3V): `{ faces: Uint32Array, indices: Float64Array }`, indices in
+    /// turns (multiples of 1/n); they add up to the Euler characteristic.
+    #[wasm_bindgen(js_name = directionFieldSingularities)]
+    pub fn direction_field_singularities(&self, directions: &[f64], degree: u32) -> Result<JsValue, JsError> {
+        if !(1..=12).contains(&degree) {
+            return Err(JsError::new(&format!("degree must be between 1 and 12, got {degree}")));
+        }
+        let world = vectors_from(directions, self.inner.vertex_count(), "directions")?;
+        let connection = Connection::levi_civita(&self.inner).map_err(js_error)?;
+        let power: Vec<nalgebra::Vector2<f64>> = connection
+            .to_vertex_coordinates(&world)
+            .iter()
+            .map(|u| {
+                let angle = u.y.atan2(u.x) * degree as f64;
+                nalgebra::Vector2::new(angle.cos(), angle.sin())
+            })
+            .collect();
+        let found = direction_field::singularities(&self.inner, &connection, &power, degree);
+        let object = Object::new();
+        set(&object, "faces", &Uint32Array::from(&found.iter().map(|s| s.face as u32).collect::<Vec<_>>()[..]).into());
+        set(&object, "indices", &Float64Array::from(&found.iter().map(|s| s.index).collect::<Vec<_>>()[..]).into());
+        Ok(object.into())
+    }
+
+    /// Heat-method geodesic distance (Crane et al. 2013) from the source
+    /// vertices; options `{ timeFactor = 1, lambda = 1 }` (t = timeFactor · h²,
+    /// h the longest polygon diagonal). Distance 0 at the sources.
+    #[wasm_bindgen(js_name = geodesicDistance)]
+    pub fn geodesic_distance(&self, sources: &[u32], options: JsValue) -> Result<Vec<f64>, JsError> {
+        let input: GeodesicInput = if options.is_undefined() || options.is_null() {
+            GeodesicInput::default()
+        } else {
+            parse_options(options, &["timeFactor", "lambda"], "geodesic options")?
+        };
+        let defaults = GeodesicOptions::default();
+        let options = GeodesicOptions {
+            time_factor: input.time_factor.unwrap_or(defaults.time_factor),
+            lambda: input.lambda.unwrap_or(defaults.lambda),
+            ..defaults
+        };
+        let sources: Vec<usize> = sources.iter().map(|&s| s as usize).collect();
+        geodesic::geodesic_distance(&self.inner, &sources, &options).map_err(js_error)
+    }
+
+    /// Harmonic interpolation (L u = 0) of values given at some vertices.
+    #[wasm_bindgen(js_name = interpolateScalars)]
+    pub fn interpolate_scalars(&self, vertices: &[u32], values: &[f64], lambda: Option<f64>) -> Result<Vec<f64>, JsError> {
+        if vertices.len() != values.len() {
+            return Err(JsError::new(&format!("{} vertices but {} values", vertices.len(), values.len())));
+        }
+        let given: Vec<(usize, f64)> = vertices.iter().zip(values).map(|(&v, &x)| (v as usize, x)).collect();
+        interpolation::interpolate_scalars(&self.inner, &given, lambda.unwrap_or(DEFAULT_LAMBDA)).map_err(js_error)
+    }
+
+    /// Vector Poisson interpolation (L^∇ u = 0, Eq. 20) of tangent vectors given
+    /// at some vertices (3 values each); returns 3V world vectors.
+    #[wasm_bindgen(js_name = interpolateVectors)]
+    pub fn interpolate_vectors(&self, vertices: &[u32], vectors: &[f64], lambda: Option<f64>) -> Result<Vec<f64>, JsError> {
+        let given = vectors_from(vectors, vertices.len(), "vectors")?;
+        let pairs: Vec<(usize, Vector3<f64>)> = vertices.iter().map(|&v| v as usize).zip(given).collect();
+        interpolation::interpolate_vectors(&self.inner, &pairs, lambda.unwrap_or(DEFAULT_LAMBDA)).map(|w| flatten(&w)).map_err(js_error)
+    }
+
     /// Statistics and problems (non-manifold edges, isolated vertices, …) as a plain object.
     pub fn diagnostics(&self) -> JsValue {
         let d = self.inner.diagnostics();
@@ -257,6 +334,68 @@ impl Mesh {
     }
 }
 
+/// Deserializes an options object, rejecting keys not in `known` (serde-wasm-bindgen
+/// only reads the fields it knows, so a misspelt option would pass silently).
+fn parse_options<T: serde::de::DeserializeOwned>(options: JsValue, known: &[&str], what: &str) -> Result<T, JsError> {
+    if let Some(object) = options.dyn_ref::<Object>() {
+        if let Some(key) = Object::keys(object).iter().filter_map(|k| k.as_string()).find(|k| !known.contains(&k.as_str())) {
+            return Err(JsError::new(&format!("invalid {what}: unknown option '{key}' (known: {})", known.join(", "))));
+        }
+    }
+    serde_wasm_bindgen::from_value(options).map_err(|e| JsError::new(&format!("invalid {what}: {e}")))
+}
+
+#[derive(Deserialize)]
+#[serde(rename_all = "camelCase")]
+struct ConstraintInput {
+    vertex: usize,
+    direction: [f64; 3],
+}
+
+#[derive(Deserialize, Default)]
+#[serde(rename_all = "camelCase", default)]
+struct DirectionFieldInput {
+    degree: Option<u32>,
+    lambda: Option<f64>,
+    constraints: Vec<ConstraintInput>,
+    alignment_weight: Option<f64>,
+}
+
+impl DirectionFieldInput {
+    fn parse(options: JsValue) -> Result<DirectionFieldOptions, JsError> {
+        let input: DirectionFieldInput = if options.is_undefined() || options.is_null() {
+            Self::default()
+        } else {
+            parse_options(options, &["degree", "lambda", "constraints", "alignmentWeight"], "direction field options")?
+        };
+        Ok(DirectionFieldOptions {
+            degree: input.degree.unwrap_or(1),
+            lambda: input.lambda.unwrap_or(DEFAULT_LAMBDA),
+            constraints: input.constraints.iter().map(|c| (c.vertex, Vector3::from(c.direction))).collect(),
+            alignment_weight: input.alignment_weight,
+            ..DirectionFieldOptions::default()
+        })
+    }
+}
+
+#[derive(Deserialize, Default)]
+#[serde(rename_all = "camelCase", default)]
+struct GeodesicInput {
+    time_factor: Option<f64>,
+    lambda: Option<f64>,
+}
+
+fn flatten(vectors: &[Vector3<f64>]) -> Vec<f64> {
+    vectors.iter().flat_map(|v| [v.x, v.y, v.z]).collect()
+}
+
+fn vectors_from(values: &[f64], count: usize, what: &str) -> Result<Vec<Vector3<f64>>, JsError> {
+    if values.len() != 3 * count {
+        return Err(JsError::new(&format!("{what}: expected 3 values per vertex ({}), got {}", 3 * count, values.len())));
+    }
+    Ok(values.chunks_exact(3).map(|c| Vector3::new(c[0], c[1], c[2])).collect())
+}
+
 #[derive(Deserialize, Default)]
 #[serde(rename_all = "camelCase", default)]
 struct SolveOptions {
@@ -277,13 +416,11 @@ pub fn solve_symmetric(matrix: JsValue, rhs: &[f64], options: JsValue) -> Result
     let options: SolveOptions = if options.is_undefined() || options.is_null() {
         SolveOptions::default()
     } else {
-        const KNOWN: [&str; 6] = ["tolerance", "absoluteTolerance", "maxIterations", "preconditioner", "constantNullspace", "initialGuess"];
-        if let Some(object) = options.dyn_ref::<Object>() {
-            if let Some(key) = Object::keys(object).iter().filter_map(|k| k.as_string()).find(|k| !KNOWN.contains(&k.as_str())) {
-                return Err(JsError::new(&format!("invalid solver options: unknown option '{key}' (known: {})", KNOWN.join(", "))));
-            }
-        }
-        serde_wasm_bindgen::from_value(options).map_err(|e| JsError::new(&format!("invalid solver options: {e}")))?
+        parse_options(
+            options,
+            &["tolerance", "absoluteTolerance", "maxIterations", "preconditioner", "constantNullspace", "initialGuess"],
+            "solver options",
+        )?
     };
     let kind = match options.preconditioner.as_deref() {
         None | Some("ic0") => PreconditionerKind::IncompleteCholesky,

@@ -1,9 +1,12 @@
 //! Our own iterative solvers: preconditioned conjugate gradient with Jacobi
-//! and IC(0) preconditioners, and the convenience [`solve_symmetric`].
+//! and IC(0) preconditioners, the convenience [`solve_symmetric`], and the
+//! generalized eigen-solver [`smallest_eigenpairs`].
 
+mod eigen;
 mod pcg;
 mod precond;
 
+pub use eigen::{smallest_eigenpairs, EigenOptions, Eigenpairs};
 pub use pcg::{check_system, pcg, PcgOptions, PcgSolution};
 pub use precond::{Identity, IncompleteCholesky, Jacobi, Preconditioner};
 

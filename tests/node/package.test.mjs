@@ -163,3 +163,37 @@ test("shape operator curvatures and the covariant derivative", () => {
   assert.throws(() => mesh.covariantDerivative(u.subarray(3)), /expected 3 values per vertex/);
   mesh.free();
 });
+
+test("direction fields, singularities, geodesics and interpolation", () => {
+  const mesh = Mesh.fromObj(readFileSync(new URL("./meshes/hexaSphere.obj", import.meta.url), "utf8"));
+  const V = mesh.vertexCount;
+  const normals = mesh.vertexNormals();
+  for (const degree of [1, 2, 4, 6]) {
+    const field = mesh.smoothestDirectionField({ degree });
+    assert.equal(field.length, 3 * V);
+    const { indices } = mesh.directionFieldSingularities(field, degree);
+    const sum = indices.reduce((s, x) => s + x, 0);
+    assert.ok(Math.abs(sum - 2) < 1e-9, `n = ${degree}: index sum ${sum}`);
+  }
+  const constrained = mesh.smoothestDirectionField({ degree: 4, constraints: [{ vertex: 5, direction: [0, 0, 1] }] });
+  const n = normals.subarray(15, 18);
+  const d = [0, 0, 1].map((c, k) => c - n[k] * n[2]);
+  const len = Math.hypot(...d);
+  for (let k = 0; k < 3; k++) assert.ok(Math.abs(constrained[15 + k] - d[k] / len) < 1e-12);
+  assert.throws(() => mesh.smoothestDirectionField({ degree: 0 }), /degree/);
+  assert.throws(() => mesh.smoothestDirectionField({ degre: 4 }), /unknown option 'degre'/);
+  assert.throws(() => mesh.smoothestDirectionField({ constraints: [{ vertex: 1e6, direction: [1, 0, 0] }] }), /does not exist/);
+  const dist = mesh.geodesicDistance([0, 10]);
+  assert.equal(dist[0], 0);
+  assert.equal(dist[10], 0);
+  assert.ok(dist.every((x) => x >= -1e-9 && x < 3.2));
+  assert.throws(() => mesh.geodesicDistance([]), /at least one source/);
+  assert.throws(() => mesh.geodesicDistance([0], { timeFactor: -1 }), /time factor/);
+  const z = mesh.interpolateScalars([0, 1], [1, -1]);
+  assert.equal(z.length, V);
+  assert.equal(z[0], 1);
+  const w = mesh.interpolateVectors([0], [normals[1], -normals[0], 0]);
+  assert.equal(w.length, 3 * V);
+  assert.throws(() => mesh.interpolateScalars([0, 1], [1]), /2 vertices but 1 values/);
+  mesh.free();
+});

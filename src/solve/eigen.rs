@@ -1,0 +1,186 @@
+//! Smallest eigenpairs of the generalized problem A x = σ M x (A symmetric
+//! positive semi-definite, M diagonal positive), optionally M-orthogonal to
+//! given vectors, by the locally optimal block preconditioned conjugate
+//! gradient method (LOBPCG) preconditioned by IC(0) of A + shift·M.
+//!
+//! References: Knyazev, *Toward the optimal preconditioned eigensolver:
+//! LOBPCG*, SIAM J. Sci. Comput. 23(2), 2001; Hetmaniuk & Lehoucq, *Basis
+//! selection in LOBPCG*, J. Comput. Phys. 218, 2006 (we M-orthonormalize the
+//! whole trial basis [X, W, P] every step, dropping dependent directions).
+//!
+//! Commentary: the block carries a few more vectors than requested, which
+//! keeps convergence fast when eigenvalues cluster (symmetric meshes, and
+//! the paired eigenvalues of the real form of complex operators such as the
+//! vector Laplacian).
+
+use super::{IncompleteCholesky, Preconditioner};
+use crate::error::SolveError;
+use crate::sparse::{diagonal, diagonal_of, spmv, Csr};
+use nalgebra::{DMatrix, SymmetricEigen};
+
+/// Options of [`smallest_eigenpairs`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct EigenOptions {
+    /// Shift s ≥ 0 of the preconditioner's matrix A + s M; `None` picks
+    /// 10⁻⁶ · max_i A_ii / M_ii.
+    pub shift: Option<f64>,
+    /// Stop when every wanted ‖A x − σ M x‖_{M⁻¹} ≤ tolerance · max(σ, 1) (‖x‖_M = 1). Default 1e-8.
+    pub tolerance: f64,
+    /// Iteration cap. Default 1000.
+    pub max_iterations: usize,
+    /// Extra block vectors beyond the requested count. Default 4.
+    pub extra_vectors: usize,
+}
+
+impl Default for EigenOptions {
+    fn default() -> Self {
+        Self { shift: None, tolerance: 1e-8, max_iterations: 1000, extra_vectors: 4 }
+    }
+}
+
+/// Eigenpairs found: values ascending, vectors M-orthonormal.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Eigenpairs {
+    /// σ₁ ≤ σ₂ ≤ …
+    pub values: Vec<f64>,
+    /// x_k with x_jᵗ M x_k = δ_jk.
+    pub vectors: Vec<Vec<f64>>,
+    /// LOBPCG iterations done.
+    pub iterations: usize,
+}
+
+fn m_dot(m: &[f64], a: &[f64], b: &[f64]) -> f64 {
+    m.iter().zip(a).zip(b).map(|((m, a), b)| m * a * b).sum()
+}
+
+fn axpy(alpha: f64, x: &[f64], y: &mut [f64]) {
+    y.iter_mut().zip(x).for_each(|(y, x)| *y += alpha * x);
+}
+
+/// Removes from `v` its M-components along the M-orthonormal `basis`.
+fn m_project_out(m: &[f64], basis: &[Vec<f64>], v: &mut [f64]) {
+    for b in basis {
+        let c = m_dot(m, b, v);
+        axpy(-c, b, v);
+    }
+}
+
+/// M-orthonormalizes `candidates` against `fixed` (already M-orthonormal) and
+/// each other, twice, dropping vectors that lose all but 10⁻¹⁰ of their norm.
+fn m_orthonormal_basis(m: &[f64], fixed: &[Vec<f64>], candidates: Vec<Vec<f64>>) -> Vec<Vec<f64>> {
+    let mut basis: Vec<Vec<f64>> = Vec::with_capacity(candidates.len());
+    for mut v in candidates {
+        let before = m_dot(m, &v, &v).sqrt();
+        if !(before > 0.0) {
+            continue;
+        }
+        for _ in 0..2 {
+            m_project_out(m, fixed, &mut v);
+            m_project_out(m, &basis, &mut v);
+        }
+        let after = m_dot(m, &v, &v).sqrt();
+        if after > 1e-10 * before {
+            v.iter_mut().for_each(|x| *x /= after);
+            basis.push(v);
+        }
+    }
+    basis
+}
+
+/// The `count` smallest eigenpairs of A x = σ M x with x M-orthogonal to
+/// every vector of `orthogonal_to` (e.g. the constants for a Laplacian).
+pub fn smallest_eigenpairs(
+    a: &Csr,
+    mass: &[f64],
+    count: usize,
+    orthogonal_to: &[Vec<f64>],
+    options: &EigenOptions,
+) -> Result<Eigenpairs, SolveError> {
+    let n = a.rows();
+    if a.cols() != n || mass.len() != n {
+        return Err(SolveError::DimensionMismatch(format!("A is {}x{} and M has {} entries", n, a.cols(), mass.len())));
+    }
+    if mass.iter().any(|m| !(*m > 0.0 && m.is_finite())) {
+        return Err(SolveError::NonFinite("mass matrix (entries must be positive)"));
+    }
+    if a.data().iter().any(|v| !v.is_finite()) {
+        return Err(SolveError::NonFinite("matrix"));
+    }
+    if count == 0 || count + orthogonal_to.len() > n {
+        return Err(SolveError::DimensionMismatch(format!(
+            "cannot find {count} eigenpairs of a {n}x{n} problem orthogonal to {} vectors",
+            orthogonal_to.len()
+        )));
+    }
+    let fixed = m_orthonormal_basis(mass, &[], orthogonal_to.to_vec());
+    let diag = diagonal_of(a);
+    let shift = options.shift.unwrap_or_else(|| 1e-6 * diag.iter().zip(mass).map(|(d, m)| d / m).fold(0.0, f64::max));
+    let preconditioner = IncompleteCholesky::new(&(a + &(&diagonal(mass) * shift)))?;
+    let block = (count + options.extra_vectors).min(n - fixed.len());
+    // Deterministic, well-spread start vectors.
+    let start: Vec<Vec<f64>> =
+        (0..block).map(|k| (0..n).map(|i| (((i + 1) * (2 * k + 3)) as f64 * 0.618_033_988_749_895).fract() - 0.5).collect()).collect();
+    let mut x = m_orthonormal_basis(mass, &fixed, start);
+    let mut p: Vec<Vec<f64>> = Vec::new();
+    let mut values = vec![0.0; x.len()];
+    let mut worst = f64::INFINITY;
+    let mut av = vec![0.0; n];
+    for iteration in 0..=options.max_iterations {
+        // Rayleigh–Ritz on span [X, W, P].
+        let w: Vec<Vec<f64>> = if iteration == 0 {
+            Vec::new()
+        } else {
+            x.iter()
+                .zip(&values)
+                .map(|(xk, &theta)| {
+                    spmv(a, xk, &mut av);
+                    let r: Vec<f64> = av.iter().zip(xk).zip(mass).map(|((ax, x), m)| ax - theta * m * x).collect();
+                    let mut z = vec![0.0; n];
+                    preconditioner.apply(&r, &mut z);
+                    z
+                })
+                .collect()
+        };
+        let basis = m_orthonormal_basis(mass, &fixed, x.iter().cloned().chain(w).chain(p.iter().cloned()).collect());
+        let dim = basis.len();
+        let ab: Vec<Vec<f64>> = basis
+            .iter()
+            .map(|b| {
+                let mut out = vec![0.0; n];
+                spmv(a, b, &mut out);
+                out
+            })
+            .collect();
+        let h = DMatrix::from_fn(dim, dim, |i, j| basis[i].iter().zip(&ab[j]).map(|(a, b)| a * b).sum::<f64>());
+        let eig = SymmetricEigen::new((&h + h.transpose()) * 0.5);
+        let mut order: Vec<usize> = (0..dim).collect();
+        order.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
+        order.truncate(block.min(dim));
+        let combine = |from: usize, c: usize| -> Vec<f64> {
+            let mut out = vec![0.0; n];
+            for (j, b) in basis.iter().enumerate().skip(from) {
+                axpy(eig.eigenvectors[(j, c)], b, &mut out);
+            }
+            out
+        };
+        let x_len = x.len().min(dim);
+        let new_x: Vec<Vec<f64>> = order.iter().map(|&c| combine(0, c)).collect();
+        // P: the part of the new X outside the old X's span (locally optimal direction).
+        p = if iteration == 0 { Vec::new() } else { order.iter().map(|&c| combine(x_len, c)).collect() };
+        x = new_x;
+        values = order.iter().map(|&c| eig.eigenvalues[c]).collect();
+        // Residuals of the wanted pairs.
+        worst = 0.0;
+        for k in 0..count.min(x.len()) {
+            spmv(a, &x[k], &mut av);
+            let r: f64 = av.iter().zip(&x[k]).zip(mass).map(|((ax, x), m)| (ax - values[k] * m * x).powi(2) / m).sum::<f64>().sqrt();
+            worst = worst.max(r / values[k].abs().max(1.0));
+        }
+        if worst <= options.tolerance && x.len() >= count {
+            x.truncate(count);
+            values.truncate(count);
+            return Ok(Eigenpairs { values, vectors: x, iterations: iteration });
+        }
+    }
+    Err(SolveError::EigenNotConverged { iterations: options.max_iterations, residual: worst, tolerance: options.tolerance })
+}

@@ -1,0 +1,179 @@
+//! Eigen-solver, smoothest n-direction fields, heat geodesics, interpolation.
+
+use nalgebra::Vector3;
+use polyddg::apps::direction_field::{smoothest_direction_field, DirectionFieldOptions};
+use polyddg::apps::geodesic::{geodesic_distance, GeodesicOptions};
+use polyddg::apps::interpolation::{interpolate_scalars, interpolate_vectors};
+use polyddg::generate::{self, TorusTiling};
+use polyddg::solve::{smallest_eigenpairs, EigenOptions};
+use polyddg::{dec, PolyMesh};
+
+#[test]
+fn sphere_laplacian_eigenvalues_are_l_times_l_plus_one() {
+    let mesh = generate::hexagon_sphere(3);
+    let l = dec::laplacian(&mesh, 1.0).unwrap();
+    let mass = dec::vertex_areas(&mesh);
+    let ones = vec![vec![1.0; mesh.vertex_count()]];
+    let eig = smallest_eigenpairs(&l, &mass, 4, &ones, &EigenOptions::default()).unwrap();
+    eprintln!("sphere eigenvalues {:?} in {} iterations", eig.values, eig.iterations);
+    for k in 0..3 {
+        assert!((eig.values[k] - 2.0).abs() < 0.02, "σ{k} = {}", eig.values[k]);
+    }
+    assert!((eig.values[3] - 6.0).abs() < 0.1, "σ3 = {}", eig.values[3]);
+    for v in &eig.vectors {
+        let mean: f64 = v.iter().zip(&mass).map(|(x, m)| x * m).sum();
+        assert!(mean.abs() < 1e-9, "the constant vector must be excluded");
+    }
+}
+
+fn index_sum(mesh: &PolyMesh, degree: u32, constraints: Vec<(usize, Vector3<f64>)>) -> (f64, usize) {
+    let field = smoothest_direction_field(mesh, &DirectionFieldOptions { degree, constraints, ..Default::default() }).unwrap();
+    (field.singularities.iter().map(|s| s.index).sum(), field.singularities.len())
+}
+
+#[test]
+fn poincare_hopf_on_sphere_and_torus() {
+    let sphere = generate::cube_sphere(10);
+    for degree in [1, 2, 4, 6] {
+        let (sum, count) = index_sum(&sphere, degree, vec![]);
+        eprintln!("sphere, n = {degree}: {count} singular faces, index sum {sum}");
+        assert!((sum - 2.0).abs() < 1e-9, "n = {degree}: index sum {sum}");
+    }
+    let hex_sphere = generate::hexagon_sphere(2);
+    assert!((index_sum(&hex_sphere, 4, vec![]).0 - 2.0).abs() < 1e-9);
+    let torus = generate::torus(1.0, 0.4, 24, 12, TorusTiling::Hexagons);
+    for degree in [1, 4] {
+        let (sum, _) = index_sum(&torus, degree, vec![(0, Vector3::new(0.0, 1.0, 0.0))]);
+        assert!(sum.abs() < 1e-9, "torus n = {degree}: index sum {sum}");
+    }
+    // Indices are multiples of 1/n.
+    let field = smoothest_direction_field(&sphere, &DirectionFieldOptions { degree: 4, ..Default::default() }).unwrap();
+    assert!(field.singularities.iter().all(|s| (s.index * 4.0 - (s.index * 4.0).round()).abs() < 1e-12));
+}
+
+#[test]
+fn constraints_are_met_exactly_and_fields_are_unit_tangent() {
+    let mesh = generate::cube_sphere(8);
+    let normals = dec::vertex_normals(&mesh);
+    let constraints = vec![(0, Vector3::new(1.0, 2.0, 0.5)), (100, Vector3::new(0.0, 0.0, 1.0)), (250, Vector3::new(-1.0, 0.3, 0.2))];
+    for degree in [1, 2, 4, 6] {
+        let field =
+            smoothest_direction_field(&mesh, &DirectionFieldOptions { degree, constraints: constraints.clone(), ..Default::default() })
+                .unwrap();
+        for &(v, d) in &constraints {
+            let projected = (d - normals[v] * normals[v].dot(&d)).normalize();
+            assert!((field.directions[v] - projected).norm() < 1e-12, "n = {degree}, vertex {v}");
+        }
+        for (d, n) in field.directions.iter().zip(&normals) {
+            assert!((d.norm() - 1.0).abs() < 1e-12 && d.dot(n).abs() < 1e-12);
+        }
+    }
+    // Soft alignment pulls towards the constraints without meeting them exactly.
+    let soft = smoothest_direction_field(
+        &mesh,
+        &DirectionFieldOptions { degree: 1, constraints: constraints.clone(), alignment_weight: Some(10.0), ..Default::default() },
+    )
+    .unwrap();
+    let d0 = (constraints[0].1 - normals[0] * normals[0].dot(&constraints[0].1)).normalize();
+    assert!(soft.directions[0].dot(&d0) > 0.9);
+}
+
+#[test]
+fn fields_change_little_under_small_perturbations() {
+    let mesh = generate::torus(1.0, 0.4, 24, 12, TorusTiling::Quads);
+    let constraints = vec![(0, Vector3::new(0.0, 1.0, 0.0)), (150, Vector3::new(0.0, 0.0, 1.0))];
+    let base =
+        smoothest_direction_field(&mesh, &DirectionFieldOptions { degree: 4, constraints: constraints.clone(), ..Default::default() })
+            .unwrap();
+    let other_lambda = smoothest_direction_field(
+        &mesh,
+        &DirectionFieldOptions { degree: 4, lambda: 1.05, constraints: constraints.clone(), ..Default::default() },
+    )
+    .unwrap();
+    let mut moved = mesh.clone();
+    let mut rng = 1u64;
+    let jitter: Vec<Vector3<f64>> = mesh
+        .positions()
+        .iter()
+        .map(|p| {
+            rng = rng.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            p + Vector3::new(((rng >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 1e-4, 0.0, 0.0)
+        })
+        .collect();
+    moved.set_positions(jitter).unwrap();
+    let other_positions =
+        smoothest_direction_field(&moved, &DirectionFieldOptions { degree: 4, constraints, ..Default::default() }).unwrap();
+    // Mean change of the 4-direction field: angles between the fields' directions modulo 2π/4.
+    let normals = dec::vertex_normals(&mesh);
+    let change = |a: &polyddg::apps::direction_field::DirectionField, b: &polyddg::apps::direction_field::DirectionField| {
+        let total: f64 = a
+            .directions
+            .iter()
+            .zip(&b.directions)
+            .zip(&normals)
+            .map(|((d, e), n)| {
+                let angle = n.dot(&d.cross(e)).atan2(d.dot(e));
+                let quarter = std::f64::consts::FRAC_PI_2;
+                (angle - quarter * (angle / quarter).round()).abs()
+            })
+            .sum();
+        total / a.directions.len() as f64
+    };
+    let (dl, dx) = (change(&base, &other_lambda), change(&base, &other_positions));
+    eprintln!("mean change of the 4-direction field (radians): λ 1 → 1.05: {dl:.2e}; positions ±5e-5: {dx:.2e}");
+    assert!(dl < 0.02 && dx < 1e-3, "λ: {dl}, positions: {dx}");
+}
+
+fn great_circle(a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
+    a.normalize().cross(&b.normalize()).norm().atan2(a.normalize().dot(&b.normalize()))
+}
+
+fn geodesic_mean_error(mesh: &PolyMesh, factor: f64) -> f64 {
+    let d = geodesic_distance(mesh, &[0], &GeodesicOptions { time_factor: factor, ..Default::default() }).unwrap();
+    assert_eq!(d[0], 0.0);
+    let x = mesh.positions();
+    d.iter().zip(x).map(|(d, p)| (d - great_circle(&x[0], p)).abs()).sum::<f64>() / d.len() as f64
+}
+
+#[test]
+fn heat_geodesics_on_spheres_converge() {
+    for (name, meshes) in
+        [("quad sphere", [8, 16, 32].map(generate::cube_sphere).to_vec()), ("hex sphere", (2..=4).map(generate::hexagon_sphere).collect())]
+    {
+        let errors: Vec<f64> = meshes.iter().map(|m| geodesic_mean_error(m, 1.0)).collect();
+        eprintln!("{name}: faces {:?}, mean errors {errors:?}", meshes.iter().map(|m| m.face_count()).collect::<Vec<_>>());
+        assert!(errors.windows(2).all(|w| w[1] < w[0]), "{name}: error must decrease");
+        assert!(errors[2] < 0.05, "{name}: mean error {} at {} faces", errors[2], meshes[2].face_count());
+    }
+}
+
+#[test]
+fn heat_geodesics_with_several_sources() {
+    let mesh = generate::cube_sphere(16);
+    let sources = [0, 700, 1300];
+    let d = geodesic_distance(&mesh, &sources, &GeodesicOptions::default()).unwrap();
+    let x = mesh.positions();
+    let mut mean = 0.0;
+    for (v, p) in x.iter().enumerate() {
+        let exact = sources.iter().map(|&s| great_circle(&x[s], p)).fold(f64::MAX, f64::min);
+        mean += (d[v] - exact).abs() / x.len() as f64;
+    }
+    eprintln!("three sources on a 1536-quad sphere: mean error {mean:.4}");
+    assert!(sources.iter().all(|&s| d[s] == 0.0));
+    assert!(mean < 0.05, "mean error {mean}");
+    assert!(geodesic_distance(&mesh, &[], &GeodesicOptions::default()).is_err());
+    assert!(geodesic_distance(&mesh, &[99_999], &GeodesicOptions::default()).unwrap_err().to_string().contains("99999"));
+}
+
+#[test]
+fn interpolation_reproduces_linear_scalars_and_parallel_vectors_on_planes() {
+    let mesh = generate::grid_hexagons(8);
+    let boundary = mesh.topology().boundary_vertices(mesh.vertex_count());
+    let f = |p: &Vector3<f64>| 3.0 * p.x - p.y;
+    let given: Vec<(usize, f64)> = (0..mesh.vertex_count()).filter(|&v| boundary[v]).map(|v| (v, f(&mesh.positions()[v]))).collect();
+    let u = interpolate_scalars(&mesh, &given, 1.0).unwrap();
+    assert!(u.iter().zip(mesh.positions()).all(|(u, p)| (u - f(p)).abs() < 1e-8));
+    let vectors: Vec<(usize, Vector3<f64>)> = given.iter().map(|&(v, _)| (v, Vector3::new(0.6, 0.8, 0.0))).collect();
+    let w = interpolate_vectors(&mesh, &vectors[..3], 1.0).unwrap();
+    assert!(w.iter().all(|w| (w - Vector3::new(0.6, 0.8, 0.0)).norm() < 1e-8));
+}
