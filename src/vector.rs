@@ -211,3 +211,65 @@ pub fn covariant_projection(mesh: &PolyMesh, connection: &Connection, f: usize, 
         nalgebra::DMatrix::from_fn(face.degree(), 2, |i, k| (connection.rotations[base + i] * u[mesh.face(f)[i] as usize])[k]);
     Ok(face.projection() * face.difference() * transported)
 }
+
+/// Which first-order quantity of G_f^∇ u a vector energy penalizes (§5.4).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum VectorEnergy {
+    /// ‖G_f^∇ u‖²_F: the vector Dirichlet energy of Eq. 20 (same as [`vector_laplacian`]).
+    Dirichlet,
+    /// ‖½(G + Gᵗ)‖²_F: the Killing energy (Solomon et al. 2011); zero on isometric (rigid) motions.
+    Killing,
+    /// (div u)² + (curl u)²: the Hodge-Laplace energy.
+    HodgeLaplace,
+}
+
+/// The 2V×2V matrix of a_f E(G_f^∇ u) + λ ‖P_f^∇ u‖²_F summed over faces,
+/// with E one of the quadratic forms of [`VectorEnergy`] (§5.4).
+pub fn vector_energy(mesh: &PolyMesh, connection: &Connection, lambda: f64, energy: VectorEnergy) -> Result<Csr> {
+    check_lambda(lambda)?;
+    let doubled_offsets: Vec<u32> = mesh.face_offsets().iter().map(|&o| 2 * o).collect();
+    let items: Vec<u32> = mesh.face_vertices().iter().flat_map(|&v| [2 * v, 2 * v + 1]).collect();
+    let pattern = BlockPattern::new(2 * mesh.vertex_count(), &doubled_offsets, &items);
+    let offsets = mesh.face_offsets();
+    let (mut x, mut g, mut scalar, mut stabilization) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let mut scratch = Scratch::default();
+    Ok(pattern.assemble(&doubled_offsets, |f, block| {
+        mesh.face_positions_into(f, &mut x);
+        let n = x.len();
+        let frame = FaceFrame::new(&x);
+        local::gradient_vectors(&x, &frame, &mut g);
+        // Stabilization part: L_f − a_f GᵗG is λ (P_f D_f)ᵗ(P_f D_f).
+        scalar.clear();
+        scalar.resize(n * n, 0.0);
+        local::laplacian_block(&x, lambda, &mut scratch, &mut scalar);
+        stabilization.clear();
+        stabilization.extend((0..n * n).map(|jk| scalar[jk] - frame.area * g[jk / n].dot(&g[jk % n])));
+        let frame_t = connection.face_frames[f];
+        let rotations = &connection.rotations[offsets[f] as usize..offsets[f + 1] as usize];
+        // Column c of B (4 × 2n): G^∇ u = Σ_j g̃_j (R_j u_j)ᵗ, entries (a, b) = g̃_j[a] (R_j u_j)[b].
+        let mut b = vec![[0.0f64; 4]; 2 * n];
+        for j in 0..n {
+            let gt = frame_t.transpose() * g[j];
+            let r = rotations[j];
+            for c in 0..2 {
+                // u_j = e_c ⇒ R_j u_j = column c of R_j.
+                let ru = r.column(c);
+                let m = [gt[0] * ru[0], gt[0] * ru[1], gt[1] * ru[0], gt[1] * ru[1]];
+                b[2 * j + c] = match energy {
+                    VectorEnergy::Dirichlet => m,
+                    // ‖sym‖²_F = m00² + m11² + 2 ((m01 + m10)/2)² : orthonormal coordinates of sym.
+                    VectorEnergy::Killing => [m[0], m[3], (m[1] + m[2]) / 2f64.sqrt(), 0.0],
+                    VectorEnergy::HodgeLaplace => [m[0] + m[3], m[1] - m[2], 0.0, 0.0],
+                };
+            }
+        }
+        for p in 0..2 * n {
+            for q in 0..2 * n {
+                let first: f64 = (0..4).map(|k| b[p][k] * b[q][k]).sum::<f64>() * frame.area;
+                let (j, k) = (p / 2, q / 2);
+                let stab = (rotations[j].transpose() * rotations[k])[(p % 2, q % 2)] * stabilization[j * n + k];
+                block[p * 2 * n + q] = first + stab;
+            }
+        }
+    }))
+}

@@ -276,3 +276,30 @@ fn adjoint_gradient_approximates_the_gradient() {
         assert!((gv - Vector3::new(2.0, -1.0, 0.0)).norm() < 1e-12, "vertex {v}: {gv:?}");
     }
 }
+
+#[test]
+fn vector_energies_dirichlet_matches_the_vector_laplacian_and_killing_vanishes_on_rotations() {
+    use polyddg::vector::{vector_energy, VectorEnergy};
+    let mesh = generate::grid_zigzag(6, 5, 0.3);
+    let c = Connection::levi_civita(&mesh).unwrap();
+    let dirichlet = vector_energy(&mesh, &c, 1.0, VectorEnergy::Dirichlet).unwrap();
+    let laplacian = vector_laplacian(&mesh, &c, 1.0, 1).unwrap();
+    let diff = &dirichlet - &laplacian;
+    assert!(diff.data().iter().all(|v| v.abs() < 1e-12), "Dirichlet energy ≠ vector Laplacian");
+    // A rigid rotation field (−y, x) is Killing (zero Killing energy from the first term) and
+    // divergence-free with curl 2; a gradient field (x, −y) is curl- and divergence-free.
+    let energy = |m: &polyddg::Csr, field: &dyn Fn(&Vector3<f64>) -> Vector3<f64>| {
+        let world: Vec<Vector3<f64>> = mesh.positions().iter().map(field).collect();
+        let u: Vec<f64> = c.to_vertex_coordinates(&world).iter().flat_map(|u| [u.x, u.y]).collect();
+        u.iter().zip(sparse::mul_vec(m, &u)).map(|(a, b)| a * b).sum::<f64>()
+    };
+    let killing = vector_energy(&mesh, &c, 0.0, VectorEnergy::Killing).unwrap();
+    let hodge = vector_energy(&mesh, &c, 0.0, VectorEnergy::HodgeLaplace).unwrap();
+    let rotation = |p: &Vector3<f64>| Vector3::new(-p.y, p.x, 0.0);
+    let gradient = |p: &Vector3<f64>| Vector3::new(p.x, -p.y, 0.0);
+    let area: f64 = c.faces.iter().map(|f| f.area).sum();
+    assert!(energy(&killing, &rotation).abs() < 1e-12);
+    assert!((energy(&hodge, &rotation) - 4.0 * area).abs() < 1e-10, "curl of a unit rotation is 2");
+    assert!(energy(&hodge, &gradient).abs() < 1e-12);
+    assert!((energy(&killing, &gradient) - 2.0 * area).abs() < 1e-10);
+}
