@@ -1,7 +1,8 @@
 //! Native benchmarks: OBJ loading, Laplacian assembly, SpMV against the memory
 //! bandwidth bound, and PCG Poisson solves on quad and hexagon meshes of 10k,
 //! 100k and 1M faces. Run with `cargo bench`; prints a Markdown table of
-//! medians. `POLYDDG_BENCH_SIZES=10k,100k` restricts the sizes.
+//! medians. `POLYDDG_BENCH_SIZES=10k,100k` restricts the sizes;
+//! `POLYDDG_BENCH_ONLY=directional` runs only the §5–§7 table.
 
 use polyddg::solve::{solve_symmetric, PcgOptions, PreconditionerKind};
 use polyddg::{dec, generate, read_obj, sparse, write_obj, PolyMesh};
@@ -50,6 +51,11 @@ fn main() {
     println!("triad bandwidth: {bandwidth:.2} GB/s\n");
     println!("| mesh | V | F | OBJ load | Laplacian (first, with pattern) | Laplacian (again) | SpMV | SpMV vs bandwidth bound | PCG IC(0) Poisson 1e-8 (setup + solve) |");
     println!("|---|---|---|---|---|---|---|---|---|");
+    directional_benchmarks(&wanted);
+    println!();
+    if std::env::var("POLYDDG_BENCH_ONLY").is_ok_and(|v| v == "directional") {
+        return;
+    }
     for (label, faces) in sizes.into_iter().filter(|(l, _)| wanted.split(',').any(|w| w == *l)) {
         let side = (faces as f64).sqrt().round() as usize;
         let hex_n = ((faces as f64) / 1.155).sqrt().round() as usize;
@@ -98,6 +104,64 @@ fn main() {
                 ms(solve)
             );
         }
+    }
+}
+
+/// §5–§7 benchmarks on cube spheres: shape operator and curvatures, a
+/// smoothest 4-direction field with three constraints, heat geodesics.
+fn directional_benchmarks(wanted: &str) {
+    use polyddg::apps::direction_field::{smoothest_direction_field, DirectionFieldOptions};
+    use polyddg::apps::geodesic::{geodesic_distance, GeodesicOptions};
+    use polyddg::shape::{face_curvatures, vertex_curvatures};
+    use polyddg::vector::Connection;
+    println!("\n| cube sphere | V | F | connection + face curvatures (Eq. 23) | vertex curvatures (Eq. 26) | 4-direction field, 3 constraints | geodesic distance, 1 source |");
+    println!("|---|---|---|---|---|---|---|");
+    for (label, n) in [("10k", 41), ("100k", 129), ("1M", 408)] {
+        if !wanted.split(',').any(|w| w == label) {
+            continue;
+        }
+        let mesh = generate::cube_sphere(n);
+        let runs = if n > 200 { 1 } else { 3 };
+        let face = median(runs, || {
+            let c = Connection::levi_civita(&mesh).unwrap();
+            black_box(face_curvatures(&mesh, &c));
+        });
+        let vertex = median(runs, || {
+            let c = Connection::levi_civita(&mesh).unwrap();
+            black_box(vertex_curvatures(&mesh, &c).unwrap());
+        });
+        let (field, geodesic) = if n > 200 {
+            (f64::NAN, f64::NAN)
+        } else {
+            let constraints = vec![
+                (0, nalgebra::Vector3::x()),
+                (mesh.vertex_count() / 3, nalgebra::Vector3::y()),
+                (mesh.vertex_count() / 2, nalgebra::Vector3::z()),
+            ];
+            let field = median(runs, || {
+                black_box(
+                    smoothest_direction_field(
+                        &mesh,
+                        &DirectionFieldOptions { degree: 4, constraints: constraints.clone(), ..Default::default() },
+                    )
+                    .unwrap(),
+                );
+            });
+            let geodesic = median(runs, || {
+                black_box(geodesic_distance(&mesh, &[0], &GeodesicOptions::default()).unwrap());
+            });
+            (field, geodesic)
+        };
+        let show = |t: f64| if t.is_nan() { "—".to_string() } else { ms(t) };
+        println!(
+            "| {label} | {} | {} | {} | {} | {} | {} |",
+            mesh.vertex_count(),
+            mesh.face_count(),
+            ms(face),
+            ms(vertex),
+            show(field),
+            show(geodesic)
+        );
     }
 }
 

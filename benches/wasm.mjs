@@ -1,7 +1,8 @@
 // WebAssembly benchmarks in Node: the same cases as `cargo bench` (OBJ load,
 // Laplacian assembly, Neumann Poisson by IC(0)-PCG) through the npm package's
 // JavaScript API. Run `npm run build` first, then `npm run bench`
-// (POLYDDG_BENCH_SIZES=10k,100k restricts the sizes). Prints a Markdown table.
+// (POLYDDG_BENCH_SIZES=10k,100k restricts the sizes; POLYDDG_BENCH_ONLY=directional
+// runs only the curvature / direction field / geodesic table). Prints Markdown tables.
 import { init, Mesh, solveSymmetric } from "../index.js";
 
 await init();
@@ -72,8 +73,64 @@ function toObj({ positions, sizes, faces }) {
   return lines.join("\n") + "\n";
 }
 
+// The unit sphere as a cube of 6 n² quads projected radially.
+function cubeSphere(n) {
+  const ids = new Map();
+  const positions = [];
+  const faces = [];
+  const vertex = (p) => {
+    const key = p.join(",");
+    let id = ids.get(key);
+    if (id === undefined) {
+      id = positions.length / 3;
+      ids.set(key, id);
+      const len = Math.hypot(...p);
+      positions.push(p[0] / len, p[1] / len, p[2] / len);
+    }
+    return id;
+  };
+  for (let axis = 0; axis < 3; axis++)
+    for (const sign of [-1, 1]) {
+      const at = (a, b) => {
+        const p = [0, 0, 0];
+        p[axis] = sign * n;
+        p[(axis + 1) % 3] = 2 * a - n;
+        p[(axis + 2) % 3] = 2 * b - n;
+        return vertex(p);
+      };
+      for (let a = 0; a < n; a++)
+        for (let b = 0; b < n; b++) {
+          const quad = [at(a, b), at(a + 1, b), at(a + 1, b + 1), at(a, b + 1)];
+          faces.push(...(sign > 0 ? quad : quad.reverse()));
+        }
+    }
+  return { positions: Float64Array.from(positions), sizes: new Uint32Array(faces.length / 4).fill(4), faces: Uint32Array.from(faces) };
+}
+
 const wanted = (process.env.POLYDDG_BENCH_SIZES ?? "10k,100k,1M").split(",");
-const sizes = [["10k", 1e4], ["100k", 1e5], ["1M", 1e6]].filter(([l]) => wanted.includes(l));
+console.log("| cube sphere (wasm) | V | F | faceCurvatures | principalCurvatures | 4-direction field, 3 constraints | geodesicDistance, 1 source |");
+console.log("|---|---|---|---|---|---|---|");
+for (const [label, n] of [["10k", 41], ["100k", 129], ["1M", 408]].filter(([l]) => wanted.includes(l))) {
+  const data = cubeSphere(n);
+  const mesh = Mesh.fromArrays(data.positions, data.sizes, data.faces);
+  const runs = n > 200 ? 1 : 3;
+  const face = median(runs, () => mesh.faceCurvatures());
+  const vertex = median(runs, () => mesh.principalCurvatures());
+  const V = mesh.vertexCount;
+  const constraints = [
+    { vertex: 0, direction: [1, 0, 0] },
+    { vertex: Math.floor(V / 3), direction: [0, 1, 0] },
+    { vertex: Math.floor(V / 2), direction: [0, 0, 1] },
+  ];
+  const field = n > 200 ? NaN : median(runs, () => mesh.smoothestDirectionField({ degree: 4, constraints }));
+  const geodesic = n > 200 ? NaN : median(runs, () => mesh.geodesicDistance([0]));
+  const show = (t) => (Number.isNaN(t) ? "—" : fmt(t));
+  console.log(`| ${label} | ${V} | ${mesh.faceCount} | ${fmt(face)} | ${fmt(vertex)} | ${show(field)} | ${show(geodesic)} |`);
+  mesh.free();
+}
+console.log();
+// POLYDDG_BENCH_ONLY=directional skips the operator table below.
+const sizes = process.env.POLYDDG_BENCH_ONLY === "directional" ? [] : [["10k", 1e4], ["100k", 1e5], ["1M", 1e6]].filter(([l]) => wanted.includes(l));
 console.log("| mesh (wasm) | V | F | OBJ load | Laplacian (first, with pattern) | Laplacian (again) | PCG IC(0) Poisson 1e-8 (setup + solve) |");
 console.log("|---|---|---|---|---|---|---|");
 for (const [label, faces] of sizes) {

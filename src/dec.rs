@@ -69,13 +69,15 @@ pub fn vertex_areas(mesh: &PolyMesh) -> Vec<f64> {
 /// Vertex normals n_v: the normalized sum of the incident faces' vector areas (§5).
 /// Zero for a vertex whose vector areas cancel or that has no face.
 pub fn vertex_normals(mesh: &PolyMesh) -> Vec<Vector3<f64>> {
+    vertex_normals_from_frames(mesh, &face_frames(mesh))
+}
+
+/// [`vertex_normals`] from already computed face frames.
+pub fn vertex_normals_from_frames(mesh: &PolyMesh, frames: &[FaceFrame]) -> Vec<Vector3<f64>> {
     let mut normals = vec![Vector3::zeros(); mesh.vertex_count()];
-    let mut x = Vec::new();
-    for f in 0..mesh.face_count() {
-        mesh.face_positions_into(f, &mut x);
-        let a = FaceFrame::new(&x).vector_area;
-        for &v in mesh.face(f) {
-            normals[v as usize] += a;
+    for (face, frame) in mesh.faces().zip(frames) {
+        for &v in face {
+            normals[v as usize] += frame.vector_area;
         }
     }
     for n in &mut normals {

@@ -4,7 +4,7 @@
 use crate::error::{Error, Result};
 use crate::local;
 use crate::mesh::PolyMesh;
-use crate::vector::Connection;
+use crate::vector::{Connection, TangentFrames};
 use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
 
 /// Curvatures from a symmetric 2×2 shape operator in a tangent frame T.
@@ -36,7 +36,7 @@ pub fn curvatures(s: &Matrix2<f64>, t: &crate::vector::Frame) -> Curvatures {
 /// S_f = ½ T_fᵗ (G_f N_f + N_fᵗ G_fᵗ) T_f per face (Eq. 23), with N_f the
 /// vertex normals of the face stacked row-wise. Positive on a sphere with
 /// outward normals.
-pub fn shape_operator(mesh: &PolyMesh, connection: &Connection) -> Vec<Matrix2<f64>> {
+pub fn shape_operator(mesh: &PolyMesh, connection: &TangentFrames) -> Vec<Matrix2<f64>> {
     let (mut x, mut g) = (Vec::new(), Vec::new());
     (0..mesh.face_count())
         .map(|f| {
@@ -51,7 +51,7 @@ pub fn shape_operator(mesh: &PolyMesh, connection: &Connection) -> Vec<Matrix2<f
 
 /// The skew part ½‖G_f N_f − (G_f N_f)ᵗ‖_F restricted to the tangent plane, per
 /// face: the asymmetry that Eq. 23 removes (Fig. 8 right; tends to 0).
-pub fn shape_operator_asymmetry(mesh: &PolyMesh, connection: &Connection) -> Vec<f64> {
+pub fn shape_operator_asymmetry(mesh: &PolyMesh, connection: &TangentFrames) -> Vec<f64> {
     let (mut x, mut g) = (Vec::new(), Vec::new());
     (0..mesh.face_count())
         .map(|f| {
@@ -65,7 +65,7 @@ pub fn shape_operator_asymmetry(mesh: &PolyMesh, connection: &Connection) -> Vec
 }
 
 /// Face curvatures from [`shape_operator`]: mean = tr/2, Gaussian = det, principal values and directions.
-pub fn face_curvatures(mesh: &PolyMesh, connection: &Connection) -> Vec<Curvatures> {
+pub fn face_curvatures(mesh: &PolyMesh, connection: &TangentFrames) -> Vec<Curvatures> {
     shape_operator(mesh, connection).iter().zip(&connection.face_frames).map(|(s, t)| curvatures(s, t)).collect()
 }
 

@@ -65,9 +65,9 @@ pub fn rotation_power(r: &Matrix2<f64>, n: i32) -> Matrix2<f64> {
     rotation2(rotation_angle(r) * n as f64)
 }
 
-/// The discrete Levi-Civita connection of a mesh (§5.1).
+/// Normals and tangent frames of vertices and faces (§5).
 #[derive(Debug, Clone)]
-pub struct Connection {
+pub struct TangentFrames {
     /// Vertex normals n_v (normalized sums of vector areas).
     pub vertex_normals: Vec<Vector3<f64>>,
     /// Vertex frames T_v.
@@ -76,6 +76,41 @@ pub struct Connection {
     pub faces: Vec<FaceFrame>,
     /// Face tangent frames T_f.
     pub face_frames: Vec<Frame>,
+}
+
+impl TangentFrames {
+    /// Builds the normals and frames. Fails on vertices without a normal
+    /// (isolated, or whose vector areas cancel).
+    pub fn new(mesh: &PolyMesh) -> Result<Self> {
+        mesh.require_no_isolated_vertices("tangent frames")?;
+        let faces = dec::face_frames(mesh);
+        let vertex_normals = dec::vertex_normals_from_frames(mesh, &faces);
+        if let Some(v) = vertex_normals.iter().position(|n| n.norm_squared() == 0.0) {
+            return Err(Error::UnsupportedMesh(format!("vertex {v} has no normal: the vector areas of its faces cancel")));
+        }
+        let vertex_frames = vertex_normals.iter().map(tangent_frame).collect();
+        let face_frames = faces.iter().map(|f| tangent_frame(&f.normal)).collect();
+        Ok(Self { vertex_normals, vertex_frames, faces, face_frames })
+    }
+
+    /// 2D coordinates T_vᵗ u of world-space vectors, one per vertex (the
+    /// normal component is dropped).
+    pub fn to_vertex_coordinates(&self, world: &[Vector3<f64>]) -> Vec<Vector2<f64>> {
+        world.iter().zip(&self.vertex_frames).map(|(u, t)| t.transpose() * u).collect()
+    }
+
+    /// World-space vectors T_v u_v from 2D vertex coordinates.
+    pub fn to_world(&self, coordinates: &[Vector2<f64>]) -> Vec<Vector3<f64>> {
+        coordinates.iter().zip(&self.vertex_frames).map(|(u, t)| t * u).collect()
+    }
+}
+
+/// The discrete Levi-Civita connection of a mesh (§5.1): the frames (through
+/// `Deref`) and the vertex-to-face rotations.
+#[derive(Debug, Clone)]
+pub struct Connection {
+    /// Normals and frames.
+    pub frames: TangentFrames,
     /// Per corner (vertex v of face f): Q_f^v, n_v → n_f.
     pub vertex_to_face: Vec<Matrix3<f64>>,
     /// Per corner: R_f^v = T_fᵗ Q_f^v T_v (Eq. 16).
@@ -86,14 +121,8 @@ impl Connection {
     /// Builds frames and R_f^v for every corner. Fails on vertices without a
     /// normal (isolated, or whose vector areas cancel).
     pub fn levi_civita(mesh: &PolyMesh) -> Result<Self> {
-        mesh.require_no_isolated_vertices("the vertex-to-face connection")?;
-        let vertex_normals = dec::vertex_normals(mesh);
-        if let Some(v) = vertex_normals.iter().position(|n| n.norm_squared() == 0.0) {
-            return Err(Error::UnsupportedMesh(format!("vertex {v} has no normal: the vector areas of its faces cancel")));
-        }
-        let vertex_frames: Vec<Frame> = vertex_normals.iter().map(tangent_frame).collect();
-        let faces = dec::face_frames(mesh);
-        let face_frames: Vec<Frame> = faces.iter().map(|f| tangent_frame(&f.normal)).collect();
+        let frames = TangentFrames::new(mesh)?;
+        let TangentFrames { vertex_normals, vertex_frames, faces, face_frames } = &frames;
         let mut vertex_to_face = Vec::with_capacity(mesh.corner_count());
         let mut rotations = Vec::with_capacity(mesh.corner_count());
         for (f, face) in mesh.faces().enumerate() {
@@ -107,18 +136,14 @@ impl Connection {
                 rotations.push(tf.transpose() * q * vertex_frames[v]);
             }
         }
-        Ok(Self { vertex_normals, vertex_frames, faces, face_frames, vertex_to_face, rotations })
+        Ok(Self { frames, vertex_to_face, rotations })
     }
+}
 
-    /// 2D coordinates T_vᵗ u of world-space vectors, one per vertex (the
-    /// normal component is dropped).
-    pub fn to_vertex_coordinates(&self, world: &[Vector3<f64>]) -> Vec<Vector2<f64>> {
-        world.iter().zip(&self.vertex_frames).map(|(u, t)| t.transpose() * u).collect()
-    }
-
-    /// World-space vectors T_v u_v from 2D vertex coordinates.
-    pub fn to_world(&self, coordinates: &[Vector2<f64>]) -> Vec<Vector3<f64>> {
-        coordinates.iter().zip(&self.vertex_frames).map(|(u, t)| t * u).collect()
+impl std::ops::Deref for Connection {
+    type Target = TangentFrames;
+    fn deref(&self) -> &TangentFrames {
+        &self.frames
     }
 }
 

@@ -7,7 +7,7 @@ use crate::apps::direction_field::{self, DirectionFieldOptions};
 use crate::apps::geodesic::{self, GeodesicOptions};
 use crate::apps::{curvature, interpolation};
 use crate::solve::{solve_symmetric as solve, PcgOptions, PreconditionerKind};
-use crate::vector::{self, Connection};
+use crate::vector::{self, Connection, TangentFrames};
 use crate::{dec, shape, Csr, PolyMesh, DEFAULT_LAMBDA};
 use js_sys::{Float64Array, Object, Reflect, Uint32Array};
 use nalgebra::Vector3;
@@ -170,8 +170,8 @@ impl Mesh {
     /// `{ mean, gaussian }`, Float64Arrays of length F (trace/2 and determinant).
     #[wasm_bindgen(js_name = faceCurvatures)]
     pub fn face_curvatures(&self) -> Result<JsValue, JsError> {
-        let connection = Connection::levi_civita(&self.inner).map_err(js_error)?;
-        let k = shape::face_curvatures(&self.inner, &connection);
+        let frames = TangentFrames::new(&self.inner).map_err(js_error)?;
+        let k = shape::face_curvatures(&self.inner, &frames);
         let object = Object::new();
         set(&object, "mean", &Float64Array::from(&k.iter().map(|k| k.mean).collect::<Vec<_>>()[..]).into());
         set(&object, "gaussian", &Float64Array::from(&k.iter().map(|k| k.gaussian).collect::<Vec<_>>()[..]).into());
