@@ -7,6 +7,7 @@
 //! lands in the CSR value array, so re-assembly (a new λ, moved vertices) is a
 //! single pass of additions.
 
+use crate::mesh::bucket;
 use crate::sparse::{csr_from_parts, Csr};
 
 /// The CSR pattern and per-face scatter slots for blocks indexed by `items`.
@@ -29,21 +30,8 @@ impl BlockPattern {
             }
             cf
         };
-        // Corners of each global index (counting sort).
-        let mut start = vec![0u32; size + 1];
-        for &it in items {
-            start[it as usize + 1] += 1;
-        }
-        for k in 0..size {
-            start[k + 1] += start[k];
-        }
-        let mut fill = start.clone();
-        let mut corners = vec![0u32; items.len()];
-        for (c, &it) in items.iter().enumerate() {
-            corners[fill[it as usize] as usize] = c as u32;
-            fill[it as usize] += 1;
-        }
-        drop(fill);
+        // Corners of each global index.
+        let (start, corners) = bucket(items, size);
         let mut indptr = Vec::with_capacity(size + 1);
         indptr.push(0u32);
         let mut indices: Vec<u32> = Vec::with_capacity(items.len() * 3);

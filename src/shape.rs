@@ -4,7 +4,7 @@
 use crate::error::{Error, Result};
 use crate::local;
 use crate::mesh::PolyMesh;
-use crate::vector::{Connection, TangentFrames};
+use crate::vector::{Connection, Frame, TangentFrames};
 use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
 
 /// Curvatures from a symmetric 2×2 shape operator in a tangent frame T.
@@ -21,7 +21,7 @@ pub struct Curvatures {
 }
 
 /// Eigen-decomposition of the symmetric 2×2 `s` expressed in frame `t`.
-pub fn curvatures(s: &Matrix2<f64>, t: &crate::vector::Frame) -> Curvatures {
+pub fn curvatures(s: &Matrix2<f64>, t: &Frame) -> Curvatures {
     let (a, b, c) = (s[(0, 0)], 0.5 * (s[(0, 1)] + s[(1, 0)]), s[(1, 1)]);
     let mean = 0.5 * (a + c);
     let radius = (0.25 * (a - c).powi(2) + b * b).sqrt();
@@ -36,32 +36,27 @@ pub fn curvatures(s: &Matrix2<f64>, t: &crate::vector::Frame) -> Curvatures {
 /// S_f = ½ T_fᵗ (G_f N_f + N_fᵗ G_fᵗ) T_f per face (Eq. 23), with N_f the
 /// vertex normals of the face stacked row-wise. Positive on a sphere with
 /// outward normals.
-pub fn shape_operator(mesh: &PolyMesh, connection: &TangentFrames) -> Vec<Matrix2<f64>> {
+pub fn shape_operator(mesh: &PolyMesh, frames: &TangentFrames) -> Vec<Matrix2<f64>> {
+    map_normal_gradients(mesh, frames, |gn, t| (t.transpose() * (gn + gn.transpose()) * t) * 0.5)
+}
+
+/// `per_face(G_f N_f, T_f)` for every face, G_f N_f = Σ_i g_f^{v_i} n_{v_i}ᵗ (3×3).
+fn map_normal_gradients<T>(mesh: &PolyMesh, frames: &TangentFrames, per_face: impl Fn(Matrix3<f64>, &Frame) -> T) -> Vec<T> {
     let (mut x, mut g) = (Vec::new(), Vec::new());
     (0..mesh.face_count())
         .map(|f| {
             mesh.face_positions_into(f, &mut x);
-            local::gradient_vectors(&x, &connection.faces[f], &mut g);
-            let gn: Matrix3<f64> = mesh.face(f).iter().zip(&g).map(|(&v, gi)| gi * connection.vertex_normals[v as usize].transpose()).sum();
-            let t = connection.face_frames[f];
-            (t.transpose() * (gn + gn.transpose()) * t) * 0.5
+            local::gradient_vectors(&x, &frames.faces[f], &mut g);
+            let gn: Matrix3<f64> = mesh.face(f).iter().zip(&g).map(|(&v, gi)| gi * frames.vertex_normals[v as usize].transpose()).sum();
+            per_face(gn, &frames.face_frames[f])
         })
         .collect()
 }
 
 /// The skew part ½‖G_f N_f − (G_f N_f)ᵗ‖_F restricted to the tangent plane, per
 /// face: the asymmetry that Eq. 23 removes (Fig. 8 right; tends to 0).
-pub fn shape_operator_asymmetry(mesh: &PolyMesh, connection: &TangentFrames) -> Vec<f64> {
-    let (mut x, mut g) = (Vec::new(), Vec::new());
-    (0..mesh.face_count())
-        .map(|f| {
-            mesh.face_positions_into(f, &mut x);
-            local::gradient_vectors(&x, &connection.faces[f], &mut g);
-            let gn: Matrix3<f64> = mesh.face(f).iter().zip(&g).map(|(&v, gi)| gi * connection.vertex_normals[v as usize].transpose()).sum();
-            let t = connection.face_frames[f];
-            ((t.transpose() * (gn - gn.transpose()) * t) * 0.5).norm()
-        })
-        .collect()
+pub fn shape_operator_asymmetry(mesh: &PolyMesh, frames: &TangentFrames) -> Vec<f64> {
+    map_normal_gradients(mesh, frames, |gn, t| ((t.transpose() * (gn - gn.transpose()) * t) * 0.5).norm())
 }
 
 /// Face curvatures from [`shape_operator`]: mean = tr/2, Gaussian = det, principal values and directions.

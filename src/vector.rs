@@ -197,15 +197,22 @@ pub fn directional_derivative(covariant: &Matrix2<f64>, s: &Vector2<f64>) -> Vec
     covariant.transpose() * s
 }
 
+/// Face offsets and block pattern of 2×2-block (2V×2V) vertex operators: the
+/// corners of face f are the unknowns 2v, 2v + 1 of its vertices.
+fn vector_block_pattern(mesh: &PolyMesh) -> (Vec<u32>, BlockPattern) {
+    let doubled_offsets: Vec<u32> = mesh.face_offsets().iter().map(|&o| 2 * o).collect();
+    let items: Vec<u32> = mesh.face_vertices().iter().flat_map(|&v| [2 * v, 2 * v + 1]).collect();
+    let pattern = BlockPattern::new(2 * mesh.vertex_count(), &doubled_offsets, &items);
+    (doubled_offsets, pattern)
+}
+
 /// The vector Laplacian (Eq. 20) of n-direction fields (`degree` = n; 1 for
 /// vector fields): 2V×2V, symmetric positive semi-definite, assembled from
 /// L_f^∇ whose 2×2 block (j, k) is (L_f)_jk (R_j)ᵗ R_k with R = (R_f^v)ⁿ,
 /// since a_f ‖G_f^∇ u‖²_F + λ ‖P_f^∇ u‖²_F = Σ_jk (L_f)_jk (R_j u_j)·(R_k u_k).
 pub fn vector_laplacian(mesh: &PolyMesh, connection: &Connection, lambda: f64, degree: i32) -> Result<Csr> {
     check_lambda(lambda)?;
-    let doubled_offsets: Vec<u32> = mesh.face_offsets().iter().map(|&o| 2 * o).collect();
-    let items: Vec<u32> = mesh.face_vertices().iter().flat_map(|&v| [2 * v, 2 * v + 1]).collect();
-    let pattern = BlockPattern::new(2 * mesh.vertex_count(), &doubled_offsets, &items);
+    let (doubled_offsets, pattern) = vector_block_pattern(mesh);
     let offsets = mesh.face_offsets();
     let (mut x, mut scalar, mut rotations) = (Vec::new(), Vec::new(), Vec::new());
     let mut scratch = Scratch::default();
@@ -252,9 +259,7 @@ pub enum VectorEnergy {
 /// with E one of the quadratic forms of [`VectorEnergy`] (§5.4).
 pub fn vector_energy(mesh: &PolyMesh, connection: &Connection, lambda: f64, energy: VectorEnergy) -> Result<Csr> {
     check_lambda(lambda)?;
-    let doubled_offsets: Vec<u32> = mesh.face_offsets().iter().map(|&o| 2 * o).collect();
-    let items: Vec<u32> = mesh.face_vertices().iter().flat_map(|&v| [2 * v, 2 * v + 1]).collect();
-    let pattern = BlockPattern::new(2 * mesh.vertex_count(), &doubled_offsets, &items);
+    let (doubled_offsets, pattern) = vector_block_pattern(mesh);
     let offsets = mesh.face_offsets();
     let (mut x, mut g, mut scalar, mut stabilization) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     let mut scratch = Scratch::default();

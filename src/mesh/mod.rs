@@ -11,6 +11,7 @@ mod topology;
 
 pub use diagnostics::{Diagnostics, ElementIssue};
 pub use obj::{read_obj, write_obj};
+pub(crate) use topology::bucket;
 pub use topology::Topology;
 
 use crate::assembly::BlockPattern;

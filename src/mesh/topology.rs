@@ -26,7 +26,7 @@ pub struct Topology {
 /// Counting sort of `keys` into buckets `0..bucket_count`: returns (offsets, items)
 /// where `items[offsets[k]..offsets[k + 1]]` are the indices i with `keys[i] == k`,
 /// in increasing order.
-fn bucket(keys: &[u32], bucket_count: usize) -> (Vec<u32>, Vec<u32>) {
+pub(crate) fn bucket(keys: &[u32], bucket_count: usize) -> (Vec<u32>, Vec<u32>) {
     let mut offsets = vec![0u32; bucket_count + 1];
     for &k in keys {
         offsets[k as usize + 1] += 1;
