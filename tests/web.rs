@@ -100,3 +100,22 @@ fn solve_symmetric_solves_a_poisson_problem_and_reports_failures() {
     Reflect::set(&unknown, &"preconditioner".into(), &"magic".into()).unwrap();
     assert!(message(solve_symmetric(l, &b, unknown.into()).err().unwrap()).contains("unknown preconditioner"));
 }
+
+#[wasm_bindgen_test]
+fn direction_fields_and_geodesics_run_in_the_browser() {
+    let text = polyddg::write_obj(&polyddg::generate::cube_sphere(6));
+    let mesh = Mesh::from_obj(&text).unwrap();
+    let options = js_sys::Object::new();
+    Reflect::set(&options, &"degree".into(), &JsValue::from(4)).unwrap();
+    let directions = mesh.smoothest_direction_field(options.into()).unwrap();
+    assert_eq!(directions.len(), 3 * mesh.vertex_count());
+    let singular = mesh.direction_field_singularities(&directions, 4).unwrap();
+    let indices = Float64Array::new(&field(&singular, "indices")).to_vec();
+    assert!((indices.iter().sum::<f64>() - 2.0).abs() < 1e-9, "Poincaré–Hopf: {indices:?}");
+    let d = mesh.geodesic_distance(&[0], JsValue::UNDEFINED).unwrap();
+    assert_eq!(d[0], 0.0);
+    assert!(d.iter().all(|&x| (-1e-9..3.3).contains(&x)));
+    let bad = js_sys::Object::new();
+    Reflect::set(&bad, &"timeFactor".into(), &JsValue::from(-1)).unwrap();
+    assert!(message(mesh.geodesic_distance(&[0], bad.into()).err().unwrap()).contains("time factor"));
+}
