@@ -113,8 +113,8 @@ fn directional_benchmarks(wanted: &str) {
     use polyddg::apps::direction_field::{smoothest_direction_field, DirectionFieldOptions};
     use polyddg::apps::geodesic::{geodesic_distance, GeodesicOptions};
     use polyddg::shape::{face_curvatures, vertex_curvatures};
-    use polyddg::vector::Connection;
-    println!("\n| cube sphere | V | F | connection + face curvatures (Eq. 23) | vertex curvatures (Eq. 26) | 4-direction field, 3 constraints | geodesic distance, 1 source |");
+    use polyddg::vector::{Connection, TangentFrames};
+    println!("\n| cube sphere | V | F | frames + face curvatures (Eq. 23) | connection + vertex curvatures (Eq. 26) | 4-direction field, 3 constraints | geodesic distance, 1 source |");
     println!("|---|---|---|---|---|---|---|");
     for (label, n) in [("10k", 41), ("100k", 129), ("1M", 408)] {
         if !wanted.split(',').any(|w| w == label) {
@@ -123,8 +123,8 @@ fn directional_benchmarks(wanted: &str) {
         let mesh = generate::cube_sphere(n);
         let runs = if n > 200 { 1 } else { 3 };
         let face = median(runs, || {
-            let c = Connection::levi_civita(&mesh).unwrap();
-            black_box(face_curvatures(&mesh, &c));
+            let frames = TangentFrames::new(&mesh).unwrap();
+            black_box(face_curvatures(&mesh, &frames));
         });
         let vertex = median(runs, || {
             let c = Connection::levi_civita(&mesh).unwrap();
