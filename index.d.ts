@@ -87,6 +87,9 @@ export interface GeodesicOptions {
 /** Loads the WebAssembly module once; later calls return at once. */
 export function init(input?: string | URL | Response | BufferSource | WebAssembly.Module): Promise<void>;
 
+/** Bytes of WebAssembly linear memory in use by the module (grows, never shrinks; freed memory is reused). */
+export function wasmMemoryBytes(): number;
+
 /** Preconditioned conjugate gradient on a symmetric positive (semi-)definite matrix. Throws when it does not converge. */
 export function solveSymmetric(matrix: Csr, rhs: Float64Array | number[], options?: SolveOptions): SolveResult;
 

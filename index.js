@@ -1,7 +1,7 @@
 // polyddg: discrete differential operators on polygonal meshes, in WebAssembly.
 // `await init()` once, then use `Mesh` and `solveSymmetric`. Works unchanged in
 // Node >= 20 (ESM) and in browsers.
-import initWasm, { Mesh, solveSymmetric as solveSymmetricWasm } from "./pkg/polyddg.js";
+import initWasm, { Mesh, solveSymmetric as solveSymmetricWasm, wasmMemoryBytes } from "./pkg/polyddg.js";
 
 let ready = null;
 
@@ -41,4 +41,4 @@ export function solveSymmetric(matrix, rhs, options) {
   return solveSymmetricWasm(matrix, rhs, options);
 }
 
-export { Mesh };
+export { Mesh, wasmMemoryBytes };

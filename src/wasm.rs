@@ -451,3 +451,10 @@ pub fn solve_symmetric(matrix: JsValue, rhs: &[f64], options: JsValue) -> Result
     set(&result, "residual", &JsValue::from(solution.residual));
     Ok(result.into())
 }
+
+/// Size of the module's linear memory in bytes (it grows, never shrinks;
+/// freed memory is reused). For monitoring memory use.
+#[wasm_bindgen(js_name = wasmMemoryBytes)]
+pub fn wasm_memory_bytes() -> f64 {
+    (core::arch::wasm32::memory_size(0) * 65536) as f64
+}

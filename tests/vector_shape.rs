@@ -50,6 +50,10 @@ fn connection_rotations_are_rotations_and_flat_meshes_have_trivial_holonomy() {
         // All frames live in the same plane; R only expresses the frame change, and all frames are equal here.
         assert!(rotation_angle(r).abs() < 1e-12);
     }
+    let boundary = flat.topology().boundary_vertices(flat.vertex_count());
+    for v in (0..flat.vertex_count()).filter(|&v| !boundary[v]) {
+        assert!(holonomy(&flat, &c, v).abs() < 1e-12, "vertex {v}: a vector carried around its one-ring must come back unchanged");
+    }
 }
 
 /// Angle defect around v from the connection: Σ over the faces of v of the

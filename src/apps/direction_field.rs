@@ -103,7 +103,9 @@ pub fn smoothest_direction_field(mesh: &PolyMesh, options: &DirectionFieldOption
                 mesh.topology().component_count()
             )));
         }
-        let eig = smallest_eigenpairs(&l, &mass, 1, &[], &EigenOptions { tolerance: 1e-7, ..EigenOptions::default() })?;
+        // Residual 1e-5 relative: the field's energy is then within ~1e-10 of the
+        // minimum, and clustered spectra (symmetric meshes) converge slowly below it.
+        let eig = smallest_eigenpairs(&l, &mass, 1, &[], &EigenOptions { tolerance: 1e-5, ..EigenOptions::default() })?;
         eig.vectors.into_iter().next().unwrap_or_default()
     } else if let Some(weight) = options.alignment_weight {
         if !(weight > 0.0 && weight.is_finite()) {

@@ -19,7 +19,8 @@ try {
   const tests = readdirSync(here).filter((f) => f.endsWith(".test.mjs"));
   for (const t of tests) cpSync(join(here, t), join(app, t));
   cpSync(join(root, "meshes"), join(app, "meshes"), { recursive: true });
-  execFileSync("node", ["--test", "--test-reporter=spec", ...tests], { cwd: app, stdio: "inherit" });
+  // --expose-gc lets the memory test force collection, so FinalizationRegistry frees dropped meshes.
+  execFileSync("node", ["--expose-gc", "--test", "--test-reporter=spec", ...tests], { cwd: app, stdio: "inherit" });
 } finally {
   rmSync(app, { recursive: true, force: true });
 }
