@@ -212,6 +212,7 @@ fn vector_block_pattern(mesh: &PolyMesh) -> (Vec<u32>, BlockPattern) {
 /// since a_f ‖G_f^∇ u‖²_F + λ ‖P_f^∇ u‖²_F = Σ_jk (L_f)_jk (R_j u_j)·(R_k u_k).
 pub fn vector_laplacian(mesh: &PolyMesh, connection: &Connection, lambda: f64, degree: i32) -> Result<Csr> {
     check_lambda(lambda)?;
+    mesh.require_assemblable("the vector Laplacian")?;
     let (doubled_offsets, pattern) = vector_block_pattern(mesh);
     let offsets = mesh.face_offsets();
     let (mut x, mut scalar, mut rotations) = (Vec::new(), Vec::new(), Vec::new());
@@ -237,6 +238,14 @@ pub fn vector_laplacian(mesh: &PolyMesh, connection: &Connection, lambda: f64, d
 
 /// The covariant projection P_f^∇ u_f = P_f D_f u_f^∇ (Eq. 19) of one face, n_f × 2.
 pub fn covariant_projection(mesh: &PolyMesh, connection: &Connection, f: usize, u: &[Vector2<f64>]) -> Result<nalgebra::DMatrix<f64>> {
+    if f >= mesh.face_count() || u.len() != mesh.vertex_count() {
+        return Err(Error::InvalidArgument(format!(
+            "face {f} of {} and {} vectors for {} vertices",
+            mesh.face_count(),
+            u.len(),
+            mesh.vertex_count()
+        )));
+    }
     let face = local::Face::new(mesh.face_positions(f))?;
     let base = mesh.face_offsets()[f] as usize;
     let transported =
@@ -259,6 +268,7 @@ pub enum VectorEnergy {
 /// with E one of the quadratic forms of [`VectorEnergy`] (§5.4).
 pub fn vector_energy(mesh: &PolyMesh, connection: &Connection, lambda: f64, energy: VectorEnergy) -> Result<Csr> {
     check_lambda(lambda)?;
+    mesh.require_assemblable("a vector energy")?;
     let (doubled_offsets, pattern) = vector_block_pattern(mesh);
     let offsets = mesh.face_offsets();
     let (mut x, mut g, mut scalar, mut stabilization) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());

@@ -247,7 +247,7 @@ impl Mesh {
                 nalgebra::Vector2::new(angle.cos(), angle.sin())
             })
             .collect();
-        let found = direction_field::singularities(&self.inner, &connection, &power, degree);
+        let found = direction_field::singularities(&self.inner, &connection, &power, degree).map_err(js_error)?;
         let object = Object::new();
         set(&object, "faces", &Uint32Array::from(&found.iter().map(|s| s.face as u32).collect::<Vec<_>>()[..]).into());
         set(&object, "indices", &Float64Array::from(&found.iter().map(|s| s.index).collect::<Vec<_>>()[..]).into());

@@ -118,3 +118,21 @@ fn bowtie_vertex_is_non_manifold() {
     let mesh = PolyMesh::new(p, &[vec![0, 1, 2], vec![0, 3, 4]]).unwrap();
     assert_eq!(mesh.diagnostics().non_manifold_vertices.examples, vec![0]);
 }
+
+#[test]
+fn a_giant_polygon_is_refused_by_the_assembly_instead_of_exhausting_memory() {
+    // One 12000-gon: its dense block alone would hold 1.44e8 entries.
+    let n = 12_000;
+    let positions: Vec<f64> = (0..n)
+        .flat_map(|i| {
+            let t = std::f64::consts::TAU * i as f64 / n as f64;
+            [t.cos(), t.sin(), 0.0]
+        })
+        .collect();
+    let mesh = PolyMesh::from_flat(&positions, &[n as u32], &(0..n as u32).collect::<Vec<_>>()).unwrap();
+    let err = dec::laplacian(&mesh, 1.0).unwrap_err().to_string();
+    assert!(err.contains("largest face, 0, has 12000 vertices"), "{err}");
+    assert!(dec::star1(&mesh, 1.0).is_err());
+    // Per-face quantities still work.
+    assert!((dec::face_areas(&mesh)[0] - std::f64::consts::PI).abs() < 1e-6);
+}

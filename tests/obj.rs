@@ -152,3 +152,34 @@ fn every_shared_mesh_loads_with_the_documented_counts() {
     }
     assert_eq!(seen, expected.len());
 }
+
+#[test]
+fn mangled_input_never_panics() {
+    // Fuzz-style robustness: random byte edits, truncations and line shuffles
+    // of a real file must give a mesh or an error, never a panic.
+    let base = std::fs::read_to_string(common::shared_mesh_dir().join("cube_mcguire_negative_indices.obj")).unwrap();
+    let alphabet: Vec<char> = "0123456789 -+./\\\n\r\tvfe#nanifxyz".chars().collect();
+    let mut rng = common::Rng::new(2024);
+    for _ in 0..3000 {
+        let mut text: Vec<char> = base.chars().collect();
+        for _ in 0..1 + rng.index(8) {
+            let at = rng.index(text.len());
+            match rng.index(3) {
+                0 => text[at] = alphabet[rng.index(alphabet.len())],
+                1 => {
+                    text.remove(at);
+                }
+                _ => text.insert(at, alphabet[rng.index(alphabet.len())]),
+            }
+        }
+        if rng.index(4) == 0 {
+            text.truncate(rng.index(text.len() + 1));
+        }
+        let s: String = text.into_iter().collect();
+        if let Ok(mesh) = read_obj(&s) {
+            // Whatever loads is a valid mesh the operators accept.
+            assert!(polyddg::dec::laplacian(&mesh, 1.0).is_ok());
+            let _ = mesh.diagnostics();
+        }
+    }
+}

@@ -71,6 +71,9 @@ fn errors_are_thrown_as_messages_and_everything_keeps_working() {
     assert_eq!(message(bad), "line 3: face refers to vertex 3, but only 2 vertices are defined");
     let arrays = Mesh::from_arrays(&[0.0; 8], &[3], &[0, 1, 2]).err().unwrap();
     assert!(message(arrays).contains("not a multiple of 3"));
+    // Face sizes whose 32-bit sum wraps around to the given length must be rejected, not panic.
+    let huge = Mesh::from_arrays(&[0.0; 9], &[1 << 31, 1 << 31], &[]).err().unwrap();
+    assert!(message(huge).contains("face sizes add up to"));
     assert!(message(good.laplacian(Some(-1.0)).err().unwrap()).contains("lambda"));
     // The instance and the earlier mesh still work.
     assert_eq!(good.mean_curvature(None).unwrap().len(), 188);

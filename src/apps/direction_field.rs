@@ -158,7 +158,7 @@ pub fn smoothest_direction_field(mesh: &PolyMesh, options: &DirectionFieldOption
             connection.vertex_frames[v] * local
         })
         .collect();
-    let singularities = singularities(mesh, &connection, &power, n);
+    let singularities = singularities(mesh, &connection, &power, n)?;
     Ok(DirectionField { degree: n, directions, power, singularities })
 }
 
@@ -182,7 +182,14 @@ fn edge_transport_angle(connection: &Connection, v: usize, w: usize) -> f64 {
 /// vertex-to-vertex transport by minimal rotations of the normals, plus n
 /// times that transport's holonomy Ω_f around the face (the signed area of
 /// the face's spherical normal polygon), so that the indices sum to χ.
-pub fn singularities(mesh: &PolyMesh, connection: &Connection, power: &[Vector2<f64>], degree: u32) -> Vec<Singularity> {
+pub fn singularities(mesh: &PolyMesh, connection: &Connection, power: &[Vector2<f64>], degree: u32) -> Result<Vec<Singularity>> {
+    if power.len() != mesh.vertex_count() || degree == 0 {
+        return Err(Error::InvalidArgument(format!(
+            "expected one vector per vertex ({}) and a degree ≥ 1, got {} and {degree}",
+            mesh.vertex_count(),
+            power.len()
+        )));
+    }
     let n = degree as f64;
     let angle: Vec<f64> = power.iter().map(|u| u.y.atan2(u.x)).collect();
     let mut out = Vec::new();
@@ -199,5 +206,5 @@ pub fn singularities(mesh: &PolyMesh, connection: &Connection, power: &[Vector2<
             out.push(Singularity { face: f, winding, index: winding as f64 / n });
         }
     }
-    out
+    Ok(out)
 }

@@ -70,10 +70,12 @@ impl PolyMesh {
         if positions.len() >= u32::MAX as usize {
             return Err(MeshError::TooLarge(positions.len()));
         }
-        let expected: usize = face_sizes.iter().map(|&s| s as usize).sum();
-        if expected != face_vertices.len() {
-            return Err(MeshError::FaceVerticesLength { expected, actual: face_vertices.len() });
+        // Summed in u64: on wasm32 a usize sum of hostile sizes could wrap around.
+        let expected: u64 = face_sizes.iter().map(|&s| s as u64).sum();
+        if expected != face_vertices.len() as u64 {
+            return Err(MeshError::FaceVerticesLength { expected: expected.min(usize::MAX as u64) as usize, actual: face_vertices.len() });
         }
+        let expected = expected as usize;
         if expected >= u32::MAX as usize {
             return Err(MeshError::TooLarge(expected));
         }
@@ -186,6 +188,23 @@ impl PolyMesh {
     /// The mesh topology (edges, incidences, boundary, components).
     pub fn topology(&self) -> &Topology {
         &self.topology
+    }
+
+    /// Largest Σ_f n_f² (entries of all dense face blocks) the assembled operators accept.
+    pub const MAX_BLOCK_ENTRIES: u64 = 1 << 27;
+
+    /// Fails when the dense n_f × n_f face blocks of the Laplacian-type operators
+    /// would not fit in memory (e.g. one polygon with tens of thousands of vertices).
+    pub fn require_assemblable(&self, operation: &str) -> crate::Result<()> {
+        let total: u64 = self.face_offsets.windows(2).map(|w| ((w[1] - w[0]) as u64).pow(2)).sum();
+        if total > Self::MAX_BLOCK_ENTRIES {
+            let (f, n) = (0..self.face_count()).map(|f| (f, self.face_degree(f))).max_by_key(|p| p.1).unwrap_or((0, 0));
+            return Err(crate::Error::UnsupportedMesh(format!(
+                "{operation} needs Σ n_f² = {total} dense block entries (more than {}); the largest face, {f}, has {n} vertices",
+                Self::MAX_BLOCK_ENTRIES
+            )));
+        }
+        Ok(())
     }
 
     /// Pattern of vertex-indexed face blocks (the Laplacian's), built on first use.
