@@ -48,7 +48,7 @@ export interface SolveOptions {
   /** Iteration cap. Default max(1000, 10 n). */
   maxIterations?: number;
   /** Default "ic0". */
-  preconditioner?: "ic0" | "jacobi" | "none";
+  preconditioner?: "ic0" | "amg" | "jacobi" | "none";
   /** Treat constants as the kernel (Laplacian of a closed connected mesh). */
   constantNullspace?: boolean;
   /** Warm start. */

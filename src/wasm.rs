@@ -423,10 +423,13 @@ pub fn solve_symmetric(matrix: JsValue, rhs: &[f64], options: JsValue) -> Result
         )?
     };
     let kind = match options.preconditioner.as_deref() {
+        Some("amg") => PreconditionerKind::Amg,
         None | Some("ic0") => PreconditionerKind::IncompleteCholesky,
         Some("jacobi") => PreconditionerKind::Jacobi,
         Some("none") => PreconditionerKind::None,
-        Some(other) => return Err(JsError::new(&format!("unknown preconditioner '{other}' (expected \"ic0\", \"jacobi\" or \"none\")"))),
+        Some(other) => {
+            return Err(JsError::new(&format!("unknown preconditioner '{other}' (expected \"ic0\", \"amg\", \"jacobi\" or \"none\")")))
+        }
     };
     let tolerance = options.tolerance.unwrap_or(1e-10);
     if !(tolerance > 0.0 && tolerance.is_finite()) {

@@ -98,7 +98,8 @@ pub fn geodesic_distance(mesh: &PolyMesh, sources: &[usize], options: &GeodesicO
     let (reduced, free, rhs) = super::poisson::reduce_dirichlet(&l, &b, &fixed);
     let mut phi = vec![0.0; nv];
     if !free.is_empty() {
-        let s = solve_symmetric(&reduced, &rhs, None, PreconditionerKind::IncompleteCholesky, &pcg)?;
+        // The Poisson step is where multigrid pays off (the heat step is well conditioned).
+        let s = solve_symmetric(&reduced, &rhs, None, PreconditionerKind::Amg, &pcg)?;
         for (k, &v) in free.iter().enumerate() {
             phi[v] = s.x[k];
         }

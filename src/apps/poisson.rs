@@ -28,7 +28,7 @@ pub fn solve_poisson(mesh: &PolyMesh, rhs: &[f64], dirichlet: &[(usize, f64)], l
             )));
         }
         let options = PcgOptions { constant_nullspace: true, ..options.clone() };
-        return Ok(solve_symmetric(&l, rhs, None, PreconditionerKind::IncompleteCholesky, &options)?);
+        return Ok(solve_symmetric(&l, rhs, None, PreconditionerKind::Amg, &options)?);
     }
     let mut fixed = vec![None; n];
     for &(v, value) in dirichlet {
@@ -41,7 +41,7 @@ pub fn solve_poisson(mesh: &PolyMesh, rhs: &[f64], dirichlet: &[(usize, f64)], l
         fixed[v] = Some(value);
     }
     let (reduced, free, b) = reduce_dirichlet(&l, rhs, &fixed);
-    let solution = solve_symmetric(&reduced, &b, None, PreconditionerKind::IncompleteCholesky, options)?;
+    let solution = solve_symmetric(&reduced, &b, None, PreconditionerKind::Amg, options)?;
     let mut x: Vec<f64> = fixed.iter().map(|v| v.unwrap_or(0.0)).collect();
     for (k, &v) in free.iter().enumerate() {
         x[v] = solution.x[k];

@@ -2,10 +2,12 @@
 //! and IC(0) preconditioners, the convenience [`solve_symmetric`], and the
 //! generalized eigen-solver [`smallest_eigenpairs`].
 
+mod amg;
 mod eigen;
 mod pcg;
 mod precond;
 
+pub use amg::{Amg, AmgOptions};
 pub use eigen::{smallest_eigenpairs, EigenOptions, Eigenpairs};
 pub use pcg::{check_system, pcg, PcgOptions, PcgSolution};
 pub use precond::{Identity, IncompleteCholesky, Jacobi, Preconditioner};
@@ -23,6 +25,8 @@ pub enum PreconditionerKind {
     /// Incomplete Cholesky IC(0) (with Manteuffel shifts when needed).
     #[default]
     IncompleteCholesky,
+    /// Smoothed-aggregation algebraic multigrid V-cycle.
+    Amg,
 }
 
 /// Solves a symmetric positive (semi-)definite system A x = b with PCG,
@@ -39,5 +43,6 @@ pub fn solve_symmetric(
         PreconditionerKind::None => pcg(a, b, x0, &Identity, options),
         PreconditionerKind::Jacobi => pcg(a, b, x0, &Jacobi::new(a), options),
         PreconditionerKind::IncompleteCholesky => pcg(a, b, x0, &IncompleteCholesky::new(a)?, options),
+        PreconditionerKind::Amg => pcg(a, b, x0, &Amg::new(a, &AmgOptions::default())?, options),
     }
 }

@@ -120,6 +120,8 @@ test("solveSymmetric solves a closed-mesh Poisson problem and reports failures",
   assert.ok(iterations > 0 && residual <= 1e-10);
   const jacobi = solveSymmetric(L, b, { constantNullspace: true, preconditioner: "jacobi" });
   assert.ok(jacobi.iterations > iterations);
+  const amg = solveSymmetric(L, b, { constantNullspace: true, preconditioner: "amg" });
+  assert.ok(amg.residual <= 1e-10 && amg.iterations <= iterations);
   assert.throws(() => solveSymmetric(L, b, { constantNullspace: true, maxIterations: 2 }), /did not converge/);
   assert.throws(() => solveSymmetric(L, b.subarray(1)), /right-hand side has length 187/);
   assert.throws(() => solveSymmetric({ rows: 2, cols: 2, indptr: [0, 1], indices: [0], values: [1] }, [1, 1]), /indptr has length 2/);

@@ -1,0 +1,72 @@
+//! Smoothed-aggregation AMG as a CG preconditioner.
+
+use polyddg::solve::{pcg, solve_symmetric, Amg, AmgOptions, PcgOptions, PreconditionerKind};
+use polyddg::sparse::{diagonal, mul_vec, Csr};
+use polyddg::{dec, generate, read_obj, PolyMesh};
+
+fn relative_residual(a: &Csr, x: &[f64], b: &[f64]) -> f64 {
+    let ax = mul_vec(a, x);
+    let r: f64 = ax.iter().zip(b).map(|(p, q)| (p - q).powi(2)).sum::<f64>().sqrt();
+    r / b.iter().map(|v| v * v).sum::<f64>().sqrt()
+}
+
+fn closed_solve(mesh: &PolyMesh) -> usize {
+    let l = dec::laplacian(mesh, 1.0).unwrap();
+    let areas = dec::vertex_areas(mesh);
+    let mut b: Vec<f64> = mesh.positions().iter().zip(&areas).map(|(p, a)| a * (p.x * p.y + p.z * p.z - p.x)).collect();
+    let mean = b.iter().sum::<f64>() / b.len() as f64;
+    b.iter_mut().for_each(|v| *v -= mean);
+    let amg = Amg::new(&l, &AmgOptions::default()).unwrap();
+    let s = pcg(&l, &b, None, &amg, &PcgOptions { tolerance: 1e-10, constant_nullspace: true, ..Default::default() }).unwrap();
+    assert!(relative_residual(&l, &s.x, &b) < 1e-9);
+    s.iterations
+}
+
+#[test]
+fn converges_on_closed_laplacians_of_every_tessellation() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("meshes");
+    let mut meshes = vec![
+        ("cube sphere", generate::cube_sphere(30)),
+        ("hex sphere", generate::hexagon_sphere(4)),
+        ("icosphere", generate::icosphere(4)),
+    ];
+    for file in ["spot_quadrangulated.obj", "hexaSphere.obj", "wingnut.obj", "quadknot.obj"] {
+        meshes.push((file, read_obj(&std::fs::read_to_string(dir.join(file)).unwrap()).unwrap()));
+    }
+    for (name, mesh) in &meshes {
+        let iterations = closed_solve(mesh);
+        eprintln!("{name}: V = {}, AMG-PCG {iterations} iterations to 1e-10", mesh.vertex_count());
+        assert!(iterations < 60, "{name}: {iterations} iterations");
+    }
+}
+
+#[test]
+fn converges_with_dirichlet_boundaries_and_shifted_operators() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("meshes");
+    for mesh in [read_obj(&std::fs::read_to_string(dir.join("mixedFaring.obj")).unwrap()).unwrap(), generate::grid_zigzag(60, 60, 0.3)] {
+        let boundary = mesh.topology().boundary_vertices(mesh.vertex_count());
+        let fixed: Vec<(usize, f64)> = (0..mesh.vertex_count()).filter(|&v| boundary[v]).map(|v| (v, mesh.positions()[v].x)).collect();
+        let rhs = dec::vertex_areas(&mesh);
+        let s = polyddg::apps::poisson::solve_poisson(&mesh, &rhs, &fixed, 1.0, &PcgOptions::default()).unwrap();
+        assert!(s.iterations < 60, "Dirichlet: {} iterations", s.iterations);
+        // M + tL for small and large t.
+        let l = dec::laplacian(&mesh, 1.0).unwrap();
+        let m = diagonal(&dec::vertex_areas(&mesh));
+        let h = mesh.mean_edge_length();
+        for t in [h * h, 100.0 * h * h, 1e4 * h * h] {
+            let a = &m + &(&l * t);
+            let s = solve_symmetric(&a, &rhs, None, PreconditionerKind::Amg, &PcgOptions::default()).unwrap();
+            assert!(s.iterations < 60 && relative_residual(&a, &s.x, &rhs) < 1e-9, "M + {t} L: {} iterations", s.iterations);
+        }
+    }
+}
+
+#[test]
+fn iteration_counts_grow_mildly_with_size() {
+    let small = closed_solve(&generate::cube_sphere(41));
+    let large = closed_solve(&generate::cube_sphere(129));
+    eprintln!("10k vertices: {small} iterations; 100k vertices: {large}");
+    assert!(large <= small + small / 2 + 5, "10k: {small}, 100k: {large}");
+    let amg = Amg::new(&dec::laplacian(&generate::cube_sphere(129), 1.0).unwrap(), &AmgOptions::default()).unwrap();
+    assert!(amg.level_count() >= 3 && amg.level_sizes().last().unwrap() <= &AmgOptions::default().max_coarse);
+}
