@@ -239,14 +239,8 @@ impl Mesh {
         }
         let world = vectors_from(directions, self.inner.vertex_count(), "directions")?;
         let connection = Connection::levi_civita(&self.inner).map_err(js_error)?;
-        let power: Vec<nalgebra::Vector2<f64>> = connection
-            .to_vertex_coordinates(&world)
-            .iter()
-            .map(|u| {
-                let angle = u.y.atan2(u.x) * degree as f64;
-                nalgebra::Vector2::new(angle.cos(), angle.sin())
-            })
-            .collect();
+        let power: Vec<nalgebra::Vector2<f64>> =
+            connection.to_vertex_coordinates(&world).iter().map(|u| direction_field::power_of(u, degree)).collect();
         let found = direction_field::singularities(&self.inner, &connection, &power, degree).map_err(js_error)?;
         let object = Object::new();
         set(&object, "faces", &Uint32Array::from(&found.iter().map(|s| s.face as u32).collect::<Vec<_>>()[..]).into());

@@ -7,7 +7,7 @@
 //! smallest eigenvector of L^∇ u = σ M u; with constraints, constrained
 //! vertices take the given direction exactly and the rest minimizes uᵗ L^∇ u.
 
-use super::poisson::reduce_dirichlet;
+use super::poisson::solve_with_fixed;
 use crate::dec;
 use crate::error::{Error, Result};
 use crate::mesh::PolyMesh;
@@ -72,7 +72,8 @@ fn unit_tangent(connection: &Connection, v: usize, d: &Vector3<f64>) -> Result<V
     Ok(local.normalize())
 }
 
-fn power_of(u: &Vector2<f64>, n: u32) -> Vector2<f64> {
+/// The n-th power representation of a unit direction u (angle × n), as solved for.
+pub fn power_of(u: &Vector2<f64>, n: u32) -> Vector2<f64> {
     let angle = u.y.atan2(u.x) * n as f64;
     Vector2::new(angle.cos(), angle.sin())
 }
@@ -133,15 +134,7 @@ pub fn smoothest_direction_field(mesh: &PolyMesh, options: &DirectionFieldOption
                 fixed[2 * v + 1] = Some(target.y);
             }
         }
-        let (reduced, free, b) = reduce_dirichlet(&l, &vec![0.0; 2 * nv], &fixed);
-        let mut x: Vec<f64> = fixed.iter().map(|v| v.unwrap_or(0.0)).collect();
-        if !free.is_empty() {
-            let s = solve_symmetric(&reduced, &b, None, PreconditionerKind::IncompleteCholesky, &pcg)?;
-            for (k, &i) in free.iter().enumerate() {
-                x[i] = s.x[k];
-            }
-        }
-        x
+        solve_with_fixed(&l, &vec![0.0; 2 * nv], &fixed, PreconditionerKind::IncompleteCholesky, &pcg)?.x
     };
     let power: Vec<Vector2<f64>> = solution.chunks_exact(2).map(|c| Vector2::new(c[0], c[1])).collect();
     let directions = power

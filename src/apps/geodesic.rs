@@ -95,14 +95,6 @@ pub fn geodesic_distance(mesh: &PolyMesh, sources: &[usize], options: &GeodesicO
     for &s in sources {
         fixed[s] = Some(0.0);
     }
-    let (reduced, free, rhs) = super::poisson::reduce_dirichlet(&l, &b, &fixed);
-    let mut phi = vec![0.0; nv];
-    if !free.is_empty() {
-        // The Poisson step is where multigrid pays off (the heat step is well conditioned).
-        let s = solve_symmetric(&reduced, &rhs, None, PreconditionerKind::Amg, &pcg)?;
-        for (k, &v) in free.iter().enumerate() {
-            phi[v] = s.x[k];
-        }
-    }
-    Ok(phi)
+    // The Poisson step is where multigrid pays off (the heat step is well conditioned).
+    Ok(super::poisson::solve_with_fixed(&l, &b, &fixed, PreconditionerKind::Amg, &pcg)?.x)
 }

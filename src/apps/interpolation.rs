@@ -3,10 +3,10 @@
 //! whole mesh as the minimizers of the Dirichlet energy (Eq. 15) and of the
 //! vector Dirichlet energy (Eq. 20).
 
-use super::poisson::{reduce_dirichlet, solve_poisson};
+use super::poisson::{solve_poisson, solve_with_fixed};
 use crate::error::{Error, Result};
 use crate::mesh::PolyMesh;
-use crate::solve::{solve_symmetric, PcgOptions, PreconditionerKind};
+use crate::solve::{PcgOptions, PreconditionerKind};
 use crate::vector::{vector_laplacian, Connection};
 use nalgebra::{Vector2, Vector3};
 
@@ -36,14 +36,7 @@ pub fn interpolate_vectors(mesh: &PolyMesh, vectors: &[(usize, Vector3<f64>)], l
         fixed[2 * v + 1] = Some(local.y);
     }
     let l = vector_laplacian(mesh, &connection, lambda, 1)?;
-    let (reduced, free, b) = reduce_dirichlet(&l, &vec![0.0; 2 * nv], &fixed);
-    let mut x: Vec<f64> = fixed.iter().map(|v| v.unwrap_or(0.0)).collect();
-    if !free.is_empty() {
-        let s = solve_symmetric(&reduced, &b, None, PreconditionerKind::IncompleteCholesky, &PcgOptions::default())?;
-        for (k, &i) in free.iter().enumerate() {
-            x[i] = s.x[k];
-        }
-    }
+    let x = solve_with_fixed(&l, &vec![0.0; 2 * nv], &fixed, PreconditionerKind::IncompleteCholesky, &PcgOptions::default())?.x;
     let local: Vec<Vector2<f64>> = x.chunks_exact(2).map(|c| Vector2::new(c[0], c[1])).collect();
     Ok(connection.to_world(&local))
 }

@@ -40,9 +40,25 @@ pub fn solve_poisson(mesh: &PolyMesh, rhs: &[f64], dirichlet: &[(usize, f64)], l
         }
         fixed[v] = Some(value);
     }
-    let (reduced, free, b) = reduce_dirichlet(&l, rhs, &fixed);
-    let solution = solve_symmetric(&reduced, &b, None, PreconditionerKind::Amg, options)?;
+    solve_with_fixed(&l, rhs, &fixed, PreconditionerKind::Amg, options)
+}
+
+/// Solves A x = `rhs` with the entries of `fixed` that are `Some` held at
+/// their values: the free–free system of [`reduce_dirichlet`], scattered back.
+/// With nothing free, returns the fixed values (0 iterations).
+pub fn solve_with_fixed(
+    a: &Csr,
+    rhs: &[f64],
+    fixed: &[Option<f64>],
+    kind: PreconditionerKind,
+    options: &PcgOptions,
+) -> Result<PcgSolution> {
+    let (reduced, free, b) = reduce_dirichlet(a, rhs, fixed);
     let mut x: Vec<f64> = fixed.iter().map(|v| v.unwrap_or(0.0)).collect();
+    if free.is_empty() {
+        return Ok(PcgSolution { x, iterations: 0, residual: 0.0 });
+    }
+    let solution = solve_symmetric(&reduced, &b, None, kind, options)?;
     for (k, &v) in free.iter().enumerate() {
         x[v] = solution.x[k];
     }
