@@ -40,15 +40,33 @@ export interface Diagnostics {
   problems: string[];
 }
 
-export interface SolveOptions {
+/** Progress of a running solve, passed to `onProgress`. */
+export interface SolveProgress {
+  /** Iterations done so far (0 at the first call). */
+  iteration: number;
+  /** Current relative residual. */
+  residual: number;
+}
+
+/** Progress reporting shared by every solve. */
+export interface ProgressOptions {
+  /** Called at the start and every `progressEvery` iterations; return `false` to cancel (the solve then throws). */
+  onProgress?: (progress: SolveProgress) => boolean | void;
+  /** Iterations between `onProgress` calls. Default 10. */
+  progressEvery?: number;
+}
+
+export type PreconditionerName = "amg" | "ic0" | "jacobi" | "none";
+
+export interface SolveOptions extends ProgressOptions {
   /** Relative residual |b − Ax| / |b| to reach. Default 1e-10. */
   tolerance?: number;
   /** Absolute residual that also counts as converged. Default 0. */
   absoluteTolerance?: number;
   /** Iteration cap. Default max(1000, 10 n). */
   maxIterations?: number;
-  /** Default "ic0". */
-  preconditioner?: "ic0" | "amg" | "jacobi" | "none";
+  /** Default "amg" (smoothed-aggregation multigrid; iteration counts that barely grow with n). */
+  preconditioner?: PreconditionerName;
   /** Treat constants as the kernel (Laplacian of a closed connected mesh). */
   constantNullspace?: boolean;
   /** Warm start. */
@@ -60,6 +78,45 @@ export interface SolveResult {
   iterations: number;
   /** Final relative residual. */
   residual: number;
+  /** Milliseconds building the preconditioner (for a prepared solver: rebuilding it for a new fixed set, usually 0). */
+  setupMs: number;
+  /** Milliseconds in conjugate gradient. */
+  solveMs: number;
+}
+
+export interface PrepareOptions {
+  /** Default "amg". */
+  preconditioner?: PreconditionerName;
+  /** 1 for scalar operators; 2 for a 2V×2V vector Laplacian (unknowns 2v, 2v+1), which selects the parallel-transport multigrid. Default 1. */
+  blockSize?: 1 | 2;
+}
+
+export interface PreparedSolveOptions extends ProgressOptions {
+  tolerance?: number;
+  absoluteTolerance?: number;
+  maxIterations?: number;
+  constantNullspace?: boolean;
+  /** Start from this vector instead of the previous solution. */
+  initialGuess?: Float64Array | number[];
+  /** Start from the previous solution. Default true. */
+  warmStart?: boolean;
+  /** Entries held at given values (constraints); may change from solve to solve. */
+  fixed?: { indices: Uint32Array | number[]; values: Float64Array | number[] };
+}
+
+/** A matrix with its preconditioner built once, for many solves (warm starts, changing constraints). */
+export class PreparedSolver {
+  private constructor();
+  /** Milliseconds spent building the preconditioner. */
+  readonly setupMs: number;
+  /** Number of unknowns. */
+  readonly rows: number;
+  /** Times the preconditioner was built (it is rebuilt when the fixed set changes by more than n/50 entries). */
+  readonly builds: number;
+  /** Solves A x = b; throws when it does not converge or is cancelled. */
+  solve(rhs: Float64Array | number[], options?: PreparedSolveOptions): SolveResult;
+  /** Releases the WebAssembly memory of this solver. */
+  free(): void;
 }
 
 export interface DirectionConstraint {
@@ -75,6 +132,8 @@ export interface DirectionFieldOptions {
   lambda?: number;
   /** Soft alignment weight; omitted: constraints are met exactly. */
   alignmentWeight?: number;
+  /** Relative residual of the solve. Default 1e-9; 1e-6 is plenty for display and makes interactive re-solves faster. */
+  tolerance?: number;
 }
 
 export interface GeodesicOptions {
@@ -92,6 +151,9 @@ export function wasmMemoryBytes(): number;
 
 /** Preconditioned conjugate gradient on a symmetric positive (semi-)definite matrix. Throws when it does not converge. */
 export function solveSymmetric(matrix: Csr, rhs: Float64Array | number[], options?: SolveOptions): SolveResult;
+
+/** Builds the preconditioner of a symmetric positive (semi-)definite matrix once, for many solves. */
+export function prepareSolver(matrix: Csr, options?: PrepareOptions): PreparedSolver;
 
 /** A polygon mesh (faces of any degree, planar or not) and its operators. */
 export class Mesh {
@@ -129,7 +191,7 @@ export class Mesh {
   principalCurvatures(): { mean: Float64Array; gaussian: Float64Array; k1: Float64Array; k2: Float64Array; d1: Float64Array; d2: Float64Array };
   /** Covariant derivative (Eq. 17) of a tangent vector field u (3V): per face the world 3×3 tensor T_f(G_f^∇u)T_fᵗ, row-major, row = derivative direction (9F). */
   covariantDerivative(u: Float64Array | number[]): Float64Array;
-  /** Smoothest n-direction field (Knöppel et al. 2013, vector Laplacian of Eq. 20): one unit tangent representative per vertex (3V). Constrained vertices take the given direction (projected to the tangent plane) exactly, unless alignmentWeight asks for soft alignment. */
+  /** Smoothest n-direction field (Knöppel et al. 2013, vector Laplacian of Eq. 20): one unit tangent representative per vertex (3V). Constrained vertices take the given direction (projected to the tangent plane) exactly, unless alignmentWeight asks for soft alignment. The mesh keeps the solver of the last degree and λ: calling again with new constraints reuses its multigrid hierarchy and warm-starts. */
   smoothestDirectionField(options?: DirectionFieldOptions): Float64Array;
   /** Faces around which an n-direction field (one representative per vertex, 3V) turns; indices are multiples of 1/n and add up to the Euler characteristic. */
   directionFieldSingularities(directions: Float64Array | number[], degree: number): { faces: Uint32Array; indices: Float64Array };

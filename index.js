@@ -1,7 +1,7 @@
 // polyddg: discrete differential operators on polygonal meshes, in WebAssembly.
-// `await init()` once, then use `Mesh` and `solveSymmetric`. Works unchanged in
+// `await init()` once, then use `Mesh`, `solveSymmetric` and `prepareSolver`. Works unchanged in
 // Node >= 20 (ESM) and in browsers.
-import initWasm, { Mesh, solveSymmetric as solveSymmetricWasm, wasmMemoryBytes } from "./pkg/polyddg.js";
+import initWasm, { Mesh, PreparedSolver, prepareSolver, solveSymmetric as solveSymmetricWasm, wasmMemoryBytes } from "./pkg/polyddg.js";
 
 let ready = null;
 
@@ -35,10 +35,11 @@ export function init(input) {
 
 /**
  * Solves a symmetric positive (semi-)definite system with our preconditioned
- * conjugate gradient. Throws an Error when it does not converge.
+ * conjugate gradient (multigrid by default). Throws an Error when it does not
+ * converge.
  */
 export function solveSymmetric(matrix, rhs, options) {
   return solveSymmetricWasm(matrix, rhs, options);
 }
 
-export { Mesh, wasmMemoryBytes };
+export { Mesh, PreparedSolver, prepareSolver, wasmMemoryBytes };

@@ -131,6 +131,14 @@ pub enum SolveError {
         /// Requested tolerance.
         tolerance: f64,
     },
+    /// The progress callback asked to stop.
+    #[error("the solve was cancelled by its progress callback after {iterations} iterations (relative residual {residual:.3e})")]
+    Cancelled {
+        /// Iterations done.
+        iterations: usize,
+        /// Relative residual reached.
+        residual: f64,
+    },
     /// A direction of non-positive curvature pᵗAp ≤ 0 was met.
     #[error("the matrix is not positive definite (pᵗAp = {curvature:.3e} at iteration {iteration}); if it is the singular Laplacian of a closed mesh, enable the constant nullspace")]
     NotPositiveDefinite {

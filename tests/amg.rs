@@ -70,3 +70,80 @@ fn iteration_counts_grow_mildly_with_size() {
     let amg = Amg::new(&dec::laplacian(&generate::cube_sphere(129), 1.0).unwrap(), &AmgOptions::default()).unwrap();
     assert!(amg.level_count() >= 3 && amg.level_sizes().last().unwrap() <= &AmgOptions::default().max_coarse);
 }
+
+/// L^∇ + 10⁻³ M (n-direction vector Laplacian, Eq. 20) and a smooth right-hand side.
+fn vector_system(mesh: &PolyMesh, degree: i32) -> (Csr, Vec<f64>) {
+    let connection = polyddg::vector::Connection::levi_civita(mesh).unwrap();
+    let l = polyddg::vector::vector_laplacian(mesh, &connection, 1.0, degree).unwrap();
+    let mass: Vec<f64> = dec::vertex_areas(mesh).iter().flat_map(|&a| [a, a]).collect();
+    let b: Vec<f64> =
+        mesh.positions().iter().zip(mass.chunks(2)).flat_map(|(p, m)| [m[0] * (p.x + p.y * p.z), m[1] * (p.y - p.x * p.x)]).collect();
+    (&l + &(&diagonal(&mass) * 1e-3), b)
+}
+
+fn iterations(a: &Csr, b: &[f64], options: &AmgOptions) -> usize {
+    let amg = Amg::new(a, options).unwrap();
+    let s = pcg(a, b, None, &amg, &PcgOptions { tolerance: 1e-10, ..Default::default() }).unwrap();
+    assert!(relative_residual(a, &s.x, b) < 1e-9);
+    s.iterations
+}
+
+#[test]
+fn block_amg_converges_on_vector_laplacians() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("meshes");
+    let mut meshes = vec![
+        ("cube sphere", generate::cube_sphere(30)),
+        ("icosphere", generate::icosphere(4)),
+        ("quad torus", generate::torus(1.0, 0.4, 60, 30, generate::TorusTiling::Quads)),
+    ];
+    for file in ["spot_quadrangulated.obj", "hexaSphere.obj", "mixedFaring.obj"] {
+        meshes.push((file, read_obj(&std::fs::read_to_string(dir.join(file)).unwrap()).unwrap()));
+    }
+    for (name, mesh) in &meshes {
+        for degree in [1, 4] {
+            let (a, b) = vector_system(mesh, degree);
+            let block = iterations(&a, &b, &AmgOptions::vector());
+            let scalar = iterations(&a, &b, &AmgOptions::default());
+            eprintln!("{name} (2V = {}), n = {degree}: block AMG {block}, scalar AMG {scalar} iterations", a.rows());
+            assert!(block < 40, "{name}, n = {degree}: {block} iterations");
+        }
+    }
+    // Frames rotate arbitrarily from vertex to vertex on a sphere: scalar
+    // aggregation cannot see parallel fields, the block prolongator can.
+    let (a, b) = vector_system(&generate::cube_sphere(60), 1);
+    let (block, scalar) = (iterations(&a, &b, &AmgOptions::vector()), iterations(&a, &b, &AmgOptions::default()));
+    assert!(2 * block < scalar, "block {block}, scalar {scalar}");
+}
+
+#[test]
+fn block_amg_does_not_depend_on_the_vertex_frames() {
+    // The same planar vector Laplacian in aligned and in randomly rotated
+    // vertex frames (A' = Qᵗ A Q): block AMG must converge alike.
+    let mesh = generate::grid_quads(80, 80);
+    let (a, _) = vector_system(&mesh, 1);
+    let n = a.rows() / 2;
+    let mut q = sprs::TriMatI::<f64, u32>::new((2 * n, 2 * n));
+    for v in 0..n {
+        let (s, c) = ((v as f64 * 2.399).sin() * 3.0).sin_cos();
+        q.add_triplet(2 * v, 2 * v, c);
+        q.add_triplet(2 * v, 2 * v + 1, -s);
+        q.add_triplet(2 * v + 1, 2 * v, s);
+        q.add_triplet(2 * v + 1, 2 * v + 1, c);
+    }
+    let q: Csr = q.to_csr();
+    let rotated = &q.transpose_view().to_csr() * &(&a * &q);
+    let b: Vec<f64> = (0..2 * n).map(|i| (i * 37 % 101) as f64 / 101.0 - 0.5).collect();
+    let aligned = iterations(&a, &b, &AmgOptions::vector());
+    let turned = iterations(&rotated, &b, &AmgOptions::vector());
+    eprintln!("aligned frames {aligned}, rotated frames {turned} iterations");
+    assert!(turned <= aligned + 3 && aligned < 40, "aligned {aligned}, rotated {turned}");
+}
+
+#[test]
+fn one_million_unknowns_in_under_sixty_iterations() {
+    // 6 · 409² + 2 ≈ 1.0M vertices; the iteration count stays near the 10k one.
+    let small = closed_solve(&generate::cube_sphere(41));
+    let large = closed_solve(&generate::cube_sphere(409));
+    eprintln!("AMG-PCG to 1e-10: {small} iterations at 10k unknowns, {large} at 1M");
+    assert!(large < 60 && large <= 2 * small, "10k: {small}, 1M: {large}");
+}

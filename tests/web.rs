@@ -2,7 +2,7 @@
 #![cfg(target_arch = "wasm32")]
 
 use js_sys::{Float64Array, Reflect, Uint32Array};
-use polyddg::wasm::{solve_symmetric, Mesh};
+use polyddg::wasm::{prepare_solver, solve_symmetric, Mesh};
 use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_test::*;
 
@@ -95,6 +95,7 @@ fn solve_symmetric_solves_a_poisson_problem_and_reports_failures() {
     assert!(field(&result, "iterations").as_f64().unwrap() > 0.0);
     let capped = js_sys::Object::new();
     Reflect::set(&capped, &"maxIterations".into(), &JsValue::from(2)).unwrap();
+    Reflect::set(&capped, &"preconditioner".into(), &"jacobi".into()).unwrap();
     Reflect::set(&capped, &"constantNullspace".into(), &JsValue::TRUE).unwrap();
     assert!(message(solve_symmetric(l.clone(), &b, capped.into()).err().unwrap()).contains("did not converge"));
     assert!(message(solve_symmetric(l.clone(), &b[1..], JsValue::UNDEFINED).err().unwrap()).contains("right-hand side has length 187"));
@@ -121,4 +122,30 @@ fn direction_fields_and_geodesics_run_in_the_browser() {
     let bad = js_sys::Object::new();
     Reflect::set(&bad, &"timeFactor".into(), &JsValue::from(-1)).unwrap();
     assert!(message(mesh.geodesic_distance(&[0], bad.into()).err().unwrap()).contains("time factor"));
+}
+
+#[wasm_bindgen_test]
+fn prepared_solver_reuses_its_multigrid_and_reports_progress() {
+    let mesh = Mesh::from_obj(include_str!("../meshes/spot_quadrangulated.obj")).unwrap();
+    let l = mesh.laplacian(None).unwrap();
+    let areas = mesh.vertex_areas();
+    let b: Vec<f64> = areas.iter().enumerate().map(|(v, a)| a * (v as f64 * 0.01).sin()).collect();
+    let mut solver = prepare_solver(l, JsValue::UNDEFINED).unwrap();
+    let options = js_sys::Object::new();
+    let fixed = js_sys::Object::new();
+    Reflect::set(&fixed, &"indices".into(), &Uint32Array::from(&[0u32, 500][..])).unwrap();
+    Reflect::set(&fixed, &"values".into(), &Float64Array::from(&[0.0, 1.0][..])).unwrap();
+    Reflect::set(&options, &"fixed".into(), &fixed).unwrap();
+    let calls = js_sys::Array::new();
+    let callback = js_sys::Function::new_with_args("calls, p", "calls.push(p.iteration); return true;").bind1(&JsValue::NULL, &calls);
+    Reflect::set(&options, &"onProgress".into(), &callback).unwrap();
+    Reflect::set(&options, &"progressEvery".into(), &JsValue::from(1)).unwrap();
+    let first = solver.solve(&b, options.clone().into()).unwrap();
+    let iterations = field(&first, "iterations").as_f64().unwrap();
+    assert!(field(&first, "residual").as_f64().unwrap() <= 1e-10 && iterations < 60.0);
+    assert_eq!(calls.length() as f64, iterations, "one report per iteration, from 0, until convergence");
+    assert_eq!(Float64Array::new(&field(&first, "x")).get_index(500), 1.0);
+    let again = solver.solve(&b, options.into()).unwrap();
+    assert_eq!(field(&again, "iterations").as_f64(), Some(0.0), "the same problem again starts at its solution");
+    assert!(message(solver.solve(&b[1..], JsValue::UNDEFINED).unwrap_err()).contains("right-hand side has length"));
 }

@@ -7,12 +7,13 @@
 //! smallest eigenvector of L^∇ u = σ M u; with constraints, constrained
 //! vertices take the given direction exactly and the rest minimizes uᵗ L^∇ u.
 
-use super::poisson::solve_with_fixed;
 use crate::dec;
 use crate::error::{Error, Result};
 use crate::mesh::PolyMesh;
-use crate::solve::{smallest_eigenpairs, solve_symmetric, EigenOptions, PcgOptions, PreconditionerKind};
-use crate::sparse::diagonal;
+use crate::solve::{
+    pcg_with, smallest_eigenpairs_with, AmgOptions, EigenOptions, PcgControl, PcgOptions, PreconditionerKind, PreparedSolve, PreparedSolver,
+};
+use crate::sparse::{diagonal, Csr};
 use crate::vector::{minimal_rotation, rotation_angle, vector_laplacian, Connection};
 use nalgebra::{Vector2, Vector3};
 use std::f64::consts::{PI, TAU};
@@ -62,6 +63,8 @@ pub struct DirectionField {
     pub power: Vec<Vector2<f64>>,
     /// Faces with non-zero index.
     pub singularities: Vec<Singularity>,
+    /// Iterations of the solve (CG with constraints, LOBPCG without).
+    pub iterations: usize,
 }
 
 fn unit_tangent(connection: &Connection, v: usize, d: &Vector3<f64>) -> Result<Vector2<f64>> {
@@ -79,80 +82,158 @@ pub fn power_of(u: &Vector2<f64>, n: u32) -> Vector2<f64> {
 }
 
 /// Computes the smoothest n-direction field, optionally through constraints.
+/// For repeated solves on one mesh (an editor), keep a [`DirectionFieldSolver`].
 pub fn smoothest_direction_field(mesh: &PolyMesh, options: &DirectionFieldOptions) -> Result<DirectionField> {
-    let n = options.degree;
-    if !(1..=12).contains(&n) {
-        return Err(Error::InvalidArgument(format!("degree must be between 1 and 12, got {n}")));
-    }
-    let connection = Connection::levi_civita(mesh)?;
-    let nv = mesh.vertex_count();
-    let mut constrained: Vec<Option<Vector2<f64>>> = vec![None; nv];
-    for &(v, d) in &options.constraints {
-        if v >= nv {
-            return Err(Error::InvalidArgument(format!("constraint vertex {v} does not exist (the mesh has {nv} vertices)")));
+    DirectionFieldSolver::new(mesh, options.degree, options.lambda)?.solve(mesh, options)
+}
+
+/// Everything about a smoothest-field problem that does not depend on the
+/// constraints: the connection, the n-direction vector Laplacian L^∇ (Eq. 20
+/// with R^n), the lumped mass, and a 2×2-block multigrid hierarchy of
+/// L^∇ + s M that preconditions every solve (hard constraints by masking,
+/// soft ones with the penalty added, none by LOBPCG). The last solution
+/// warm-starts the next, so re-solving after a constraint edit costs a few
+/// V-cycles.
+#[derive(Debug)]
+pub struct DirectionFieldSolver {
+    degree: u32,
+    lambda: f64,
+    vertex_count: usize,
+    connection: Connection,
+    laplacian: Csr,
+    areas: Vec<f64>,
+    mass: Vec<f64>,
+    shift: f64,
+    solver: PreparedSolver,
+}
+
+impl DirectionFieldSolver {
+    /// Builds the connection, L^∇ and the hierarchy for degree n and stabilization λ.
+    pub fn new(mesh: &PolyMesh, degree: u32, lambda: f64) -> Result<Self> {
+        if !(1..=12).contains(&degree) {
+            return Err(Error::InvalidArgument(format!("degree must be between 1 and 12, got {degree}")));
         }
-        constrained[v] = Some(unit_tangent(&connection, v, &d)?);
+        let connection = Connection::levi_civita(mesh)?;
+        let laplacian = vector_laplacian(mesh, &connection, lambda, degree as i32)?;
+        let areas = dec::vertex_areas(mesh);
+        let mass: Vec<f64> = areas.iter().flat_map(|&a| [a, a]).collect();
+        let diag = crate::sparse::diagonal_of(&laplacian);
+        // The eigen-solver's default shift: regularizes the kernel (parallel
+        // fields on flat or toroidal meshes) without changing smooth modes.
+        let shift = 1e-6 * diag.iter().zip(&mass).map(|(d, m)| d / m).fold(0.0, f64::max);
+        let basis = &laplacian + &(&diagonal(&mass) * shift);
+        let solver = PreparedSolver::with_basis(laplacian.clone(), basis, PreconditionerKind::Amg, &AmgOptions::vector())?;
+        Ok(Self { degree, lambda, vertex_count: mesh.vertex_count(), connection, laplacian, areas, mass, shift, solver })
     }
-    let l = vector_laplacian(mesh, &connection, options.lambda, n as i32)?;
-    let areas = dec::vertex_areas(mesh);
-    let mass: Vec<f64> = areas.iter().flat_map(|&a| [a, a]).collect();
-    let pcg = PcgOptions { tolerance: options.tolerance, ..PcgOptions::default() };
-    let solution: Vec<f64> = if options.constraints.is_empty() {
-        if mesh.topology().component_count() != 1 {
-            return Err(Error::UnsupportedMesh(format!(
-                "the globally smoothest field needs a connected mesh, but this one has {} components; add a constraint in each",
-                mesh.topology().component_count()
+
+    /// The degree n.
+    pub fn degree(&self) -> u32 {
+        self.degree
+    }
+
+    /// The stabilization λ.
+    pub fn lambda(&self) -> f64 {
+        self.lambda
+    }
+
+    /// The connection (vertex and face frames, R_f^v).
+    pub fn connection(&self) -> &Connection {
+        &self.connection
+    }
+
+    /// Solves for the field through `options.constraints` (whose degree and λ
+    /// must be this solver's), warm-starting from the previous solution.
+    pub fn solve(&mut self, mesh: &PolyMesh, options: &DirectionFieldOptions) -> Result<DirectionField> {
+        if mesh.vertex_count() != self.vertex_count {
+            return Err(Error::InvalidArgument(format!(
+                "this direction-field solver was built for {} vertices, not {}",
+                self.vertex_count,
+                mesh.vertex_count()
             )));
         }
-        // Residual 1e-5 relative: the field's energy is then within ~1e-10 of the
-        // minimum, and clustered spectra (symmetric meshes) converge slowly below it.
-        let eig = smallest_eigenpairs(&l, &mass, 1, &[], &EigenOptions { tolerance: 1e-5, ..EigenOptions::default() })?;
-        eig.vectors.into_iter().next().unwrap_or_default()
-    } else if let Some(weight) = options.alignment_weight {
-        if !(weight > 0.0 && weight.is_finite()) {
-            return Err(Error::InvalidArgument(format!("alignment weight must be positive, got {weight}")));
+        if options.degree != self.degree || options.lambda != self.lambda {
+            return Err(Error::InvalidArgument(format!(
+                "this solver is for degree {} and λ = {}, not degree {} and λ = {}",
+                self.degree, self.lambda, options.degree, options.lambda
+            )));
         }
-        let mut penalty = vec![0.0; 2 * nv];
-        let mut rhs = vec![0.0; 2 * nv];
-        for (v, c) in constrained.iter().enumerate() {
-            if let Some(c) = c {
-                let target = power_of(c, n);
-                for k in 0..2 {
-                    penalty[2 * v + k] = weight * areas[v];
-                    rhs[2 * v + k] = weight * areas[v] * target[k];
-                }
+        let (n, nv) = (self.degree, self.vertex_count);
+        let mut constrained: Vec<Option<Vector2<f64>>> = vec![None; nv];
+        for &(v, d) in &options.constraints {
+            if v >= nv {
+                return Err(Error::InvalidArgument(format!("constraint vertex {v} does not exist (the mesh has {nv} vertices)")));
             }
+            constrained[v] = Some(unit_tangent(&self.connection, v, &d)?);
         }
-        let a = &l + &diagonal(&penalty);
-        solve_symmetric(&a, &rhs, None, PreconditionerKind::IncompleteCholesky, &pcg)?.x
-    } else {
-        let mut fixed = vec![None; 2 * nv];
-        for (v, c) in constrained.iter().enumerate() {
-            if let Some(c) = c {
-                let target = power_of(c, n);
-                fixed[2 * v] = Some(target.x);
-                fixed[2 * v + 1] = Some(target.y);
+        let pcg = PcgOptions { tolerance: options.tolerance, ..PcgOptions::default() };
+        let (solution, iterations): (Vec<f64>, usize) = if options.constraints.is_empty() {
+            if mesh.topology().component_count() != 1 {
+                return Err(Error::UnsupportedMesh(format!(
+                    "the globally smoothest field needs a connected mesh, but this one has {} components; add a constraint in each",
+                    mesh.topology().component_count()
+                )));
             }
-        }
-        solve_with_fixed(&l, &vec![0.0; 2 * nv], &fixed, PreconditionerKind::IncompleteCholesky, &pcg)?.x
-    };
-    let power: Vec<Vector2<f64>> = solution.chunks_exact(2).map(|c| Vector2::new(c[0], c[1])).collect();
-    let directions = power
-        .iter()
-        .enumerate()
-        .map(|(v, u)| {
-            let local = match constrained[v] {
-                Some(c) => c,
-                None => {
-                    let theta = if u.norm_squared() > 0.0 { u.y.atan2(u.x) / n as f64 } else { 0.0 };
-                    Vector2::new(theta.cos(), theta.sin())
+            // Residual 1e-5 relative: the field's energy is then within ~1e-10 of the
+            // minimum, and clustered spectra (symmetric meshes) converge slowly below it.
+            let eigen = EigenOptions { tolerance: 1e-5, shift: Some(self.shift), ..EigenOptions::default() };
+            self.solver.prepare_for(&vec![false; 2 * nv])?;
+            let eig = smallest_eigenpairs_with(&self.laplacian, &self.mass, 1, &[], &eigen, Some(self.solver.preconditioner()))?;
+            let iterations = eig.iterations;
+            (eig.vectors.into_iter().next().unwrap_or_default(), iterations)
+        } else {
+            let mut fixed = vec![None; 2 * nv];
+            let mut rhs = vec![0.0; 2 * nv];
+            let mut penalty = vec![0.0; 2 * nv];
+            let soft = match options.alignment_weight {
+                Some(weight) if !(weight > 0.0 && weight.is_finite()) => {
+                    return Err(Error::InvalidArgument(format!("alignment weight must be positive, got {weight}")))
                 }
+                other => other,
             };
-            connection.vertex_frames[v] * local
-        })
-        .collect();
-    let singularities = singularities(mesh, &connection, &power, n)?;
-    Ok(DirectionField { degree: n, directions, power, singularities })
+            for (v, c) in constrained.iter().enumerate() {
+                if let Some(c) = c {
+                    let target = power_of(c, n);
+                    for k in 0..2 {
+                        match soft {
+                            Some(weight) => {
+                                penalty[2 * v + k] = weight * self.areas[v];
+                                rhs[2 * v + k] = weight * self.areas[v] * target[k];
+                            }
+                            None => fixed[2 * v + k] = Some(target[k]),
+                        }
+                    }
+                }
+            }
+            let solution = if soft.is_some() {
+                // The penalty only stiffens a few rows: the unconstrained
+                // hierarchy still preconditions L + W well.
+                self.solver.prepare_for(&vec![false; 2 * nv])?;
+                let a = &self.laplacian + &diagonal(&penalty);
+                let x0 = self.solver.last_solution().map(<[f64]>::to_vec);
+                pcg_with(&a, &rhs, x0.as_deref(), self.solver.preconditioner(), &pcg, PcgControl::default())?
+            } else {
+                self.solver.solve_with(&rhs, &pcg, PreparedSolve { fixed: Some(&fixed), ..PreparedSolve::default() })?
+            };
+            (solution.x, solution.iterations)
+        };
+        let power: Vec<Vector2<f64>> = solution.chunks_exact(2).map(|c| Vector2::new(c[0], c[1])).collect();
+        let directions = power
+            .iter()
+            .enumerate()
+            .map(|(v, u)| {
+                let local = match constrained[v] {
+                    Some(c) => c,
+                    None => {
+                        let theta = if u.norm_squared() > 0.0 { u.y.atan2(u.x) / n as f64 } else { 0.0 };
+                        Vector2::new(theta.cos(), theta.sin())
+                    }
+                };
+                self.connection.vertex_frames[v] * local
+            })
+            .collect();
+        let singularities = singularities(mesh, &self.connection, &power, n)?;
+        Ok(DirectionField { degree: n, directions, power, singularities, iterations })
+    }
 }
 
 fn wrap(angle: f64) -> f64 {

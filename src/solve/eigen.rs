@@ -96,6 +96,20 @@ pub fn smallest_eigenpairs(
     orthogonal_to: &[Vec<f64>],
     options: &EigenOptions,
 ) -> Result<Eigenpairs, SolveError> {
+    smallest_eigenpairs_with(a, mass, count, orthogonal_to, options, None)
+}
+
+/// [`smallest_eigenpairs`] with a given preconditioner, an approximate
+/// inverse of A + shift·M (e.g. a multigrid hierarchy kept for other
+/// solves); `None` builds IC(0) of A + shift·M.
+pub fn smallest_eigenpairs_with(
+    a: &Csr,
+    mass: &[f64],
+    count: usize,
+    orthogonal_to: &[Vec<f64>],
+    options: &EigenOptions,
+    preconditioner: Option<&dyn Preconditioner>,
+) -> Result<Eigenpairs, SolveError> {
     let n = a.rows();
     if a.cols() != n || mass.len() != n {
         return Err(SolveError::DimensionMismatch(format!("A is {}x{} and M has {} entries", n, a.cols(), mass.len())));
@@ -115,7 +129,14 @@ pub fn smallest_eigenpairs(
     let fixed = m_orthonormal_basis(mass, &[], orthogonal_to.to_vec());
     let diag = diagonal_of(a);
     let shift = options.shift.unwrap_or_else(|| 1e-6 * diag.iter().zip(mass).map(|(d, m)| d / m).fold(0.0, f64::max));
-    let preconditioner = IncompleteCholesky::new(&(a + &(&diagonal(mass) * shift)))?;
+    let built;
+    let preconditioner: &dyn Preconditioner = match preconditioner {
+        Some(p) => p,
+        None => {
+            built = IncompleteCholesky::new(&(a + &(&diagonal(mass) * shift)))?;
+            &built
+        }
+    };
     let block = (count + options.extra_vectors).min(n - fixed.len());
     // Deterministic, well-spread start vectors.
     let start: Vec<Vec<f64>> =
@@ -125,6 +146,7 @@ pub fn smallest_eigenpairs(
     let mut values = vec![0.0; x.len()];
     let mut worst = f64::INFINITY;
     let mut av = vec![0.0; n];
+
     for iteration in 0..=options.max_iterations {
         // Rayleigh–Ritz on span [X, W, P].
         let w: Vec<Vec<f64>> = if iteration == 0 {

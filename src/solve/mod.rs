@@ -1,16 +1,20 @@
 //! Our own iterative solvers: preconditioned conjugate gradient with Jacobi
 //! and IC(0) preconditioners, the convenience [`solve_symmetric`], and the
-//! generalized eigen-solver [`smallest_eigenpairs`].
+//! generalized eigen-solver [`smallest_eigenpairs`], smoothed-aggregation
+//! multigrid ([`Amg`], scalar and 2×2-block), and [`PreparedSolver`] for
+//! repeated solves with one matrix.
 
 mod amg;
 mod eigen;
 mod pcg;
 mod precond;
+mod prepared;
 
 pub use amg::{Amg, AmgOptions};
-pub use eigen::{smallest_eigenpairs, EigenOptions, Eigenpairs};
-pub use pcg::{check_system, pcg, PcgOptions, PcgSolution};
+pub use eigen::{smallest_eigenpairs, smallest_eigenpairs_with, EigenOptions, Eigenpairs};
+pub use pcg::{check_system, pcg, pcg_with, PcgControl, PcgOptions, PcgSolution, Progress};
 pub use precond::{Identity, IncompleteCholesky, Jacobi, Preconditioner};
+pub use prepared::{PreparedSolve, PreparedSolver};
 
 use crate::error::SolveError;
 use crate::sparse::Csr;
@@ -29,6 +33,16 @@ pub enum PreconditionerKind {
     Amg,
 }
 
+/// Builds a preconditioner of the given kind for `a` (`amg` is used by [`PreconditionerKind::Amg`] only).
+pub fn build_preconditioner(kind: PreconditionerKind, a: &Csr, amg: &AmgOptions) -> Result<Box<dyn Preconditioner>, SolveError> {
+    Ok(match kind {
+        PreconditionerKind::None => Box::new(Identity),
+        PreconditionerKind::Jacobi => Box::new(Jacobi::new(a)),
+        PreconditionerKind::IncompleteCholesky => Box::new(IncompleteCholesky::new(a)?),
+        PreconditionerKind::Amg => Box::new(Amg::new(a, amg)?),
+    })
+}
+
 /// Solves a symmetric positive (semi-)definite system A x = b with PCG,
 /// building the chosen preconditioner.
 pub fn solve_symmetric(
@@ -39,10 +53,5 @@ pub fn solve_symmetric(
     options: &PcgOptions,
 ) -> Result<PcgSolution, SolveError> {
     check_system(a, b)?;
-    match kind {
-        PreconditionerKind::None => pcg(a, b, x0, &Identity, options),
-        PreconditionerKind::Jacobi => pcg(a, b, x0, &Jacobi::new(a), options),
-        PreconditionerKind::IncompleteCholesky => pcg(a, b, x0, &IncompleteCholesky::new(a)?, options),
-        PreconditionerKind::Amg => pcg(a, b, x0, &Amg::new(a, &AmgOptions::default())?, options),
-    }
+    pcg(a, b, x0, build_preconditioner(kind, a, &AmgOptions::default())?.as_ref(), options)
 }

@@ -72,6 +72,40 @@ pub fn check_system(a: &Csr, b: &[f64]) -> Result<(), SolveError> {
     Ok(())
 }
 
+/// Progress of a running solve, passed to a [`PcgControl::monitor`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Progress {
+    /// Iterations done so far.
+    pub iteration: usize,
+    /// Current relative residual (the recurrence's value).
+    pub residual: f64,
+}
+
+/// Optional controls of [`pcg_with`].
+#[derive(Default)]
+pub struct PcgControl<'a> {
+    /// `fixed[i]` = true holds x_i at its initial value: CG then solves
+    /// A_FF x_F = b_F − A_FB x_B over the free entries, with the
+    /// preconditioner restricted to them (z = P_F M⁻¹ P_F r). This lets one
+    /// preconditioner of the full matrix serve any set of constraints.
+    pub fixed: Option<&'a [bool]>,
+    /// Called every `monitor_every` iterations (and at the first); returning
+    /// `false` stops the solve with [`SolveError::Cancelled`].
+    pub monitor: Option<&'a mut dyn FnMut(Progress) -> bool>,
+    /// Iterations between monitor calls (0 is treated as 1).
+    pub monitor_every: usize,
+}
+
+impl std::fmt::Debug for PcgControl<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("PcgControl")
+            .field("fixed", &self.fixed.map(|m| m.iter().filter(|&&v| v).count()))
+            .field("monitor", &self.monitor.is_some())
+            .field("monitor_every", &self.monitor_every)
+            .finish()
+    }
+}
+
 /// Solves A x = b by preconditioned CG, starting from `x0` (zero if `None`).
 ///
 /// ```
@@ -87,8 +121,38 @@ pub fn pcg(
     preconditioner: &dyn Preconditioner,
     options: &PcgOptions,
 ) -> Result<PcgSolution, SolveError> {
+    pcg_with(a, b, x0, preconditioner, options, PcgControl::default())
+}
+
+fn zero_fixed(v: &mut [f64], fixed: Option<&[bool]>) {
+    if let Some(fixed) = fixed {
+        v.iter_mut().zip(fixed).filter(|(_, &f)| f).for_each(|(v, _)| *v = 0.0);
+    }
+}
+
+/// [`pcg`] with fixed entries and a progress monitor (see [`PcgControl`]).
+/// The relative residual is measured against the free part of
+/// b − A x_B, x_B being the fixed values.
+pub fn pcg_with(
+    a: &Csr,
+    b: &[f64],
+    x0: Option<&[f64]>,
+    preconditioner: &dyn Preconditioner,
+    options: &PcgOptions,
+    control: PcgControl<'_>,
+) -> Result<PcgSolution, SolveError> {
     check_system(a, b)?;
     let n = b.len();
+    let PcgControl { fixed, mut monitor, monitor_every } = control;
+    if let Some(mask) = fixed {
+        if mask.len() != n {
+            return Err(SolveError::DimensionMismatch(format!("the fixed-entry mask has length {}, expected {n}", mask.len())));
+        }
+        if options.constant_nullspace && mask.iter().any(|&f| f) {
+            return Err(SolveError::DimensionMismatch("a constant nullspace cannot be combined with fixed entries".into()));
+        }
+    }
+    let monitor_every = monitor_every.max(1);
     let mut b = b.to_vec();
     if options.constant_nullspace {
         remove_mean(&mut b);
@@ -104,19 +168,35 @@ pub fn pcg(
     if options.constant_nullspace {
         remove_mean(&mut x);
     }
-    let b_norm = dot(&b, &b).sqrt();
+    let mut r = vec![0.0; n];
+    // The effective right-hand side b_F − A_FB x_B sets the scale of the tolerance.
+    if let Some(mask) = fixed {
+        let boundary: Vec<f64> = x.iter().zip(mask).map(|(x, &f)| if f { *x } else { 0.0 }).collect();
+        spmv(a, &boundary, &mut r);
+        r.iter_mut().zip(&b).for_each(|(r, b)| *r = b - *r);
+        zero_fixed(&mut r, fixed);
+    } else {
+        r.copy_from_slice(&b);
+    }
+    let b_norm = dot(&r, &r).sqrt();
     let threshold = (options.tolerance * b_norm).max(options.absolute_tolerance);
     let max_iterations = options.max_iterations.unwrap_or((10 * n).max(1000));
-    let mut r = vec![0.0; n];
     spmv(a, &x, &mut r);
     r.iter_mut().zip(&b).for_each(|(r, b)| *r = b - *r);
+    zero_fixed(&mut r, fixed);
     let relative = |norm: f64| if b_norm > 0.0 { norm / b_norm } else { norm };
     let mut r_norm = dot(&r, &r).sqrt();
+    if let Some(monitor) = monitor.as_mut() {
+        if !monitor(Progress { iteration: 0, residual: relative(r_norm) }) {
+            return Err(SolveError::Cancelled { iterations: 0, residual: relative(r_norm) });
+        }
+    }
     if r_norm <= threshold {
         return Ok(PcgSolution { x, iterations: 0, residual: relative(r_norm) });
     }
     let mut z = vec![0.0; n];
     preconditioner.apply(&r, &mut z);
+    zero_fixed(&mut z, fixed);
     if options.constant_nullspace {
         remove_mean(&mut z);
     }
@@ -125,6 +205,7 @@ pub fn pcg(
     let mut rz = dot(&r, &z);
     for iteration in 1..=max_iterations {
         spmv(a, &p, &mut q);
+        zero_fixed(&mut q, fixed);
         let curvature = dot(&p, &q);
         if !(curvature > 0.0) {
             return Err(SolveError::NotPositiveDefinite { iteration, curvature });
@@ -141,7 +222,15 @@ pub fn pcg(
             }
             return Ok(PcgSolution { x, iterations: iteration, residual: relative(r_norm) });
         }
+        if iteration % monitor_every == 0 {
+            if let Some(monitor) = monitor.as_mut() {
+                if !monitor(Progress { iteration, residual: relative(r_norm) }) {
+                    return Err(SolveError::Cancelled { iterations: iteration, residual: relative(r_norm) });
+                }
+            }
+        }
         preconditioner.apply(&r, &mut z);
+        zero_fixed(&mut z, fixed);
         if options.constant_nullspace {
             remove_mean(&mut z);
         }

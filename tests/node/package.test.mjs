@@ -2,7 +2,7 @@
 import { test } from "node:test";
 import assert from "node:assert/strict";
 import { readFileSync } from "node:fs";
-import { init, Mesh, solveSymmetric } from "polyddg";
+import { init, Mesh, PreparedSolver, prepareSolver, solveSymmetric } from "polyddg";
 
 const spot = readFileSync(new URL("./meshes/spot_control_mesh.obj", import.meta.url), "utf8");
 await init();
@@ -115,19 +115,69 @@ test("solveSymmetric solves a closed-mesh Poisson problem and reports failures",
   const areas = mesh.vertexAreas();
   const p = mesh.positions();
   const b = Float64Array.from(areas, (a, v) => a * p[3 * v + 2]);
-  const { x, iterations, residual } = solveSymmetric(L, b, { constantNullspace: true, tolerance: 1e-10 });
+  const { x, iterations, residual, setupMs, solveMs } = solveSymmetric(L, b, { constantNullspace: true, tolerance: 1e-10 });
   assert.equal(x.length, 188);
   assert.ok(iterations > 0 && residual <= 1e-10);
+  assert.ok(setupMs >= 0 && solveMs >= 0);
   const jacobi = solveSymmetric(L, b, { constantNullspace: true, preconditioner: "jacobi" });
   assert.ok(jacobi.iterations > iterations);
-  const amg = solveSymmetric(L, b, { constantNullspace: true, preconditioner: "amg" });
-  assert.ok(amg.residual <= 1e-10 && amg.iterations <= iterations);
-  assert.throws(() => solveSymmetric(L, b, { constantNullspace: true, maxIterations: 2 }), /did not converge/);
+  const ic0 = solveSymmetric(L, b, { constantNullspace: true, preconditioner: "ic0" });
+  assert.ok(ic0.residual <= 1e-10 && iterations <= ic0.iterations, "the default (AMG) is at least as good as IC(0)");
+  assert.throws(() => solveSymmetric(L, b, { constantNullspace: true, preconditioner: "jacobi", maxIterations: 2 }), /did not converge/);
   assert.throws(() => solveSymmetric(L, b.subarray(1)), /right-hand side has length 187/);
   assert.throws(() => solveSymmetric({ rows: 2, cols: 2, indptr: [0, 1], indices: [0], values: [1] }, [1, 1]), /indptr has length 2/);
   assert.throws(() => solveSymmetric(L, b, { preconditioner: "magic" }), /unknown preconditioner/);
   assert.throws(() => solveSymmetric(L, b, { tolerence: 1e-3 }), /invalid solver options/);
   assert.equal(solveSymmetric(L, b, { constantNullspace: true }).x.length, 188);
+  mesh.free();
+});
+
+test("solves report progress and can be cancelled; prepared solvers reuse and warm-start", () => {
+  const mesh = Mesh.fromObj(readFileSync(new URL("./meshes/spot_quadrangulated.obj", import.meta.url), "utf8"));
+  const L = mesh.laplacian();
+  const areas = mesh.vertexAreas();
+  const p = mesh.positions();
+  const n = mesh.vertexCount;
+  const b = Float64Array.from(areas, (a, v) => a * Math.sin(3 * p[3 * v]));
+  const seen = [];
+  const slow = solveSymmetric(L, b, { constantNullspace: true, preconditioner: "jacobi", onProgress: (q) => seen.push(q), progressEvery: 25 });
+  assert.deepEqual(seen[0].iteration, 0);
+  assert.ok(seen.length >= 2 && seen.every((q, i) => q.iteration === 25 * i && q.residual > 0), JSON.stringify(seen.slice(0, 3)));
+  assert.ok(seen.at(-1).iteration < slow.iterations);
+  assert.throws(() => solveSymmetric(L, b, { constantNullspace: true, preconditioner: "jacobi", onProgress: (q) => q.iteration < 5, progressEvery: 1 }), /cancelled by its progress callback after 5 iterations/);
+  assert.throws(() => solveSymmetric(L, b, { constantNullspace: true, onProgress: () => { throw new Error("stop now"); } }), /onProgress callback threw: stop now/);
+  assert.throws(() => solveSymmetric(L, b, { onProgress: 3 }), /onProgress must be a function/);
+  // A prepared solver: boundary-free mesh, so pin one vertex and some values.
+  const solver = prepareSolver(L);
+  assert.ok(solver instanceof PreparedSolver && solver.rows === n && solver.setupMs >= 0 && solver.builds === 1);
+  const fixed = { indices: new Uint32Array([0, 100, 2000]), values: new Float64Array([0, 1, -1]) };
+  const first = solver.solve(b, { fixed });
+  assert.ok(first.x[100] === 1 && first.x[2000] === -1 && first.residual <= 1e-10);
+  const nearby = b.map((v, i) => v * (1 + 1e-4 * ((i % 5) - 2)));
+  const second = solver.solve(nearby, { fixed });
+  const cold = solver.solve(nearby, { fixed, warmStart: false });
+  assert.ok(2 * second.iterations <= first.iterations && second.iterations < cold.iterations, `${first.iterations} ${second.iterations} ${cold.iterations}`);
+  const moved = solver.solve(b, { fixed: { indices: [0, 101], values: [0, 2] } });
+  assert.equal(moved.x[101], 2);
+  assert.throws(() => solver.solve(b.subarray(1)), /right-hand side has length/);
+  assert.throws(() => solver.solve(b, { fixed: { indices: [n], values: [0] } }), /out of range/);
+  assert.throws(() => solver.solve(b, { fixd: {} }), /invalid solve options/);
+  assert.ok(solver.solve(b, { fixed }).residual <= 1e-10, "still works after errors");
+  assert.throws(() => prepareSolver(L, { blockSize: 3 }), /blockSize must be 1/);
+  solver.free();
+  // The mesh keeps its direction-field solver: re-solving with a new constraint reuses it.
+  const constraints = [{ vertex: 0, direction: [1, 0, 0] }];
+  mesh.smoothestDirectionField({ degree: 4, constraints, tolerance: 1e-6 });
+  constraints.push({ vertex: 1500, direction: [0, 1, 0] });
+  const field = mesh.smoothestDirectionField({ degree: 4, constraints, tolerance: 1e-6 });
+  assert.equal(field.length, 3 * n);
+  const normals = mesh.vertexNormals();
+  const d = field.subarray(4500, 4503);
+  const nv = normals.subarray(4500, 4503);
+  const t = [0 - nv[0] * nv[1], 1 - nv[1] * nv[1], 0 - nv[2] * nv[1]]; // (0,1,0) projected
+  const tn = Math.hypot(...t);
+  assert.ok(Math.abs(d[0] * t[0] + d[1] * t[1] + d[2] * t[2] - tn) < 1e-9 * tn, "the new constraint holds exactly");
+  assert.throws(() => mesh.smoothestDirectionField({ degree: 4, tolerance: 2 }), /tolerance must be in/);
   mesh.free();
 });
 

@@ -1,79 +1,40 @@
-//! The WebAssembly bindings: thin conversions between typed arrays and the
-//! crate's types, and from [`crate::Error`] to JavaScript `Error`s. No
-//! mathematics lives here. Every entry point returns `Result`, so failures
-//! reach JavaScript as thrown `Error`s and never as traps.
+//! The `Mesh` class: a polygon mesh with its operators and applications.
 
-use crate::apps::direction_field::{self, DirectionFieldOptions};
+use super::convert::{csr_to_js, flatten, js_error, parse_options, set, vectors_from};
+use crate::apps::direction_field::{self, DirectionFieldOptions, DirectionFieldSolver};
 use crate::apps::geodesic::{self, GeodesicOptions};
 use crate::apps::{curvature, interpolation};
-use crate::solve::{solve_symmetric as solve, PcgOptions, PreconditionerKind};
-use crate::vector::{self, Connection, TangentFrames};
-use crate::{dec, shape, Csr, PolyMesh, DEFAULT_LAMBDA};
-use js_sys::{Float64Array, Object, Reflect, Uint32Array};
+use crate::vector::{self, Connection};
+use crate::{dec, shape, PolyMesh, DEFAULT_LAMBDA};
+use js_sys::{Float64Array, Object, Uint32Array};
 use nalgebra::Vector3;
 use serde::Deserialize;
 use wasm_bindgen::prelude::*;
-use wasm_bindgen::JsCast;
-
-fn js_error(e: impl std::fmt::Display) -> JsError {
-    JsError::new(&e.to_string())
-}
-
-fn set(object: &Object, key: &str, value: &JsValue) {
-    // Setting a property on a fresh plain object cannot fail.
-    let _ = Reflect::set(object, &JsValue::from_str(key), value);
-}
-
-/// A CSR matrix as a plain JS object `{ rows, cols, indptr, indices, values }`.
-fn csr_to_js(a: &Csr) -> JsValue {
-    let object = Object::new();
-    set(&object, "rows", &JsValue::from(a.rows() as u32));
-    set(&object, "cols", &JsValue::from(a.cols() as u32));
-    set(&object, "indptr", &Uint32Array::from(a.indptr().raw_storage()).into());
-    set(&object, "indices", &Uint32Array::from(a.indices()).into());
-    set(&object, "values", &Float64Array::from(a.data()).into());
-    object.into()
-}
-
-fn get(object: &JsValue, key: &str) -> Result<JsValue, JsError> {
-    if !object.is_object() {
-        return Err(JsError::new("the matrix must be an object { rows, cols, indptr, indices, values }"));
-    }
-    let value = Reflect::get(object, &JsValue::from_str(key)).map_err(|_| JsError::new(&format!("cannot read the matrix's '{key}'")))?;
-    if value.is_undefined() || value.is_null() {
-        return Err(JsError::new(&format!("the matrix has no '{key}' (expected {{ rows, cols, indptr, indices, values }})")));
-    }
-    Ok(value)
-}
-
-fn dimension(object: &JsValue, key: &str) -> Result<usize, JsError> {
-    let value = get(object, key)?.as_f64().ok_or_else(|| JsError::new(&format!("the matrix's '{key}' must be a number")))?;
-    if value < 0.0 || value.fract() != 0.0 || value > u32::MAX as f64 {
-        return Err(JsError::new(&format!("the matrix's '{key}' must be a non-negative integer, got {value}")));
-    }
-    Ok(value as usize)
-}
-
-/// Reads `{ rows, cols, indptr, indices, values }` into a validated CSR matrix.
-fn csr_from_js(object: &JsValue) -> Result<Csr, JsError> {
-    let (rows, cols) = (dimension(object, "rows")?, dimension(object, "cols")?);
-    let indptr = Uint32Array::new(&get(object, "indptr")?).to_vec();
-    let indices = Uint32Array::new(&get(object, "indices")?).to_vec();
-    let values = Float64Array::new(&get(object, "values")?).to_vec();
-    if indptr.len() != rows + 1 {
-        return Err(JsError::new(&format!("the matrix's indptr has length {}, expected rows + 1 = {}", indptr.len(), rows + 1)));
-    }
-    if indices.len() != values.len() {
-        return Err(JsError::new(&format!("the matrix has {} indices but {} values", indices.len(), values.len())));
-    }
-    Csr::try_new((rows, cols), indptr, indices, values).map_err(|(_, _, _, e)| JsError::new(&format!("invalid CSR matrix: {e}")))
-}
 
 /// A polygon mesh and its operators. Create with `Mesh.fromObj` or
 /// `Mesh.fromArrays`; release with `free()`.
 #[wasm_bindgen]
 pub struct Mesh {
     inner: PolyMesh,
+    /// The Levi-Civita connection, built on first use (a mesh never changes).
+    connection: std::cell::OnceCell<Connection>,
+    /// The last direction-field solver (its degree and λ), kept so that
+    /// re-solving with new constraints reuses the multigrid hierarchy.
+    field_solver: std::cell::RefCell<Option<DirectionFieldSolver>>,
+}
+
+impl Mesh {
+    fn wrap(inner: PolyMesh) -> Mesh {
+        Mesh { inner, connection: Default::default(), field_solver: Default::default() }
+    }
+
+    fn connection(&self) -> Result<&Connection, JsError> {
+        if let Some(c) = self.connection.get() {
+            return Ok(c);
+        }
+        let c = Connection::levi_civita(&self.inner).map_err(js_error)?;
+        Ok(self.connection.get_or_init(|| c))
+    }
 }
 
 #[wasm_bindgen]
@@ -82,14 +43,14 @@ impl Mesh {
     /// number and the problem on malformed input.
     #[wasm_bindgen(js_name = fromObj)]
     pub fn from_obj(text: &str) -> Result<Mesh, JsError> {
-        crate::read_obj(text).map(|inner| Mesh { inner }).map_err(js_error)
+        crate::read_obj(text).map(Mesh::wrap).map_err(js_error)
     }
 
     /// Builds a mesh from flat arrays: positions (3V), face sizes (F) and the
     /// faces' vertex ids (Σ sizes, 0-based).
     #[wasm_bindgen(js_name = fromArrays)]
     pub fn from_arrays(positions: &[f64], face_sizes: &[u32], face_vertices: &[u32]) -> Result<Mesh, JsError> {
-        PolyMesh::from_flat(positions, face_sizes, face_vertices).map(|inner| Mesh { inner }).map_err(js_error)
+        PolyMesh::from_flat(positions, face_sizes, face_vertices).map(Mesh::wrap).map_err(js_error)
     }
 
     /// Number of vertices.
@@ -170,8 +131,7 @@ impl Mesh {
     /// `{ mean, gaussian }`, Float64Arrays of length F (trace/2 and determinant).
     #[wasm_bindgen(js_name = faceCurvatures)]
     pub fn face_curvatures(&self) -> Result<JsValue, JsError> {
-        let frames = TangentFrames::new(&self.inner).map_err(js_error)?;
-        let k = shape::face_curvatures(&self.inner, &frames);
+        let k = shape::face_curvatures(&self.inner, self.connection()?);
         let object = Object::new();
         set(&object, "mean", &Float64Array::from(&k.iter().map(|k| k.mean).collect::<Vec<_>>()[..]).into());
         set(&object, "gaussian", &Float64Array::from(&k.iter().map(|k| k.gaussian).collect::<Vec<_>>()[..]).into());
@@ -182,8 +142,8 @@ impl Mesh {
     /// gaussian, k1, k2 }` (length V) and principal directions `d1, d2` (3V).
     #[wasm_bindgen(js_name = principalCurvatures)]
     pub fn principal_curvatures(&self) -> Result<JsValue, JsError> {
-        let connection = Connection::levi_civita(&self.inner).map_err(js_error)?;
-        let k = shape::vertex_curvatures(&self.inner, &connection).map_err(js_error)?;
+        let connection = self.connection()?;
+        let k = shape::vertex_curvatures(&self.inner, connection).map_err(js_error)?;
         let object = Object::new();
         let column = |f: &dyn Fn(&shape::Curvatures) -> f64| JsValue::from(Float64Array::from(&k.iter().map(f).collect::<Vec<_>>()[..]));
         set(&object, "mean", &column(&|k| k.mean));
@@ -205,14 +165,14 @@ impl Mesh {
         if u.len() != 3 * self.inner.vertex_count() {
             return Err(JsError::new(&format!("expected 3 values per vertex ({}), got {}", 3 * self.inner.vertex_count(), u.len())));
         }
-        let connection = Connection::levi_civita(&self.inner).map_err(js_error)?;
+        let connection = self.connection()?;
         let world: Vec<Vector3<f64>> = u.chunks_exact(3).map(|c| Vector3::new(c[0], c[1], c[2])).collect();
-        let grad = vector::covariant_derivative(&self.inner, &connection, &connection.to_vertex_coordinates(&world)).map_err(js_error)?;
+        let grad = vector::covariant_derivative(&self.inner, connection, &connection.to_vertex_coordinates(&world)).map_err(js_error)?;
         Ok(grad
             .iter()
             .enumerate()
             .flat_map(|(f, g)| {
-                let m = vector::face_tensor_to_world(&connection, f, g);
+                let m = vector::face_tensor_to_world(connection, f, g);
                 [m[(0, 0)], m[(0, 1)], m[(0, 2)], m[(1, 0)], m[(1, 1)], m[(1, 2)], m[(2, 0)], m[(2, 1)], m[(2, 2)]]
             })
             .collect())
@@ -220,12 +180,22 @@ impl Mesh {
 
     /// The smoothest n-direction field (Knöppel et al. 2013 with the vector
     /// Laplacian of Eq. 20): options `{ degree = 1 (1, 2, 4, 6, …), constraints:
-    /// [{ vertex, direction: [x, y, z] }], lambda = 1, alignmentWeight }`.
-    /// Returns one unit tangent representative vector per vertex (3V).
+    /// [{ vertex, direction: [x, y, z] }], lambda = 1, alignmentWeight,
+    /// tolerance = 1e-9 }`. Returns one unit tangent representative vector per
+    /// vertex (3V). The mesh keeps the solver of the last degree and λ, so
+    /// calling again with other constraints (an editor) reuses its multigrid
+    /// hierarchy and warm-starts from the previous field.
     #[wasm_bindgen(js_name = smoothestDirectionField)]
     pub fn smoothest_direction_field(&self, options: JsValue) -> Result<Vec<f64>, JsError> {
         let options = DirectionFieldInput::parse(options)?;
-        let field = direction_field::smoothest_direction_field(&self.inner, &options).map_err(js_error)?;
+        let mut cache = self.field_solver.borrow_mut();
+        let reusable = cache.as_ref().is_some_and(|s| s.degree() == options.degree && s.lambda() == options.lambda);
+        if !reusable {
+            *cache = None;
+            *cache = Some(DirectionFieldSolver::new(&self.inner, options.degree, options.lambda).map_err(js_error)?);
+        }
+        let solver = cache.as_mut().ok_or_else(|| JsError::new("internal: no direction-field solver"))?;
+        let field = solver.solve(&self.inner, &options).map_err(js_error)?;
         Ok(flatten(&field.directions))
     }
 
@@ -238,10 +208,10 @@ impl Mesh {
             return Err(JsError::new(&format!("degree must be between 1 and 12, got {degree}")));
         }
         let world = vectors_from(directions, self.inner.vertex_count(), "directions")?;
-        let connection = Connection::levi_civita(&self.inner).map_err(js_error)?;
+        let connection = self.connection()?;
         let power: Vec<nalgebra::Vector2<f64>> =
             connection.to_vertex_coordinates(&world).iter().map(|u| direction_field::power_of(u, degree)).collect();
-        let found = direction_field::singularities(&self.inner, &connection, &power, degree).map_err(js_error)?;
+        let found = direction_field::singularities(&self.inner, connection, &power, degree).map_err(js_error)?;
         let object = Object::new();
         set(&object, "faces", &Uint32Array::from(&found.iter().map(|s| s.face as u32).collect::<Vec<_>>()[..]).into());
         set(&object, "indices", &Float64Array::from(&found.iter().map(|s| s.index).collect::<Vec<_>>()[..]).into());
@@ -328,17 +298,6 @@ impl Mesh {
     }
 }
 
-/// Deserializes an options object, rejecting keys not in `known` (serde-wasm-bindgen
-/// only reads the fields it knows, so a misspelt option would pass silently).
-fn parse_options<T: serde::de::DeserializeOwned>(options: JsValue, known: &[&str], what: &str) -> Result<T, JsError> {
-    if let Some(object) = options.dyn_ref::<Object>() {
-        if let Some(key) = Object::keys(object).iter().filter_map(|k| k.as_string()).find(|k| !known.contains(&k.as_str())) {
-            return Err(JsError::new(&format!("invalid {what}: unknown option '{key}' (known: {})", known.join(", "))));
-        }
-    }
-    serde_wasm_bindgen::from_value(options).map_err(|e| JsError::new(&format!("invalid {what}: {e}")))
-}
-
 #[derive(Deserialize)]
 #[serde(rename_all = "camelCase")]
 struct ConstraintInput {
@@ -353,6 +312,7 @@ struct DirectionFieldInput {
     lambda: Option<f64>,
     constraints: Vec<ConstraintInput>,
     alignment_weight: Option<f64>,
+    tolerance: Option<f64>,
 }
 
 impl DirectionFieldInput {
@@ -360,14 +320,18 @@ impl DirectionFieldInput {
         let input: DirectionFieldInput = if options.is_undefined() || options.is_null() {
             Self::default()
         } else {
-            parse_options(options, &["degree", "lambda", "constraints", "alignmentWeight"], "direction field options")?
+            parse_options(options, &["degree", "lambda", "constraints", "alignmentWeight", "tolerance"], "direction field options")?
         };
         Ok(DirectionFieldOptions {
             degree: input.degree.unwrap_or(1),
             lambda: input.lambda.unwrap_or(DEFAULT_LAMBDA),
             constraints: input.constraints.iter().map(|c| (c.vertex, Vector3::from(c.direction))).collect(),
             alignment_weight: input.alignment_weight,
-            ..DirectionFieldOptions::default()
+            tolerance: match input.tolerance {
+                Some(t) if !(t > 0.0 && t < 1.0) => return Err(JsError::new(&format!("tolerance must be in (0, 1), got {t}"))),
+                Some(t) => t,
+                None => DirectionFieldOptions::default().tolerance,
+            },
         })
     }
 }
@@ -377,81 +341,4 @@ impl DirectionFieldInput {
 struct GeodesicInput {
     time_factor: Option<f64>,
     lambda: Option<f64>,
-}
-
-fn flatten(vectors: &[Vector3<f64>]) -> Vec<f64> {
-    vectors.iter().flat_map(|v| [v.x, v.y, v.z]).collect()
-}
-
-fn vectors_from(values: &[f64], count: usize, what: &str) -> Result<Vec<Vector3<f64>>, JsError> {
-    if values.len() != 3 * count {
-        return Err(JsError::new(&format!("{what}: expected 3 values per vertex ({}), got {}", 3 * count, values.len())));
-    }
-    Ok(values.chunks_exact(3).map(|c| Vector3::new(c[0], c[1], c[2])).collect())
-}
-
-#[derive(Deserialize, Default)]
-#[serde(rename_all = "camelCase", default)]
-struct SolveOptions {
-    tolerance: Option<f64>,
-    absolute_tolerance: Option<f64>,
-    max_iterations: Option<f64>,
-    preconditioner: Option<String>,
-    constant_nullspace: bool,
-    initial_guess: Option<Vec<f64>>,
-}
-
-/// Solves a symmetric positive (semi-)definite system A x = b with our
-/// preconditioned conjugate gradient. Returns `{ x, iterations, residual }`;
-/// throws when the solve does not converge or the input is invalid.
-#[wasm_bindgen(js_name = solveSymmetric)]
-pub fn solve_symmetric(matrix: JsValue, rhs: &[f64], options: JsValue) -> Result<JsValue, JsError> {
-    let a = csr_from_js(&matrix)?;
-    let options: SolveOptions = if options.is_undefined() || options.is_null() {
-        SolveOptions::default()
-    } else {
-        parse_options(
-            options,
-            &["tolerance", "absoluteTolerance", "maxIterations", "preconditioner", "constantNullspace", "initialGuess"],
-            "solver options",
-        )?
-    };
-    let kind = match options.preconditioner.as_deref() {
-        Some("amg") => PreconditionerKind::Amg,
-        None | Some("ic0") => PreconditionerKind::IncompleteCholesky,
-        Some("jacobi") => PreconditionerKind::Jacobi,
-        Some("none") => PreconditionerKind::None,
-        Some(other) => {
-            return Err(JsError::new(&format!("unknown preconditioner '{other}' (expected \"ic0\", \"amg\", \"jacobi\" or \"none\")")))
-        }
-    };
-    let tolerance = options.tolerance.unwrap_or(1e-10);
-    if !(tolerance > 0.0 && tolerance.is_finite()) {
-        return Err(JsError::new(&format!("tolerance must be a positive number, got {tolerance}")));
-    }
-    let max_iterations = match options.max_iterations {
-        Some(m) if !(m >= 1.0 && m.fract() == 0.0) => {
-            return Err(JsError::new(&format!("maxIterations must be a positive integer, got {m}")))
-        }
-        m => m.map(|m| m as usize),
-    };
-    let pcg_options = PcgOptions {
-        tolerance,
-        absolute_tolerance: options.absolute_tolerance.unwrap_or(0.0),
-        max_iterations,
-        constant_nullspace: options.constant_nullspace,
-    };
-    let solution = solve(&a, rhs, options.initial_guess.as_deref(), kind, &pcg_options).map_err(js_error)?;
-    let result = Object::new();
-    set(&result, "x", &Float64Array::from(&solution.x[..]).into());
-    set(&result, "iterations", &JsValue::from(solution.iterations as u32));
-    set(&result, "residual", &JsValue::from(solution.residual));
-    Ok(result.into())
-}
-
-/// Size of the module's linear memory in bytes (it grows, never shrinks;
-/// freed memory is reused). For monitoring memory use.
-#[wasm_bindgen(js_name = wasmMemoryBytes)]
-pub fn wasm_memory_bytes() -> f64 {
-    (core::arch::wasm32::memory_size(0) * 65536) as f64
 }

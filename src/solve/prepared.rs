@@ -1,0 +1,197 @@
+//! A matrix with its preconditioner built once, for interactive work: many
+//! right-hand sides, warm starts from the previous solution, and changing
+//! sets of fixed values (constraints) without rebuilding anything.
+//!
+//! Commentary: fixed values are handled by masking the full-size system
+//! (see [`PcgControl::fixed`]) instead of assembling the free–free block, so
+//! the preconditioner of the full matrix keeps serving when constraints move.
+//! The masked preconditioner P_F M⁻¹ P_F is symmetric and positive definite
+//! on the free entries whenever M⁻¹ is, so CG stays valid. A hierarchy built
+//! without the constraints stays a good preconditioner for a few scattered
+//! fixed entries (direction constraints: same iteration count), but not for a
+//! whole fixed boundary (measured 68 against 18 iterations on a grid), so a
+//! large change of the fixed set rebuilds it for the pinned matrix.
+
+use super::{
+    build_preconditioner, pcg_with, AmgOptions, PcgControl, PcgOptions, PcgSolution, Preconditioner, PreconditionerKind, Progress,
+};
+use crate::error::SolveError;
+use crate::sparse::Csr;
+
+/// A symmetric positive (semi-)definite matrix, its preconditioner and the
+/// last solution (the next solve's initial guess).
+///
+/// The preconditioner approximates a *basis* matrix: A itself, or A plus a
+/// small shift given to [`PreparedSolver::with_basis`] (which keeps a
+/// multigrid hierarchy away from the kernel of a singular A). When a solve
+/// fixes many more or other entries than the preconditioner was built for
+/// (more than one in fifty), it is rebuilt for the basis with those rows and
+/// columns pinned (replaced by their diagonal), which is what a reduced
+/// system would get; small edits reuse it as it is.
+pub struct PreparedSolver {
+    a: Csr,
+    basis: Csr,
+    kind: PreconditionerKind,
+    amg: AmgOptions,
+    preconditioner: Box<dyn Preconditioner>,
+    pinned: Vec<bool>,
+    builds: usize,
+    last: Option<Vec<f64>>,
+}
+
+impl std::fmt::Debug for PreparedSolver {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("PreparedSolver")
+            .field("rows", &self.a.rows())
+            .field("kind", &self.kind)
+            .field("builds", &self.builds)
+            .field("warm", &self.last.is_some())
+            .finish()
+    }
+}
+
+/// Options of one [`PreparedSolver::solve_with`] call.
+#[derive(Default)]
+pub struct PreparedSolve<'a> {
+    /// `Some(value)` entries are held at their value (constraints).
+    pub fixed: Option<&'a [Option<f64>]>,
+    /// Start from this vector instead of the previous solution.
+    pub initial_guess: Option<&'a [f64]>,
+    /// Start from zero even when a previous solution exists.
+    pub cold: bool,
+    /// Progress callback and its period, as in [`PcgControl`].
+    pub monitor: Option<&'a mut dyn FnMut(Progress) -> bool>,
+    /// Iterations between monitor calls.
+    pub monitor_every: usize,
+}
+
+/// `m` with the rows and columns of `pinned` entries replaced by their diagonal.
+fn pin(m: &Csr, pinned: &[bool]) -> Csr {
+    let mut indptr = vec![0u32];
+    let (mut indices, mut values) = (Vec::with_capacity(m.nnz()), Vec::with_capacity(m.nnz()));
+    for (i, row) in m.outer_iterator().enumerate() {
+        for (j, &v) in row.iter() {
+            if (!pinned[i] && !pinned[j]) || (i == j) {
+                indices.push(j as u32);
+                values.push(v);
+            }
+        }
+        indptr.push(indices.len() as u32);
+    }
+    crate::sparse::csr_from_parts((m.rows(), m.cols()), indptr, indices, values)
+}
+
+impl PreparedSolver {
+    /// Builds the preconditioner of `a` (AMG with `amg` options, or another kind).
+    pub fn new(a: Csr, kind: PreconditionerKind, amg: &AmgOptions) -> Result<Self, SolveError> {
+        let basis = a.clone();
+        Self::with_basis(a, basis, kind, amg)
+    }
+
+    /// Solves with `a` but builds the preconditioner from `basis` (same
+    /// size; e.g. A + s M with a small s when A is singular).
+    pub fn with_basis(a: Csr, basis: Csr, kind: PreconditionerKind, amg: &AmgOptions) -> Result<Self, SolveError> {
+        super::check_system(&a, &vec![0.0; a.rows()])?;
+        if basis.shape() != a.shape() {
+            return Err(SolveError::DimensionMismatch(format!(
+                "the preconditioner's matrix is {:?}, the system's {:?}",
+                basis.shape(),
+                a.shape()
+            )));
+        }
+        let preconditioner = build_preconditioner(kind, &basis, amg)?;
+        let n = a.rows();
+        Ok(Self { a, basis, kind, amg: amg.clone(), preconditioner, pinned: vec![false; n], builds: 1, last: None })
+    }
+
+    /// The matrix.
+    pub fn matrix(&self) -> &Csr {
+        &self.a
+    }
+
+    /// The preconditioner kind.
+    pub fn kind(&self) -> PreconditionerKind {
+        self.kind
+    }
+
+    /// The current preconditioner (built for the last pinned set), e.g. for
+    /// the eigen-solver.
+    pub fn preconditioner(&self) -> &dyn Preconditioner {
+        self.preconditioner.as_ref()
+    }
+
+    /// How many times the preconditioner was built (1 + rebuilds for new constraint sets).
+    pub fn builds(&self) -> usize {
+        self.builds
+    }
+
+    /// The last solution, if any.
+    pub fn last_solution(&self) -> Option<&[f64]> {
+        self.last.as_deref()
+    }
+
+    /// Forgets the last solution: the next solve starts from zero.
+    pub fn reset(&mut self) {
+        self.last = None;
+    }
+
+    /// Makes the preconditioner fit solves that fix the entries of `mask`:
+    /// rebuilds it for the pinned basis when more than n/50 entries differ
+    /// from the set it was built for (see the type's notes).
+    pub fn prepare_for(&mut self, mask: &[bool]) -> Result<(), SolveError> {
+        if mask.len() != self.a.rows() {
+            return Err(SolveError::DimensionMismatch(format!("a mask of length {} for {} unknowns", mask.len(), self.a.rows())));
+        }
+        let changed = mask.iter().zip(&self.pinned).filter(|(a, b)| a != b).count();
+        if changed > self.a.rows() / 50 {
+            self.preconditioner = build_preconditioner(self.kind, &pin(&self.basis, mask), &self.amg)?;
+            self.pinned = mask.to_vec();
+            self.builds += 1;
+        }
+        Ok(())
+    }
+
+    /// Solves A x = b, warm-starting from the previous solution.
+    pub fn solve(&mut self, b: &[f64], options: &PcgOptions) -> Result<PcgSolution, SolveError> {
+        self.solve_with(b, options, PreparedSolve::default())
+    }
+
+    /// Solves A x = b with optional fixed values, initial guess and monitor.
+    pub fn solve_with(&mut self, b: &[f64], options: &PcgOptions, request: PreparedSolve<'_>) -> Result<PcgSolution, SolveError> {
+        let n = self.a.rows();
+        let PreparedSolve { fixed, initial_guess, cold, monitor, monitor_every } = request;
+        if let Some(fixed) = fixed {
+            if fixed.len() != n {
+                return Err(SolveError::DimensionMismatch(format!("{} fixed-value slots for a {n}×{n} matrix", fixed.len())));
+            }
+            if let Some(i) = fixed.iter().position(|v| v.is_some_and(|v| !v.is_finite())) {
+                return Err(SolveError::DimensionMismatch(format!("the fixed value of entry {i} is not finite")));
+            }
+        }
+        let mut x0: Vec<f64> = match (initial_guess, &self.last, cold) {
+            (Some(x0), _, _) => x0.to_vec(),
+            (None, Some(last), false) => last.clone(),
+            _ => vec![0.0; n],
+        };
+        if x0.len() != n {
+            return Err(SolveError::DimensionMismatch(format!("the initial guess has length {}, expected {n}", x0.len())));
+        }
+        let mask: Vec<bool> = match fixed {
+            Some(fixed) => fixed.iter().map(Option::is_some).collect(),
+            None => vec![false; n],
+        };
+        self.prepare_for(&mask)?;
+        if let Some(fixed) = fixed {
+            x0.iter_mut().zip(fixed).for_each(|(x, f)| {
+                if let Some(v) = f {
+                    *x = *v;
+                }
+            });
+        }
+        let monitor = monitor.map(|m| -> &mut dyn FnMut(Progress) -> bool { m });
+        let control = PcgControl { fixed: fixed.is_some().then_some(&mask[..]), monitor, monitor_every };
+        let solution = pcg_with(&self.a, b, Some(&x0), self.preconditioner.as_ref(), options, control)?;
+        self.last = Some(solution.x.clone());
+        Ok(solution)
+    }
+}

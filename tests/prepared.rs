@@ -1,0 +1,126 @@
+//! Reuse for interactive work: a prepared solver (matrix + preconditioner +
+//! last solution), masked constraints, progress and cancellation, the
+//! multigrid-preconditioned eigen-solver and direction-field re-solves.
+
+use nalgebra::Vector3;
+use polyddg::apps::direction_field::{DirectionFieldOptions, DirectionFieldSolver};
+use polyddg::apps::poisson::solve_with_fixed;
+use polyddg::solve::{
+    smallest_eigenpairs_with, Amg, AmgOptions, EigenOptions, PcgOptions, PreconditionerKind, PreparedSolve, PreparedSolver, Progress,
+};
+use polyddg::{dec, generate, SolveError};
+
+fn grid_problem() -> (polyddg::Csr, Vec<f64>, Vec<Option<f64>>) {
+    let mesh = generate::grid_zigzag(70, 70, 0.3);
+    let l = dec::laplacian(&mesh, 1.0).unwrap();
+    let boundary = mesh.topology().boundary_vertices(mesh.vertex_count());
+    let fixed = (0..mesh.vertex_count()).map(|v| boundary[v].then(|| mesh.positions()[v].x.sin())).collect();
+    let rhs = dec::vertex_areas(&mesh).iter().zip(mesh.positions()).map(|(a, p)| a * (p.x * p.y).cos()).collect();
+    (l, rhs, fixed)
+}
+
+#[test]
+fn masked_solves_match_the_reduced_system_and_warm_starts_pay_off() {
+    let (l, rhs, fixed) = grid_problem();
+    let options = PcgOptions { tolerance: 1e-10, ..Default::default() };
+    let reduced = solve_with_fixed(&l, &rhs, &fixed, PreconditionerKind::Amg, &options).unwrap();
+    let mut solver = PreparedSolver::new(l.clone(), PreconditionerKind::Amg, &AmgOptions::default()).unwrap();
+    let first = solver.solve_with(&rhs, &options, PreparedSolve { fixed: Some(&fixed), ..Default::default() }).unwrap();
+    let scale = reduced.x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let difference = first.x.iter().zip(&reduced.x).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+    assert!(difference < 1e-8 * scale, "masked and reduced solutions differ by {difference}");
+    for (x, f) in first.x.iter().zip(&fixed) {
+        if let Some(v) = f {
+            assert_eq!(x, v, "fixed values are kept exactly");
+        }
+    }
+    // A nearby right-hand side: the warm start needs a fraction of the iterations.
+    let nearby: Vec<f64> = rhs.iter().enumerate().map(|(i, b)| b * (1.0 + 1e-4 * ((i % 7) as f64 - 3.0))).collect();
+    let second = solver.solve_with(&nearby, &options, PreparedSolve { fixed: Some(&fixed), ..Default::default() }).unwrap();
+    let cold = solver.solve_with(&nearby, &options, PreparedSolve { fixed: Some(&fixed), cold: true, ..Default::default() }).unwrap();
+    eprintln!("first solve {} iterations, warm re-solve {}, cold re-solve {}", first.iterations, second.iterations, cold.iterations);
+    assert!(2 * second.iterations <= first.iterations && second.iterations < cold.iterations);
+    // Moving the constraints needs no rebuild.
+    let mut moved = fixed.clone();
+    moved.iter_mut().step_by(3).for_each(|v| *v = None);
+    moved[2000] = Some(1.0);
+    let again = solver.solve_with(&rhs, &options, PreparedSolve { fixed: Some(&moved), ..Default::default() }).unwrap();
+    let reference = solve_with_fixed(&l, &rhs, &moved, PreconditionerKind::IncompleteCholesky, &options).unwrap();
+    let difference = again.x.iter().zip(&reference.x).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+    assert!(difference < 1e-8 * scale && again.iterations < 60, "{difference}, {} iterations", again.iterations);
+}
+
+#[test]
+fn progress_is_reported_and_a_monitor_can_cancel() {
+    let (l, rhs, fixed) = grid_problem();
+    let mut solver = PreparedSolver::new(l, PreconditionerKind::IncompleteCholesky, &AmgOptions::default()).unwrap();
+    let mut seen: Vec<Progress> = Vec::new();
+    let mut record = |p: Progress| {
+        seen.push(p);
+        true
+    };
+    let options = PcgOptions { tolerance: 1e-10, ..Default::default() };
+    let solved = solver
+        .solve_with(
+            &rhs,
+            &options,
+            PreparedSolve { fixed: Some(&fixed), monitor: Some(&mut record), monitor_every: 10, ..Default::default() },
+        )
+        .unwrap();
+    assert_eq!(seen.first().map(|p| p.iteration), Some(0));
+    assert!(seen.len() == 1 + solved.iterations / 10 - usize::from(solved.iterations % 10 == 0), "{} reports", seen.len());
+    assert!(seen.windows(2).all(|w| w[1].iteration == w[0].iteration + 10));
+    let mut stop = |p: Progress| p.iteration < 5;
+    let cancelled = solver.solve_with(
+        &rhs,
+        &options,
+        PreparedSolve { fixed: Some(&fixed), cold: true, monitor: Some(&mut stop), monitor_every: 1, ..Default::default() },
+    );
+    match cancelled {
+        Err(SolveError::Cancelled { iterations: 5, .. }) => {}
+        other => panic!("expected a cancellation at iteration 5, got {other:?}"),
+    }
+    // The solver still works after a cancelled solve.
+    assert!(solver.solve_with(&rhs, &options, PreparedSolve { fixed: Some(&fixed), ..Default::default() }).is_ok());
+}
+
+#[test]
+fn multigrid_preconditioned_eigen_solver_finds_the_sphere_spectrum() {
+    let mesh = generate::cube_sphere(24);
+    let l = dec::laplacian(&mesh, 1.0).unwrap();
+    let mass = dec::vertex_areas(&mesh);
+    let amg =
+        Amg::new(&(&l + &polyddg::sparse::diagonal(&mass.iter().map(|m| 1e-2 * m).collect::<Vec<_>>())), &AmgOptions::default()).unwrap();
+    let ones = vec![vec![1.0; mesh.vertex_count()]];
+    let options = EigenOptions { shift: Some(1e-2), ..EigenOptions::default() };
+    let eig = smallest_eigenpairs_with(&l, &mass, 4, &ones, &options, Some(&amg)).unwrap();
+    eprintln!("cube sphere eigenvalues {:?} in {} LOBPCG iterations", eig.values, eig.iterations);
+    for k in 0..3 {
+        assert!((eig.values[k] - 2.0).abs() < 0.02, "σ{k} = {}", eig.values[k]);
+    }
+    assert!((eig.values[3] - 6.0).abs() < 0.1, "σ3 = {}", eig.values[3]);
+    for v in &eig.vectors {
+        assert!(v.iter().zip(&mass).map(|(x, m)| x * m).sum::<f64>().abs() < 1e-9, "the constant vector must be excluded");
+    }
+}
+
+#[test]
+fn direction_field_re_solves_reuse_the_hierarchy() {
+    let mesh = generate::cube_sphere(30);
+    let nv = mesh.vertex_count();
+    let mut solver = DirectionFieldSolver::new(&mesh, 4, 1.0).unwrap();
+    let mut constraints = vec![(0, Vector3::new(0.3, 1.0, 0.2)), (nv / 2, Vector3::new(1.0, 0.0, 0.0))];
+    let options =
+        |c: &[(usize, Vector3<f64>)]| DirectionFieldOptions { degree: 4, constraints: c.to_vec(), tolerance: 1e-8, ..Default::default() };
+    let first = solver.solve(&mesh, &options(&constraints)).unwrap();
+    constraints.push((nv / 3, Vector3::new(0.0, 0.0, 1.0)));
+    let second = solver.solve(&mesh, &options(&constraints)).unwrap();
+    let fresh = polyddg::apps::direction_field::smoothest_direction_field(&mesh, &options(&constraints)).unwrap();
+    eprintln!("first {} iterations, after adding a constraint {}, from scratch {}", first.iterations, second.iterations, fresh.iterations);
+    assert!(second.iterations <= fresh.iterations && first.iterations < 40);
+    let difference = second.power.iter().zip(&fresh.power).fold(0.0f64, |m, (a, b)| m.max((a - b).norm()));
+    assert!(difference < 1e-6, "re-solve and fresh solve differ by {difference}");
+    let total: f64 = second.singularities.iter().map(|s| s.index).sum();
+    assert!((total - 2.0).abs() < 1e-9, "indices sum to χ = 2, got {total}");
+    assert!(solver.solve(&generate::cube_sphere(5), &options(&[])).is_err(), "a different mesh is refused");
+}
