@@ -152,6 +152,45 @@ export function wasmMemoryBytes(): number;
 /** Preconditioned conjugate gradient on a symmetric positive (semi-)definite matrix. Throws when it does not converge. */
 export function solveSymmetric(matrix: Csr, rhs: Float64Array | number[], options?: SolveOptions): SolveResult;
 
+/** Arrays for a three.js BufferGeometry (indexed: vertices shared by the display triangles). */
+export interface BufferGeometryArrays {
+  /** 3 per vertex. */
+  position: Float32Array;
+  /** Vertex normals, 3 per vertex. */
+  normal: Float32Array;
+  /** Display triangles (3 per triangle), from `displayTriangles()`. */
+  index: Uint32Array;
+  /** The polygon of each triangle. */
+  triangleFaces: Uint32Array;
+  /** Polygon edges as vertex pairs (2E), for a wireframe that never shows the triangulation. */
+  edges: Uint32Array;
+  /** The same edges as positions (6E), for a `LineSegments`. */
+  edgePositions: Float32Array;
+}
+
+/** Arrays for a flat-shaded BufferGeometry: triangles do not share vertices. */
+export interface FlatBufferGeometryArrays {
+  /** 9 per triangle. */
+  position: Float32Array;
+  /** Face normals, 9 per triangle. */
+  normal: Float32Array;
+  index: null;
+  triangleFaces: Uint32Array;
+  /** Mesh vertex of each emitted vertex. */
+  vertexOf: Uint32Array;
+  /** Mesh face of each emitted vertex. */
+  faceOf: Uint32Array;
+  edges: Uint32Array;
+  edgePositions: Float32Array;
+}
+
+/** Arrays for a three.js BufferGeometry (no three.js dependency); copies. */
+export function bufferGeometryArrays(mesh: Mesh, options?: { flat?: false }): BufferGeometryArrays;
+export function bufferGeometryArrays(mesh: Mesh, options: { flat: true }): FlatBufferGeometryArrays;
+
+/** A triangle Mesh from BufferGeometry arrays (position 3N, optional index 3T); merges identical positions by default. */
+export function meshFromBufferGeometryArrays(position: ArrayLike<number>, index?: ArrayLike<number> | null, options?: { mergeVertices?: boolean }): Mesh;
+
 /** Builds the preconditioner of a symmetric positive (semi-)definite matrix once, for many solves. */
 export function prepareSolver(matrix: Csr, options?: PrepareOptions): PreparedSolver;
 
@@ -203,6 +242,8 @@ export class Mesh {
   interpolateVectors(vertices: Uint32Array | number[], vectors: Float64Array | number[], lambda?: number): Float64Array;
   /** Statistics and problems of the mesh. */
   diagnostics(): Diagnostics;
+  /** Triangles for display only (ear clipping of each polygon in its plane; no operator uses them). */
+  displayTriangles(): { indices: Uint32Array; triangleFaces: Uint32Array };
   /** The mesh as OBJ text. */
   toObj(): string;
   /** Releases the WebAssembly memory of this mesh. */

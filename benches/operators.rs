@@ -51,9 +51,15 @@ fn main() {
     println!("triad bandwidth: {bandwidth:.2} GB/s\n");
     println!("| mesh | V | F | OBJ load | Laplacian (first, with pattern) | Laplacian (again) | SpMV | SpMV vs bandwidth bound | PCG IC(0) Poisson 1e-8 (setup + solve) |");
     println!("|---|---|---|---|---|---|---|---|---|");
-    directional_benchmarks(&wanted);
+    let only = std::env::var("POLYDDG_BENCH_ONLY").unwrap_or_default();
+    if only.is_empty() || only == "solvers" {
+        solver_benchmarks(&wanted);
+    }
+    if only.is_empty() || only == "directional" {
+        directional_benchmarks(&wanted);
+    }
     println!();
-    if std::env::var("POLYDDG_BENCH_ONLY").is_ok_and(|v| v == "directional") {
+    if !only.is_empty() {
         return;
     }
     for (label, faces) in sizes.into_iter().filter(|(l, _)| wanted.split(',').any(|w| w == *l)) {
@@ -109,6 +115,91 @@ fn main() {
 
 /// §5–§7 benchmarks on cube spheres: shape operator and curvatures, a
 /// smoothest 4-direction field with three constraints, heat geodesics.
+/// Issue 4's table: multigrid setup and solve against IC(0), and direction-field re-solves.
+fn solver_benchmarks(wanted: &str) {
+    use polyddg::apps::direction_field::{DirectionFieldOptions, DirectionFieldSolver};
+    use polyddg::solve::{pcg, Amg, AmgOptions, IncompleteCholesky};
+    use polyddg::vector::{vector_laplacian, Connection};
+    let chosen = |label: &str| wanted.split(',').any(|w| w == label);
+    println!("\n| system (native) | unknowns | AMG setup | AMG solve | AMG iterations | IC(0) setup + solve | IC(0) iterations |");
+    println!("|---|---|---|---|---|---|---|");
+    let tolerance = PcgOptions { tolerance: 1e-8, ..PcgOptions::default() };
+    for (label, side, sphere) in [("10k", 100, 41), ("100k", 316, 129), ("1M", 1000, 408)] {
+        if !chosen(label) {
+            continue;
+        }
+        let runs = if side >= 1000 { 1 } else { 3 };
+        let grid = generate::grid_quads(side, side);
+        let l = dec::laplacian(&grid, 1.0).unwrap();
+        let rhs: Vec<f64> = dec::vertex_areas(&grid).iter().zip(grid.positions()).map(|(a, p)| a * (p.x - 0.5)).collect();
+        let neumann = PcgOptions { constant_nullspace: true, ..tolerance.clone() };
+        let sphere_mesh = generate::cube_sphere(sphere);
+        let connection = Connection::levi_civita(&sphere_mesh).unwrap();
+        let mass: Vec<f64> = dec::vertex_areas(&sphere_mesh).iter().flat_map(|&a| [a, a]).collect();
+        let vl = &vector_laplacian(&sphere_mesh, &connection, 1.0, 4).unwrap()
+            + &sparse::diagonal(&mass.iter().map(|m| 1e-3 * m).collect::<Vec<_>>());
+        let vrhs: Vec<f64> = mass.iter().enumerate().map(|(i, m)| m * ((i % 7) as f64 - 3.0)).collect();
+        let cases = [
+            ("Neumann Poisson, quad grid", &l, &rhs, &neumann, AmgOptions::default()),
+            ("4-direction vector Laplacian + 10⁻³M, cube sphere", &vl, &vrhs, &tolerance, AmgOptions::vector()),
+        ];
+        for (name, a, b, options, amg_options) in cases {
+            let setup = median(runs, || {
+                black_box(Amg::new(a, &amg_options).unwrap());
+            });
+            let amg = Amg::new(a, &amg_options).unwrap();
+            let mut iterations = 0;
+            let solve = median(runs, || iterations = pcg(a, b, None, &amg, options).unwrap().iterations);
+            let (ic0, ic0_iterations) = if a.rows() > 1_500_000 {
+                ("—".to_string(), "—".to_string())
+            } else {
+                let mut it = 0;
+                let t = median(1, || it = pcg(a, b, None, &IncompleteCholesky::new(a).unwrap(), options).unwrap().iterations);
+                (ms(t), it.to_string())
+            };
+            println!("| {name} | {} | {} | {} | {iterations} | {ic0} | {ic0_iterations} |", a.rows(), ms(setup), ms(solve));
+        }
+    }
+    println!("\n| 4-direction field (native), cube sphere | V | first solve (setup + solve) | re-solve after one more constraint, tol 1e-6 | same, tol 1e-9 |");
+    println!("|---|---|---|---|---|");
+    for (label, n) in [("10k", 41), ("100k", 129)] {
+        if !chosen(label) {
+            continue;
+        }
+        let mesh = generate::cube_sphere(n);
+        let nv = mesh.vertex_count();
+        let base = vec![(0, nalgebra::Vector3::x()), (nv / 3, nalgebra::Vector3::y()), (nv / 2, nalgebra::Vector3::z())];
+        let options = |constraints: &[(usize, nalgebra::Vector3<f64>)], tolerance: f64| DirectionFieldOptions {
+            degree: 4,
+            constraints: constraints.to_vec(),
+            tolerance,
+            ..Default::default()
+        };
+        let first = median(3, || {
+            let mut solver = DirectionFieldSolver::new(&mesh, 4, 1.0).unwrap();
+            black_box(solver.solve(&mesh, &options(&base, 1e-9)).unwrap());
+        });
+        let mut solver = DirectionFieldSolver::new(&mesh, 4, 1.0).unwrap();
+        // Median of five: reset to the base constraints, then time the re-solve with one more.
+        let mut resolve = |tolerance: f64| {
+            let mut times: Vec<f64> = (0..5)
+                .map(|j| {
+                    solver.solve(&mesh, &options(&base, tolerance)).unwrap();
+                    let mut more = base.clone();
+                    more.push(((nv / 7 + 131 * j) % nv, nalgebra::Vector3::new(0.0, 1.0, 1.0)));
+                    let t = Instant::now();
+                    black_box(solver.solve(&mesh, &options(&more, tolerance)).unwrap());
+                    t.elapsed().as_secs_f64()
+                })
+                .collect();
+            times.sort_by(f64::total_cmp);
+            times[2]
+        };
+        let (loose, tight) = (resolve(1e-6), resolve(1e-9));
+        println!("| {label} | {nv} | {} | {} | {} |", ms(first), ms(loose), ms(tight));
+    }
+}
+
 fn directional_benchmarks(wanted: &str) {
     use polyddg::apps::direction_field::{smoothest_direction_field, DirectionFieldOptions};
     use polyddg::apps::geodesic::{geodesic_distance, GeodesicOptions};

@@ -2,8 +2,9 @@
 // Laplacian assembly, Neumann Poisson by IC(0)-PCG) through the npm package's
 // JavaScript API. Run `npm run build` first, then `npm run bench`
 // (POLYDDG_BENCH_SIZES=10k,100k restricts the sizes; POLYDDG_BENCH_ONLY=directional
-// runs only the curvature / direction field / geodesic table). Prints Markdown tables.
-import { init, Mesh, solveSymmetric } from "../index.js";
+// runs only the curvature / direction field / geodesic table, =solvers the solver
+// tables). Prints Markdown tables.
+import { init, Mesh, prepareSolver, solveSymmetric, wasmMemoryBytes } from "../index.js";
 
 await init();
 
@@ -108,29 +109,115 @@ function cubeSphere(n) {
 }
 
 const wanted = (process.env.POLYDDG_BENCH_SIZES ?? "10k,100k,1M").split(",");
+const only = process.env.POLYDDG_BENCH_ONLY ?? "";
+
+// Issue 4's table: multigrid setup and solve against IC(0), direction-field re-solves, peak memory.
+if (only === "" || only === "solvers") {
+  console.log("| system (wasm) | unknowns | AMG setup | AMG solve | AMG iterations | IC(0) setup + solve | IC(0) iterations | wasm memory after |");
+  console.log("|---|---|---|---|---|---|---|---|");
+  for (const [label, side] of [["10k", 100], ["100k", 316], ["1M", 1000]].filter(([l]) => wanted.includes(l))) {
+    const mesh = Mesh.fromArrays(...Object.values(quads(side)));
+    const L = mesh.laplacian();
+    const areas = mesh.vertexAreas();
+    const p = mesh.positions();
+    const b = Float64Array.from(areas, (a, v) => a * (p[3 * v] - 0.5));
+    const runs = side >= 1000 ? 1 : 3;
+    const setups = [];
+    const solves = [];
+    let iterations = 0;
+    for (let r = 0; r < runs; r++) {
+      const solver = prepareSolver(L);
+      setups.push(solver.setupMs);
+      const s = solver.solve(b, { tolerance: 1e-8, constantNullspace: true, warmStart: false });
+      solves.push(s.solveMs);
+      iterations = s.iterations;
+      solver.free();
+    }
+    const mid = (xs) => xs.sort((x, y) => x - y)[Math.floor(xs.length / 2)] / 1e3;
+    let ic0 = "—";
+    let ic0Iterations = "—";
+    if (side < 1000) {
+      const t = performance.now();
+      ic0Iterations = solveSymmetric(L, b, { tolerance: 1e-8, constantNullspace: true, preconditioner: "ic0" }).iterations;
+      ic0 = fmt((performance.now() - t) / 1e3);
+    }
+    const memory = `${(wasmMemoryBytes() / 2 ** 20).toFixed(0)} MiB`;
+    console.log(`| Neumann Poisson, quad grid | ${mesh.vertexCount} | ${fmt(mid(setups))} | ${fmt(mid(solves))} | ${iterations} | ${ic0} | ${ic0Iterations} | ${memory} |`);
+    mesh.free();
+  }
+  console.log();
+  console.log("| 4-direction field (wasm), cube sphere | V | first solve (setup + solve) | re-solve after one more constraint, tol 1e-6 | same, tol 1e-9 |");
+  console.log("|---|---|---|---|---|");
+  for (const [label, n] of [["10k", 41], ["100k", 129]].filter(([l]) => wanted.includes(l))) {
+    const data = cubeSphere(n);
+    const V = data.positions.length / 3;
+    const base = [
+      { vertex: 0, direction: [1, 0, 0] },
+      { vertex: Math.floor(V / 3), direction: [0, 1, 0] },
+      { vertex: Math.floor(V / 2), direction: [0, 0, 1] },
+    ];
+    const first = median(3, () => {
+      const mesh = Mesh.fromArrays(data.positions, data.sizes, data.faces);
+      mesh.smoothestDirectionField({ degree: 4, constraints: base });
+      mesh.free();
+    });
+    const mesh = Mesh.fromArrays(data.positions, data.sizes, data.faces);
+    const resolve = (tolerance) => {
+      const times = [];
+      for (let j = 0; j < 5; j++) {
+        mesh.smoothestDirectionField({ degree: 4, constraints: base, tolerance });
+        const more = [...base, { vertex: (Math.floor(V / 7) + 131 * j) % V, direction: [0, 1, 1] }];
+        const t = performance.now();
+        mesh.smoothestDirectionField({ degree: 4, constraints: more, tolerance });
+        times.push((performance.now() - t) / 1e3);
+      }
+      return times.sort((x, y) => x - y)[2];
+    };
+    console.log(`| ${label} | ${V} | ${fmt(first)} | ${fmt(resolve(1e-6))} | ${fmt(resolve(1e-9))} |`);
+    mesh.free();
+  }
+  console.log();
+}
+if (only === "solvers") process.exit(0);
+if (only === "" || only === "directional") {
 console.log("| cube sphere (wasm) | V | F | faceCurvatures | principalCurvatures | 4-direction field, 3 constraints | geodesicDistance, 1 source |");
 console.log("|---|---|---|---|---|---|---|");
 for (const [label, n] of [["10k", 41], ["100k", 129], ["1M", 408]].filter(([l]) => wanted.includes(l))) {
   const data = cubeSphere(n);
   const mesh = Mesh.fromArrays(data.positions, data.sizes, data.faces);
   const runs = n > 200 ? 1 : 3;
-  const face = median(runs, () => mesh.faceCurvatures());
-  const vertex = median(runs, () => mesh.principalCurvatures());
+  // Each timing is the first call on a fresh mesh: a mesh caches its
+  // connection and its last direction-field solver.
+  const fresh = (call) =>
+    (() => {
+      const times = [];
+      for (let r = 0; r < runs; r++) {
+        const m = Mesh.fromArrays(data.positions, data.sizes, data.faces);
+        const t = performance.now();
+        call(m);
+        times.push((performance.now() - t) / 1e3);
+        m.free();
+      }
+      return times.sort((x, y) => x - y)[Math.floor(times.length / 2)];
+    })();
+  const face = fresh((m) => m.faceCurvatures());
+  const vertex = fresh((m) => m.principalCurvatures());
   const V = mesh.vertexCount;
   const constraints = [
     { vertex: 0, direction: [1, 0, 0] },
     { vertex: Math.floor(V / 3), direction: [0, 1, 0] },
     { vertex: Math.floor(V / 2), direction: [0, 0, 1] },
   ];
-  const field = n > 200 ? NaN : median(runs, () => mesh.smoothestDirectionField({ degree: 4, constraints }));
+  const field = n > 200 ? NaN : fresh((m) => m.smoothestDirectionField({ degree: 4, constraints }));
   const geodesic = n > 200 ? NaN : median(runs, () => mesh.geodesicDistance([0]));
   const show = (t) => (Number.isNaN(t) ? "—" : fmt(t));
   console.log(`| ${label} | ${V} | ${mesh.faceCount} | ${fmt(face)} | ${fmt(vertex)} | ${show(field)} | ${show(geodesic)} |`);
   mesh.free();
 }
+}
 console.log();
 // POLYDDG_BENCH_ONLY=directional skips the operator table below.
-const sizes = process.env.POLYDDG_BENCH_ONLY === "directional" ? [] : [["10k", 1e4], ["100k", 1e5], ["1M", 1e6]].filter(([l]) => wanted.includes(l));
+const sizes = only !== "" ? [] : [["10k", 1e4], ["100k", 1e5], ["1M", 1e6]].filter(([l]) => wanted.includes(l));
 console.log("| mesh (wasm) | V | F | OBJ load | Laplacian (first, with pattern) | Laplacian (again) | PCG IC(0) Poisson 1e-8 (setup + solve) |");
 console.log("|---|---|---|---|---|---|---|");
 for (const [label, faces] of sizes) {

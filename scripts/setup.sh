@@ -31,7 +31,9 @@ if ! command -v chromium >/dev/null || ! command -v chromedriver >/dev/null; the
   DEBIAN_FRONTEND=noninteractive apt-get install -y chromium chromium-driver
 fi
 
-if [[ -f package-lock.json ]] && [[ ! -d node_modules ]]; then
+# npm dev dependencies (playwright-core, vite, typescript, three, binaryen):
+# `npm ls` fails when any is missing or does not match the lock file.
+if [[ -f package-lock.json ]] && ! npm ls --depth=0 >/dev/null 2>&1; then
   say "installing npm dev dependencies"
   npm ci --no-audit --no-fund
 fi

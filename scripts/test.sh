@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Runs every test: formatting, lints, docs, native tests, wasm tests in
-# headless Chromium, and the node tests of the packed npm package.
+# headless Chromium, and the node and browser tests of the packed npm package.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -22,3 +22,5 @@ step "npm run build"
 bash scripts/build-wasm.sh
 step "node tests of the packed package"
 node tests/node/run.mjs
+step "browser tests of the packed package (static page, module worker, Vite build) and tsc --strict"
+node tests/browser/run.mjs

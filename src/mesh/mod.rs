@@ -6,10 +6,12 @@
 //! `c = face_offsets[f] + i` of face `f` owns the local edge `(v_i, v_{i+1})`.
 
 mod diagnostics;
+mod display;
 mod obj;
 mod topology;
 
 pub use diagnostics::{Diagnostics, ElementIssue};
+pub use display::{display_triangles, DisplayTriangles};
 pub use obj::{read_obj, write_obj};
 pub(crate) use topology::bucket;
 pub use topology::Topology;

@@ -291,6 +291,18 @@ impl Mesh {
         object.into()
     }
 
+    /// Triangles for display only (ear clipping of each polygon in its plane;
+    /// no operator uses them): `{ indices: Uint32Array (3T), triangleFaces:
+    /// Uint32Array (T) }`. Wireframes should draw `edges()`, the polygon edges.
+    #[wasm_bindgen(js_name = displayTriangles)]
+    pub fn display_triangles(&self) -> JsValue {
+        let t = crate::mesh::display_triangles(&self.inner);
+        let object = Object::new();
+        set(&object, "indices", &Uint32Array::from(&t.indices[..]).into());
+        set(&object, "triangleFaces", &Uint32Array::from(&t.faces[..]).into());
+        object.into()
+    }
+
     /// The mesh as OBJ text.
     #[wasm_bindgen(js_name = toObj)]
     pub fn to_obj(&self) -> String {

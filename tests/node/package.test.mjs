@@ -2,7 +2,7 @@
 import { test } from "node:test";
 import assert from "node:assert/strict";
 import { readFileSync } from "node:fs";
-import { init, Mesh, PreparedSolver, prepareSolver, solveSymmetric } from "polyddg";
+import { init, Mesh, PreparedSolver, prepareSolver, solveSymmetric, bufferGeometryArrays, meshFromBufferGeometryArrays } from "polyddg";
 
 const spot = readFileSync(new URL("./meshes/spot_control_mesh.obj", import.meta.url), "utf8");
 await init();
@@ -247,5 +247,41 @@ test("direction fields, singularities, geodesics and interpolation", () => {
   const w = mesh.interpolateVectors([0], [normals[1], -normals[0], 0]);
   assert.equal(w.length, 3 * V);
   assert.throws(() => mesh.interpolateScalars([0, 1], [1]), /2 vertices but 1 values/);
+  mesh.free();
+});
+
+test("three.js BufferGeometry arrays: display triangles, polygon edges, and back", () => {
+  const mesh = Mesh.fromObj(spot);
+  const g = bufferGeometryArrays(mesh);
+  const sizes = mesh.faceSizes();
+  const triangles = sizes.reduce((s, n) => s + n - 2, 0);
+  assert.ok(g.position instanceof Float32Array && g.position.length === 3 * 188);
+  assert.equal(g.normal.length, 3 * 188);
+  assert.equal(g.index.length, 3 * triangles);
+  assert.equal(g.triangleFaces.length, triangles);
+  assert.equal(g.edges.length, 2 * mesh.edgeCount, "the wireframe is the polygon edges, never the diagonals");
+  assert.equal(g.edgePositions.length, 6 * mesh.edgeCount);
+  // Triangles of a face use only that face's vertices.
+  const offsets = [0];
+  for (const n of sizes) offsets.push(offsets.at(-1) + n);
+  const fv = mesh.faceVertices();
+  for (let t = 0; t < triangles; t++) {
+    const f = g.triangleFaces[t];
+    const own = new Set(fv.subarray(offsets[f], offsets[f + 1]));
+    for (let k = 0; k < 3; k++) assert.ok(own.has(g.index[3 * t + k]));
+  }
+  const flat = bufferGeometryArrays(mesh, { flat: true });
+  assert.equal(flat.index, null);
+  assert.equal(flat.position.length, 9 * triangles);
+  assert.equal(flat.vertexOf.length, 3 * triangles);
+  assert.equal(flat.faceOf[0], flat.triangleFaces[0]);
+  // Back from a triangle soup with duplicated seam vertices.
+  const soup = new Float32Array([0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0]);
+  const back = meshFromBufferGeometryArrays(soup);
+  assert.equal(back.vertexCount, 4);
+  assert.equal(back.faceCount, 2);
+  assert.equal(meshFromBufferGeometryArrays(soup, null, { mergeVertices: false }).vertexCount, 6);
+  assert.throws(() => meshFromBufferGeometryArrays(soup, [0, 1, 9]), /refers to vertex 9/);
+  assert.throws(() => meshFromBufferGeometryArrays([0, 0]), /not a multiple of 3/);
   mesh.free();
 });

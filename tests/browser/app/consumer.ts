@@ -1,0 +1,44 @@
+// Type-checked with `tsc --noEmit --strict` against the installed package.
+import {
+  init,
+  Mesh,
+  PreparedSolver,
+  prepareSolver,
+  solveSymmetric,
+  bufferGeometryArrays,
+  meshFromBufferGeometryArrays,
+  type Csr,
+  type SolveResult,
+  type Diagnostics,
+  type DirectionFieldOptions,
+  type BufferGeometryArrays,
+  type FlatBufferGeometryArrays,
+} from "polyddg";
+
+export async function run(text: string): Promise<number> {
+  await init();
+  const mesh: Mesh = Mesh.fromObj(text);
+  const L: Csr = mesh.laplacian(1);
+  const b = new Float64Array(mesh.vertexCount).fill(1);
+  const result: SolveResult = solveSymmetric(L, b, {
+    constantNullspace: true,
+    preconditioner: "amg",
+    onProgress: ({ iteration, residual }) => iteration < 1000 && residual > 0,
+  });
+  const solver: PreparedSolver = prepareSolver(L, { blockSize: 1 });
+  const again = solver.solve(b, { fixed: { indices: [0], values: [0] }, warmStart: true });
+  solver.free();
+  const options: DirectionFieldOptions = { degree: 4, constraints: [{ vertex: 0, direction: [1, 0, 0] }], tolerance: 1e-6 };
+  const field: Float64Array = mesh.smoothestDirectionField(options);
+  const { mean, gaussian } = mesh.faceCurvatures();
+  const { k1, d1 } = mesh.principalCurvatures();
+  const report: Diagnostics = mesh.diagnostics();
+  const indexed: BufferGeometryArrays = bufferGeometryArrays(mesh);
+  const flat: FlatBufferGeometryArrays = bufferGeometryArrays(mesh, { flat: true });
+  const soup = meshFromBufferGeometryArrays(indexed.position, indexed.index);
+  const distance: Float64Array = mesh.geodesicDistance([0], { timeFactor: 1 });
+  const total = result.x.length + again.iterations + field.length + mean.length + gaussian.length + k1.length + d1.length;
+  soup.free();
+  mesh.free();
+  return total + report.boundaryLoops + flat.vertexOf.length + distance.length + indexed.edges.length;
+}
