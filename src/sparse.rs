@@ -66,3 +66,40 @@ pub fn asymmetry(a: &Csr) -> f64 {
     let diff = a - &t;
     diff.data().iter().fold(0.0f64, |m, v| m.max(v.abs()))
 }
+
+/// C = A B (Gustavson's row-by-row product with a dense accumulator; rows
+/// come out sorted). Faster than `sprs`'s generic product for the multigrid
+/// setup's Galerkin products, which dominate it.
+pub fn multiply(a: &Csr, b: &Csr) -> Csr {
+    assert!(a.cols() == b.rows(), "multiply: dimension mismatch");
+    let (a_ptr, a_idx, a_val) = (a.indptr(), a.indices(), a.data());
+    let (b_ptr, b_idx, b_val) = (b.indptr(), b.indices(), b.data());
+    let (a_ptr, b_ptr) = (a_ptr.raw_storage(), b_ptr.raw_storage());
+    let cols = b.cols();
+    let mut marker = vec![u32::MAX; cols];
+    let mut accumulator = vec![0.0; cols];
+    let mut indptr = Vec::with_capacity(a.rows() + 1);
+    indptr.push(0u32);
+    let mut indices: Vec<u32> = Vec::with_capacity(a.nnz() + b.nnz());
+    let mut values: Vec<f64> = Vec::with_capacity(a.nnz() + b.nnz());
+    for i in 0..a.rows() {
+        let start = indices.len();
+        for k in a_ptr[i] as usize..a_ptr[i + 1] as usize {
+            let (row, scale) = (a_idx[k] as usize, a_val[k]);
+            for m in b_ptr[row] as usize..b_ptr[row + 1] as usize {
+                let j = b_idx[m] as usize;
+                if marker[j] != i as u32 {
+                    marker[j] = i as u32;
+                    accumulator[j] = scale * b_val[m];
+                    indices.push(j as u32);
+                } else {
+                    accumulator[j] += scale * b_val[m];
+                }
+            }
+        }
+        indices[start..].sort_unstable();
+        values.extend(indices[start..].iter().map(|&j| accumulator[j as usize]));
+        indptr.push(indices.len() as u32);
+    }
+    csr_from_parts((a.rows(), cols), indptr, indices, values)
+}

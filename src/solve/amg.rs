@@ -28,7 +28,7 @@
 
 use super::Preconditioner;
 use crate::error::SolveError;
-use crate::sparse::{diagonal_of, spmv, Csr};
+use crate::sparse::{diagonal_of, multiply, spmv, Csr};
 
 /// Options of [`Amg::new`].
 #[derive(Debug, Clone, PartialEq)]
@@ -51,9 +51,13 @@ impl Default for AmgOptions {
 }
 
 impl AmgOptions {
-    /// The options for the 2V×2V vector Laplacian (block size 2).
+    /// The options for the 2V×2V vector Laplacian (block size 2). Its
+    /// strength threshold is higher, 0.25: at 0.08 the quad stabilization's
+    /// diagonal couplings count as strong and aggregates straddle them (67
+    /// against 19 iterations on Blub); a level that then coarsens by less than
+    /// half is aggregated again at θ/4.
     pub fn vector() -> Self {
-        Self { block_size: 2, ..Self::default() }
+        Self { block_size: 2, strength_threshold: 0.25, ..Self::default() }
     }
 }
 
@@ -103,14 +107,15 @@ pub struct Amg {
 /// Greedy aggregation; returns the aggregate of every row and their count.
 fn aggregate(a: &Csr, diag: &[f64], theta: f64) -> (Vec<u32>, usize) {
     let n = a.rows();
-    let strong = |i: usize| {
-        a.outer_view(i).into_iter().flat_map(move |row| {
-            row.iter()
-                .filter(move |&(j, &v)| j != i && v.abs() >= theta * (diag[i] * diag[j]).abs().sqrt())
-                .map(|(j, _)| j)
-                .collect::<Vec<_>>()
-        })
-    };
+    // Strong neighbours of every row, |a_ij| ≥ θ √(a_ii a_jj), as a CSR pattern.
+    let mut strong_ptr = Vec::with_capacity(n + 1);
+    strong_ptr.push(0usize);
+    let mut strong_idx: Vec<usize> = Vec::with_capacity(a.nnz());
+    for (i, row) in a.outer_iterator().enumerate() {
+        strong_idx.extend(row.iter().filter(|&(j, &v)| j != i && v.abs() >= theta * (diag[i] * diag[j]).abs().sqrt()).map(|(j, _)| j));
+        strong_ptr.push(strong_idx.len());
+    }
+    let strong = |i: usize| &strong_idx[strong_ptr[i]..strong_ptr[i + 1]];
     const NONE: u32 = u32::MAX;
     let mut agg = vec![NONE; n];
     let mut count = 0u32;
@@ -119,10 +124,9 @@ fn aggregate(a: &Csr, diag: &[f64], theta: f64) -> (Vec<u32>, usize) {
         if agg[i] != NONE {
             continue;
         }
-        let neighbours: Vec<usize> = strong(i).collect();
-        if neighbours.iter().all(|&j| agg[j] == NONE) {
+        if strong(i).iter().all(|&j| agg[j] == NONE) {
             agg[i] = count;
-            for &j in &neighbours {
+            for &j in strong(i) {
                 agg[j] = count;
             }
             count += 1;
@@ -132,7 +136,7 @@ fn aggregate(a: &Csr, diag: &[f64], theta: f64) -> (Vec<u32>, usize) {
     let snapshot = agg.clone();
     for (i, slot) in agg.iter_mut().enumerate() {
         if *slot == NONE {
-            if let Some(j) = strong(i).find(|&j| snapshot[j] != NONE) {
+            if let Some(&j) = strong(i).iter().find(|&&j| snapshot[j] != NONE) {
                 *slot = snapshot[j];
             }
         }
@@ -141,7 +145,7 @@ fn aggregate(a: &Csr, diag: &[f64], theta: f64) -> (Vec<u32>, usize) {
     for i in 0..n {
         if agg[i] == NONE {
             agg[i] = count;
-            for j in strong(i).collect::<Vec<_>>() {
+            for &j in strong(i) {
                 if agg[j] == NONE {
                     agg[j] = count;
                 }
@@ -224,7 +228,13 @@ fn parallel_transport_prolongator(a: &Csr, theta: f64) -> Option<Csr> {
         indptr.push(indices.len() as u32);
     }
     let graph = crate::sparse::csr_from_parts((nodes, nodes), indptr.clone(), indices.clone(), norms);
-    let (agg, count) = aggregate(&graph, &diagonal_of(&graph), theta);
+    let graph_diagonal = diagonal_of(&graph);
+    let (mut agg, mut count) = aggregate(&graph, &graph_diagonal, theta);
+    if 2 * count > nodes {
+        // Coarsening stalls (few strong couplings left on coarse levels):
+        // aggregate again with a weaker notion of strength.
+        (agg, count) = aggregate(&graph, &graph_diagonal, theta / 4.0);
+    }
     if count >= nodes {
         return None;
     }
@@ -350,7 +360,7 @@ impl Amg {
             };
             // P = (I − ω D⁻¹ A) P₀.
             let omega = 4.0 / 3.0 / spectral_radius(&current, &diag);
-            let ap0 = &current * &p0;
+            let ap0 = multiply(&current, &p0);
             let mut scaled = ap0.clone();
             let row_starts: Vec<u32> = scaled.indptr().raw_storage().to_vec();
             let values = scaled.data_mut();
@@ -360,7 +370,7 @@ impl Amg {
             }
             let p = &p0 + &scaled;
             let r = p.transpose_view().to_csr();
-            let coarse = &r * &(&current * &p);
+            let coarse = multiply(&r, &multiply(&current, &p));
             levels.push(Level::new(current, &diag, p, r));
             current = coarse;
         }

@@ -9,8 +9,8 @@ import { tmpdir } from "node:os";
 import { dirname, join } from "node:path";
 import { fileURLToPath } from "node:url";
 import assert from "node:assert/strict";
-import { chromium } from "playwright-core";
 import { serve } from "../../scripts/serve.mjs";
+import { checker, launchChromium } from "../support/harness.mjs";
 
 const here = dirname(fileURLToPath(import.meta.url));
 const root = join(here, "..", "..");
@@ -19,16 +19,7 @@ const run = (cmd, args, cwd) => execFileSync(cmd, args, { cwd, stdio: ["ignore",
 const app = mkdtempSync(join(tmpdir(), "polyddg-browser-"));
 let browser;
 let server;
-let failures = 0;
-const check = async (name, body) => {
-  try {
-    await body();
-    console.log(`✔ ${name}`);
-  } catch (e) {
-    failures++;
-    console.log(`✖ ${name}\n${e.stack ?? e}`);
-  }
-};
+const { check, failures } = checker();
 
 try {
   const packed = JSON.parse(run("npm", ["pack", "--json", "--pack-destination", app], root));
@@ -48,10 +39,7 @@ try {
 
   server = await serve(app, 0);
   const base = `http://127.0.0.1:${server.address().port}`;
-  browser = await chromium.launch({
-    executablePath: process.env.CHROMIUM ?? "/usr/bin/chromium",
-    args: ["--no-sandbox", "--disable-gpu", "--disable-background-networking", "--disable-component-update", "--disable-sync", "--no-first-run"],
-  });
+  browser = await launchChromium();
   const visit = async (path) => {
     const page = await browser.newPage();
     const errors = [];
@@ -90,5 +78,5 @@ try {
   server?.close();
   rmSync(app, { recursive: true, force: true });
 }
-console.log(failures === 0 ? "browser tests: all passed" : `browser tests: ${failures} failed`);
-process.exit(failures === 0 ? 0 : 1);
+console.log(failures() === 0 ? "browser tests: all passed" : `browser tests: ${failures()} failed`);
+process.exit(failures() === 0 ? 0 : 1);

@@ -1,0 +1,140 @@
+// End-to-end tests of the demo site (dist/demo/, built by scripts/build-demo.sh)
+// in headless Chromium through playwright-core, with WebGL on SwiftShader.
+// Screenshots of every step go to target/demo-screenshots/ for a human look.
+import { mkdirSync, writeFileSync } from "node:fs";
+import { dirname, join } from "node:path";
+import { fileURLToPath } from "node:url";
+import assert from "node:assert/strict";
+import { serve } from "../../scripts/serve.mjs";
+import { checker, launchChromium } from "../support/harness.mjs";
+
+const here = dirname(fileURLToPath(import.meta.url));
+const root = join(here, "..", "..");
+const shots = join(root, "target", "demo-screenshots");
+mkdirSync(shots, { recursive: true });
+
+const server = await serve(join(root, "dist", "demo"), 0);
+const base = `http://127.0.0.1:${server.address().port}/`;
+const browser = await launchChromium(["--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--ignore-gpu-blocklist"]);
+const page = await browser.newPage({ viewport: { width: 1366, height: 800 } });
+const pageErrors = [];
+page.on("pageerror", (e) => pageErrors.push(e.message));
+page.on("console", (m) => m.type() === "error" && pageErrors.push(m.text()));
+
+let step = 0;
+const { check, failures } = checker(async (name) => {
+  await page.screenshot({ path: join(shots, `${String(++step).padStart(2, "0")}-${name.replace(/[^\w]+/g, "-").slice(0, 60)}.png`) });
+});
+const idle = () => page.waitForFunction(() => window.__polyddgDemo?.ready && document.querySelector('[data-testid="status"]').dataset.busy === "false", null, { timeout: 60_000 });
+const picture = () => page.evaluate(() => window.__polyddgDemo.picture());
+const text = (id) => page.locator(`[data-testid="${id}"]`).innerText();
+const canvasBox = async () => page.locator('[data-testid="viewport"]').boundingBox();
+
+try {
+  await page.goto(base);
+  await check("the default mesh renders with its statistics and legend", async () => {
+    await idle();
+    const stats = await text("mesh-stats");
+    assert.match(stats, /2930 vertices/);
+    assert.match(stats, /2928 faces/);
+    const { covered } = await picture();
+    assert.ok(covered > 0.05, `the mesh covers ${(100 * covered).toFixed(1)}% of the view`);
+    assert.match(await text("legend"), /\d/);
+    assert.equal(await page.locator('[data-testid="error"]').isVisible(), false);
+  });
+
+  await check("uploading an OBJ updates the statistics", async () => {
+    await page.locator('[data-testid="mesh-file"]').setInputFiles(join(root, "meshes", "hexaSphere.obj"));
+    await page.waitForFunction(() => /1760 vertices/.test(document.querySelector('[data-testid="mesh-stats"]').textContent));
+    await idle();
+    assert.match(await text("mesh-stats"), /882 faces/);
+  });
+
+  await check("switching the quantity changes the picture and the legend", async () => {
+    const before = await picture();
+    const legendBefore = await text("legend");
+    await page.locator('[data-testid="quantity"]').selectOption("gaussian");
+    await idle();
+    const after = await picture();
+    assert.notEqual(after.hash, before.hash);
+    assert.notEqual(await text("legend"), legendBefore);
+    assert.match(await text("legend"), /Gaussian/);
+  });
+
+  await check("a stroke in field mode adds constraints and changes the picture", async () => {
+    await page.locator('[data-testid="mode"]').selectOption("field");
+    await idle();
+    assert.match(await text("constraint-count"), /^0 constraints/);
+    const before = await picture();
+    const box = await canvasBox();
+    const [cx, cy] = [box.x + box.width / 2, box.y + box.height / 2];
+    await page.mouse.move(cx - 90, cy + 10);
+    await page.mouse.down();
+    for (let i = 1; i <= 12; i++) await page.mouse.move(cx - 90 + 15 * i, cy + 10 - 4 * i);
+    await page.mouse.up();
+    await idle();
+    const count = Number((await text("constraint-count")).match(/^(\d+)/)[1]);
+    assert.ok(count > 0, `constraints: ${count}`);
+    assert.notEqual((await picture()).hash, before.hash);
+    for (const degree of ["1", "2", "6", "4"]) {
+      await page.locator('[data-testid="field-degree"]').selectOption(degree);
+      await idle();
+    }
+  });
+
+  await check("re-solving the field on a 10k-vertex mesh after a stroke", async () => {
+    // Blub has 7.1k vertices; the 25.6k-vertex mountain brackets the 10k target.
+    for (const file of ["blub_quadrangulated.obj", "mountain.obj"]) {
+      await page.locator('[data-testid="mesh-file"]').setInputFiles(join(root, "meshes", file));
+      await idle();
+      const box = await canvasBox();
+      const [cx, cy] = [box.x + box.width / 2, box.y + box.height / 2];
+      const times = [];
+      for (let s = 0; s < 3; s++) {
+        await page.mouse.move(cx - 60, cy - 30 + 25 * s);
+        await page.mouse.down();
+        for (let i = 1; i <= 8; i++) await page.mouse.move(cx - 60 + 15 * i, cy - 30 + 25 * s + 3 * i);
+        await page.mouse.up();
+        await idle();
+        times.push(Number((await page.locator("#timing").innerText()).match(/: ([\d.]+) ms/)?.[1] ?? NaN));
+      }
+      console.log(`  ${file}: field re-solve after a stroke ${times.map((t) => `${t} ms`).join(", ")} (worker time)`);
+    }
+  });
+
+  await check("a click in geodesic mode changes the picture", async () => {
+    await page.locator('[data-testid="mesh-file"]').setInputFiles(join(root, "meshes", "spot_quadrangulated.obj"));
+    await page.locator('[data-testid="mode"]').selectOption("geodesic");
+    await idle();
+    const before = await picture();
+    const box = await canvasBox();
+    await page.mouse.click(box.x + box.width / 2, box.y + box.height / 2);
+    await idle();
+    assert.notEqual((await picture()).hash, before.hash);
+    assert.match(await text("legend"), /Geodesic/);
+  });
+
+  await check("a broken OBJ shows an error and keeps the mesh", async () => {
+    const stats = await text("mesh-stats");
+    const broken = join(root, "target", "broken.obj");
+    writeFileSync(broken, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 7\n");
+    await page.locator('[data-testid="mesh-file"]').setInputFiles(broken);
+    await page.locator('[data-testid="error"]').waitFor({ state: "visible" });
+    const message = await text("error");
+    assert.match(message, /line 4/);
+    assert.match(message, /vertex/);
+    assert.equal(await text("mesh-stats"), stats, "the statistics still describe the current mesh");
+    await page.locator('[data-testid="mode"]').selectOption("view");
+    await idle();
+    assert.ok((await picture()).covered > 0.05, "the current mesh still renders");
+  });
+
+  await check("no uncaught page errors", async () => {
+    assert.deepEqual(pageErrors, []);
+  });
+} finally {
+  await browser.close();
+  server.close();
+}
+console.log(failures() === 0 ? `demo tests: all passed (screenshots in ${shots})` : `demo tests: ${failures()} failed`);
+process.exit(failures() === 0 ? 0 : 1);

@@ -1,0 +1,647 @@
+// The demo page: three.js view, controls, legend; all mesh computation runs
+// in worker.js. Modes: curvature colouring, direction-field strokes, geodesic
+// distance from a clicked point.
+import * as THREE from "three";
+import { OrbitControls } from "three/addons/controls/OrbitControls.js";
+import { colorMap, drawColorBar, drawHistogram, formatNumber, robustRange } from "./colormap.js";
+
+const $ = (id) => document.getElementById(id);
+const ui = {
+  status: $("status"), statusText: $("status-text"), stats: $("stats"), degrees: $("degrees"), diagnostics: $("diagnostics"),
+  sample: $("sample"), file: $("file"), mode: $("mode"), hint: $("hint"), quantity: $("quantity"), lambda: $("lambda"),
+  lambdaValue: $("lambda-value"), directions: $("directions"), degree: $("degree"), constraintCount: $("constraint-count"),
+  undo: $("undo"), clear: $("clear"), isolines: $("isolines"), isolinesValue: $("isolines-value"), sourceInfo: $("source-info"),
+  flat: $("flat"), wire: $("wire"), clip: $("clip"), rangeMin: $("range-min"), rangeMax: $("range-max"), png: $("png"),
+  csv: $("csv"), timing: $("timing"), canvas: $("viewport"), legend: $("legend"), legendTitle: $("legend-title"),
+  histogram: $("histogram"), colorbar: $("colorbar"), tickLo: $("tick-lo"), tickMid: $("tick-mid"), tickHi: $("tick-hi"),
+  error: $("error"), drop: $("drop"), stage: $("stage"),
+};
+
+const SAMPLES = [
+  ["spot_quadrangulated.obj", "Spot (quads, 2.9k vertices)"],
+  ["blub_quadrangulated.obj", "Blub (quads, 7.1k)"],
+  ["spot_control_mesh.obj", "Spot control mesh (tri/quad/pentagons)"],
+  ["hexaSphere.obj", "Hexagon sphere (pentagons, hexagons, 7+-gons)"],
+  ["mixedFaring.obj", "Mixed faring (3- to 8-gons, boundary)"],
+  ["quadknot.obj", "Quad knot (torus topology)"],
+  ["wingnut.obj", "Wingnut (triangles)"],
+  ["mountain.obj", "Mountain (triangles, 25.6k)"],
+  ["suzanne-half.obj", "Half Suzanne (quads, boundary)"],
+  ["tetris.obj", "Tetris (non-convex polygons)"],
+  ["cube_mcguire_negative_indices.obj", "Cube"],
+];
+
+const QUANTITIES = {
+  mean: { label: "Mean curvature H (shape operator)", kind: "diverging" },
+  gaussian: { label: "Gaussian curvature K (shape operator)", kind: "diverging" },
+  "mean-vertex": { label: "Mean curvature H (Laplacian)", kind: "diverging" },
+  k1: { label: "Principal curvature k₁ (adjoint)", kind: "diverging" },
+  k2: { label: "Principal curvature k₂ (adjoint)", kind: "diverging" },
+  area: { label: "Face area", kind: "sequential" },
+  geodesic: { label: "Geodesic distance", kind: "sequential" },
+};
+
+// ---------------------------------------------------------------- worker ---
+const worker = new Worker(new URL("./worker.js", import.meta.url), { type: "module" });
+const pending = new Map();
+let nextId = 1;
+let busy = 0;
+worker.onmessage = ({ data }) => {
+  const request = pending.get(data.id);
+  if (!request) return;
+  if (data.progress) {
+    ui.statusText.textContent = `${data.progress}…`;
+    return;
+  }
+  pending.delete(data.id);
+  setBusy(-1);
+  if (data.error) request.reject(new Error(data.error));
+  else request.resolve(data);
+};
+worker.onerror = (e) => showError(`The compute worker failed: ${e.message}`);
+
+function call(type, args = {}, transfer = []) {
+  const id = nextId++;
+  setBusy(+1);
+  return new Promise((resolve, reject) => {
+    pending.set(id, { resolve, reject });
+    worker.postMessage({ id, type, ...args }, transfer);
+  });
+}
+
+function setBusy(delta) {
+  busy += delta;
+  ui.status.dataset.busy = String(busy > 0);
+  if (busy === 0) ui.statusText.textContent = "ready";
+}
+
+function showError(message) {
+  ui.error.textContent = message;
+  ui.error.hidden = false;
+}
+
+function clearError() {
+  ui.error.hidden = true;
+  ui.error.textContent = "";
+}
+
+// ----------------------------------------------------------------- scene ---
+const renderer = new THREE.WebGLRenderer({ canvas: ui.canvas, antialias: true, preserveDrawingBuffer: true });
+renderer.setPixelRatio(Math.min(2, window.devicePixelRatio));
+renderer.setClearColor(0xeef0f4);
+const scene = new THREE.Scene();
+const camera = new THREE.PerspectiveCamera(35, 1, 0.01, 100);
+const controls = new OrbitControls(camera, ui.canvas);
+controls.enableDamping = true;
+scene.add(new THREE.HemisphereLight(0xffffff, 0x8a8f99, 1.6));
+const keyLight = new THREE.DirectionalLight(0xffffff, 1.4);
+camera.add(keyLight);
+keyLight.position.set(1, 1.5, 2);
+scene.add(camera);
+
+const material = new THREE.MeshStandardMaterial({
+  vertexColors: true, roughness: 0.75, metalness: 0.0, side: THREE.DoubleSide,
+  polygonOffset: true, polygonOffsetFactor: 1, polygonOffsetUnits: 1,
+});
+const wireMaterial = new THREE.LineBasicMaterial({ color: 0x1c2330, transparent: true, opacity: 0.28 });
+const group = new THREE.Group();
+scene.add(group);
+let surface = null; // THREE.Mesh
+let wire = null;
+let overlays = new THREE.Group();
+group.add(overlays);
+
+const state = {
+  geometry: null, stats: null, name: "", meanEdge: 1, center: new THREE.Vector3(), radius: 1,
+  values: null, at: "vertex", quantity: "mean", d1: null, d2: null,
+  strokes: [], field: null, source: null, lines: null, renders: 0,
+};
+
+function resize() {
+  const { clientWidth: w, clientHeight: h } = ui.stage;
+  renderer.setSize(w, h, false);
+  camera.aspect = w / Math.max(1, h);
+  camera.updateProjectionMatrix();
+  requestRender();
+}
+new ResizeObserver(resize).observe(ui.stage);
+
+// Render on demand (orbiting, damping, new colours or overlays), not every
+// frame: an idle page then costs nothing, and the worker keeps the CPU.
+let scheduled = false;
+function requestRender() {
+  if (scheduled) return;
+  scheduled = true;
+  requestAnimationFrame(() => {
+    scheduled = false;
+    const moving = controls.update();
+    renderer.render(scene, camera);
+    state.renders++;
+    if (moving) requestRender();
+  });
+}
+controls.addEventListener("change", requestRender);
+
+// -------------------------------------------------------------- geometry ---
+function buildSurface() {
+  const g = state.geometry;
+  const flat = ui.flat.checked || state.at === "face";
+  const geometry = new THREE.BufferGeometry();
+  if (flat) {
+    geometry.setAttribute("position", new THREE.BufferAttribute(g.flatPosition, 3));
+    geometry.setAttribute("normal", new THREE.BufferAttribute(ui.flat.checked ? g.flatNormal : smoothNormalsForFlat(g), 3));
+  } else {
+    geometry.setAttribute("position", new THREE.BufferAttribute(g.position, 3));
+    geometry.setAttribute("normal", new THREE.BufferAttribute(g.normal, 3));
+    geometry.setIndex(new THREE.BufferAttribute(g.index, 1));
+  }
+  geometry.setAttribute("color", new THREE.BufferAttribute(new Float32Array(geometry.attributes.position.count * 3).fill(0.8), 3));
+  if (surface) {
+    group.remove(surface);
+    surface.geometry.dispose();
+  }
+  surface = new THREE.Mesh(geometry, material);
+  surface.userData.flat = flat;
+  group.add(surface);
+  paint();
+  requestRender();
+}
+
+function smoothNormalsForFlat(g) {
+  const out = new Float32Array(g.flatPosition.length);
+  for (let i = 0; i < g.flatVertexOf.length; i++) out.set(g.normal.subarray(3 * g.flatVertexOf[i], 3 * g.flatVertexOf[i] + 3), 3 * i);
+  return out;
+}
+
+function buildWire() {
+  if (wire) {
+    group.remove(wire);
+    wire.geometry.dispose();
+  }
+  const geometry = new THREE.BufferGeometry();
+  geometry.setAttribute("position", new THREE.BufferAttribute(state.geometry.edgePositions, 3));
+  wire = new THREE.LineSegments(geometry, wireMaterial);
+  wire.visible = ui.wire.checked;
+  group.add(wire);
+  requestRender();
+}
+
+function frame() {
+  const p = state.geometry.position;
+  const box = new THREE.Box3();
+  const v = new THREE.Vector3();
+  for (let i = 0; i < p.length; i += 3) box.expandByPoint(v.set(p[i], p[i + 1], p[i + 2]));
+  box.getCenter(state.center);
+  state.radius = Math.max(1e-9, box.getSize(v).length() / 2);
+  const e = state.geometry.edgePositions;
+  let total = 0;
+  for (let i = 0; i < e.length; i += 6) total += Math.hypot(e[i + 3] - e[i], e[i + 4] - e[i + 1], e[i + 5] - e[i + 2]);
+  state.meanEdge = total / Math.max(1, e.length / 6);
+  controls.target.copy(state.center);
+  camera.near = state.radius / 100;
+  camera.far = state.radius * 100;
+  camera.position.copy(state.center).add(new THREE.Vector3(-0.55, 0.3, -1).normalize().multiplyScalar(state.radius * 3.1));
+  camera.updateProjectionMatrix();
+  controls.update();
+  requestRender();
+}
+
+// ---------------------------------------------------------------- colour ---
+function currentRange() {
+  const kind = QUANTITIES[state.quantity].kind;
+  let [lo, hi] = robustRange(state.values, Number(ui.clip.value) || 0, kind);
+  if (state.quantity === "geodesic") lo = 0;
+  const userLo = parseFloat(ui.rangeMin.value);
+  const userHi = parseFloat(ui.rangeMax.value);
+  if (Number.isFinite(userLo)) lo = userLo;
+  if (Number.isFinite(userHi)) hi = userHi;
+  if (!(hi > lo)) hi = lo + 1e-12;
+  return [lo, hi, kind];
+}
+
+function paint() {
+  if (!surface || !state.values) return;
+  const [lo, hi, kind] = currentRange();
+  const map = colorMap(kind);
+  const colors = surface.geometry.attributes.color;
+  const g = state.geometry;
+  if (ui.mode.value === "field") {
+    // Glyphs read best on a plain surface.
+    for (let i = 0; i < colors.count; i++) colors.setXYZ(i, 0.86, 0.87, 0.9);
+    colors.needsUpdate = true;
+    ui.legend.hidden = true;
+    requestRender();
+    return;
+  }
+  const valueAt = surface.userData.flat
+    ? state.at === "face" ? (i) => state.values[g.flatFaceOf[i]] : (i) => state.values[g.flatVertexOf[i]]
+    : (i) => state.values[i];
+  for (let i = 0; i < colors.count; i++) {
+    const [r, gr, b] = map((valueAt(i) - lo) / (hi - lo));
+    colors.setXYZ(i, r, gr, b);
+  }
+  colors.needsUpdate = true;
+  // Legend.
+  ui.legend.hidden = false;
+  ui.legendTitle.textContent = `${QUANTITIES[state.quantity].label}, per ${state.at}`;
+  drawColorBar(ui.colorbar, map);
+  drawHistogram(ui.histogram, state.values, lo, hi, map);
+  ui.tickLo.textContent = formatNumber(lo);
+  ui.tickMid.textContent = formatNumber((lo + hi) / 2);
+  ui.tickHi.textContent = formatNumber(hi);
+  requestRender();
+}
+
+// -------------------------------------------------------------- overlays ---
+function clearOverlays() {
+  overlays.traverse((o) => o.geometry?.dispose());
+  group.remove(overlays);
+  overlays = new THREE.Group();
+  group.add(overlays);
+}
+
+function segments(positions, color, opacity = 1) {
+  const geometry = new THREE.BufferGeometry();
+  geometry.setAttribute("position", new THREE.BufferAttribute(positions, 3));
+  return new THREE.LineSegments(geometry, new THREE.LineBasicMaterial({ color, transparent: opacity < 1, opacity }));
+}
+
+/** Glyphs of an n-direction field: n rays for odd n, n/2 centred segments for even n. */
+function fieldGlyphs(directions, degree, length) {
+  const g = state.geometry;
+  const count = g.position.length / 3;
+  const stride = Math.max(1, Math.ceil(count / 20000));
+  const rays = degree % 2 === 1 ? degree : degree / 2;
+  const out = new Float32Array(Math.ceil(count / stride) * rays * 6);
+  let k = 0;
+  const p = new THREE.Vector3(), n = new THREE.Vector3(), d = new THREE.Vector3(), b = new THREE.Vector3(), r = new THREE.Vector3();
+  for (let v = 0; v < count; v += stride) {
+    p.fromArray(g.position, 3 * v);
+    n.fromArray(g.normal, 3 * v);
+    d.fromArray(directions, 3 * v);
+    b.crossVectors(n, d);
+    p.addScaledVector(n, 0.02 * length);
+    for (let j = 0; j < rays; j++) {
+      const angle = (2 * Math.PI * j) / degree;
+      r.copy(d).multiplyScalar(Math.cos(angle)).addScaledVector(b, Math.sin(angle)).multiplyScalar(length);
+      const from = degree % 2 === 1 ? p : p.clone().addScaledVector(r, -0.5);
+      const to = degree % 2 === 1 ? p.clone().add(r) : p.clone().addScaledVector(r, 0.5);
+      out.set([from.x, from.y, from.z, to.x, to.y, to.z], 6 * k++);
+    }
+  }
+  return out.subarray(0, 6 * k);
+}
+
+/** The centroid of face f, lifted a little along its vertices' mean normal. */
+function faceCentroid(f, lift = 0) {
+  const g = state.geometry;
+  const c = new THREE.Vector3();
+  const normal = new THREE.Vector3();
+  const n = g.faceOffsets[f + 1] - g.faceOffsets[f];
+  for (let i = g.faceOffsets[f]; i < g.faceOffsets[f + 1]; i++) {
+    c.add(new THREE.Vector3().fromArray(g.position, 3 * g.faceVertices[i]));
+    normal.add(new THREE.Vector3().fromArray(g.normal, 3 * g.faceVertices[i]));
+  }
+  return c.multiplyScalar(1 / n).addScaledVector(normal.normalize(), lift);
+}
+
+function markers(points, colors, size) {
+  const mesh = new THREE.InstancedMesh(new THREE.SphereGeometry(size, 12, 8), new THREE.MeshStandardMaterial({ roughness: 0.5 }), points.length);
+  const m = new THREE.Matrix4();
+  points.forEach((p, i) => {
+    mesh.setMatrixAt(i, m.makeTranslation(p.x, p.y, p.z));
+    mesh.setColorAt(i, new THREE.Color(colors[i]));
+  });
+  return mesh;
+}
+
+function strokeObject(points) {
+  const object = new THREE.Group();
+  object.add(new THREE.Line(new THREE.BufferGeometry().setFromPoints(points), new THREE.LineBasicMaterial({ color: 0xf08c00 })));
+  object.add(markers(points, points.map(() => 0xf08c00), 0.22 * state.meanEdge));
+  return object;
+}
+
+function drawOverlays() {
+  clearOverlays();
+  const mode = ui.mode.value;
+  const length = 0.8 * state.meanEdge;
+  if (mode === "view" && ui.directions.checked && state.d1) {
+    overlays.add(segments(fieldGlyphs(state.d1, 2, length), 0x1c2330, 0.85));
+    overlays.add(segments(fieldGlyphs(state.d2, 2, 0.6 * length), 0x7a8496, 0.7));
+  }
+  if (mode === "field") {
+    if (state.field) {
+      overlays.add(segments(fieldGlyphs(state.field.directions, state.field.degree, length), 0x1c2330, 0.9));
+      const points = Array.from(state.field.singularFaces, (f) => faceCentroid(f, 0.3 * state.meanEdge));
+      const colors = Array.from(state.field.singularIndices, (i) => (i > 0 ? 0xd6453d : 0x3a6fd8));
+      if (points.length) overlays.add(markers(points, colors, 0.9 * state.meanEdge));
+    }
+    for (const stroke of state.strokes) overlays.add(strokeObject(stroke.points));
+  }
+  if (mode === "geodesic") {
+    if (state.lines?.length) overlays.add(segments(state.lines, 0x1c2330, 0.8));
+    if (state.source !== null) overlays.add(markers([new THREE.Vector3().fromArray(state.geometry.position, 3 * state.source)], [0xf08c00], 0.6 * state.meanEdge));
+  }
+  wireMaterial.opacity = mode === "field" ? 0.14 : 0.28;
+  requestRender();
+}
+
+// ------------------------------------------------------------- computing ---
+function showTiming(what, ms) {
+  ui.timing.textContent = `${what}: ${ms < 1000 ? `${ms.toFixed(1)} ms` : `${(ms / 1000).toFixed(2)} s`} (in the worker)`;
+}
+
+async function computeQuantity() {
+  const quantity = ui.quantity.value;
+  const result = await call("quantity", { quantity, lambda: Number(ui.lambda.value) });
+  state.quantity = quantity;
+  state.values = result.values;
+  state.d1 = result.d1 ?? state.d1;
+  state.d2 = result.d2 ?? state.d2;
+  const rebuild = state.at !== result.at || !surface;
+  state.at = result.at;
+  if (rebuild) buildSurface();
+  else paint();
+  drawOverlays();
+  showTiming(QUANTITIES[quantity].label, result.ms);
+}
+
+async function ensureDirections() {
+  if (state.d1) return;
+  const result = await call("quantity", { quantity: "k1", lambda: 1 });
+  state.d1 = result.d1;
+  state.d2 = result.d2;
+}
+
+async function solveField() {
+  const degree = Number(ui.degree.value);
+  const constraints = state.strokes.flatMap((s) => s.constraints);
+  const result = await call("field", { degree, constraints, lambda: 1 });
+  state.field = { degree, directions: result.directions, singularFaces: result.singularFaces, singularIndices: result.singularIndices };
+  drawOverlays();
+  const total = Array.from(result.singularIndices).reduce((s, x) => s + x, 0);
+  showTiming(`${degree}-direction field, ${constraints.length} constraints, ${result.singularFaces.length} singularities (Σ index ${formatNumber(total)})`, result.ms);
+}
+
+async function computeGeodesic() {
+  if (state.source === null) return;
+  const count = Number(ui.isolines.value);
+  // Isoline spacing from the farthest distance seen so far (or the mesh size).
+  const spacing = count > 0 ? (state.geodesicMax ?? 2 * state.radius) / count : 0;
+  const result = await call("geodesic", { source: state.source, lambda: 1, spacing });
+  state.geodesicMax = Math.max(...result.values.filter(Number.isFinite));
+  if (count > 0 && Math.abs(state.geodesicMax / count - spacing) > 0.05 * spacing) {
+    return computeGeodesic(); // first click: redo with the right spacing
+  }
+  state.quantity = "geodesic";
+  state.values = result.values;
+  state.lines = result.lines;
+  if (state.at !== "vertex") {
+    state.at = "vertex";
+    buildSurface();
+  } else paint();
+  drawOverlays();
+  showTiming("geodesic distance (heat method) + isolines", result.ms);
+}
+
+function updateConstraintCount() {
+  const n = state.strokes.reduce((s, k) => s + k.constraints.length, 0);
+  ui.constraintCount.textContent = `${n} constraint${n === 1 ? "" : "s"} in ${state.strokes.length} stroke${state.strokes.length === 1 ? "" : "s"}`;
+}
+
+async function refreshMode() {
+  const mode = ui.mode.value;
+  for (const s of document.querySelectorAll("section[data-mode]")) s.hidden = s.dataset.mode !== mode;
+  ui.hint.textContent = {
+    view: "Drag to orbit, scroll to zoom, right-drag to pan.",
+    field: "Drag on the surface to draw a stroke: its direction constrains the field. Right-drag to orbit.",
+    geodesic: "Click a point on the surface: colour and isolines show the distance from it.",
+  }[mode];
+  controls.mouseButtons = mode === "field"
+    ? { LEFT: null, MIDDLE: THREE.MOUSE.DOLLY, RIGHT: THREE.MOUSE.ROTATE }
+    : { LEFT: THREE.MOUSE.ROTATE, MIDDLE: THREE.MOUSE.DOLLY, RIGHT: THREE.MOUSE.PAN };
+  if (!state.geometry) return;
+  paint();
+  if (mode === "view") await computeQuantity();
+  if (mode === "field") {
+    if (!state.values || state.quantity === "geodesic") await computeQuantity();
+    await solveField();
+  }
+  if (mode === "geodesic") {
+    if (state.source !== null) await computeGeodesic();
+    else drawOverlays();
+  }
+}
+
+// --------------------------------------------------------------- loading ---
+async function loadText(text, name) {
+  clearError();
+  const result = await call("load", { text });
+  state.geometry = result.geometry;
+  state.stats = result.stats;
+  state.name = name;
+  state.strokes = [];
+  state.field = null;
+  state.source = null;
+  state.lines = null;
+  state.d1 = state.d2 = null;
+  state.values = null;
+  state.geodesicMax = undefined;
+  surface && group.remove(surface);
+  surface = null;
+  updateConstraintCount();
+  showStats(result.stats, name);
+  frame();
+  buildWire();
+  showTiming(`loaded ${name}`, result.ms);
+  await refreshMode();
+  if (!surface) await computeQuantity();
+}
+
+function showStats(s, name) {
+  ui.stats.textContent = `${name}: ${s.vertexCount} vertices, ${s.faceCount} faces, ${s.edgeCount} edges, ` +
+    `${s.boundaryLoops} boundary loop${s.boundaryLoops === 1 ? "" : "s"}, χ = ${s.eulerCharacteristic}; ` +
+    `non-planarity up to ${formatNumber(s.maxNonPlanarity)} × mean edge (${s.nonPlanarFaces} faces)`;
+  ui.degrees.replaceChildren(...s.faceDegrees.map(([d, c]) => Object.assign(document.createElement("span"), { textContent: `${d}-gons ${c}` })));
+  const problems = s.problems.length ? s.problems : ["No problems: a manifold, consistently oriented polygon mesh."];
+  ui.diagnostics.replaceChildren(...problems.map((p) => Object.assign(document.createElement("li"), { textContent: p })));
+}
+
+async function loadUrl(url, name) {
+  const response = await fetch(url);
+  if (!response.ok) throw new Error(`could not fetch ${url}: HTTP ${response.status}`);
+  await loadText(await response.text(), name);
+}
+
+async function guarded(action) {
+  try {
+    await action();
+  } catch (e) {
+    showError(e instanceof Error ? e.message : String(e));
+  }
+}
+
+async function loadFile(file) {
+  if (!file) return;
+  const text = await file.text();
+  try {
+    await loadText(text, file.name);
+    ui.sample.value = "";
+  } catch (e) {
+    showError(`${file.name}: ${e.message}\nThe current mesh (${state.name || "none"}) is kept.`);
+  }
+}
+
+// ---------------------------------------------------------------- events ---
+for (const [file, label] of SAMPLES) ui.sample.append(new Option(label, file));
+ui.sample.append(new Option("(your file)", ""));
+ui.sample.onchange = () => ui.sample.value && guarded(() => loadUrl(`./meshes/${ui.sample.value}`, ui.sample.selectedOptions[0].textContent));
+ui.file.onchange = () => loadFile(ui.file.files[0]).finally(() => (ui.file.value = ""));
+ui.mode.onchange = () => guarded(refreshMode);
+ui.quantity.onchange = () => guarded(computeQuantity);
+ui.lambda.oninput = () => (ui.lambdaValue.textContent = ui.lambda.value);
+ui.lambda.onchange = () => guarded(computeQuantity);
+ui.directions.onchange = () => guarded(async () => (ui.directions.checked && (await ensureDirections()), drawOverlays()));
+ui.degree.onchange = () => guarded(solveField);
+ui.undo.onclick = () => guarded(async () => (state.strokes.pop(), updateConstraintCount(), await solveField()));
+ui.clear.onclick = () => guarded(async () => ((state.strokes = []), updateConstraintCount(), await solveField()));
+ui.isolines.oninput = () => (ui.isolinesValue.textContent = ui.isolines.value);
+ui.isolines.onchange = () => guarded(computeGeodesic);
+ui.flat.onchange = () => state.geometry && buildSurface();
+ui.wire.onchange = () => wire && ((wire.visible = ui.wire.checked), requestRender());
+for (const input of [ui.clip, ui.rangeMin, ui.rangeMax]) input.oninput = paint;
+
+ui.png.onclick = () => {
+  renderer.render(scene, camera);
+  ui.canvas.toBlob((blob) => download(blob, `${baseName()}-${state.quantity}.png`));
+};
+ui.csv.onclick = () => {
+  if (!state.values) return;
+  const rows = [state.at === "vertex" ? "vertex,x,y,z,value" : "face,value"];
+  const p = state.geometry.position;
+  state.values.forEach((v, i) => rows.push(state.at === "vertex" ? `${i},${p[3 * i]},${p[3 * i + 1]},${p[3 * i + 2]},${v}` : `${i},${v}`));
+  download(new Blob([rows.join("\n") + "\n"], { type: "text/csv" }), `${baseName()}-${state.quantity}.csv`);
+};
+function baseName() {
+  return (state.name || "mesh").replace(/\.obj$/i, "").replace(/[^\w.-]+/g, "_");
+}
+function download(blob, name) {
+  const a = Object.assign(document.createElement("a"), { href: URL.createObjectURL(blob), download: name });
+  a.click();
+  setTimeout(() => URL.revokeObjectURL(a.href), 1000);
+}
+
+// Drag and drop anywhere on the view.
+ui.stage.addEventListener("dragover", (e) => (e.preventDefault(), (ui.drop.hidden = false)));
+ui.stage.addEventListener("dragleave", () => (ui.drop.hidden = true));
+ui.stage.addEventListener("drop", (e) => {
+  e.preventDefault();
+  ui.drop.hidden = true;
+  loadFile(e.dataTransfer.files[0]);
+});
+
+// Picking: the polygon under the pointer, then its nearest vertex.
+const raycaster = new THREE.Raycaster();
+function pick(event) {
+  if (!surface) return null;
+  const rect = ui.canvas.getBoundingClientRect();
+  const ndc = new THREE.Vector2(((event.clientX - rect.left) / rect.width) * 2 - 1, -((event.clientY - rect.top) / rect.height) * 2 + 1);
+  raycaster.setFromCamera(ndc, camera);
+  const hit = raycaster.intersectObject(surface, false)[0];
+  if (!hit) return null;
+  const g = state.geometry;
+  const f = g.triangleFaces[hit.faceIndex];
+  let best = -1;
+  let bestDistance = Infinity;
+  for (let i = g.faceOffsets[f]; i < g.faceOffsets[f + 1]; i++) {
+    const v = g.faceVertices[i];
+    const d = hit.point.distanceToSquared(new THREE.Vector3().fromArray(g.position, 3 * v));
+    if (d < bestDistance) [best, bestDistance] = [v, d];
+  }
+  return { point: hit.point.clone(), vertex: best };
+}
+
+let stroke = null;
+ui.canvas.addEventListener("pointerdown", (event) => {
+  if (event.button !== 0 || !state.geometry) return;
+  const mode = ui.mode.value;
+  const hit = pick(event);
+  if (mode === "geodesic") {
+    if (!hit) return;
+    state.source = hit.vertex;
+    ui.sourceInfo.textContent = `Source: vertex ${hit.vertex}.`;
+    guarded(computeGeodesic);
+  } else if (mode === "field" && hit) {
+    stroke = { points: [hit.point], hits: [hit] };
+    ui.canvas.setPointerCapture(event.pointerId);
+  }
+});
+ui.canvas.addEventListener("pointermove", (event) => {
+  if (!stroke) return;
+  const hit = pick(event);
+  if (hit && hit.point.distanceTo(stroke.points.at(-1)) > 0.25 * state.meanEdge) {
+    stroke.points.push(hit.point);
+    stroke.hits.push(hit);
+    drawOverlays();
+    overlays.add(strokeObject(stroke.points));
+  }
+});
+ui.canvas.addEventListener("pointerup", () => {
+  if (!stroke) return;
+  const { points, hits } = stroke;
+  stroke = null;
+  if (points.length < 2) return;
+  // One constraint per vertex the stroke passes, along the stroke.
+  const byVertex = new Map();
+  for (let i = 0; i < hits.length; i++) {
+    const a = points[Math.max(0, i - 1)];
+    const b = points[Math.min(points.length - 1, i + 1)];
+    const d = b.clone().sub(a);
+    if (d.lengthSq() > 0) byVertex.set(hits[i].vertex, d.normalize().toArray());
+  }
+  const constraints = [...byVertex].map(([vertex, direction]) => ({ vertex, direction }));
+  state.strokes.push({ points, constraints });
+  updateConstraintCount();
+  guarded(solveField);
+});
+
+// Test hooks for the end-to-end tests (no effect on the page).
+window.__polyddgDemo = {
+  get renders() {
+    return state.renders;
+  },
+  get ready() {
+    return busy === 0 && surface !== null;
+  },
+  /** A hash and the share of non-background pixels of the current picture. */
+  picture() {
+    renderer.render(scene, camera);
+    const gl = renderer.getContext();
+    const { drawingBufferWidth: w, drawingBufferHeight: h } = gl;
+    const pixels = new Uint8Array(w * h * 4);
+    gl.readPixels(0, 0, w, h, gl.RGBA, gl.UNSIGNED_BYTE, pixels);
+    let hash = 0;
+    let covered = 0;
+    for (let i = 0; i < pixels.length; i += 4) {
+      const background = Math.abs(pixels[i] - 0xee) + Math.abs(pixels[i + 1] - 0xf0) + Math.abs(pixels[i + 2] - 0xf4) < 6;
+      if (!background) covered++;
+      hash = (hash * 31 + pixels[i] * 7 + pixels[i + 1] * 3 + pixels[i + 2]) >>> 0;
+    }
+    return { hash, covered: covered / (w * h) };
+  },
+  /** Screen position (client pixels) of a vertex, for scripted clicks and strokes. */
+  screenOf(vertex) {
+    const p = new THREE.Vector3().fromArray(state.geometry.position, 3 * vertex).project(camera);
+    const rect = ui.canvas.getBoundingClientRect();
+    return { x: rect.left + ((p.x + 1) / 2) * rect.width, y: rect.top + ((1 - p.y) / 2) * rect.height };
+  },
+};
+
+// ----------------------------------------------------------------- start ---
+resize();
+refreshMode();
+const params = new URLSearchParams(location.search);
+const requested = params.get("mesh");
+ui.sample.value = requested ? "" : SAMPLES[0][0];
+guarded(() => (requested ? loadUrl(requested, requested.split("/").pop()) : loadUrl(`./meshes/${SAMPLES[0][0]}`, SAMPLES[0][1])));
