@@ -242,6 +242,13 @@ export class Mesh {
   interpolateVectors(vertices: Uint32Array | number[], vectors: Float64Array | number[], lambda?: number): Float64Array;
   /** Statistics and problems of the mesh. */
   diagnostics(): Diagnostics;
+  /** Deformation gradients G_f Y_f (§6.1) from this mesh (rest) to a pose (3V): 9F, row-major, row r = ∂Y/∂x_r. `complete: true` adds the normal map n_f n_f(Y)ᵗ (then the identity pose gives I). */
+  deformationGradients(pose: Float64Array | number[], options?: { complete?: boolean }): Float64Array;
+  /** Poisson editing (Eq. 21) towards per-face targets J_f (9F, row-major): new positions (3V). Without fixed vertices the centroid is kept. */
+  poissonEditing(
+    jacobians: Float64Array | number[],
+    options?: { fixedVertices?: Uint32Array | number[]; fixedPositions?: Float64Array | number[]; lambda?: number; stabilization?: "rest" | "flatten" },
+  ): Float64Array;
   /** Triangles for display only (ear clipping of each polygon in its plane; no operator uses them). */
   displayTriangles(): { indices: Uint32Array; triangleFaces: Uint32Array };
   /** The mesh as OBJ text. */

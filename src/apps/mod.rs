@@ -1,8 +1,10 @@
 //! Applications of §7 built on the operators: curvature, Poisson problems,
-//! interpolation, direction fields and geodesic distance.
+//! interpolation, direction fields, geodesic distance, and shape editing
+//! with the deformation gradient (§6.1).
 
 pub mod curvature;
 pub mod direction_field;
+pub mod editing;
 pub mod geodesic;
 pub mod interpolation;
 pub mod poisson;

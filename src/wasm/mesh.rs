@@ -3,7 +3,7 @@
 use super::convert::{csr_to_js, flatten, js_error, parse_options, set, vectors_from};
 use crate::apps::direction_field::{self, DirectionFieldOptions, DirectionFieldSolver};
 use crate::apps::geodesic::{self, GeodesicOptions};
-use crate::apps::{curvature, interpolation};
+use crate::apps::{curvature, editing, interpolation};
 use crate::vector::{self, Connection};
 use crate::{dec, shape, PolyMesh, DEFAULT_LAMBDA};
 use js_sys::{Float64Array, Object, Uint32Array};
@@ -291,6 +291,64 @@ impl Mesh {
         object.into()
     }
 
+    /// Deformation gradients G_f Y_f (Eq. 7 on the rest shape, §6.1) to a pose
+    /// Y (3V): 9F, row-major per face, row r = ∂Y/∂x_r. With `{ complete:
+    /// true }` each is completed with the normal map (J_f = G_f Y_f + n_f n_f(Y)ᵗ),
+    /// the form `poissonEditing` expects.
+    #[wasm_bindgen(js_name = deformationGradients)]
+    pub fn deformation_gradients(&self, pose: &[f64], options: JsValue) -> Result<Vec<f64>, JsError> {
+        let input: GradientInput = if options.is_undefined() || options.is_null() {
+            GradientInput::default()
+        } else {
+            parse_options(options, &["complete"], "deformation gradient options")?
+        };
+        let pose = vectors_from(pose, self.inner.vertex_count(), "pose")?;
+        let gradients =
+            if input.complete { editing::full_jacobians(&self.inner, &pose) } else { editing::deformation_gradients(&self.inner, &pose) }
+                .map_err(js_error)?;
+        Ok(gradients.iter().flat_map(|m| (0..9).map(move |k| m[(k / 3, k % 3)])).collect())
+    }
+
+    /// Poisson editing (Eq. 21): the positions (3V) minimizing Σ_f a_f ‖G_f(Y −
+    /// X J_f)‖² + λ ‖P_f D_f (Y − X J_f)‖² for per-face targets J_f (9F,
+    /// row-major, e.g. blended `deformationGradients(pose, { complete: true })`).
+    /// Options `{ fixedVertices, fixedPositions (3 per vertex), lambda = 1,
+    /// stabilization: "rest" | "flatten" }`; without fixed vertices the
+    /// centroid is kept.
+    #[wasm_bindgen(js_name = poissonEditing)]
+    pub fn poisson_editing(&self, jacobians: &[f64], options: JsValue) -> Result<Vec<f64>, JsError> {
+        let input: EditingInput = if options.is_undefined() || options.is_null() {
+            EditingInput::default()
+        } else {
+            parse_options(options, &["fixedVertices", "fixedPositions", "lambda", "stabilization"], "editing options")?
+        };
+        if jacobians.len() != 9 * self.inner.face_count() {
+            return Err(JsError::new(&format!("expected 9 values per face ({}), got {}", 9 * self.inner.face_count(), jacobians.len())));
+        }
+        let targets: Vec<nalgebra::Matrix3<f64>> = jacobians.chunks_exact(9).map(nalgebra::Matrix3::from_row_slice).collect();
+        if input.fixed_positions.len() != 3 * input.fixed_vertices.len() {
+            return Err(JsError::new(&format!(
+                "{} fixed vertices need {} fixed coordinates, got {}",
+                input.fixed_vertices.len(),
+                3 * input.fixed_vertices.len(),
+                input.fixed_positions.len()
+            )));
+        }
+        let fixed: Vec<(usize, Vector3<f64>)> = input
+            .fixed_vertices
+            .iter()
+            .zip(input.fixed_positions.chunks_exact(3))
+            .map(|(&v, p)| (v as usize, Vector3::new(p[0], p[1], p[2])))
+            .collect();
+        let stabilization = match input.stabilization.as_deref() {
+            None | Some("rest") => editing::Stabilization::RestPoints,
+            Some("flatten") => editing::Stabilization::Flatten,
+            Some(other) => return Err(JsError::new(&format!("stabilization must be \"rest\" or \"flatten\", got '{other}'"))),
+        };
+        let options = editing::EditingOptions { lambda: input.lambda.unwrap_or(DEFAULT_LAMBDA), stabilization, ..Default::default() };
+        editing::poisson_editing(&self.inner, &targets, &fixed, &options).map(|y| flatten(&y)).map_err(js_error)
+    }
+
     /// Triangles for display only (ear clipping of each polygon in its plane;
     /// no operator uses them): `{ indices: Uint32Array (3T), triangleFaces:
     /// Uint32Array (T) }`. Wireframes should draw `edges()`, the polygon edges.
@@ -353,4 +411,19 @@ impl DirectionFieldInput {
 struct GeodesicInput {
     time_factor: Option<f64>,
     lambda: Option<f64>,
+}
+
+#[derive(Deserialize, Default)]
+#[serde(rename_all = "camelCase", default)]
+struct GradientInput {
+    complete: bool,
+}
+
+#[derive(Deserialize, Default)]
+#[serde(rename_all = "camelCase", default)]
+struct EditingInput {
+    fixed_vertices: Vec<u32>,
+    fixed_positions: Vec<f64>,
+    lambda: Option<f64>,
+    stabilization: Option<String>,
 }

@@ -285,3 +285,27 @@ test("three.js BufferGeometry arrays: display triangles, polygon edges, and back
   assert.throws(() => meshFromBufferGeometryArrays([0, 0]), /not a multiple of 3/);
   mesh.free();
 });
+
+test("deformation gradients and Poisson editing (Eq. 21)", () => {
+  const mesh = Mesh.fromObj(spot);
+  const X = mesh.positions();
+  const F = mesh.faceCount;
+  const G = mesh.deformationGradients(X);
+  assert.equal(G.length, 9 * F);
+  for (let f = 0; f < F; f++) {
+    const trace = G[9 * f] + G[9 * f + 4] + G[9 * f + 8];
+    assert.ok(Math.abs(trace - 2) < 1e-9, `G_f X_f is the tangent projector (trace 2), got ${trace}`);
+  }
+  const J = mesh.deformationGradients(X, { complete: true });
+  for (let k = 0; k < J.length; k++) assert.ok(Math.abs(J[k] - (k % 9 % 4 === 0 ? 1 : 0)) < 1e-9);
+  const Y = mesh.poissonEditing(J);
+  const scale = Math.max(...X.map(Math.abs));
+  assert.ok(X.every((x, i) => Math.abs(x - Y[i]) < 1e-8 * scale), "identity targets give the rest shape back");
+  const pinned = mesh.poissonEditing(J, { fixedVertices: [0], fixedPositions: [X[0] + 1, X[1], X[2]] });
+  assert.equal(pinned[0], X[0] + 1);
+  assert.throws(() => mesh.poissonEditing(J.subarray(9)), /9 values per face/);
+  assert.throws(() => mesh.poissonEditing(J, { fixedVertices: [0], fixedPositions: [1] }), /fixed coordinates/);
+  assert.throws(() => mesh.poissonEditing(J, { stabilization: "none" }), /stabilization must be/);
+  assert.throws(() => mesh.deformationGradients(X.subarray(3)), /expected 3 values per vertex/);
+  mesh.free();
+});

@@ -37,8 +37,10 @@ export async function run(text: string): Promise<number> {
   const flat: FlatBufferGeometryArrays = bufferGeometryArrays(mesh, { flat: true });
   const soup = meshFromBufferGeometryArrays(indexed.position, indexed.index);
   const distance: Float64Array = mesh.geodesicDistance([0], { timeFactor: 1 });
+  const jacobians: Float64Array = mesh.deformationGradients(mesh.positions(), { complete: true });
+  const edited: Float64Array = mesh.poissonEditing(jacobians, { fixedVertices: [0], fixedPositions: [0, 0, 0], stabilization: "rest" });
   const total = result.x.length + again.iterations + field.length + mean.length + gaussian.length + k1.length + d1.length;
   soup.free();
   mesh.free();
-  return total + report.boundaryLoops + flat.vertexOf.length + distance.length + indexed.edges.length;
+  return total + report.boundaryLoops + flat.vertexOf.length + distance.length + indexed.edges.length + edited.length;
 }

@@ -1,0 +1,197 @@
+//! Deformation gradients and Poisson shape editing on polygon meshes (§6.1,
+//! Fig. 6, Fig. 9).
+//!
+//! The deformation gradient of face f from the rest embedding X to a pose Y
+//! is the 3×3 matrix G_f Y_f (Eq. 7's gradient, built on the rest shape,
+//! applied to each coordinate of Y): row r holds ∂Y/∂x_r, so for an affine
+//! pose y = A x + t it is the tangent projector times Aᵗ. Poisson editing
+//! minimizes Eq. 21,
+//! Σ_f a_f ‖G_f (Y_f − X_f J_f)‖² + λ ‖P_f D_f (Y_f − X_f J_f)‖²,
+//! whose normal equations are L Y = Σ_f L_f X_f J_f with the polygon
+//! Laplacian L (Eq. 14): the stabilization is already inside L_f.
+//!
+//! Commentary: targets J_f built from deformation gradients alone lose the
+//! rest polygons' heights (nᵗ G_f = 0), so [`full_jacobians`] completes them
+//! with the normal map n_f ↦ n_f(Y); with J_f = I the rest shape comes back
+//! exactly, which is the point of Fig. 6.
+
+use crate::dec;
+use crate::error::{Error, Result};
+use crate::local::Face;
+use crate::mesh::PolyMesh;
+use crate::solve::AmgOptions;
+use crate::solve::{PcgOptions, PreconditionerKind, PreparedSolve, PreparedSolver};
+use nalgebra::{DMatrix, Matrix3, Vector3};
+
+fn face_points(positions: &[Vector3<f64>], face: &[u32]) -> Vec<Vector3<f64>> {
+    face.iter().map(|&v| positions[v as usize]).collect()
+}
+
+fn check_pose(mesh: &PolyMesh, pose: &[Vector3<f64>], what: &str) -> Result<()> {
+    if pose.len() != mesh.vertex_count() {
+        return Err(Error::InvalidArgument(format!("{what} has {} points, the mesh {} vertices", pose.len(), mesh.vertex_count())));
+    }
+    if let Some(v) = pose.iter().position(|p| !p.iter().all(|c| c.is_finite())) {
+        return Err(Error::InvalidArgument(format!("{what}: point {v} is not finite")));
+    }
+    Ok(())
+}
+
+/// Eq. 7 applied to a pose: G_f Y_f per face (3×3, row r = ∂Y/∂x_r), with
+/// G_f built on the mesh's (rest) positions.
+pub fn deformation_gradients(mesh: &PolyMesh, pose: &[Vector3<f64>]) -> Result<Vec<Matrix3<f64>>> {
+    check_pose(mesh, pose, "the pose")?;
+    mesh.faces()
+        .map(|face| {
+            let rest = Face::new(face_points(mesh.positions(), face))?;
+            let y = DMatrix::from_fn(face.len(), 3, |i, c| pose[face[i] as usize][c]);
+            let g = rest.gradient() * y;
+            Ok(Matrix3::from_fn(|r, c| g[(r, c)]))
+        })
+        .collect()
+}
+
+/// Deformation gradients completed with the normal map: J_f = G_f Y_f +
+/// n_f n_f(Y)ᵗ, so that x ↦ xᵗ J_f takes the rest normal to the posed one and
+/// J_f = I for Y = X. The targets [`poisson_editing`] expects.
+pub fn full_jacobians(mesh: &PolyMesh, pose: &[Vector3<f64>]) -> Result<Vec<Matrix3<f64>>> {
+    let gradients = deformation_gradients(mesh, pose)?;
+    Ok(mesh
+        .faces()
+        .zip(gradients)
+        .map(|(face, g)| {
+            let n = Face::new(face_points(mesh.positions(), face)).map(|f| f.normal()).unwrap_or_else(|_| Vector3::zeros());
+            let posed = Face::new(face_points(pose, face)).map(|f| f.normal()).unwrap_or_else(|_| Vector3::zeros());
+            g + n * posed.transpose()
+        })
+        .collect())
+}
+
+/// What the stabilization term of Eq. 21 compares the pose against.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Stabilization {
+    /// λ ‖P_f D_f (Y_f − X_f J_f)‖²: the paper's choice; keeps the rest heights.
+    #[default]
+    RestPoints,
+    /// λ ‖P_f D_f Y_f‖² only (Fig. 6, centre): penalizes the heights, so
+    /// polygons flatten.
+    Flatten,
+}
+
+/// Options of [`poisson_editing`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct EditingOptions {
+    /// λ of Eq. 21. Default 1.
+    pub lambda: f64,
+    /// Default [`Stabilization::RestPoints`].
+    pub stabilization: Stabilization,
+    /// Relative residual of the three solves. Default 1e-10.
+    pub tolerance: f64,
+}
+
+impl Default for EditingOptions {
+    fn default() -> Self {
+        Self { lambda: 1.0, stabilization: Stabilization::RestPoints, tolerance: 1e-10 }
+    }
+}
+
+/// Minimizes Eq. 21 for per-face targets J_f: L Y = Σ_f L_f X_f J_f, with the
+/// `fixed` vertices held at their positions. Without fixed vertices the mesh
+/// must be connected, and the translation is fixed by keeping the rest
+/// centroid (area-weighted).
+pub fn poisson_editing(
+    mesh: &PolyMesh,
+    jacobians: &[Matrix3<f64>],
+    fixed: &[(usize, Vector3<f64>)],
+    options: &EditingOptions,
+) -> Result<Vec<Vector3<f64>>> {
+    if jacobians.len() != mesh.face_count() {
+        return Err(Error::InvalidArgument(format!("{} Jacobians for {} faces", jacobians.len(), mesh.face_count())));
+    }
+    if let Some(f) = jacobians.iter().position(|j| !j.iter().all(|c| c.is_finite())) {
+        return Err(Error::InvalidArgument(format!("the Jacobian of face {f} is not finite")));
+    }
+    let nv = mesh.vertex_count();
+    let lambda = options.lambda;
+    let l = dec::laplacian(mesh, lambda)?;
+    // Right-hand side Σ_f L_f (X_f J_f), or with the flattening variant
+    // Σ_f a_f G_fᵗ G_f (X_f J_f).
+    let mut rhs = vec![Vector3::zeros(); nv];
+    for (face, j) in mesh.faces().zip(jacobians) {
+        let rest = Face::new(face_points(mesh.positions(), face))?;
+        let target = DMatrix::from_fn(face.len(), 3, |i, c| (mesh.positions()[face[i] as usize].transpose() * j)[c]);
+        let block = match options.stabilization {
+            Stabilization::RestPoints => rest.laplacian(lambda),
+            Stabilization::Flatten => {
+                let g = rest.gradient();
+                g.transpose() * g * rest.area()
+            }
+        };
+        let contribution = block * target;
+        for (i, &v) in face.iter().enumerate() {
+            for c in 0..3 {
+                rhs[v as usize][c] += contribution[(i, c)];
+            }
+        }
+    }
+    let mut fixed_slots = vec![None; nv];
+    for &(v, p) in fixed {
+        if v >= nv || !p.iter().all(|c| c.is_finite()) {
+            return Err(Error::InvalidArgument(format!("fixed vertex {v} does not exist or its position is not finite")));
+        }
+        fixed_slots[v] = Some(p);
+    }
+    let closed = fixed.is_empty();
+    if closed && mesh.topology().component_count() != 1 {
+        return Err(Error::UnsupportedMesh(format!(
+            "editing without fixed vertices needs a connected mesh, but this one has {} components",
+            mesh.topology().component_count()
+        )));
+    }
+    let pcg = PcgOptions { tolerance: options.tolerance, constant_nullspace: closed, ..PcgOptions::default() };
+    let mut solver = PreparedSolver::new(l, PreconditionerKind::Amg, &AmgOptions::default())?;
+    let mut out = vec![Vector3::zeros(); nv];
+    for c in 0..3 {
+        let b: Vec<f64> = rhs.iter().map(|r| r[c]).collect();
+        let slots: Vec<Option<f64>> = fixed_slots.iter().map(|p| p.map(|p: Vector3<f64>| p[c])).collect();
+        let request = PreparedSolve { fixed: (!closed).then_some(&slots[..]), cold: true, ..PreparedSolve::default() };
+        let solution = solver.solve_with(&b, &pcg, request)?;
+        for (v, x) in solution.x.iter().enumerate() {
+            out[v][c] = *x;
+        }
+    }
+    if closed {
+        // The solve returns zero mean; put the area-weighted centroid back.
+        let areas = dec::vertex_areas(mesh);
+        let total: f64 = areas.iter().sum();
+        let centroid = |p: &[Vector3<f64>]| p.iter().zip(&areas).map(|(p, a)| p * *a).sum::<Vector3<f64>>() / total;
+        let shift = centroid(mesh.positions()) - centroid(&out);
+        out.iter_mut().for_each(|p| *p += shift);
+    }
+    Ok(out)
+}
+
+/// Poisson blending of poses (Fig. 9): per face J_f = I + Σ_k w_kf (J_kf − I)
+/// with J_kf the completed deformation gradient of pose k ([`full_jacobians`])
+/// and w_kf its falloff weight on face f, then [`poisson_editing`].
+pub fn blend_poses(
+    mesh: &PolyMesh,
+    poses: &[&[Vector3<f64>]],
+    face_weights: &[&[f64]],
+    fixed: &[(usize, Vector3<f64>)],
+    options: &EditingOptions,
+) -> Result<Vec<Vector3<f64>>> {
+    if poses.len() != face_weights.len() {
+        return Err(Error::InvalidArgument(format!("{} poses but {} weight arrays", poses.len(), face_weights.len())));
+    }
+    let mut targets = vec![Matrix3::identity(); mesh.face_count()];
+    for (k, (pose, weights)) in poses.iter().zip(face_weights).enumerate() {
+        if weights.len() != mesh.face_count() || weights.iter().any(|w| !w.is_finite()) {
+            return Err(Error::InvalidArgument(format!("pose {k}: expected one finite weight per face ({})", mesh.face_count())));
+        }
+        for ((t, j), w) in targets.iter_mut().zip(full_jacobians(mesh, pose)?).zip(weights.iter()) {
+            *t += (j - Matrix3::identity()) * *w;
+        }
+    }
+    poisson_editing(mesh, &targets, fixed, options)
+}
