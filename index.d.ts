@@ -249,6 +249,8 @@ export class Mesh {
     jacobians: Float64Array | number[],
     options?: { fixedVertices?: Uint32Array | number[]; fixedPositions?: Float64Array | number[]; lambda?: number; stabilization?: "rest" | "flatten" },
   ): Float64Array;
+  /** Suggestive contours (zeros of the radial curvature from Eq. 26 with positive derivative above `threshold`, default 0) and silhouettes seen from `camera`, traced per polygon: segment end points, 6 per segment. */
+  contours(camera: Float64Array | number[], threshold?: number): { suggestive: Float32Array; silhouette: Float32Array };
   /** Triangles for display only (ear clipping of each polygon in its plane; no operator uses them). */
   displayTriangles(): { indices: Uint32Array; triangleFaces: Uint32Array };
   /** The mesh as OBJ text. */

@@ -11,6 +11,7 @@ const ui = {
   sample: $("sample"), file: $("file"), mode: $("mode"), hint: $("hint"), quantity: $("quantity"), lambda: $("lambda"),
   lambdaValue: $("lambda-value"), directions: $("directions"), degree: $("degree"), constraintCount: $("constraint-count"),
   undo: $("undo"), clear: $("clear"), isolines: $("isolines"), isolinesValue: $("isolines-value"), sourceInfo: $("source-info"),
+  threshold: $("threshold"), thresholdValue: $("threshold-value"),
   flat: $("flat"), wire: $("wire"), clip: $("clip"), rangeMin: $("range-min"), rangeMax: $("range-max"), png: $("png"),
   csv: $("csv"), timing: $("timing"), canvas: $("viewport"), legend: $("legend"), legendTitle: $("legend-title"),
   histogram: $("histogram"), colorbar: $("colorbar"), tickLo: $("tick-lo"), tickMid: $("tick-mid"), tickHi: $("tick-hi"),
@@ -114,7 +115,7 @@ group.add(overlays);
 const state = {
   geometry: null, stats: null, name: "", meanEdge: 1, center: new THREE.Vector3(), radius: 1,
   values: null, at: "vertex", quantity: "mean", d1: null, d2: null,
-  strokes: [], field: null, source: null, lines: null, renders: 0,
+  strokes: [], field: null, source: null, lines: null, renders: 0, contours: null,
 };
 
 function resize() {
@@ -225,8 +226,8 @@ function paint() {
   const map = colorMap(kind);
   const colors = surface.geometry.attributes.color;
   const g = state.geometry;
-  if (ui.mode.value === "field") {
-    // Glyphs read best on a plain surface.
+  if (ui.mode.value === "field" || ui.mode.value === "contours") {
+    // Glyphs and lines read best on a plain surface.
     for (let i = 0; i < colors.count; i++) colors.setXYZ(i, 0.86, 0.87, 0.9);
     colors.needsUpdate = true;
     ui.legend.hidden = true;
@@ -343,7 +344,11 @@ function drawOverlays() {
     if (state.lines?.length) overlays.add(segments(state.lines, 0x1c2330, 0.8));
     if (state.source !== null) overlays.add(markers([new THREE.Vector3().fromArray(state.geometry.position, 3 * state.source)], [0xf08c00], 0.6 * state.meanEdge));
   }
-  wireMaterial.opacity = mode === "field" ? 0.14 : 0.28;
+  if (mode === "contours" && state.contours) {
+    overlays.add(segments(state.contours.silhouette, 0x000000, 1));
+    overlays.add(segments(state.contours.suggestive, 0x2a3550, 0.9));
+  }
+  wireMaterial.opacity = mode === "field" || mode === "contours" ? 0.12 : 0.28;
   requestRender();
 }
 
@@ -405,6 +410,33 @@ async function computeGeodesic() {
   showTiming("geodesic distance (heat method) + isolines", result.ms);
 }
 
+// Contours follow the camera: one request in flight, then the latest camera.
+let contoursInFlight = false;
+let contoursStale = false;
+async function computeContours() {
+  if (ui.mode.value !== "contours" || !state.geometry) return;
+  if (contoursInFlight) {
+    contoursStale = true;
+    return;
+  }
+  contoursInFlight = true;
+  try {
+    // The derivative scale grows like curvature over length: scale by the mesh size.
+    const threshold = Number(ui.threshold.value) / (state.radius * state.radius);
+    const result = await call("contours", { camera: camera.position.toArray(), threshold });
+    state.contours = result;
+    drawOverlays();
+    showTiming(`contours: ${result.suggestive.length / 6} suggestive, ${result.silhouette.length / 6} silhouette segments`, result.ms);
+  } finally {
+    contoursInFlight = false;
+    if (contoursStale) {
+      contoursStale = false;
+      computeContours();
+    }
+  }
+}
+controls.addEventListener("change", () => ui.mode.value === "contours" && guarded(computeContours));
+
 function updateConstraintCount() {
   const n = state.strokes.reduce((s, k) => s + k.constraints.length, 0);
   ui.constraintCount.textContent = `${n} constraint${n === 1 ? "" : "s"} in ${state.strokes.length} stroke${state.strokes.length === 1 ? "" : "s"}`;
@@ -417,6 +449,7 @@ async function refreshMode() {
     view: "Drag to orbit, scroll to zoom, right-drag to pan.",
     field: "Drag on the surface to draw a stroke: its direction constrains the field. Right-drag to orbit.",
     geodesic: "Click a point on the surface: colour and isolines show the distance from it.",
+    contours: "Orbit the camera: suggestive contours and silhouettes are recomputed for every view.",
   }[mode];
   controls.mouseButtons = mode === "field"
     ? { LEFT: null, MIDDLE: THREE.MOUSE.DOLLY, RIGHT: THREE.MOUSE.ROTATE }
@@ -432,6 +465,11 @@ async function refreshMode() {
     if (state.source !== null) await computeGeodesic();
     else drawOverlays();
   }
+  if (mode === "contours") {
+    if (!state.values || state.quantity === "geodesic") await computeQuantity();
+    paint();
+    await computeContours();
+  }
 }
 
 // --------------------------------------------------------------- loading ---
@@ -445,6 +483,7 @@ async function loadText(text, name) {
   state.field = null;
   state.source = null;
   state.lines = null;
+  state.contours = null;
   state.d1 = state.d2 = null;
   state.values = null;
   state.geodesicMax = undefined;
@@ -507,6 +546,8 @@ ui.degree.onchange = () => guarded(solveField);
 ui.undo.onclick = () => guarded(async () => (state.strokes.pop(), updateConstraintCount(), await solveField()));
 ui.clear.onclick = () => guarded(async () => ((state.strokes = []), updateConstraintCount(), await solveField()));
 ui.isolines.oninput = () => (ui.isolinesValue.textContent = ui.isolines.value);
+ui.threshold.oninput = () => (ui.thresholdValue.textContent = ui.threshold.value);
+ui.threshold.onchange = () => guarded(computeContours);
 ui.isolines.onchange = () => guarded(computeGeodesic);
 ui.flat.onchange = () => state.geometry && buildSurface();
 ui.wire.onchange = () => wire && ((wire.visible = ui.wire.checked), requestRender());

@@ -111,6 +111,12 @@ const handlers = {
     ]);
   },
 
+  contours({ camera, threshold }, id) {
+    requireMesh();
+    const [lines, ms] = timed(() => mesh.contours(camera, threshold));
+    reply(id, { suggestive: lines.suggestive, silhouette: lines.silhouette, ms }, [lines.suggestive.buffer, lines.silhouette.buffer]);
+  },
+
   geodesic({ source, lambda, spacing }, id) {
     requireMesh();
     progress(id, "heat-method geodesic distance");

@@ -3,7 +3,7 @@
 use super::convert::{csr_to_js, flatten, js_error, parse_options, set, vectors_from};
 use crate::apps::direction_field::{self, DirectionFieldOptions, DirectionFieldSolver};
 use crate::apps::geodesic::{self, GeodesicOptions};
-use crate::apps::{curvature, editing, interpolation};
+use crate::apps::{contours, curvature, editing, interpolation};
 use crate::vector::{self, Connection};
 use crate::{dec, shape, PolyMesh, DEFAULT_LAMBDA};
 use js_sys::{Float64Array, Object, Uint32Array};
@@ -21,11 +21,13 @@ pub struct Mesh {
     /// The last direction-field solver (its degree and λ), kept so that
     /// re-solving with new constraints reuses the multigrid hierarchy.
     field_solver: std::cell::RefCell<Option<DirectionFieldSolver>>,
+    /// Curvatures and gradients for contours, built on first use.
+    contours: std::cell::OnceCell<contours::ContourExtractor>,
 }
 
 impl Mesh {
     fn wrap(inner: PolyMesh) -> Mesh {
-        Mesh { inner, connection: Default::default(), field_solver: Default::default() }
+        Mesh { inner, connection: Default::default(), field_solver: Default::default(), contours: Default::default() }
     }
 
     fn connection(&self) -> Result<&Connection, JsError> {
@@ -347,6 +349,35 @@ impl Mesh {
         };
         let options = editing::EditingOptions { lambda: input.lambda.unwrap_or(DEFAULT_LAMBDA), stabilization, ..Default::default() };
         editing::poisson_editing(&self.inner, &targets, &fixed, &options).map(|y| flatten(&y)).map_err(js_error)
+    }
+
+    /// Suggestive contours and silhouettes seen from `camera` ([x, y, z]), §7.2:
+    /// `{ suggestive, silhouette }`, Float32Arrays of segment end points (6 per
+    /// segment), traced per polygon. Suggestive contours are the zeros of the
+    /// radial curvature (adjoint shape operator, Eq. 26) where its derivative
+    /// along the view exceeds `threshold` (default 0). The camera-independent
+    /// part is computed on the first call and kept.
+    pub fn contours(&self, camera: &[f64], threshold: Option<f64>) -> Result<JsValue, JsError> {
+        if camera.len() != 3 {
+            return Err(JsError::new(&format!("the camera position needs 3 coordinates, got {}", camera.len())));
+        }
+        let extractor = match self.contours.get() {
+            Some(e) => e,
+            None => {
+                let e = contours::ContourExtractor::new(&self.inner).map_err(js_error)?;
+                self.contours.get_or_init(|| e)
+            }
+        };
+        let found =
+            extractor.extract(&self.inner, &Vector3::new(camera[0], camera[1], camera[2]), threshold.unwrap_or(0.0)).map_err(js_error)?;
+        let pack = |segments: &[contours::Segment]| -> JsValue {
+            let flat: Vec<f32> = segments.iter().flatten().flat_map(|p| [p.x as f32, p.y as f32, p.z as f32]).collect();
+            js_sys::Float32Array::from(&flat[..]).into()
+        };
+        let object = Object::new();
+        set(&object, "suggestive", &pack(&found.suggestive));
+        set(&object, "silhouette", &pack(&found.silhouette));
+        Ok(object.into())
     }
 
     /// Triangles for display only (ear clipping of each polygon in its plane;

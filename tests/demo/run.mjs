@@ -114,6 +114,23 @@ try {
     assert.match(await text("legend"), /Geodesic/);
   });
 
+  await check("contours mode draws suggestive contours and silhouettes that follow the camera", async () => {
+    await page.locator('[data-testid="mode"]').selectOption("contours");
+    await idle();
+    const first = await page.locator("#timing").innerText();
+    assert.match(first, /contours: \d+ suggestive, [1-9]\d* silhouette segments/);
+    const before = await picture();
+    const box = await canvasBox();
+    await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+    await page.mouse.down();
+    await page.mouse.move(box.x + box.width / 2 + 120, box.y + box.height / 2, { steps: 6 });
+    await page.mouse.up();
+    await page.waitForTimeout(300);
+    await idle();
+    assert.notEqual((await picture()).hash, before.hash);
+    assert.notEqual(await page.locator("#timing").innerText(), first, "new contours for the new view");
+  });
+
   await check("a broken OBJ shows an error and keeps the mesh", async () => {
     const stats = await text("mesh-stats");
     const broken = join(root, "target", "broken.obj");

@@ -309,3 +309,16 @@ test("deformation gradients and Poisson editing (Eq. 21)", () => {
   assert.throws(() => mesh.deformationGradients(X.subarray(3)), /expected 3 values per vertex/);
   mesh.free();
 });
+
+test("suggestive contours and silhouettes follow the camera", () => {
+  const mesh = Mesh.fromObj(readFileSync(new URL("./meshes/spot_quadrangulated.obj", import.meta.url), "utf8"));
+  const front = mesh.contours([0, 0.2, 3]);
+  const side = mesh.contours([3, 0.2, 0], 0);
+  assert.ok(front.silhouette instanceof Float32Array && front.silhouette.length % 6 === 0 && front.silhouette.length > 60);
+  assert.ok(front.suggestive.length % 6 === 0 && front.suggestive.length > 0);
+  assert.ok(front.silhouette.length !== side.silhouette.length || front.silhouette.some((x, i) => x !== side.silhouette[i]), "the silhouette moves with the camera");
+  assert.ok(mesh.contours([0, 0.2, 3], 1e9).suggestive.length < front.suggestive.length, "the threshold trims");
+  assert.throws(() => mesh.contours([0, 0]), /3 coordinates/);
+  assert.throws(() => mesh.contours([0, NaN, 1]), /finite/);
+  mesh.free();
+});
