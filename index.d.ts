@@ -251,6 +251,17 @@ export class Mesh {
   ): Float64Array;
   /** Suggestive contours (zeros of the radial curvature from Eq. 26 with positive derivative above `threshold`, default 0) and silhouettes seen from `camera`, traced per polygon: segment end points, 6 per segment. */
   contours(camera: Float64Array | number[], threshold?: number): { suggestive: Float32Array; silhouette: Float32Array };
+  /** Tutte embedding of a disk-like mesh onto the unit disk: 2V. Throws for other topologies (naming boundary loops and genus). */
+  tutteEmbedding(): Float64Array;
+  /** ARAP parameterization (Eq. 22, Liu et al. 2008) from the Tutte embedding, on the mesh rescaled to unit area. */
+  arapParameterization(options?: { lambda?: number; gradientTolerance?: number; maxIterations?: number }): {
+    uv: Float64Array;
+    iterations: number;
+    energies: Float64Array;
+    gradientNorm: number;
+  };
+  /** Per-face distortion of a parameterization (2V): quasi-conformal σ₁/σ₂ and area σ₁σ₂, F each. */
+  parameterizationDistortion(uv: Float64Array | number[]): { conformal: Float64Array; area: Float64Array };
   /** Triangles for display only (ear clipping of each polygon in its plane; no operator uses them). */
   displayTriangles(): { indices: Uint32Array; triangleFaces: Uint32Array };
   /** The mesh as OBJ text. */

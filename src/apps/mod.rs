@@ -10,4 +10,5 @@ pub mod editing;
 pub mod geodesic;
 pub mod interpolation;
 pub mod level_set;
+pub mod parameterization;
 pub mod poisson;

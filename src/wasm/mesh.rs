@@ -3,7 +3,7 @@
 use super::convert::{csr_to_js, flatten, js_error, parse_options, set, vectors_from};
 use crate::apps::direction_field::{self, DirectionFieldOptions, DirectionFieldSolver};
 use crate::apps::geodesic::{self, GeodesicOptions};
-use crate::apps::{contours, curvature, editing, interpolation};
+use crate::apps::{contours, curvature, editing, interpolation, parameterization};
 use crate::vector::{self, Connection};
 use crate::{dec, shape, PolyMesh, DEFAULT_LAMBDA};
 use js_sys::{Float64Array, Object, Uint32Array};
@@ -380,6 +380,56 @@ impl Mesh {
         Ok(object.into())
     }
 
+    /// Tutte embedding of a disk-like mesh onto the unit disk (uniform
+    /// weights on the polygon edges): Float64Array 2V. Throws for other
+    /// topologies, naming the boundary loops and the genus.
+    #[wasm_bindgen(js_name = tutteEmbedding)]
+    pub fn tutte_embedding(&self) -> Result<Vec<f64>, JsError> {
+        parameterization::tutte(&self.inner).map(|uv| uv.iter().flat_map(|u| [u.x, u.y]).collect()).map_err(js_error)
+    }
+
+    /// ARAP parameterization (Eq. 22 with Ψ(F) = ‖F − R‖², Liu et al. 2008),
+    /// local/global from the Tutte embedding on the mesh rescaled to unit area:
+    /// options `{ lambda = 1, gradientTolerance = 1e-4, maxIterations = 200 }`;
+    /// returns `{ uv (2V, mesh units), iterations, energies, gradientNorm }`.
+    #[wasm_bindgen(js_name = arapParameterization)]
+    pub fn arap_parameterization(&self, options: JsValue) -> Result<JsValue, JsError> {
+        let input: ArapInput = if options.is_undefined() || options.is_null() {
+            ArapInput::default()
+        } else {
+            parse_options(options, &["lambda", "gradientTolerance", "maxIterations"], "ARAP options")?
+        };
+        let defaults = parameterization::ArapOptions::default();
+        let options = parameterization::ArapOptions {
+            lambda: input.lambda.unwrap_or(defaults.lambda),
+            gradient_tolerance: input.gradient_tolerance.unwrap_or(defaults.gradient_tolerance),
+            max_iterations: input.max_iterations.map(|m| m as usize).unwrap_or(defaults.max_iterations),
+        };
+        let result = parameterization::arap(&self.inner, &options).map_err(js_error)?;
+        let object = Object::new();
+        let uv: Vec<f64> = result.uv.iter().flat_map(|u| [u.x, u.y]).collect();
+        set(&object, "uv", &Float64Array::from(&uv[..]).into());
+        set(&object, "iterations", &JsValue::from(result.iterations as u32));
+        set(&object, "energies", &Float64Array::from(&result.energies[..]).into());
+        set(&object, "gradientNorm", &JsValue::from(result.gradient_norm));
+        Ok(object.into())
+    }
+
+    /// Per-face distortion of a parameterization (2V): `{ conformal, area }`,
+    /// Float64Arrays of length F with σ₁/σ₂ and σ₁σ₂ of the 2D deformation gradient.
+    #[wasm_bindgen(js_name = parameterizationDistortion)]
+    pub fn parameterization_distortion(&self, uv: &[f64]) -> Result<JsValue, JsError> {
+        if uv.len() != 2 * self.inner.vertex_count() {
+            return Err(JsError::new(&format!("expected 2 values per vertex ({}), got {}", 2 * self.inner.vertex_count(), uv.len())));
+        }
+        let points: Vec<nalgebra::Vector2<f64>> = uv.chunks_exact(2).map(|c| nalgebra::Vector2::new(c[0], c[1])).collect();
+        let d = parameterization::distortion(&self.inner, &points).map_err(js_error)?;
+        let object = Object::new();
+        set(&object, "conformal", &Float64Array::from(&d.iter().map(|d| d.conformal).collect::<Vec<_>>()[..]).into());
+        set(&object, "area", &Float64Array::from(&d.iter().map(|d| d.area).collect::<Vec<_>>()[..]).into());
+        Ok(object.into())
+    }
+
     /// Triangles for display only (ear clipping of each polygon in its plane;
     /// no operator uses them): `{ indices: Uint32Array (3T), triangleFaces:
     /// Uint32Array (T) }`. Wireframes should draw `edges()`, the polygon edges.
@@ -457,4 +507,12 @@ struct EditingInput {
     fixed_positions: Vec<f64>,
     lambda: Option<f64>,
     stabilization: Option<String>,
+}
+
+#[derive(Deserialize, Default)]
+#[serde(rename_all = "camelCase", default)]
+struct ArapInput {
+    lambda: Option<f64>,
+    gradient_tolerance: Option<f64>,
+    max_iterations: Option<u32>,
 }

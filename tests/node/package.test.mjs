@@ -322,3 +322,18 @@ test("suggestive contours and silhouettes follow the camera", () => {
   assert.throws(() => mesh.contours([0, NaN, 1]), /finite/);
   mesh.free();
 });
+
+test("Tutte and ARAP parameterizations of a disk, with distortion", () => {
+  const mesh = Mesh.fromObj(readFileSync(new URL("./meshes/tetris.obj", import.meta.url), "utf8"));
+  const tutte = mesh.tutteEmbedding();
+  assert.equal(tutte.length, 2 * mesh.vertexCount);
+  const { uv, iterations, energies, gradientNorm } = mesh.arapParameterization();
+  assert.equal(uv.length, 2 * mesh.vertexCount);
+  assert.ok(iterations > 0 && gradientNorm < 1e-4 && energies.at(-1) <= energies[0]);
+  const { conformal, area } = mesh.parameterizationDistortion(uv);
+  assert.equal(conformal.length, mesh.faceCount);
+  assert.ok(conformal.every((c) => c >= 1 - 1e-9) && area.every((a) => a > 0), "no flipped faces");
+  assert.throws(() => Mesh.fromObj(spot).tutteEmbedding(), /one boundary loop, genus 0\); this mesh has 1 component\(s\), 0 boundary loop\(s\)/);
+  assert.throws(() => mesh.parameterizationDistortion(uv.subarray(2)), /2 values per vertex/);
+  mesh.free();
+});

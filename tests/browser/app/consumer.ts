@@ -38,9 +38,19 @@ export async function run(text: string): Promise<number> {
   const soup = meshFromBufferGeometryArrays(indexed.position, indexed.index);
   const distance: Float64Array = mesh.geodesicDistance([0], { timeFactor: 1 });
   const jacobians: Float64Array = mesh.deformationGradients(mesh.positions(), { complete: true });
+  const lines: { suggestive: Float32Array; silhouette: Float32Array } = mesh.contours([0, 0, 3], 0);
   const edited: Float64Array = mesh.poissonEditing(jacobians, { fixedVertices: [0], fixedPositions: [0, 0, 0], stabilization: "rest" });
   const total = result.x.length + again.iterations + field.length + mean.length + gaussian.length + k1.length + d1.length;
   soup.free();
   mesh.free();
-  return total + report.boundaryLoops + flat.vertexOf.length + distance.length + indexed.edges.length + edited.length;
+  return total + report.boundaryLoops + flat.vertexOf.length + distance.length + indexed.edges.length + edited.length + lines.silhouette.length + disk();
+}
+
+function disk(): number {
+  const quad = Mesh.fromArrays([0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0], [4], [0, 1, 2, 3]);
+  const uv: Float64Array = quad.tutteEmbedding();
+  const arap = quad.arapParameterization({ gradientTolerance: 1e-6, maxIterations: 50 });
+  const { conformal, area } = quad.parameterizationDistortion(arap.uv);
+  quad.free();
+  return uv.length + arap.iterations + arap.energies.length + arap.gradientNorm + conformal[0] + area[0];
 }
