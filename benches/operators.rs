@@ -58,6 +58,9 @@ fn main() {
     if only.is_empty() || only == "directional" {
         directional_benchmarks(&wanted);
     }
+    if only.is_empty() || only == "applications" {
+        application_benchmarks();
+    }
     println!();
     if !only.is_empty() {
         return;
@@ -115,6 +118,72 @@ fn main() {
 
 /// §5–§7 benchmarks on cube spheres: shape operator and curvatures, a
 /// smoothest 4-direction field with three constraints, heat geodesics.
+/// A disk-like quad mesh: a cube sphere without its top cap (z > 0.6).
+fn cut_cube_sphere(n: usize) -> PolyMesh {
+    let sphere = generate::cube_sphere(n);
+    let mut id = vec![usize::MAX; sphere.vertex_count()];
+    let mut kept = Vec::new();
+    let faces: Vec<Vec<usize>> = sphere
+        .faces()
+        .filter(|f| f.iter().map(|&v| sphere.positions()[v as usize].z).sum::<f64>() / (f.len() as f64) < 0.6)
+        .map(|f| {
+            f.iter()
+                .map(|&v| {
+                    let v = v as usize;
+                    if id[v] == usize::MAX {
+                        id[v] = kept.len();
+                        kept.push(sphere.positions()[v]);
+                    }
+                    id[v]
+                })
+                .collect()
+        })
+        .collect();
+    PolyMesh::new(kept, &faces).unwrap()
+}
+
+/// Issue 7's table: Poisson editing, ARAP parameterization, contours.
+fn application_benchmarks() {
+    use polyddg::apps::contours::ContourExtractor;
+    use polyddg::apps::editing::{full_jacobians, poisson_editing, EditingOptions};
+    use polyddg::apps::parameterization::{arap, ArapOptions};
+    println!("\n| application (native) | V | time | detail |");
+    println!("|---|---|---|---|");
+    let face = generate::cube_sphere(29);
+    let pose: Vec<nalgebra::Vector3<f64>> = face.positions().iter().map(|p| nalgebra::Vector3::new(p.x * 1.2, p.y, p.z * 0.9)).collect();
+    let targets = full_jacobians(&face, &pose).unwrap();
+    let t = median(5, || {
+        black_box(poisson_editing(&face, &targets, &[(0, pose[0])], &EditingOptions::default()).unwrap());
+    });
+    println!("| Poisson editing (Eq. 21), cube sphere | {} | {} | Laplacian + AMG setup + 3 solves to 1e-10 |", face.vertex_count(), ms(t));
+    for n in [36, 110] {
+        let disk = cut_cube_sphere(n);
+        let mut result = None;
+        let t = median(1, || result = Some(arap(&disk, &ArapOptions::default()).unwrap()));
+        let r = result.unwrap();
+        println!(
+            "| ARAP parameterization, cut cube sphere (quads) | {} | {} | {} iterations to ‖∇E‖∞ < 1e-4, {} per iteration |",
+            disk.vertex_count(),
+            ms(t),
+            r.iterations,
+            ms(t / r.iterations.max(1) as f64)
+        );
+    }
+    let sphere = generate::cube_sphere(73);
+    let extractor = ContourExtractor::new(&sphere).unwrap();
+    let mut k = 0.0;
+    let t = median(9, || {
+        k += 0.3;
+        let camera = nalgebra::Vector3::new(3.0 * f64::cos(k), 1.0, 3.0 * f64::sin(k));
+        black_box(extractor.extract(&sphere, &camera, 0.0).unwrap());
+    });
+    println!(
+        "| suggestive contours + silhouettes, one camera, cube sphere | {} | {} | extractor built once |",
+        sphere.vertex_count(),
+        ms(t)
+    );
+}
+
 /// Issue 4's table: multigrid setup and solve against IC(0), and direction-field re-solves.
 fn solver_benchmarks(wanted: &str) {
     use polyddg::apps::direction_field::{DirectionFieldOptions, DirectionFieldSolver};

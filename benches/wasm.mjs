@@ -179,6 +179,54 @@ if (only === "" || only === "solvers") {
   console.log();
 }
 if (only === "solvers") process.exit(0);
+
+// Issue 7's table: Poisson editing, ARAP, contours.
+if (only === "" || only === "applications") {
+  console.log("| application (wasm) | V | time | detail |");
+  console.log("|---|---|---|---|");
+  const face = cubeSphere(29);
+  const mesh = Mesh.fromArrays(face.positions, face.sizes, face.faces);
+  const pose = face.positions.map((x, i) => (i % 3 === 0 ? 1.2 * x : i % 3 === 2 ? 0.9 * x : x));
+  const J = mesh.deformationGradients(pose, { complete: true });
+  const edit = median(5, () => mesh.poissonEditing(J, { fixedVertices: [0], fixedPositions: pose.subarray(0, 3) }));
+  console.log(`| Poisson editing (Eq. 21), cube sphere | ${mesh.vertexCount} | ${fmt(edit)} | Laplacian + AMG setup + 3 solves to 1e-10 |`);
+  mesh.free();
+  for (const n of [36, 110]) {
+    const sphere = cubeSphere(n);
+    // Keep the faces whose centre has z < 0.6: a disk-like quad mesh.
+    const keep = [];
+    for (let f = 0; f < sphere.sizes.length; f++) {
+      let z = 0;
+      for (let k = 0; k < 4; k++) z += sphere.positions[3 * sphere.faces[4 * f + k] + 2] / 4;
+      if (z < 0.6) keep.push(...sphere.faces.subarray(4 * f, 4 * f + 4));
+    }
+    const disk = Mesh.fromArrays(sphere.positions, new Uint32Array(keep.length / 4).fill(4), Uint32Array.from(keep));
+    // Unused vertices would make it a soup: rebuild from the kept ones.
+    const used = [...new Set(keep)];
+    const id = new Map(used.map((v, i) => [v, i]));
+    const positions = new Float64Array(3 * used.length);
+    used.forEach((v, i) => positions.set(sphere.positions.subarray(3 * v, 3 * v + 3), 3 * i));
+    disk.free();
+    const cut = Mesh.fromArrays(positions, new Uint32Array(keep.length / 4).fill(4), Uint32Array.from(keep, (v) => id.get(v)));
+    const t = performance.now();
+    const r = cut.arapParameterization();
+    const seconds = (performance.now() - t) / 1e3;
+    console.log(`| ARAP parameterization, cut cube sphere (quads) | ${cut.vertexCount} | ${fmt(seconds)} | ${r.iterations} iterations to ‖∇E‖∞ < 1e-4, ${fmt(seconds / Math.max(1, r.iterations))} per iteration |`);
+    cut.free();
+  }
+  const big = cubeSphere(73);
+  const sphere = Mesh.fromArrays(big.positions, big.sizes, big.faces);
+  sphere.contours([3, 1, 0]);
+  let k = 0;
+  const contours = median(9, () => {
+    k += 0.3;
+    sphere.contours([3 * Math.cos(k), 1, 3 * Math.sin(k)]);
+  });
+  console.log(`| suggestive contours + silhouettes, one camera, cube sphere | ${sphere.vertexCount} | ${fmt(contours)} | extractor built on the first call |`);
+  sphere.free();
+  console.log();
+}
+if (only === "applications") process.exit(0);
 if (only === "" || only === "directional") {
 console.log("| cube sphere (wasm) | V | F | faceCurvatures | principalCurvatures | 4-direction field, 3 constraints | geodesicDistance, 1 source |");
 console.log("|---|---|---|---|---|---|---|");

@@ -105,6 +105,7 @@ pub struct DirectionFieldSolver {
     mass: Vec<f64>,
     shift: f64,
     solver: PreparedSolver,
+    transport: EdgeTransport,
 }
 
 impl DirectionFieldSolver {
@@ -123,7 +124,8 @@ impl DirectionFieldSolver {
         let shift = 1e-6 * diag.iter().zip(&mass).map(|(d, m)| d / m).fold(0.0, f64::max);
         let basis = &laplacian + &(&diagonal(&mass) * shift);
         let solver = PreparedSolver::with_basis(laplacian.clone(), basis, PreconditionerKind::Amg, &AmgOptions::vector())?;
-        Ok(Self { degree, lambda, vertex_count: mesh.vertex_count(), connection, laplacian, areas, mass, shift, solver })
+        let transport = EdgeTransport::new(mesh, &connection);
+        Ok(Self { degree, lambda, vertex_count: mesh.vertex_count(), connection, laplacian, areas, mass, shift, solver, transport })
     }
 
     /// The degree n.
@@ -231,7 +233,7 @@ impl DirectionFieldSolver {
                 self.connection.vertex_frames[v] * local
             })
             .collect();
-        let singularities = singularities(mesh, &self.connection, &power, n)?;
+        let singularities = self.transport.singularities(mesh, &power, n)?;
         Ok(DirectionField { degree: n, directions, power, singularities, iterations })
     }
 }
@@ -257,28 +259,60 @@ fn edge_transport_angle(connection: &Connection, v: usize, w: usize) -> f64 {
 /// times that transport's holonomy Ω_f around the face (the signed area of
 /// the face's spherical normal polygon), so that the indices sum to χ.
 pub fn singularities(mesh: &PolyMesh, connection: &Connection, power: &[Vector2<f64>], degree: u32) -> Result<Vec<Singularity>> {
-    if power.len() != mesh.vertex_count() || degree == 0 {
-        return Err(Error::InvalidArgument(format!(
-            "expected one vector per vertex ({}) and a degree ≥ 1, got {} and {degree}",
-            mesh.vertex_count(),
-            power.len()
-        )));
-    }
-    let n = degree as f64;
-    let angle: Vec<f64> = power.iter().map(|u| u.y.atan2(u.x)).collect();
-    let mut out = Vec::new();
-    for (f, face) in mesh.faces().enumerate() {
-        let (mut turning, mut holonomy) = (0.0, 0.0);
-        for i in 0..face.len() {
-            let (v, w) = (face[i] as usize, face[(i + 1) % face.len()] as usize);
-            let rho = edge_transport_angle(connection, v, w);
-            turning += wrap(angle[w] - angle[v] - n * rho);
-            holonomy += rho;
+    EdgeTransport::new(mesh, connection).singularities(mesh, power, degree)
+}
+
+/// The vertex-to-vertex transport angle along every corner's edge (face
+/// order) and each face's holonomy: the trigonometry of [`singularities`]
+/// that only depends on the mesh, kept by [`DirectionFieldSolver`].
+#[derive(Debug, Clone)]
+pub struct EdgeTransport {
+    corner_angles: Vec<f64>,
+    holonomy: Vec<f64>,
+}
+
+impl EdgeTransport {
+    /// Computes the transport angles.
+    pub fn new(mesh: &PolyMesh, connection: &Connection) -> Self {
+        let mut corner_angles = Vec::with_capacity(mesh.corner_count());
+        let mut holonomy = Vec::with_capacity(mesh.face_count());
+        for face in mesh.faces() {
+            let mut total = 0.0;
+            for i in 0..face.len() {
+                let rho = edge_transport_angle(connection, face[i] as usize, face[(i + 1) % face.len()] as usize);
+                corner_angles.push(rho);
+                total += rho;
+            }
+            holonomy.push(wrap(total));
         }
-        let winding = ((turning + n * wrap(holonomy)) / TAU).round() as i32;
-        if winding != 0 {
-            out.push(Singularity { face: f, winding, index: winding as f64 / n });
-        }
+        Self { corner_angles, holonomy }
     }
-    Ok(out)
+
+    /// [`singularities`] with the precomputed transport.
+    pub fn singularities(&self, mesh: &PolyMesh, power: &[Vector2<f64>], degree: u32) -> Result<Vec<Singularity>> {
+        if power.len() != mesh.vertex_count() || degree == 0 || self.holonomy.len() != mesh.face_count() {
+            return Err(Error::InvalidArgument(format!(
+                "expected one vector per vertex ({}) and a degree ≥ 1, got {} and {degree}",
+                mesh.vertex_count(),
+                power.len()
+            )));
+        }
+        let n = degree as f64;
+        let angle: Vec<f64> = power.iter().map(|u| u.y.atan2(u.x)).collect();
+        let mut out = Vec::new();
+        let mut corner = 0;
+        for (f, face) in mesh.faces().enumerate() {
+            let mut turning = 0.0;
+            for i in 0..face.len() {
+                let (v, w) = (face[i] as usize, face[(i + 1) % face.len()] as usize);
+                turning += wrap(angle[w] - angle[v] - n * self.corner_angles[corner]);
+                corner += 1;
+            }
+            let winding = ((turning + n * self.holonomy[f]) / TAU).round() as i32;
+            if winding != 0 {
+                out.push(Singularity { face: f, winding, index: winding as f64 / n });
+            }
+        }
+        Ok(out)
+    }
 }
