@@ -337,3 +337,19 @@ test("Tutte and ARAP parameterizations of a disk, with distortion", () => {
   assert.throws(() => mesh.parameterizationDistortion(uv.subarray(2)), /2 values per vertex/);
   mesh.free();
 });
+
+test("toObj round-trips polygons and displayTriangles cover every polygon", () => {
+  const mesh = Mesh.fromObj(readFileSync(new URL("./meshes/hexaSphere.obj", import.meta.url), "utf8"));
+  const again = Mesh.fromObj(mesh.toObj());
+  assert.deepEqual(Array.from(again.faceSizes()), Array.from(mesh.faceSizes()));
+  assert.deepEqual(Array.from(again.faceVertices()), Array.from(mesh.faceVertices()));
+  const p = mesh.positions();
+  assert.ok(again.positions().every((x, i) => Math.abs(x - p[i]) <= 1e-12 * Math.max(1, Math.abs(p[i]))));
+  const { indices, triangleFaces } = mesh.displayTriangles();
+  const sizes = mesh.faceSizes();
+  assert.equal(triangleFaces.length, sizes.reduce((s, n) => s + n - 2, 0), "n − 2 triangles per polygon");
+  assert.equal(indices.length, 3 * triangleFaces.length);
+  assert.ok(indices.every((v) => v < mesh.vertexCount));
+  again.free();
+  mesh.free();
+});
