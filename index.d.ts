@@ -113,6 +113,10 @@ export class PreparedSolver {
   readonly rows: number;
   /** Times the preconditioner was built (it is rebuilt when the fixed set changes by more than n/50 entries). */
   readonly builds: number;
+  /** Adds `shift` (n values) to the diagonal of A, keeping the preconditioner (e.g. a new time step or penalty weights). */
+  shiftDiagonal(shift: Float64Array | number[]): void;
+  /** Rebuilds the preconditioner for the current matrix. */
+  rebuild(): void;
   /** Solves A x = b; throws when it does not converge or is cancelled. */
   solve(rhs: Float64Array | number[], options?: PreparedSolveOptions): SolveResult;
   /** Releases the WebAssembly memory of this solver. */

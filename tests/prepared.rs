@@ -124,3 +124,28 @@ fn direction_field_re_solves_reuse_the_hierarchy() {
     assert!((total - 2.0).abs() < 1e-9, "indices sum to χ = 2, got {total}");
     assert!(solver.solve(&generate::cube_sphere(5), &options(&[])).is_err(), "a different mesh is refused");
 }
+
+#[test]
+fn a_diagonal_shift_keeps_the_preconditioner_useful() {
+    // M + tL for a new t, written as a shift of (M + t₀L) scaled: the
+    // hierarchy of the first matrix still preconditions the shifted one.
+    let mesh = generate::cube_sphere(30);
+    let l = dec::laplacian(&mesh, 1.0).unwrap();
+    let mass = dec::vertex_areas(&mesh);
+    let h2 = mesh.mean_edge_length().powi(2);
+    let a = &polyddg::sparse::diagonal(&mass) + &(&l * h2);
+    let b: Vec<f64> = mass.iter().enumerate().map(|(i, m)| m * ((i % 5) as f64 - 2.0)).collect();
+    let options = PcgOptions { tolerance: 1e-10, ..Default::default() };
+    let mut solver = PreparedSolver::new(a, PreconditionerKind::Amg, &AmgOptions::default()).unwrap();
+    let before = solver.solve_with(&b, &options, PreparedSolve { cold: true, ..Default::default() }).unwrap();
+    solver.shift_diagonal(&mass).unwrap(); // 2M + h²L
+    let shifted = solver.solve_with(&b, &options, PreparedSolve { cold: true, ..Default::default() }).unwrap();
+    let reference = polyddg::solve::solve_symmetric(solver.matrix(), &b, None, PreconditionerKind::IncompleteCholesky, &options).unwrap();
+    let difference = shifted.x.iter().zip(&reference.x).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+    eprintln!("M + h²L: {} iterations; shifted to 2M + h²L with the old hierarchy: {}", before.iterations, shifted.iterations);
+    assert!(difference < 1e-8 * reference.x.iter().fold(0.0f64, |m, v| m.max(v.abs())));
+    assert!(shifted.iterations <= before.iterations + 10 && solver.builds() == 1);
+    solver.rebuild().unwrap();
+    assert_eq!(solver.builds(), 2);
+    assert!(solver.shift_diagonal(&mass[1..]).is_err());
+}

@@ -130,6 +130,36 @@ impl PreparedSolver {
         self.last.as_deref()
     }
 
+    /// Adds `shift` to the diagonal of the system matrix (A ← A + diag(shift),
+    /// e.g. a new time step t in M + tL after scaling, or soft-constraint
+    /// weights) and keeps the preconditioner: it was built for a nearby
+    /// matrix and stays symmetric positive definite, so CG still converges,
+    /// needing a few more iterations the further the shift moves A. Call
+    /// [`PreparedSolver::rebuild`] when it has moved far.
+    pub fn shift_diagonal(&mut self, shift: &[f64]) -> Result<(), SolveError> {
+        if shift.len() != self.a.rows() {
+            return Err(SolveError::DimensionMismatch(format!(
+                "a diagonal shift of length {} for {} unknowns",
+                shift.len(),
+                self.a.rows()
+            )));
+        }
+        if shift.iter().any(|v| !v.is_finite()) {
+            return Err(SolveError::NonFinite("diagonal shift"));
+        }
+        let shifted = &self.a + &crate::sparse::diagonal(shift);
+        self.a = shifted;
+        Ok(())
+    }
+
+    /// Rebuilds the preconditioner for the current matrix (after large shifts).
+    pub fn rebuild(&mut self) -> Result<(), SolveError> {
+        self.basis = self.a.clone();
+        self.preconditioner = build_preconditioner(self.kind, &pin(&self.basis, &self.pinned), &self.amg)?;
+        self.builds += 1;
+        Ok(())
+    }
+
     /// Forgets the last solution: the next solve starts from zero.
     pub fn reset(&mut self) {
         self.last = None;

@@ -247,6 +247,21 @@ impl PreparedSolver {
         self.inner.builds()
     }
 
+    /// Adds `shift` (n values) to the matrix diagonal, keeping the
+    /// preconditioner (still valid; a few more iterations the further A moves).
+    #[wasm_bindgen(js_name = shiftDiagonal)]
+    pub fn shift_diagonal(&mut self, shift: &[f64]) -> Result<(), JsError> {
+        self.inner.shift_diagonal(shift).map_err(js_error)
+    }
+
+    /// Rebuilds the preconditioner for the current matrix (after large shifts).
+    pub fn rebuild(&mut self) -> Result<(), JsError> {
+        let start = now_ms();
+        self.inner.rebuild().map_err(js_error)?;
+        self.setup_ms = now_ms() - start;
+        Ok(())
+    }
+
     /// Solves A x = b. Options: `{ tolerance = 1e-10, absoluteTolerance,
     /// maxIterations, constantNullspace, initialGuess, warmStart = true,
     /// fixed: { indices, values }, onProgress, progressEvery = 10 }`.

@@ -164,6 +164,14 @@ test("solves report progress and can be cancelled; prepared solvers reuse and wa
   assert.throws(() => solver.solve(b, { fixd: {} }), /invalid solve options/);
   assert.ok(solver.solve(b, { fixed }).residual <= 1e-10, "still works after errors");
   assert.throws(() => prepareSolver(L, { blockSize: 3 }), /blockSize must be 1/);
+  // A diagonal shift keeps the preconditioner: L + M is definite, no pinning needed.
+  solver.shiftDiagonal(areas);
+  const shifted = solver.solve(b, { warmStart: false });
+  assert.ok(shifted.residual <= 1e-10 && solver.builds >= 1);
+  const builds = solver.builds;
+  solver.rebuild();
+  assert.equal(solver.builds, builds + 1);
+  assert.throws(() => solver.shiftDiagonal(areas.subarray(1)), /diagonal shift of length/);
   solver.free();
   // The mesh keeps its direction-field solver: re-solving with a new constraint reuses it.
   const constraints = [{ vertex: 0, direction: [1, 0, 0] }];
