@@ -5,6 +5,7 @@
 // runs only the curvature / direction field / geodesic table, =solvers the solver
 // tables). Prints Markdown tables.
 import { init, Mesh, prepareSolver, solveSymmetric, wasmMemoryBytes } from "../index.js";
+import { cubeSphere, toObj } from "../tests/support/generated.mjs";
 
 await init();
 
@@ -63,50 +64,7 @@ function hexagons(n) {
   return { positions: Float64Array.from(positions), sizes: new Uint32Array(faces.length / 6).fill(6), faces: Uint32Array.from(faces) };
 }
 
-function toObj({ positions, sizes, faces }) {
-  const lines = [];
-  for (let v = 0; v < positions.length; v += 3) lines.push(`v ${positions[v]} ${positions[v + 1]} ${positions[v + 2]}`);
-  let k = 0;
-  for (const s of sizes) {
-    lines.push("f " + Array.from(faces.subarray(k, k + s), (x) => x + 1).join(" "));
-    k += s;
-  }
-  return lines.join("\n") + "\n";
-}
 
-// The unit sphere as a cube of 6 n² quads projected radially.
-function cubeSphere(n) {
-  const ids = new Map();
-  const positions = [];
-  const faces = [];
-  const vertex = (p) => {
-    const key = p.join(",");
-    let id = ids.get(key);
-    if (id === undefined) {
-      id = positions.length / 3;
-      ids.set(key, id);
-      const len = Math.hypot(...p);
-      positions.push(p[0] / len, p[1] / len, p[2] / len);
-    }
-    return id;
-  };
-  for (let axis = 0; axis < 3; axis++)
-    for (const sign of [-1, 1]) {
-      const at = (a, b) => {
-        const p = [0, 0, 0];
-        p[axis] = sign * n;
-        p[(axis + 1) % 3] = 2 * a - n;
-        p[(axis + 2) % 3] = 2 * b - n;
-        return vertex(p);
-      };
-      for (let a = 0; a < n; a++)
-        for (let b = 0; b < n; b++) {
-          const quad = [at(a, b), at(a + 1, b), at(a + 1, b + 1), at(a, b + 1)];
-          faces.push(...(sign > 0 ? quad : quad.reverse()));
-        }
-    }
-  return { positions: Float64Array.from(positions), sizes: new Uint32Array(faces.length / 4).fill(4), faces: Uint32Array.from(faces) };
-}
 
 const wanted = (process.env.POLYDDG_BENCH_SIZES ?? "10k,100k,1M").split(",");
 const only = process.env.POLYDDG_BENCH_ONLY ?? "";

@@ -7,6 +7,7 @@ import { fileURLToPath } from "node:url";
 import assert from "node:assert/strict";
 import { serve } from "../../scripts/serve.mjs";
 import { checker, launchChromium } from "../support/harness.mjs";
+import { cubeSphere, toObj } from "../support/generated.mjs";
 
 const here = dirname(fileURLToPath(import.meta.url));
 const root = join(here, "..", "..");
@@ -83,9 +84,11 @@ try {
   });
 
   await check("re-solving the field on a 10k-vertex mesh after a stroke", async () => {
-    // Blub has 7.1k vertices; the 25.6k-vertex mountain brackets the 10k target.
-    for (const file of ["blub_quadrangulated.obj", "mountain.obj"]) {
-      await page.locator('[data-testid="mesh-file"]').setInputFiles(join(root, "meshes", file));
+    // A 10k-vertex quad sphere (the target's size), Blub (7.1k) and the 25.6k-vertex mountain.
+    const sphere = join(root, "target", "cube-sphere-10k.obj");
+    writeFileSync(sphere, toObj(cubeSphere(41)));
+    for (const file of [sphere, join(root, "meshes", "blub_quadrangulated.obj"), join(root, "meshes", "mountain.obj")]) {
+      await page.locator('[data-testid="mesh-file"]').setInputFiles(file);
       await idle();
       const box = await canvasBox();
       const [cx, cy] = [box.x + box.width / 2, box.y + box.height / 2];
@@ -98,7 +101,8 @@ try {
         await idle();
         times.push(Number((await page.locator("#timing").innerText()).match(/: ([\d.]+) ms/)?.[1] ?? NaN));
       }
-      console.log(`  ${file}: field re-solve after a stroke ${times.map((t) => `${t} ms`).join(", ")} (worker time)`);
+      const vertices = (await text("mesh-stats")).match(/(\d+) vertices/)[1];
+      console.log(`  ${file.split("/").pop()} (${vertices} vertices): field re-solve after a stroke ${times.map((t) => `${t} ms`).join(", ")} (worker time)`);
     }
   });
 
