@@ -234,10 +234,13 @@ pub fn arap(mesh: &PolyMesh, options: &ArapOptions) -> Result<Parameterization> 
         // Local step: closest rotations; energy and right-hand side Σ a_f G_fᵗ T_f R_f.
         let mut rhs = vec![[0.0; 2]; n];
         let mut energy = 0.0;
+        // Σ_f a_f ‖F_f‖², subtracted from Uᵗ L U below to leave λ‖P D U‖².
+        let mut in_plane = 0.0;
         for (f, face) in unit.faces().enumerate() {
             let j = ops.jacobian(face, f, &uv);
             let r = closest_rotation(&j);
             energy += ops.areas[f] * (j - r).norm_squared();
+            in_plane += ops.areas[f] * j.norm_squared();
             let g = &ops.tangent_gradients[f];
             for (i, &v) in face.iter().enumerate() {
                 for c in 0..2 {
@@ -245,22 +248,18 @@ pub fn arap(mesh: &PolyMesh, options: &ArapOptions) -> Result<Parameterization> 
                 }
             }
         }
-        // Gradient of the energy at fixed rotations: 2 (L U − b), plus the stabilization's part inside L.
+        // Gradient of the energy at fixed rotations, 2 (L U − b), and Uᵗ L U
+        // (in-plane part plus the stabilization), from one product per coordinate.
         let l = ops.solver.matrix();
         gradient_norm = 0.0;
+        let mut quadratic = 0.0;
         for c in 0..2 {
             let u: Vec<f64> = uv.iter().map(|p| p[c]).collect();
             let lu = crate::sparse::mul_vec(l, &u);
             gradient_norm = lu.iter().zip(&rhs).fold(gradient_norm, |m, (a, b)| m.max(2.0 * (a - b[c]).abs()));
+            quadratic += u.iter().zip(&lu).map(|(a, b)| a * b).sum::<f64>();
         }
-        energy += (0..2)
-            .map(|c| {
-                let u: Vec<f64> = uv.iter().map(|p| p[c]).collect();
-                let lu = crate::sparse::mul_vec(l, &u);
-                u.iter().zip(&lu).map(|(a, b)| a * b).sum::<f64>()
-            })
-            .sum::<f64>()
-            - energy_of_gradient_part(&ops, &unit, &uv);
+        energy += quadratic - in_plane;
         energies.push(energy);
         if gradient_norm < options.gradient_tolerance || iterations >= options.max_iterations {
             break;
@@ -278,9 +277,4 @@ pub fn arap(mesh: &PolyMesh, options: &ArapOptions) -> Result<Parameterization> 
         iterations += 1;
     }
     Ok(Parameterization { uv: uv.into_iter().map(|u| u / scale).collect(), iterations, energies, gradient_norm })
-}
-
-/// Σ_f a_f ‖F_f‖²: subtracted from Uᵗ L U to leave the stabilization's λ‖P D U‖² in the energy.
-fn energy_of_gradient_part(ops: &Operators, mesh: &PolyMesh, uv: &[Vector2<f64>]) -> f64 {
-    mesh.faces().enumerate().map(|(f, face)| ops.areas[f] * ops.jacobian(face, f, uv).norm_squared()).sum()
 }
