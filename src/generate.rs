@@ -336,3 +336,50 @@ pub fn torus(major: f64, minor: f64, nu: usize, nv: usize, tiling: TorusTiling) 
         }
     }
 }
+
+/// The mesh with a hole: the `hole_faces` faces nearest to face `seed` in
+/// the face-adjacency graph (breadth first) removed and unused vertices
+/// dropped; also returns, per new vertex, its index in `mesh`. Opening a
+/// closed genus-0 mesh this way gives a disk for parameterization.
+pub fn cut_hole(mesh: &PolyMesh, seed: usize, hole_faces: usize) -> (PolyMesh, Vec<u32>) {
+    let topo = mesh.topology();
+    let offsets = mesh.face_offsets();
+    let mut removed = vec![false; mesh.face_count()];
+    let mut queue = std::collections::VecDeque::from([seed.min(mesh.face_count().saturating_sub(1))]);
+    let mut count = 0;
+    while let Some(f) = queue.pop_front() {
+        if removed[f] || count >= hole_faces {
+            continue;
+        }
+        removed[f] = true;
+        count += 1;
+        for c in offsets[f] as usize..offsets[f + 1] as usize {
+            for &o in topo.edge_corners(topo.corner_edge(c)) {
+                let g = topo.corner_face(o as usize);
+                if !removed[g] {
+                    queue.push_back(g);
+                }
+            }
+        }
+    }
+    let mut id = vec![u32::MAX; mesh.vertex_count()];
+    let mut original = Vec::new();
+    let faces: Vec<Vec<usize>> = mesh
+        .faces()
+        .zip(&removed)
+        .filter(|(_, &r)| !r)
+        .map(|(face, _)| {
+            face.iter()
+                .map(|&v| {
+                    if id[v as usize] == u32::MAX {
+                        id[v as usize] = original.len() as u32;
+                        original.push(v);
+                    }
+                    id[v as usize] as usize
+                })
+                .collect()
+        })
+        .collect();
+    let positions = original.iter().map(|&v| mesh.positions()[v as usize]).collect();
+    (build(positions, &faces), original)
+}

@@ -1,7 +1,10 @@
 //! Parameterization (§6.1 Eq. 22, §7.2): Tutte and ARAP on disk-like polygon meshes.
 
 use nalgebra::Vector3;
-use polyddg::apps::parameterization::{arap, distortion, flipped_faces, require_disk, tutte, ArapOptions};
+use polyddg::apps::parameterization::{
+    arap, distortion, flipped_faces, mean_conformal_distortion, minimize_distortion, require_disk, spectral_conformal, tutte, ArapOptions,
+    DistortionEnergy, NewtonOptions, SpectralOptions,
+};
 use polyddg::{generate, read_obj, PolyMesh};
 
 fn shared(name: &str) -> PolyMesh {
@@ -97,4 +100,118 @@ fn arap_on_a_planar_disk_is_an_isometry() {
         eprintln!("planar disk: ARAP {} iterations, worst distortion |σ − 1| {worst:.1e}", result.iterations);
         assert!(worst < 1e-6, "distortion off 1 by {worst}");
     }
+}
+
+/// Closed quad meshes opened by a hole (breadth-first faces around face 0).
+fn opened(name: &str, mesh: &PolyMesh, fraction: f64) -> (String, PolyMesh) {
+    let (cut, _) = generate::cut_hole(mesh, 0, (mesh.face_count() as f64 * fraction) as usize);
+    require_disk(&cut).unwrap();
+    (format!("{name} with a hole"), cut)
+}
+
+#[test]
+fn spectral_conformal_is_conformal_within_one_percent_and_beats_triangulations() {
+    // Fig. 10: the paper reports an area-weighted mean σ₁/σ₂ of 1.0014 on
+    // Blub, against 1.0063 and 1.0085 for two triangulations.
+    let cases = [
+        opened("cube sphere", &generate::cube_sphere(16), 0.2),
+        opened("spot", &shared("spot_quadrangulated.obj"), 0.05),
+        opened("hexagon sphere", &generate::hexagon_sphere(3), 0.05),
+    ];
+    for (name, mesh) in cases {
+        let polygons = spectral_conformal(&mesh, &SpectralOptions::default()).unwrap();
+        let qc = mean_conformal_distortion(&mesh, &polygons.uv).unwrap();
+        let triangles = spectral_conformal(&generate::fan_triangulate(&mesh), &SpectralOptions::default()).unwrap();
+        let qc_triangles = mean_conformal_distortion(&mesh, &triangles.uv).unwrap();
+        let area: f64 = distortion(&mesh, &polygons.uv).unwrap().iter().zip(polyddg::dec::face_areas(&mesh)).map(|(d, a)| d.area * a).sum();
+        eprintln!(
+            "{name}: spectral conformal σ = {:.3e}, {} block iterations, {} CG iterations; mean QC {qc:.5} (fan triangulation {qc_triangles:.5}); area-weighted area distortion {area:.3}",
+            polygons.eigenvalue, polygons.iterations, polygons.linear_iterations
+        );
+        assert!(flipped_faces(&mesh, &polygons.uv).is_empty(), "{name}: flipped faces");
+        assert!(qc < 1.01, "{name}: mean quasi-conformal distortion {qc}");
+        assert!(qc < qc_triangles, "{name}: polygons {qc} should beat the fan triangulation {qc_triangles}");
+    }
+    // A planar disk maps by a similarity, hexagons and concave zigzags included.
+    for grid in [generate::grid_hexagons(6), generate::grid_zigzag(6, 5, 0.3)] {
+        let map = spectral_conformal(&grid, &SpectralOptions::default()).unwrap();
+        let qc = mean_conformal_distortion(&grid, &map.uv).unwrap();
+        assert!((qc - 1.0).abs() < 1e-8, "planar: {qc}");
+    }
+}
+
+#[test]
+fn symmetric_dirichlet_newton_decreases_monotonically_and_converges() {
+    let cases = vec![
+        ("tetris.obj".to_string(), shared("tetris.obj")),
+        ("cut cube sphere (quads)".to_string(), cut_cube_sphere()),
+        opened("cube sphere", &generate::cube_sphere(12), 0.2),
+    ];
+    for (name, mesh) in cases {
+        let result = minimize_distortion(&mesh, &NewtonOptions::default()).unwrap();
+        eprintln!(
+            "{name}: symmetric Dirichlet {} Newton iterations ({} CG), energy {:.4} → {:.6}, |∇E|∞ {:.1e}",
+            result.iterations,
+            result.linear_iterations,
+            result.energies[0],
+            result.energies.last().unwrap(),
+            result.gradient_norm
+        );
+        assert!(
+            result.iterations < 100 && result.gradient_norm < 1e-4,
+            "{name}: {} iterations, gradient {}",
+            result.iterations,
+            result.gradient_norm
+        );
+        assert!(result.energies.windows(2).all(|w| w[1] < w[0]), "{name}: energy must decrease: {:?}", result.energies);
+        assert!(flipped_faces(&mesh, &result.uv).is_empty(), "{name}: the line search must keep every face positive");
+        // Unit-area mesh: Ψ ≥ 4 per unit area, with equality for an isometry.
+        assert!(*result.energies.last().unwrap() >= 4.0 - 1e-9);
+    }
+}
+
+#[test]
+fn newton_on_the_arap_energy_reaches_the_local_global_minimum() {
+    let mesh = cut_cube_sphere();
+    let local_global = arap(&mesh, &ArapOptions { gradient_tolerance: 1e-7, ..Default::default() }).unwrap();
+    let newton =
+        minimize_distortion(&mesh, &NewtonOptions { energy: DistortionEnergy::Arap, gradient_tolerance: 1e-7, ..Default::default() })
+            .unwrap();
+    let (a, b) = (*local_global.energies.last().unwrap(), *newton.energies.last().unwrap());
+    eprintln!(
+        "ARAP: local/global {} iterations → {a:.10}; projected Newton {} iterations → {b:.10}",
+        local_global.iterations, newton.iterations
+    );
+    assert!((a - b).abs() < 1e-8 * a.max(1e-3), "{a} vs {b}");
+}
+
+#[test]
+fn newton_on_the_mips_energy_is_nearly_conformal() {
+    let mesh = cut_cube_sphere();
+    let result = minimize_distortion(&mesh, &NewtonOptions { energy: DistortionEnergy::Conformal, ..Default::default() }).unwrap();
+    let qc = mean_conformal_distortion(&mesh, &result.uv).unwrap();
+    eprintln!("MIPS: {} Newton iterations, mean QC {qc:.5}", result.iterations);
+    assert!(result.gradient_norm < 1e-4 && qc < 1.01 && flipped_faces(&mesh, &result.uv).is_empty());
+}
+
+#[test]
+fn conformal_energy_is_positive_semi_definite_for_every_lambda() {
+    // With the deformation-gradient area, E_D − 𝒜 is a sum of per-face
+    // anti-conformal energies; the polygons' vector areas make it indefinite
+    // for λ < 1 on hexagons (and are identical on quads).
+    use polyddg::apps::parameterization::{conformal_energy_matrix, AreaTerm};
+    let dense = |a: &polyddg::Csr| nalgebra::DMatrix::from_fn(a.rows(), a.cols(), |i, j| *a.get(i, j).unwrap_or(&0.0));
+    for mesh in [generate::grid_hexagons(5), generate::grid_zigzag(5, 4, 0.3)] {
+        for lambda in [0.01, 0.1, 1.0] {
+            let m = dense(&conformal_energy_matrix(&mesh, lambda, AreaTerm::DeformationGradient).unwrap());
+            let smallest = m.clone().symmetric_eigen().eigenvalues.min();
+            assert!(smallest > -1e-12, "λ = {lambda}: smallest eigenvalue {smallest}");
+        }
+        let boundary = dense(&conformal_energy_matrix(&mesh, 0.1, AreaTerm::PolygonAreas).unwrap());
+        assert!(boundary.symmetric_eigen().eigenvalues.min() < -1e-3);
+    }
+    let quads = generate::cut_hole(&generate::cube_sphere(6), 0, 20).0;
+    let a = dense(&conformal_energy_matrix(&quads, 0.1, AreaTerm::DeformationGradient).unwrap());
+    let b = dense(&conformal_energy_matrix(&quads, 0.1, AreaTerm::PolygonAreas).unwrap());
+    assert!((a - b).amax() < 1e-12, "quads: the two area terms agree");
 }

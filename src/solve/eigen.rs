@@ -206,3 +206,111 @@ pub fn smallest_eigenpairs_with(
     }
     Err(SolveError::EigenNotConverged { iterations: options.max_iterations, residual: worst, tolerance: options.tolerance })
 }
+
+/// What [`inverse_subspace_iteration`] found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InverseIteration {
+    /// The eigenpairs (values ascending, vectors B-orthonormal); `iterations`
+    /// counts the block iterations.
+    pub pairs: Eigenpairs,
+    /// CG iterations summed over every solve.
+    pub linear_iterations: usize,
+}
+
+/// The `count` smallest eigenpairs of A x = σ B x with B diagonal and only
+/// positive *semi*-definite (e.g. supported on boundary vertices, where
+/// LOBPCG's B-orthonormal bases do not exist), x B-orthogonal to
+/// `orthogonal_to`, by inverse subspace iteration with Rayleigh–Ritz:
+/// Y = A⁻¹ B X (one prepared, warm-started PCG solve per block vector),
+/// then X from the smallest Ritz pairs of (Yᵗ A Y, Yᵗ B Y).
+///
+/// `start` holds the initial block (at least `count` vectors; a few more
+/// speed convergence to (σ_count / σ_block)^k). When A is singular, `fixed`
+/// pins entries to zero in every solve so that the pinned system is
+/// definite (e.g. one vertex for translations); the iteration is exact when
+/// the pinned entries remove exactly A's kernel and B X ⊥ that kernel.
+/// Converged when every wanted ‖A x − σ B x‖ ≤ tolerance · ‖A‖∞ ‖x‖ (a
+/// scale that stays meaningful for σ = 0).
+#[allow(clippy::too_many_arguments)]
+pub fn inverse_subspace_iteration(
+    solver: &mut super::PreparedSolver,
+    b: &[f64],
+    start: Vec<Vec<f64>>,
+    count: usize,
+    orthogonal_to: &[Vec<f64>],
+    fixed: Option<&[Option<f64>]>,
+    pcg: &super::PcgOptions,
+    options: &EigenOptions,
+) -> Result<InverseIteration, SolveError> {
+    let n = solver.matrix().rows();
+    if b.len() != n || start.iter().any(|v| v.len() != n) || orthogonal_to.iter().any(|v| v.len() != n) {
+        return Err(SolveError::DimensionMismatch(format!("vectors must have length {n}")));
+    }
+    if b.iter().any(|m| !(*m >= 0.0 && m.is_finite())) {
+        return Err(SolveError::NonFinite("B (entries must be non-negative)"));
+    }
+    let constraints = m_orthonormal_basis(b, &[], orthogonal_to.to_vec());
+    let mut x = m_orthonormal_basis(b, &constraints, start);
+    if x.len() < count {
+        return Err(SolveError::DimensionMismatch(format!(
+            "the start block spans {} B-independent directions, {count} are wanted",
+            x.len()
+        )));
+    }
+    let mut values: Vec<f64> = vec![0.0; x.len()];
+    let mut linear_iterations = 0;
+    let mut worst = f64::INFINITY;
+    let mut ax = vec![0.0; n];
+    let a_norm = solver.matrix().outer_iterator().map(|row| row.iter().map(|(_, v)| v.abs()).sum::<f64>()).fold(0.0, f64::max);
+    for iteration in 0..=options.max_iterations {
+        // Y = A⁻¹ B X, warm-started at X / σ (exact for converged pairs).
+        let mut y = Vec::with_capacity(x.len());
+        for (xk, &sigma) in x.iter().zip(&values) {
+            let rhs: Vec<f64> = xk.iter().zip(b).map(|(x, b)| x * b).collect();
+            let guess: Vec<f64> = if sigma > 0.0 { xk.iter().map(|x| x / sigma).collect() } else { vec![0.0; n] };
+            let request = super::PreparedSolve { fixed, initial_guess: Some(&guess), ..Default::default() };
+            let solution = solver.solve_with(&rhs, pcg, request)?;
+            linear_iterations += solution.iterations;
+            y.push(solution.x);
+        }
+        // Rayleigh–Ritz on span Y, B-orthonormalized.
+        let basis = m_orthonormal_basis(b, &constraints, y);
+        let dim = basis.len();
+        let a_basis: Vec<Vec<f64>> = basis
+            .iter()
+            .map(|v| {
+                let mut out = vec![0.0; n];
+                spmv(solver.matrix(), v, &mut out);
+                out
+            })
+            .collect();
+        let h = DMatrix::from_fn(dim, dim, |i, j| basis[i].iter().zip(&a_basis[j]).map(|(a, b)| a * b).sum::<f64>());
+        let eig = SymmetricEigen::new((&h + h.transpose()) * 0.5);
+        let mut order: Vec<usize> = (0..dim).collect();
+        order.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
+        x = order
+            .iter()
+            .map(|&c| {
+                let mut out = vec![0.0; n];
+                for (j, v) in basis.iter().enumerate() {
+                    axpy(eig.eigenvectors[(j, c)], v, &mut out);
+                }
+                out
+            })
+            .collect();
+        values = order.iter().map(|&c| eig.eigenvalues[c]).collect();
+        worst = 0.0;
+        for k in 0..count.min(x.len()) {
+            spmv(solver.matrix(), &x[k], &mut ax);
+            let scale = a_norm * x[k].iter().map(|v| v * v).sum::<f64>().sqrt();
+            let r: f64 = ax.iter().zip(&x[k]).zip(b).map(|((ax, x), b)| (ax - values[k] * b * x).powi(2)).sum::<f64>().sqrt();
+            worst = worst.max(if scale > 0.0 { r / scale } else { r });
+        }
+        if worst <= options.tolerance && x.len() >= count {
+            x.truncate(count);
+            values.truncate(count);
+            return Ok(InverseIteration { pairs: Eigenpairs { values, vectors: x, iterations: iteration + 1 }, linear_iterations });
+        }
+    }
+    Err(SolveError::EigenNotConverged { iterations: options.max_iterations, residual: worst, tolerance: options.tolerance })
+}

@@ -11,7 +11,7 @@ mod precond;
 mod prepared;
 
 pub use amg::{Amg, AmgOptions};
-pub use eigen::{smallest_eigenpairs, smallest_eigenpairs_with, EigenOptions, Eigenpairs};
+pub use eigen::{inverse_subspace_iteration, smallest_eigenpairs, smallest_eigenpairs_with, EigenOptions, Eigenpairs, InverseIteration};
 pub use pcg::{check_system, pcg, pcg_with, PcgControl, PcgOptions, PcgSolution, Progress};
 pub use precond::{Identity, IncompleteCholesky, Jacobi, Preconditioner};
 pub use prepared::{PreparedSolve, PreparedSolver};

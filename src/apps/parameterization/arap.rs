@@ -1,0 +1,105 @@
+//! As-Rigid-As-Possible parameterization (Liu et al. 2008) with the polygon
+//! deformation gradient: Eq. 22 with Ψ(F) = ‖F − R‖², R the closest rotation.
+//! The local step takes R_f from F_f; the global step solves
+//! Σ_f (a_f G_fᵗG_f + λ D_fᵗP_fᵗP_f D_f) U = Σ_f a_f G_fᵗ T_f R_f,
+//! whose matrix is the polygon Laplacian (Eq. 14), fixed, so one multigrid
+//! hierarchy serves every iteration (warm-started).
+
+use super::{closest_rotation, require_disk, unit_area, unit_tutte, FaceJacobians};
+use crate::dec;
+use crate::error::Result;
+use crate::mesh::PolyMesh;
+use crate::solve::{AmgOptions, PcgOptions, PreconditionerKind, PreparedSolve, PreparedSolver};
+use nalgebra::Vector2;
+
+/// Options of [`arap`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct ArapOptions {
+    /// λ of Eq. 22. Default 1.
+    pub lambda: f64,
+    /// Stop when the energy gradient's L∞ norm (mesh at unit area) is below this. Default 1e-4.
+    pub gradient_tolerance: f64,
+    /// Local/global iterations at most. Default 200.
+    pub max_iterations: usize,
+}
+
+impl Default for ArapOptions {
+    fn default() -> Self {
+        Self { lambda: 1.0, gradient_tolerance: 1e-4, max_iterations: 200 }
+    }
+}
+
+/// A parameterization and how it was reached.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Parameterization {
+    /// Parameter coordinates per vertex (in the mesh's units).
+    pub uv: Vec<Vector2<f64>>,
+    /// Iterations done.
+    pub iterations: usize,
+    /// ARAP energy per iteration (mesh at unit area), starting with the initial one.
+    pub energies: Vec<f64>,
+    /// The final energy gradient's L∞ norm (mesh at unit area).
+    pub gradient_norm: f64,
+}
+
+/// ARAP parameterization (local/global), started from the Tutte embedding.
+pub fn arap(mesh: &PolyMesh, options: &ArapOptions) -> Result<Parameterization> {
+    require_disk(mesh)?;
+    let (unit, scale) = unit_area(mesh)?;
+    let ops = FaceJacobians::new(&unit)?;
+    let mut solver = PreparedSolver::new(dec::laplacian(&unit, options.lambda)?, PreconditionerKind::Amg, &AmgOptions::default())?;
+    let n = unit.vertex_count();
+    let mut uv = unit_tutte(&unit)?;
+    let mut energies = Vec::new();
+    let mut gradient_norm: f64;
+    let pcg = PcgOptions { tolerance: 1e-12, constant_nullspace: true, ..PcgOptions::default() };
+    let mut iterations = 0;
+    let mut warm: [Option<Vec<f64>>; 2] = [None, None];
+    loop {
+        // Local step: closest rotations; energy and right-hand side Σ a_f G_fᵗ T_f R_f.
+        let mut rhs = vec![[0.0; 2]; n];
+        let mut energy = 0.0;
+        // Σ_f a_f ‖F_f‖², subtracted from Uᵗ L U below to leave λ‖P D U‖².
+        let mut in_plane = 0.0;
+        for (f, face) in unit.faces().enumerate() {
+            let j = ops.jacobian(face, f, &uv);
+            let r = closest_rotation(&j);
+            energy += ops.areas[f] * (j - r).norm_squared();
+            in_plane += ops.areas[f] * j.norm_squared();
+            let g = &ops.tangent_gradients[f];
+            for (i, &v) in face.iter().enumerate() {
+                for c in 0..2 {
+                    rhs[v as usize][c] += ops.areas[f] * (g[(0, i)] * r[(0, c)] + g[(1, i)] * r[(1, c)]);
+                }
+            }
+        }
+        // Gradient of the energy at fixed rotations, 2 (L U − b), and Uᵗ L U
+        // (in-plane part plus the stabilization), from one product per coordinate.
+        let l = solver.matrix();
+        gradient_norm = 0.0;
+        let mut quadratic = 0.0;
+        for c in 0..2 {
+            let u: Vec<f64> = uv.iter().map(|p| p[c]).collect();
+            let lu = crate::sparse::mul_vec(l, &u);
+            gradient_norm = lu.iter().zip(&rhs).fold(gradient_norm, |m, (a, b)| m.max(2.0 * (a - b[c]).abs()));
+            quadratic += u.iter().zip(&lu).map(|(a, b)| a * b).sum::<f64>();
+        }
+        energy += quadratic - in_plane;
+        energies.push(energy);
+        if gradient_norm < options.gradient_tolerance || iterations >= options.max_iterations {
+            break;
+        }
+        // Global step.
+        for c in 0..2 {
+            let mut b: Vec<f64> = rhs.iter().map(|r| r[c]).collect();
+            let mean = b.iter().sum::<f64>() / n as f64;
+            b.iter_mut().for_each(|x| *x -= mean);
+            let request = PreparedSolve { initial_guess: warm[c].as_deref(), ..Default::default() };
+            let x = solver.solve_with(&b, &pcg, request)?.x;
+            uv.iter_mut().zip(&x).for_each(|(u, x)| u[c] = *x);
+            warm[c] = Some(x);
+        }
+        iterations += 1;
+    }
+    Ok(Parameterization { uv: uv.into_iter().map(|u| u / scale).collect(), iterations, energies, gradient_norm })
+}

@@ -1,0 +1,153 @@
+//! Parameterization of disk-like polygon meshes (§6.1 Eq. 22, §7.2, Figs. 7
+//! and 10), never triangulating: a Tutte embedding onto the unit disk, the
+//! spectral conformal map of Mullen et al. 2008, As-Rigid-As-Possible (Liu
+//! et al. 2008) local/global iterations, and projected Newton on any
+//! isotropic distortion Ψ (symmetric Dirichlet, ARAP, MIPS conformal) with
+//! the flip-avoiding line search of Smith & Schaefer 2015.
+//!
+//! The 2D deformation gradient of face f is F_f = T_fᵗ G_f U_f (2×2), with
+//! G_f from Eq. 7 on the rest shape, T_f the face's tangent frame and U_f the
+//! face's parameter coordinates (n_f × 2). Eq. 22 is
+//! E(U) = Σ_f a_f Ψ(F_f) + λ ‖P_f D_f U_f‖², and since the polygon Laplacian
+//! is L_f = a_f G_fᵗG_f + λ D_fᵗP_fᵗP_f D_f (Eq. 14), the stabilization is
+//! the quadratic form of L − Σ_f a_f K_fᵗK_f with K_f = T_fᵗ G_f.
+//!
+//! Commentary: meshes are rescaled to unit area for every optimization, as in
+//! the paper, and the results scaled back, so tolerances mean the same on any
+//! model.
+
+mod arap;
+mod isotropic;
+mod newton;
+mod spectral;
+mod tutte;
+
+pub use arap::{arap, ArapOptions, Parameterization};
+pub use isotropic::{DistortionEnergy, SignedSvd};
+pub use newton::{minimize_distortion, NewtonOptions, NewtonParameterization};
+pub use spectral::{conformal_energy_matrix, spectral_conformal, AreaTerm, SpectralConformal, SpectralOptions};
+pub use tutte::tutte;
+
+use crate::dec;
+use crate::error::{Error, Result};
+use crate::local::Face;
+use crate::mesh::PolyMesh;
+use crate::vector::TangentFrames;
+use nalgebra::{Dyn, Matrix2, OMatrix, Vector2, U2};
+
+/// Checks that the mesh is a topological disk: connected, one boundary loop, genus 0.
+pub fn require_disk(mesh: &PolyMesh) -> Result<()> {
+    let loops = mesh.topology().boundary_loops().len();
+    let components = mesh.topology().component_count();
+    let chi = mesh.vertex_count() as i64 - mesh.edge_count() as i64 + mesh.face_count() as i64;
+    if components == 1 && loops == 1 && chi == 1 {
+        return Ok(());
+    }
+    let genus = (2 - chi - loops as i64) as f64 / 2.0;
+    Err(Error::UnsupportedMesh(format!(
+        "parameterization needs a disk (one component, one boundary loop, genus 0); this mesh has {components} component(s), {loops} boundary loop(s) and genus {genus}"
+    )))
+}
+
+/// Signed area of a 2D polygon (shoelace).
+pub fn signed_area(points: &[Vector2<f64>]) -> f64 {
+    (0..points.len()).map(|i| points[i].perp(&points[(i + 1) % points.len()])).sum::<f64>() / 2.0
+}
+
+/// Faces whose parameter polygon has non-positive signed area (flipped or degenerate).
+pub fn flipped_faces(mesh: &PolyMesh, uv: &[Vector2<f64>]) -> Vec<usize> {
+    mesh.faces()
+        .enumerate()
+        .filter(|(_, face)| signed_area(&face.iter().map(|&v| uv[v as usize]).collect::<Vec<_>>()) <= 0.0)
+        .map(|(f, _)| f)
+        .collect()
+}
+
+/// Per-face distortion of a parameterization: singular values σ₁ ≥ σ₂ of F_f.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Distortion {
+    /// Quasi-conformal distortion σ₁ / σ₂ (1 for a conformal map).
+    pub conformal: f64,
+    /// Area distortion σ₁ σ₂ (1 for an area-preserving map).
+    pub area: f64,
+}
+
+/// Per-face data every flattening reuses: K_f = T_fᵗ G_f (2 × n_f) and a_f.
+pub(crate) struct FaceJacobians {
+    pub(crate) tangent_gradients: Vec<OMatrix<f64, U2, Dyn>>,
+    pub(crate) areas: Vec<f64>,
+}
+
+impl FaceJacobians {
+    pub(crate) fn new(mesh: &PolyMesh) -> Result<Self> {
+        let frames = TangentFrames::new(mesh)?;
+        let mut tangent_gradients = Vec::with_capacity(mesh.face_count());
+        let mut areas = Vec::with_capacity(mesh.face_count());
+        for (f, face) in mesh.faces().enumerate() {
+            let rest = Face::new(face.iter().map(|&v| mesh.positions()[v as usize]).collect())?;
+            tangent_gradients.push(frames.face_frames[f].transpose() * rest.gradient());
+            areas.push(rest.area());
+        }
+        Ok(Self { tangent_gradients, areas })
+    }
+
+    /// F_f = T_fᵗ G_f U_f.
+    pub(crate) fn jacobian(&self, face: &[u32], f: usize, uv: &[Vector2<f64>]) -> Matrix2<f64> {
+        let g = &self.tangent_gradients[f];
+        let mut m = Matrix2::zeros();
+        for (i, &v) in face.iter().enumerate() {
+            for r in 0..2 {
+                m[(r, 0)] += g[(r, i)] * uv[v as usize].x;
+                m[(r, 1)] += g[(r, i)] * uv[v as usize].y;
+            }
+        }
+        m
+    }
+}
+
+/// The mesh rescaled to unit area and the factor used (positions × scale).
+pub(crate) fn unit_area(mesh: &PolyMesh) -> Result<(PolyMesh, f64)> {
+    let area: f64 = dec::face_areas(mesh).iter().sum();
+    if !(area > 0.0 && area.is_finite()) {
+        return Err(Error::UnsupportedMesh("the mesh has zero area".into()));
+    }
+    let scale = 1.0 / area.sqrt();
+    let faces: Vec<Vec<usize>> = mesh.faces().map(|f| f.iter().map(|&v| v as usize).collect()).collect();
+    Ok((PolyMesh::new(mesh.positions().iter().map(|p| p * scale).collect(), &faces)?, scale))
+}
+
+/// The Tutte embedding of the unit-area mesh, scaled to unit area (π → 1).
+pub(crate) fn unit_tutte(unit: &PolyMesh) -> Result<Vec<Vector2<f64>>> {
+    Ok(tutte(unit)?.into_iter().map(|u| u / std::f64::consts::PI.sqrt()).collect())
+}
+
+pub(crate) fn closest_rotation(m: &Matrix2<f64>) -> Matrix2<f64> {
+    let angle = (m[(1, 0)] - m[(0, 1)]).atan2(m[(0, 0)] + m[(1, 1)]);
+    let (s, c) = angle.sin_cos();
+    Matrix2::new(c, -s, s, c)
+}
+
+/// Per-face distortion of `uv` on `mesh`.
+pub fn distortion(mesh: &PolyMesh, uv: &[Vector2<f64>]) -> Result<Vec<Distortion>> {
+    if uv.len() != mesh.vertex_count() {
+        return Err(Error::InvalidArgument(format!("{} parameter points for {} vertices", uv.len(), mesh.vertex_count())));
+    }
+    let jacobians = FaceJacobians::new(mesh)?;
+    Ok(mesh
+        .faces()
+        .enumerate()
+        .map(|(f, face)| {
+            let svd = SignedSvd::new(&jacobians.jacobian(face, f, uv));
+            let (s1, s2) = (svd.sigma[0], svd.sigma[1].abs());
+            Distortion { conformal: if s2 > 0.0 { s1 / s2 } else { f64::INFINITY }, area: s1 * s2 }
+        })
+        .collect())
+}
+
+/// Area-weighted mean of the per-face quasi-conformal distortion σ₁/σ₂ (the
+/// paper's Fig. 10 measure; 1 for a conformal map).
+pub fn mean_conformal_distortion(mesh: &PolyMesh, uv: &[Vector2<f64>]) -> Result<f64> {
+    let d = distortion(mesh, uv)?;
+    let areas = dec::face_areas(mesh);
+    Ok(d.iter().zip(&areas).map(|(d, a)| d.conformal * a).sum::<f64>() / areas.iter().sum::<f64>())
+}

@@ -1,0 +1,285 @@
+//! Projected Newton on Eq. 22 with any isotropic Ψ (Smith et al. 2019) and
+//! the flip-avoiding line search of Smith & Schaefer 2015.
+//!
+//! Per face, with K_f = T_fᵗ G_f and F_f = K_f U_f, the gradient of
+//! a_f Ψ(F_f) is a_f K_fᵗ ∂Ψ/∂F and its projected Hessian is
+//! a_f Σ_k max(λ_k, 0) w_k w_kᵗ with w_k = K_fᵗ Q_k for the analytic
+//! eigenpairs (λ_k, Q_k) of ∂²Ψ/∂F²; the stabilization λ ‖P_f D_f U_f‖² adds
+//! 2 S_f ⊗ I₂ with S_f = L_f − a_f K_fᵗK_f. The Newton system is solved by
+//! multigrid-preconditioned CG with one vertex pinned (translations).
+//!
+//! Line search: both det F_f(t) and the polygon's vector area A_f(t) in 2D
+//! are quadratic in the step t (the paper's remark in §7.2), so the largest
+//! step keeping every face positive is the smallest positive root over the
+//! faces; we start at 0.9 of it (or 1) and backtrack to Armijo's condition.
+
+use super::{require_disk, unit_area, unit_tutte, DistortionEnergy, FaceJacobians, SignedSvd};
+use crate::assembly::BlockPattern;
+use crate::error::{Error, Result};
+use crate::local::Face;
+use crate::mesh::PolyMesh;
+use crate::solve::{pcg_with, Amg, AmgOptions, PcgControl, PcgOptions};
+use nalgebra::Vector2;
+
+/// Options of [`minimize_distortion`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct NewtonOptions {
+    /// Ψ of Eq. 22. Default symmetric Dirichlet.
+    pub energy: DistortionEnergy,
+    /// λ of Eq. 22. Default 1.
+    pub lambda: f64,
+    /// Stop when the energy gradient's L∞ norm (mesh at unit area) is below this. Default 1e-4.
+    pub gradient_tolerance: f64,
+    /// Newton iterations at most. Default 100.
+    pub max_iterations: usize,
+    /// Start from these parameter coordinates (mesh units) instead of the
+    /// Tutte embedding; faces must not be flipped for barrier energies.
+    pub initial: Option<Vec<Vector2<f64>>>,
+}
+
+impl Default for NewtonOptions {
+    fn default() -> Self {
+        Self { energy: DistortionEnergy::SymmetricDirichlet, lambda: 1.0, gradient_tolerance: 1e-4, max_iterations: 100, initial: None }
+    }
+}
+
+/// A parameterization found by projected Newton.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NewtonParameterization {
+    /// Parameter coordinates per vertex (mesh units).
+    pub uv: Vec<Vector2<f64>>,
+    /// Newton iterations done.
+    pub iterations: usize,
+    /// Energy of Eq. 22 (mesh at unit area) per iteration, starting with the initial one.
+    pub energies: Vec<f64>,
+    /// The final energy gradient's L∞ norm (mesh at unit area).
+    pub gradient_norm: f64,
+    /// CG iterations summed over the Newton steps.
+    pub linear_iterations: usize,
+}
+
+/// Eq. 22 on the unit-area mesh: per-face data and the 2V×2V Hessian pattern.
+struct Problem<'a> {
+    mesh: &'a PolyMesh,
+    energy: DistortionEnergy,
+    jacobians: FaceJacobians,
+    /// S_f = L_f − a_f K_fᵗK_f, row-major n_f × n_f per face.
+    stabilization: Vec<Vec<f64>>,
+    offsets: Vec<u32>,
+    pattern: BlockPattern,
+}
+
+impl<'a> Problem<'a> {
+    fn new(mesh: &'a PolyMesh, energy: DistortionEnergy, lambda: f64) -> Result<Self> {
+        crate::dec::check_lambda(lambda)?;
+        let jacobians = FaceJacobians::new(mesh)?;
+        let mut stabilization = Vec::with_capacity(mesh.face_count());
+        for (f, face) in mesh.faces().enumerate() {
+            let rest = Face::new(face.iter().map(|&v| mesh.positions()[v as usize]).collect())?;
+            let k = &jacobians.tangent_gradients[f];
+            let s = rest.laplacian(lambda) - k.transpose() * k * jacobians.areas[f];
+            stabilization.push(s.transpose().as_slice().to_vec());
+        }
+        // Unknowns 2v, 2v + 1 per vertex; each face's block is 2n_f × 2n_f.
+        let mut offsets = vec![0u32];
+        let mut items = Vec::new();
+        for face in mesh.faces() {
+            items.extend(face.iter().flat_map(|&v| [2 * v, 2 * v + 1]));
+            offsets.push(items.len() as u32);
+        }
+        let pattern = BlockPattern::new(2 * mesh.vertex_count(), &offsets, &items);
+        Ok(Self { mesh, energy, jacobians, stabilization, offsets, pattern })
+    }
+
+    fn face_uv(&self, face: &[u32], uv: &[Vector2<f64>], out: &mut Vec<Vector2<f64>>) {
+        out.clear();
+        out.extend(face.iter().map(|&v| uv[v as usize]));
+    }
+
+    /// λ‖P_f D_f U_f‖² = tr(U_fᵗ S_f U_f).
+    fn stabilization_energy(&self, f: usize, u: &[Vector2<f64>]) -> f64 {
+        let (s, n) = (&self.stabilization[f], u.len());
+        let mut e = 0.0;
+        for i in 0..n {
+            for j in 0..n {
+                e += s[i * n + j] * u[i].dot(&u[j]);
+            }
+        }
+        e
+    }
+
+    /// E(U), +∞ when a barrier energy meets a face with det F_f ≤ 0.
+    fn energy(&self, uv: &[Vector2<f64>]) -> f64 {
+        let mut local = Vec::new();
+        let mut total = 0.0;
+        for (f, face) in self.mesh.faces().enumerate() {
+            self.face_uv(face, uv, &mut local);
+            let j = self.jacobians.jacobian(face, f, uv);
+            total += self.jacobians.areas[f] * self.energy.energy(&j) + self.stabilization_energy(f, &local);
+        }
+        total
+    }
+
+    /// ∇E (2V, interleaved) and the projected Hessian.
+    fn gradient_and_hessian(&self, uv: &[Vector2<f64>]) -> (Vec<f64>, crate::sparse::Csr) {
+        let mut gradient = vec![0.0; 2 * uv.len()];
+        let mut w: Vec<[f64; 8]> = Vec::new();
+        let hessian = self.pattern.assemble(&self.offsets, |f, block| {
+            let face = self.mesh.face(f);
+            let n = face.len();
+            let (k, a, s) = (&self.jacobians.tangent_gradients[f], self.jacobians.areas[f], &self.stabilization[f]);
+            let svd = SignedSvd::new(&self.jacobians.jacobian(face, f, uv));
+            let p = svd.compose(&self.energy.sigma_gradient(&svd.sigma));
+            let pairs = self.energy.hessian_eigensystem(&svd);
+            // w_k = K_fᵗ Q_k (n_f × 2), stored per corner for the four k.
+            w.clear();
+            for i in 0..n {
+                let mut row = [0.0; 8];
+                for (kk, (_, q)) in pairs.iter().enumerate() {
+                    for c in 0..2 {
+                        row[2 * kk + c] = k[(0, i)] * q[(0, c)] + k[(1, i)] * q[(1, c)];
+                    }
+                }
+                w.push(row);
+            }
+            let m = 2 * n;
+            for i in 0..n {
+                for c in 0..2 {
+                    let g = a * (k[(0, i)] * p[(0, c)] + k[(1, i)] * p[(1, c)])
+                        + 2.0 * (0..n).map(|j| s[i * n + j] * uv[face[j] as usize][c]).sum::<f64>();
+                    gradient[2 * face[i] as usize + c] += g;
+                    for j in 0..n {
+                        for d in 0..2 {
+                            let mut h: f64 = pairs
+                                .iter()
+                                .enumerate()
+                                .map(|(kk, (lambda, _))| lambda.max(0.0) * w[i][2 * kk + c] * w[j][2 * kk + d])
+                                .sum();
+                            h *= a;
+                            if c == d {
+                                h += 2.0 * s[i * n + j];
+                            }
+                            block[(2 * i + c) * m + 2 * j + d] = h;
+                        }
+                    }
+                }
+            }
+        });
+        (gradient, hessian)
+    }
+
+    /// The largest t ≤ 1 keeping det F_f(U + t d) and the 2D vector area of
+    /// every face positive, times 0.9 when it binds (Smith & Schaefer 2015).
+    fn max_step(&self, uv: &[Vector2<f64>], d: &[Vector2<f64>]) -> f64 {
+        let mut t_max = f64::INFINITY;
+        for (f, face) in self.mesh.faces().enumerate() {
+            let (j, dj) = (self.jacobians.jacobian(face, f, uv), self.jacobians.jacobian(face, f, d));
+            // det(J + t dJ) = det J + t (J₀₀dJ₁₁ + dJ₀₀J₁₁ − J₀₁dJ₁₀ − dJ₀₁J₁₀) + t² det dJ.
+            let linear = j[(0, 0)] * dj[(1, 1)] + dj[(0, 0)] * j[(1, 1)] - j[(0, 1)] * dj[(1, 0)] - dj[(0, 1)] * j[(1, 0)];
+            t_max = t_max.min(first_positive_root(j.determinant(), linear, dj.determinant()));
+            // 2 A(U + t d) = Σ (u_i + t d_i) × (u_{i+1} + t d_{i+1}).
+            let (mut c0, mut c1, mut c2) = (0.0, 0.0, 0.0);
+            for (i, &v) in face.iter().enumerate() {
+                let w = face[(i + 1) % face.len()] as usize;
+                let (u0, u1, d0, d1) = (uv[v as usize], uv[w], d[v as usize], d[w]);
+                c0 += u0.perp(&u1);
+                c1 += u0.perp(&d1) + d0.perp(&u1);
+                c2 += d0.perp(&d1);
+            }
+            t_max = t_max.min(first_positive_root(c0, c1, c2));
+        }
+        if t_max > 1.0 {
+            1.0
+        } else {
+            0.9 * t_max
+        }
+    }
+}
+
+/// The smallest t > 0 with c0 + c1 t + c2 t² = 0 (c0 > 0), or +∞.
+fn first_positive_root(c0: f64, c1: f64, c2: f64) -> f64 {
+    if c0 <= 0.0 {
+        return 0.0;
+    }
+    let scale = c0.abs().max(c1.abs()).max(c2.abs());
+    if c2.abs() <= 1e-14 * scale {
+        return if c1 < 0.0 { -c0 / c1 } else { f64::INFINITY };
+    }
+    let disc = c1 * c1 - 4.0 * c0 * c2;
+    if disc < 0.0 {
+        return f64::INFINITY;
+    }
+    // Stable roots: q = −(c1 + sign(c1)√disc)/2, roots q/c2 and c0/q.
+    let q = -0.5 * (c1 + c1.signum() * disc.sqrt());
+    [q / c2, if q != 0.0 { c0 / q } else { f64::INFINITY }].into_iter().filter(|&t| t > 0.0).fold(f64::INFINITY, f64::min)
+}
+
+/// Minimizes Eq. 22 with Ψ = `options.energy` by projected Newton from the
+/// Tutte embedding (or `options.initial`), on the mesh at unit area.
+pub fn minimize_distortion(mesh: &PolyMesh, options: &NewtonOptions) -> Result<NewtonParameterization> {
+    require_disk(mesh)?;
+    let (unit, scale) = unit_area(mesh)?;
+    let problem = Problem::new(&unit, options.energy, options.lambda)?;
+    let n = unit.vertex_count();
+    let mut uv = match &options.initial {
+        Some(initial) if initial.len() != n => {
+            return Err(Error::InvalidArgument(format!("{} initial parameter points for {n} vertices", initial.len())))
+        }
+        Some(initial) => initial.iter().map(|u| u * scale).collect(),
+        None => unit_tutte(&unit)?,
+    };
+    let mut e = problem.energy(&uv);
+    if !e.is_finite() {
+        return Err(Error::InvalidArgument("the initial parameterization has flipped or degenerate faces".into()));
+    }
+    let mut energies = vec![e];
+    let mut fixed = vec![false; 2 * n];
+    fixed[0] = true;
+    fixed[1] = true;
+    let (mut iterations, mut linear_iterations) = (0, 0);
+    let amg = AmgOptions::vector();
+    let mut first_norm: Option<f64> = None;
+    let gradient_norm = loop {
+        let (gradient, hessian) = problem.gradient_and_hessian(&uv);
+        let norm = gradient.iter().fold(0.0f64, |m, g| m.max(g.abs()));
+        let first_norm = *first_norm.get_or_insert_with(|| gradient.iter().map(|g| g * g).sum::<f64>().sqrt().max(f64::MIN_POSITIVE));
+        if norm < options.gradient_tolerance || iterations >= options.max_iterations {
+            break norm;
+        }
+        // H d = −g with vertex 0 held (the energy is translation invariant).
+        let rhs: Vec<f64> = gradient.iter().map(|g| -g).collect();
+        let preconditioner = Amg::new(&hessian, &amg)?;
+        // Inexact Newton (Eisenstat & Walker 2006, choice 2-like): relative
+        // CG tolerance ‖∇E‖/‖∇E₀‖, at most 0.1, so early steps are cheap and the
+        // last ones converge superlinearly.
+        let relative = (gradient.iter().map(|g| g * g).sum::<f64>().sqrt() / first_norm).clamp(1e-10, 0.1);
+        let pcg = PcgOptions { tolerance: relative, ..PcgOptions::default() };
+        let solution = pcg_with(&hessian, &rhs, None, &preconditioner, &pcg, PcgControl { fixed: Some(&fixed), ..PcgControl::default() })?;
+        linear_iterations += solution.iterations;
+        let d: Vec<Vector2<f64>> = solution.x.chunks_exact(2).map(|c| Vector2::new(c[0], c[1])).collect();
+        let slope: f64 = gradient.iter().zip(&solution.x).map(|(g, x)| g * x).sum();
+        // Backtracking from the flip-free step to Armijo's condition.
+        let mut t = if options.energy.is_barrier() { problem.max_step(&uv, &d) } else { 1.0 };
+        let mut accepted = None;
+        for _ in 0..60 {
+            let trial: Vec<Vector2<f64>> = uv.iter().zip(&d).map(|(u, d)| u + d * t).collect();
+            let trial_energy = problem.energy(&trial);
+            if trial_energy <= e + 1e-4 * t * slope.min(0.0) {
+                accepted = Some((trial, trial_energy));
+                break;
+            }
+            t *= 0.5;
+        }
+        iterations += 1;
+        match accepted {
+            Some((trial, trial_energy)) => {
+                uv = trial;
+                e = trial_energy;
+                energies.push(e);
+            }
+            // No decrease along the Newton direction at machine precision: converged as far as it goes.
+            None => break norm,
+        }
+    };
+    Ok(NewtonParameterization { uv: uv.into_iter().map(|u| u / scale).collect(), iterations, energies, gradient_norm, linear_iterations })
+}

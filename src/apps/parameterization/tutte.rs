@@ -1,0 +1,64 @@
+//! Tutte embedding onto the unit disk (the start of every flattening).
+//!
+//! Commentary: uniform weights on the polygon edge graph give a bijective
+//! embedding with convex faces for a convex boundary (Tutte 1963, Floater
+//! 2003), so it is a safe start for the non-linear energies.
+
+use super::{require_disk, signed_area};
+use crate::error::Result;
+use crate::mesh::PolyMesh;
+use crate::solve::{AmgOptions, PcgOptions, PreconditionerKind, PreparedSolve, PreparedSolver};
+use crate::sparse::csr_from_parts;
+use nalgebra::Vector2;
+
+/// Tutte embedding: the boundary loop on the unit circle by arc length, each
+/// interior vertex at the average of its edge neighbours.
+pub fn tutte(mesh: &PolyMesh) -> Result<Vec<Vector2<f64>>> {
+    require_disk(mesh)?;
+    let n = mesh.vertex_count();
+    let boundary = &mesh.topology().boundary_loops()[0];
+    let p = mesh.positions();
+    let lengths: Vec<f64> =
+        (0..boundary.len()).map(|i| (p[boundary[(i + 1) % boundary.len()] as usize] - p[boundary[i] as usize]).norm()).collect();
+    let total: f64 = lengths.iter().sum();
+    let mut uv = vec![Vector2::zeros(); n];
+    let mut fixed = vec![false; n];
+    let mut s = 0.0;
+    for (i, &v) in boundary.iter().enumerate() {
+        let angle = std::f64::consts::TAU * s / total;
+        uv[v as usize] = Vector2::new(angle.cos(), angle.sin());
+        fixed[v as usize] = true;
+        s += lengths[i];
+    }
+    // Uniform graph Laplacian of the polygon edges.
+    let mut neighbours: Vec<Vec<u32>> = vec![Vec::new(); n];
+    for &[a, b] in mesh.topology().edges() {
+        neighbours[a as usize].push(b);
+        neighbours[b as usize].push(a);
+    }
+    let mut indptr = vec![0u32];
+    let (mut indices, mut values) = (Vec::new(), Vec::new());
+    for (v, list) in neighbours.iter_mut().enumerate() {
+        list.push(v as u32);
+        list.sort_unstable();
+        for &w in list.iter() {
+            indices.push(w);
+            values.push(if w as usize == v { (list.len() - 1) as f64 } else { -1.0 });
+        }
+        indptr.push(indices.len() as u32);
+    }
+    let graph = csr_from_parts((n, n), indptr, indices, values);
+    let mut solver = PreparedSolver::new(graph, PreconditionerKind::Amg, &AmgOptions::default())?;
+    let options = PcgOptions { tolerance: 1e-12, ..PcgOptions::default() };
+    for c in 0..2 {
+        let slots: Vec<Option<f64>> = (0..n).map(|v| fixed[v].then_some(uv[v][c])).collect();
+        let x = solver.solve_with(&vec![0.0; n], &options, PreparedSolve { fixed: Some(&slots), cold: true, ..Default::default() })?.x;
+        uv.iter_mut().zip(&x).for_each(|(u, x)| u[c] = *x);
+    }
+    // The boundary loop may run clockwise in the parameter plane: mirror then.
+    let area: f64 = mesh.faces().map(|face| signed_area(&face.iter().map(|&v| uv[v as usize]).collect::<Vec<_>>())).sum();
+    if area < 0.0 {
+        uv.iter_mut().for_each(|u| u.y = -u.y);
+    }
+    Ok(uv)
+}
