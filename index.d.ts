@@ -264,6 +264,23 @@ export class Mesh {
     energies: Float64Array;
     gradientNorm: number;
   };
+  /** Spectral conformal parameterization (Mullen et al. 2008) with the polygon Laplacian; `uv` is scaled to the mesh's area. */
+  spectralConformal(options?: {
+    lambda?: number;
+    area?: "deformation-gradient" | "polygon-areas";
+    tolerance?: number;
+    maxIterations?: number;
+  }): { uv: Float64Array; eigenvalue: number; iterations: number; linearIterations: number };
+  /** Projected Newton on Eq. 22 with an isotropic energy (analytic eigensystems) and the flip-avoiding line search, from the Tutte embedding or `initial`. */
+  minimizeDistortion(options?: {
+    energy?: "symmetric-dirichlet" | "arap" | "conformal";
+    lambda?: number;
+    gradientTolerance?: number;
+    maxIterations?: number;
+    initial?: Float64Array | number[];
+  }): { uv: Float64Array; iterations: number; energies: Float64Array; gradientNorm: number; linearIterations: number };
+  /** This mesh with a hole of `faces` faces around face `seed` (breadth first); `vertices[i]` is the index here of the new mesh's vertex i. */
+  cutHole(seed: number, faces: number): { mesh: Mesh; vertices: Uint32Array };
   /** Per-face distortion of a parameterization (2V): quasi-conformal σ₁/σ₂ and area σ₁σ₂, F each. */
   parameterizationDistortion(uv: Float64Array | number[]): { conformal: Float64Array; area: Float64Array };
   /** Triangles for display only (ear clipping of each polygon in its plane; no operator uses them). */

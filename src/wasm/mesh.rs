@@ -415,6 +415,107 @@ impl Mesh {
         Ok(object.into())
     }
 
+    /// Spectral conformal parameterization (Mullen et al. 2008) with the
+    /// polygon Laplacian: options `{ lambda = 0.01, area = "deformation-gradient"
+    /// | "polygon-areas", tolerance = 1e-8, maxIterations = 200 }`; returns
+    /// `{ uv (2V, scaled to the mesh's area), eigenvalue, iterations,
+    /// linearIterations }`. Throws for non-disks.
+    #[wasm_bindgen(js_name = spectralConformal)]
+    pub fn spectral_conformal(&self, options: JsValue) -> Result<JsValue, JsError> {
+        let input: SpectralInput = if options.is_undefined() || options.is_null() {
+            SpectralInput::default()
+        } else {
+            parse_options(options, &["lambda", "area", "tolerance", "maxIterations"], "spectral conformal options")?
+        };
+        let defaults = parameterization::SpectralOptions::default();
+        let area = match input.area.as_deref() {
+            None | Some("deformation-gradient") => parameterization::AreaTerm::DeformationGradient,
+            Some("polygon-areas") => parameterization::AreaTerm::PolygonAreas,
+            Some(other) => {
+                return Err(JsError::new(&format!("unknown area term \"{other}\" (use \"deformation-gradient\" or \"polygon-areas\")")))
+            }
+        };
+        let options = parameterization::SpectralOptions {
+            lambda: input.lambda.unwrap_or(defaults.lambda),
+            area,
+            tolerance: input.tolerance.unwrap_or(defaults.tolerance),
+            max_iterations: input.max_iterations.map(|m| m as usize).unwrap_or(defaults.max_iterations),
+        };
+        let result = parameterization::spectral_conformal(&self.inner, &options).map_err(js_error)?;
+        let object = Object::new();
+        let uv: Vec<f64> = result.uv.iter().flat_map(|u| [u.x, u.y]).collect();
+        set(&object, "uv", &Float64Array::from(&uv[..]).into());
+        set(&object, "eigenvalue", &JsValue::from(result.eigenvalue));
+        set(&object, "iterations", &JsValue::from(result.iterations as u32));
+        set(&object, "linearIterations", &JsValue::from(result.linear_iterations as u32));
+        Ok(object.into())
+    }
+
+    /// Projected Newton on Eq. 22 with an isotropic energy and the
+    /// flip-avoiding line search: options `{ energy = "symmetric-dirichlet" |
+    /// "arap" | "conformal", lambda = 1, gradientTolerance = 1e-4,
+    /// maxIterations = 100, initial (2V, default the Tutte embedding) }`;
+    /// returns `{ uv (2V), iterations, energies, gradientNorm, linearIterations }`.
+    #[wasm_bindgen(js_name = minimizeDistortion)]
+    pub fn minimize_distortion(&self, options: JsValue) -> Result<JsValue, JsError> {
+        let input: NewtonInput = if options.is_undefined() || options.is_null() {
+            NewtonInput::default()
+        } else {
+            parse_options(options, &["energy", "lambda", "gradientTolerance", "maxIterations", "initial"], "distortion options")?
+        };
+        let defaults = parameterization::NewtonOptions::default();
+        let energy = match input.energy.as_deref() {
+            None | Some("symmetric-dirichlet") => parameterization::DistortionEnergy::SymmetricDirichlet,
+            Some("arap") => parameterization::DistortionEnergy::Arap,
+            Some("conformal") => parameterization::DistortionEnergy::Conformal,
+            Some(other) => {
+                return Err(JsError::new(&format!("unknown energy \"{other}\" (use \"symmetric-dirichlet\", \"arap\" or \"conformal\")")))
+            }
+        };
+        let n = self.inner.vertex_count();
+        let initial = match input.initial {
+            Some(values) if values.len() != 2 * n => {
+                return Err(JsError::new(&format!("initial: expected 2 values per vertex ({}), got {}", 2 * n, values.len())))
+            }
+            Some(values) => Some(values.chunks_exact(2).map(|c| nalgebra::Vector2::new(c[0], c[1])).collect()),
+            None => None,
+        };
+        let options = parameterization::NewtonOptions {
+            energy,
+            lambda: input.lambda.unwrap_or(defaults.lambda),
+            gradient_tolerance: input.gradient_tolerance.unwrap_or(defaults.gradient_tolerance),
+            max_iterations: input.max_iterations.map(|m| m as usize).unwrap_or(defaults.max_iterations),
+            initial,
+        };
+        let result = parameterization::minimize_distortion(&self.inner, &options).map_err(js_error)?;
+        let object = Object::new();
+        let uv: Vec<f64> = result.uv.iter().flat_map(|u| [u.x, u.y]).collect();
+        set(&object, "uv", &Float64Array::from(&uv[..]).into());
+        set(&object, "iterations", &JsValue::from(result.iterations as u32));
+        set(&object, "energies", &Float64Array::from(&result.energies[..]).into());
+        set(&object, "gradientNorm", &JsValue::from(result.gradient_norm));
+        set(&object, "linearIterations", &JsValue::from(result.linear_iterations as u32));
+        Ok(object.into())
+    }
+
+    /// This mesh with a hole of `faces` faces around face `seed` (breadth
+    /// first): `{ mesh, vertices }`, `vertices[i]` the index here of the new
+    /// mesh's vertex i. Opens a closed genus-0 mesh into a disk.
+    #[wasm_bindgen(js_name = cutHole)]
+    pub fn cut_hole(&self, seed: u32, faces: u32) -> Result<JsValue, JsError> {
+        if seed as usize >= self.inner.face_count() {
+            return Err(JsError::new(&format!("seed face {seed} out of range (the mesh has {} faces)", self.inner.face_count())));
+        }
+        if faces as usize >= self.inner.face_count() {
+            return Err(JsError::new(&format!("cannot remove {faces} of {} faces", self.inner.face_count())));
+        }
+        let (cut, original) = crate::generate::cut_hole(&self.inner, seed as usize, faces as usize);
+        let object = Object::new();
+        set(&object, "mesh", &Mesh::wrap(cut).into());
+        set(&object, "vertices", &Uint32Array::from(&original[..]).into());
+        Ok(object.into())
+    }
+
     /// Per-face distortion of a parameterization (2V): `{ conformal, area }`,
     /// Float64Arrays of length F with σ₁/σ₂ and σ₁σ₂ of the 2D deformation gradient.
     #[wasm_bindgen(js_name = parameterizationDistortion)]
@@ -507,6 +608,25 @@ struct EditingInput {
     fixed_positions: Vec<f64>,
     lambda: Option<f64>,
     stabilization: Option<String>,
+}
+
+#[derive(Deserialize, Default)]
+#[serde(rename_all = "camelCase", default)]
+struct SpectralInput {
+    lambda: Option<f64>,
+    area: Option<String>,
+    tolerance: Option<f64>,
+    max_iterations: Option<u32>,
+}
+
+#[derive(Deserialize, Default)]
+#[serde(rename_all = "camelCase", default)]
+struct NewtonInput {
+    energy: Option<String>,
+    lambda: Option<f64>,
+    gradient_tolerance: Option<f64>,
+    max_iterations: Option<u32>,
+    initial: Option<Vec<f64>>,
 }
 
 #[derive(Deserialize, Default)]

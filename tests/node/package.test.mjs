@@ -346,6 +346,30 @@ test("Tutte and ARAP parameterizations of a disk, with distortion", () => {
   mesh.free();
 });
 
+test("spectral conformal and projected Newton parameterizations of an opened closed mesh", () => {
+  const closed = Mesh.fromObj(readFileSync(new URL("./meshes/hexaSphere.obj", import.meta.url), "utf8"));
+  const { mesh, vertices } = closed.cutHole(0, 100);
+  assert.equal(vertices.length, mesh.vertexCount);
+  assert.ok(vertices.every((v) => v < closed.vertexCount));
+  const conformalMap = mesh.spectralConformal();
+  assert.equal(conformalMap.uv.length, 2 * mesh.vertexCount);
+  const { conformal, area } = mesh.parameterizationDistortion(conformalMap.uv);
+  const weights = mesh.faceAreas();
+  const total = weights.reduce((s, a) => s + a, 0);
+  const meanConformal = conformal.reduce((s, c, f) => s + c * weights[f], 0) / total;
+  assert.ok(area.every((a) => a > 0) && meanConformal < 1.1, `mean quasi-conformal distortion ${meanConformal}`);
+  const newton = mesh.minimizeDistortion({ energy: "symmetric-dirichlet" });
+  assert.ok(newton.iterations < 100 && newton.gradientNorm < 1e-4);
+  assert.ok(newton.energies.every((e, i) => i === 0 || e < newton.energies[i - 1]), "monotone decrease");
+  assert.throws(() => mesh.minimizeDistortion({ energy: "dirichlet" }), /unknown energy "dirichlet"/);
+  assert.throws(() => mesh.minimizeDistortion({ initial: [0, 1] }), /2 values per vertex/);
+  assert.throws(() => mesh.spectralConformal({ area: "boundary" }), /unknown area term/);
+  assert.throws(() => closed.spectralConformal(), /0 boundary loop/);
+  assert.throws(() => closed.cutHole(closed.faceCount, 3), /out of range/);
+  closed.free();
+  mesh.free();
+});
+
 test("toObj round-trips polygons and displayTriangles cover every polygon", () => {
   const mesh = Mesh.fromObj(readFileSync(new URL("./meshes/hexaSphere.obj", import.meta.url), "utf8"));
   const again = Mesh.fromObj(mesh.toObj());

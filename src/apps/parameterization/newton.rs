@@ -6,7 +6,10 @@
 //! a_f Σ_k max(λ_k, 0) w_k w_kᵗ with w_k = K_fᵗ Q_k for the analytic
 //! eigenpairs (λ_k, Q_k) of ∂²Ψ/∂F²; the stabilization λ ‖P_f D_f U_f‖² adds
 //! 2 S_f ⊗ I₂ with S_f = L_f − a_f K_fᵗK_f. The Newton system is solved by
-//! multigrid-preconditioned CG with one vertex pinned (translations).
+//! multigrid-preconditioned CG with one vertex pinned (translations),
+//! inexactly (relative tolerance ‖∇E‖/‖∇E₀‖ ≤ 0.1). After a full step the
+//! exact Hessian is tried first (same preconditioner), falling back to the
+//! projected one on negative curvature.
 //!
 //! Line search: both det F_f(t) and the polygon's vector area A_f(t) in 2D
 //! are quadratic in the step t (the paper's remark in §7.2), so the largest
@@ -120,10 +123,12 @@ impl<'a> Problem<'a> {
         total
     }
 
-    /// ∇E (2V, interleaved) and the projected Hessian.
-    fn gradient_and_hessian(&self, uv: &[Vector2<f64>]) -> (Vec<f64>, crate::sparse::Csr) {
+    /// ∇E (2V, interleaved) and the Hessian, per face projected to positive
+    /// semi-definite when `projected`.
+    fn gradient_and_hessian(&self, uv: &[Vector2<f64>], projected: bool) -> (Vec<f64>, crate::sparse::Csr) {
         let mut gradient = vec![0.0; 2 * uv.len()];
         let mut w: Vec<[f64; 8]> = Vec::new();
+        let project = |l: f64| if projected { l.max(0.0) } else { l };
         let hessian = self.pattern.assemble(&self.offsets, |f, block| {
             let face = self.mesh.face(f);
             let n = face.len();
@@ -153,7 +158,7 @@ impl<'a> Problem<'a> {
                             let mut h: f64 = pairs
                                 .iter()
                                 .enumerate()
-                                .map(|(kk, (lambda, _))| lambda.max(0.0) * w[i][2 * kk + c] * w[j][2 * kk + d])
+                                .map(|(kk, (lambda, _))| project(*lambda) * w[i][2 * kk + c] * w[j][2 * kk + d])
                                 .sum();
                             h *= a;
                             if c == d {
@@ -239,22 +244,37 @@ pub fn minimize_distortion(mesh: &PolyMesh, options: &NewtonOptions) -> Result<N
     let (mut iterations, mut linear_iterations) = (0, 0);
     let amg = AmgOptions::vector();
     let mut first_norm: Option<f64> = None;
+    // Per-face projection makes every step a descent step, but where it
+    // clamps at the minimum (compressed faces' twist modes) convergence is only
+    // linear. So after a full step we try the exact Hessian, and fall back to
+    // the projected one when CG meets negative curvature or the step does not
+    // descend (Longva et al. 2023 discuss this trade).
+    let mut exact = false;
     let gradient_norm = loop {
-        let (gradient, hessian) = problem.gradient_and_hessian(&uv);
+        let (gradient, projected) = problem.gradient_and_hessian(&uv, true);
         let norm = gradient.iter().fold(0.0f64, |m, g| m.max(g.abs()));
         let first_norm = *first_norm.get_or_insert_with(|| gradient.iter().map(|g| g * g).sum::<f64>().sqrt().max(f64::MIN_POSITIVE));
         if norm < options.gradient_tolerance || iterations >= options.max_iterations {
             break norm;
         }
-        // H d = −g with vertex 0 held (the energy is translation invariant).
-        let rhs: Vec<f64> = gradient.iter().map(|g| -g).collect();
-        let preconditioner = Amg::new(&hessian, &amg)?;
-        // Inexact Newton (Eisenstat & Walker 2006, choice 2-like): relative
-        // CG tolerance ‖∇E‖/‖∇E₀‖, at most 0.1, so early steps are cheap and the
-        // last ones converge superlinearly.
+        // Inexact Newton: relative CG tolerance ‖∇E‖/‖∇E₀‖, at most 0.1, so
+        // early steps are cheap and the last ones converge superlinearly.
         let relative = (gradient.iter().map(|g| g * g).sum::<f64>().sqrt() / first_norm).clamp(1e-10, 0.1);
         let pcg = PcgOptions { tolerance: relative, ..PcgOptions::default() };
-        let solution = pcg_with(&hessian, &rhs, None, &preconditioner, &pcg, PcgControl { fixed: Some(&fixed), ..PcgControl::default() })?;
+        // H d = −g with vertex 0 held (the energy is translation invariant),
+        // preconditioned by multigrid on the projected Hessian in both cases.
+        let rhs: Vec<f64> = gradient.iter().map(|g| -g).collect();
+        let preconditioner = Amg::new(&projected, &amg)?;
+        let solve = |h: &crate::sparse::Csr| {
+            pcg_with(h, &rhs, None, &preconditioner, &pcg, PcgControl { fixed: Some(&fixed), ..PcgControl::default() })
+        };
+        let descends = |x: &[f64]| gradient.iter().zip(x).map(|(g, x)| g * x).sum::<f64>() < 0.0;
+        let mut attempt = if exact { solve(&problem.gradient_and_hessian(&uv, false).1) } else { solve(&projected) };
+        if exact && !attempt.as_ref().is_ok_and(|s| descends(&s.x)) {
+            exact = false;
+            attempt = solve(&projected);
+        }
+        let solution = attempt?;
         linear_iterations += solution.iterations;
         let d: Vec<Vector2<f64>> = solution.x.chunks_exact(2).map(|c| Vector2::new(c[0], c[1])).collect();
         let slope: f64 = gradient.iter().zip(&solution.x).map(|(g, x)| g * x).sum();
@@ -276,7 +296,10 @@ pub fn minimize_distortion(mesh: &PolyMesh, options: &NewtonOptions) -> Result<N
                 uv = trial;
                 e = trial_energy;
                 energies.push(e);
+                exact = t == 1.0;
             }
+            // The exact Hessian's step failed: retry projected.
+            None if exact => exact = false,
             // No decrease along the Newton direction at machine precision: converged as far as it goes.
             None => break norm,
         }

@@ -27,10 +27,13 @@ use nalgebra::Vector2;
 /// Options of [`spectral_conformal`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct SpectralOptions {
-    /// λ of the Laplacian (Eq. 14). Default 0.1: the stabilization counts in
-    /// the Dirichlet energy but not in the area, and at λ = 1 it costs
-    /// conformality (area-weighted mean σ₁/σ₂ on Blub with a hole: 1.0357
-    /// at λ = 1, 1.0052 at 0.1, against 1.036 for the fan triangulation).
+    /// λ of the Laplacian (Eq. 14). Default 0.01: the stabilization counts
+    /// in the Dirichlet energy but measures no area, so on non-planar faces it
+    /// pulls the map away from conformal. Area-weighted mean σ₁/σ₂ measured
+    /// at λ = 1 / 0.1 / 0.01: Blub with a hole 1.0357 / 1.0052 / 1.0052
+    /// (fan triangulation 1.036), Spot 1.048 / 1.0068 / 1.0016 (1.030), the
+    /// coarse Spot control cage 3.19 / 1.35 / 1.037 (1.77); no flipped
+    /// faces, about twice the CG iterations per halving of log λ.
     pub lambda: f64,
     /// The area term of the conformal energy. Default [`AreaTerm::DeformationGradient`].
     pub area: AreaTerm,
@@ -42,7 +45,7 @@ pub struct SpectralOptions {
 
 impl Default for SpectralOptions {
     fn default() -> Self {
-        Self { lambda: 0.1, area: AreaTerm::default(), tolerance: 1e-8, max_iterations: 200 }
+        Self { lambda: 0.01, area: AreaTerm::default(), tolerance: 1e-8, max_iterations: 200 }
     }
 }
 
