@@ -279,8 +279,8 @@ export class Mesh {
     maxIterations?: number;
     initial?: Float64Array | number[];
   }): { uv: Float64Array; iterations: number; energies: Float64Array; gradientNorm: number; linearIterations: number };
-  /** This mesh with a hole of `faces` faces around face `seed` (breadth first); `vertices[i]` is the index here of the new mesh's vertex i. */
-  cutHole(seed: number, faces: number): { mesh: Mesh; vertices: Uint32Array };
+  /** This mesh with a hole of `faces` faces around face `seed` (breadth first); `vertices[i]` and `faces[f]` are the indices here of the new mesh's vertex i and face f. */
+  cutHole(seed: number, faces: number): { mesh: Mesh; vertices: Uint32Array; faces: Uint32Array };
   /** Per-face distortion of a parameterization (2V): quasi-conformal σ₁/σ₂ and area σ₁σ₂, F each. */
   parameterizationDistortion(uv: Float64Array | number[]): { conformal: Float64Array; area: Float64Array };
   /** Triangles for display only (ear clipping of each polygon in its plane; no operator uses them). */

@@ -146,7 +146,9 @@ fn cut_cube_sphere(n: usize) -> PolyMesh {
 fn application_benchmarks() {
     use polyddg::apps::contours::ContourExtractor;
     use polyddg::apps::editing::{full_jacobians, poisson_editing, EditingOptions};
-    use polyddg::apps::parameterization::{arap, ArapOptions};
+    use polyddg::apps::parameterization::{
+        arap, mean_conformal_distortion, minimize_distortion, spectral_conformal, ArapOptions, NewtonOptions, SpectralOptions,
+    };
     println!("\n| application (native) | V | time | detail |");
     println!("|---|---|---|---|");
     let face = generate::cube_sphere(29);
@@ -168,7 +170,31 @@ fn application_benchmarks() {
             r.iterations,
             ms(t / r.iterations.max(1) as f64)
         );
+        let mut result = None;
+        let t = median(1, || result = Some(spectral_conformal(&disk, &SpectralOptions::default()).unwrap()));
+        let r = result.unwrap();
+        println!(
+            "| spectral conformal, cut cube sphere (quads) | {} | {} | {} block iterations, {} CG iterations, mean σ₁/σ₂ {:.5} |",
+            disk.vertex_count(),
+            ms(t),
+            r.iterations,
+            r.linear_iterations,
+            mean_conformal_distortion(&disk, &r.uv).unwrap()
+        );
     }
+    let spot = polyddg::read_obj(&std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/meshes/spot_quadrangulated.obj")).unwrap())
+        .unwrap();
+    let (spot, _, _) = generate::cut_hole(&spot, 0, spot.face_count() / 20);
+    let mut result = None;
+    let t = median(1, || result = Some(minimize_distortion(&spot, &NewtonOptions::default()).unwrap()));
+    let r = result.unwrap();
+    println!(
+        "| symmetric Dirichlet (projected Newton), Spot with a hole (quads) | {} | {} | {} Newton iterations ({} CG) to ‖∇E‖∞ < 1e-4 from Tutte |",
+        spot.vertex_count(),
+        ms(t),
+        r.iterations,
+        r.linear_iterations
+    );
     let sphere = generate::cube_sphere(73);
     let extractor = ContourExtractor::new(&sphere).unwrap();
     let mut k = 0.0;

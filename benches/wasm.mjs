@@ -4,6 +4,7 @@
 // (POLYDDG_BENCH_SIZES=10k,100k restricts the sizes; POLYDDG_BENCH_ONLY=directional
 // runs only the curvature / direction field / geodesic table, =solvers the solver
 // tables). Prints Markdown tables.
+import { readFileSync } from "node:fs";
 import { init, Mesh, prepareSolver, solveSymmetric, wasmMemoryBytes } from "../index.js";
 import { cubeSphere, toObj } from "../tests/support/generated.mjs";
 
@@ -170,7 +171,19 @@ if (only === "" || only === "applications") {
     const r = cut.arapParameterization();
     const seconds = (performance.now() - t) / 1e3;
     console.log(`| ARAP parameterization, cut cube sphere (quads) | ${cut.vertexCount} | ${fmt(seconds)} | ${r.iterations} iterations to ‖∇E‖∞ < 1e-4, ${fmt(seconds / Math.max(1, r.iterations))} per iteration |`);
+    const ts = performance.now();
+    const s = cut.spectralConformal();
+    console.log(`| spectral conformal, cut cube sphere (quads) | ${cut.vertexCount} | ${fmt((performance.now() - ts) / 1e3)} | ${s.iterations} block iterations, ${s.linearIterations} CG iterations |`);
     cut.free();
+  }
+  {
+    const closed = Mesh.fromObj(readFileSync(new URL("../meshes/spot_quadrangulated.obj", import.meta.url), "utf8"));
+    const { mesh: spot } = closed.cutHole(0, Math.floor(closed.faceCount / 20));
+    closed.free();
+    const t = performance.now();
+    const r = spot.minimizeDistortion();
+    console.log(`| symmetric Dirichlet (projected Newton), Spot with a hole (quads) | ${spot.vertexCount} | ${fmt((performance.now() - t) / 1e3)} | ${r.iterations} Newton iterations (${r.linearIterations} CG) from Tutte |`);
+    spot.free();
   }
   const big = cubeSphere(73);
   const sphere = Mesh.fromArrays(big.positions, big.sizes, big.faces);

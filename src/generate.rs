@@ -339,9 +339,10 @@ pub fn torus(major: f64, minor: f64, nu: usize, nv: usize, tiling: TorusTiling) 
 
 /// The mesh with a hole: the `hole_faces` faces nearest to face `seed` in
 /// the face-adjacency graph (breadth first) removed and unused vertices
-/// dropped; also returns, per new vertex, its index in `mesh`. Opening a
-/// closed genus-0 mesh this way gives a disk for parameterization.
-pub fn cut_hole(mesh: &PolyMesh, seed: usize, hole_faces: usize) -> (PolyMesh, Vec<u32>) {
+/// dropped; also returns, per new vertex and per new face, its index in
+/// `mesh`. Opening a closed genus-0 mesh this way gives a disk for
+/// parameterization.
+pub fn cut_hole(mesh: &PolyMesh, seed: usize, hole_faces: usize) -> (PolyMesh, Vec<u32>, Vec<u32>) {
     let topo = mesh.topology();
     let offsets = mesh.face_offsets();
     let mut removed = vec![false; mesh.face_count()];
@@ -381,5 +382,6 @@ pub fn cut_hole(mesh: &PolyMesh, seed: usize, hole_faces: usize) -> (PolyMesh, V
         })
         .collect();
     let positions = original.iter().map(|&v| mesh.positions()[v as usize]).collect();
-    (build(positions, &faces), original)
+    let kept_faces = (0..mesh.face_count() as u32).filter(|&f| !removed[f as usize]).collect();
+    (build(positions, &faces), original, kept_faces)
 }

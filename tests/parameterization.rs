@@ -104,7 +104,7 @@ fn arap_on_a_planar_disk_is_an_isometry() {
 
 /// Closed quad meshes opened by a hole (breadth-first faces around face 0).
 fn opened(name: &str, mesh: &PolyMesh, fraction: f64) -> (String, PolyMesh) {
-    let (cut, _) = generate::cut_hole(mesh, 0, (mesh.face_count() as f64 * fraction) as usize);
+    let (cut, _, _) = generate::cut_hole(mesh, 0, (mesh.face_count() as f64 * fraction) as usize);
     require_disk(&cut).unwrap();
     (format!("{name} with a hole"), cut)
 }

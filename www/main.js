@@ -16,6 +16,8 @@ const ui = {
   csv: $("csv"), timing: $("timing"), canvas: $("viewport"), legend: $("legend"), legendTitle: $("legend-title"),
   histogram: $("histogram"), colorbar: $("colorbar"), tickLo: $("tick-lo"), tickMid: $("tick-mid"), tickHi: $("tick-hi"),
   error: $("error"), drop: $("drop"), stage: $("stage"),
+  paramMethod: $("param-method"), paramColor: $("param-color"), checker: $("checker"), checkerValue: $("checker-value"),
+  paramInfo: $("param-info"), uvBox: $("uv-box"), uvInset: $("uv-inset"), uvCaption: $("uv-caption"),
 };
 
 const SAMPLES = [
@@ -40,6 +42,8 @@ const QUANTITIES = {
   k2: { label: "Principal curvature k₂ (adjoint)", kind: "diverging" },
   area: { label: "Face area", kind: "sequential" },
   geodesic: { label: "Geodesic distance", kind: "sequential" },
+  qc: { label: "Quasi-conformal distortion σ₁/σ₂", kind: "sequential" },
+  "area-distortion": { label: "Area distortion log₂ σ₁σ₂", kind: "diverging" },
 };
 
 // ---------------------------------------------------------------- worker ---
@@ -104,6 +108,24 @@ const material = new THREE.MeshStandardMaterial({
   vertexColors: true, roughness: 0.75, metalness: 0.0, side: THREE.DoubleSide,
   polygonOffset: true, polygonOffsetFactor: 1, polygonOffsetUnits: 1,
 });
+// Checkerboard for the parameterization view: vertex colours × texture.
+const checkerTexture = (() => {
+  const c = document.createElement("canvas");
+  c.width = c.height = 128;
+  const g = c.getContext("2d");
+  g.fillStyle = "#ffffff";
+  g.fillRect(0, 0, 128, 128);
+  g.fillStyle = "#5b6270";
+  g.fillRect(0, 0, 64, 64);
+  g.fillRect(64, 64, 64, 64);
+  const t = new THREE.CanvasTexture(c);
+  t.wrapS = t.wrapT = THREE.RepeatWrapping;
+  t.colorSpace = THREE.SRGBColorSpace;
+  t.anisotropy = 4;
+  return t;
+})();
+const checkerMaterial = material.clone();
+checkerMaterial.map = checkerTexture;
 const wireMaterial = new THREE.LineBasicMaterial({ color: 0x1c2330, transparent: true, opacity: 0.28 });
 const group = new THREE.Group();
 scene.add(group);
@@ -157,15 +179,33 @@ function buildSurface() {
     geometry.setIndex(new THREE.BufferAttribute(g.index, 1));
   }
   geometry.setAttribute("color", new THREE.BufferAttribute(new Float32Array(geometry.attributes.position.count * 3).fill(0.8), 3));
+  const param = ui.mode.value === "param" && state.param;
+  if (param) geometry.setAttribute("uv", new THREE.BufferAttribute(checkerCoordinates(flat ? g.flatVertexOf : null), 2));
   if (surface) {
     group.remove(surface);
     surface.geometry.dispose();
   }
-  surface = new THREE.Mesh(geometry, material);
+  surface = new THREE.Mesh(geometry, param ? checkerMaterial : material);
   surface.userData.flat = flat;
   group.add(surface);
   paint();
   requestRender();
+}
+
+/** Texture coordinates from the parameterization, one checker square per 1/n of its extent. */
+function checkerCoordinates(vertexOf) {
+  const { uv, box } = state.param;
+  const n = Number(ui.checker.value) / 2;
+  const count = vertexOf ? vertexOf.length : uv.length / 2;
+  const out = new Float32Array(2 * count);
+  const size = Math.max(box[2] - box[0], box[3] - box[1]) || 1;
+  for (let i = 0; i < count; i++) {
+    const v = vertexOf ? vertexOf[i] : i;
+    const [u, w] = [uv[2 * v], uv[2 * v + 1]];
+    out[2 * i] = Number.isFinite(u) ? ((u - box[0]) / size) * n : 0;
+    out[2 * i + 1] = Number.isFinite(w) ? ((w - box[1]) / size) * n : 0;
+  }
+  return out;
 }
 
 function smoothNormalsForFlat(g) {
@@ -238,9 +278,11 @@ function paint() {
     ? state.at === "face" ? (i) => state.values[g.flatFaceOf[i]] : (i) => state.values[g.flatVertexOf[i]]
     : (i) => state.values[i];
   for (let i = 0; i < colors.count; i++) {
-    const [r, gr, b] = map((valueAt(i) - lo) / (hi - lo));
+    const value = valueAt(i);
+    const [r, gr, b] = Number.isFinite(value) ? map((value - lo) / (hi - lo)) : [0.55, 0.57, 0.6];
     colors.setXYZ(i, r, gr, b);
   }
+  if (ui.mode.value === "param" && state.param) drawInset(map, lo, hi);
   colors.needsUpdate = true;
   // Legend.
   ui.legend.hidden = false;
@@ -364,7 +406,7 @@ async function computeQuantity() {
   state.values = result.values;
   state.d1 = result.d1 ?? state.d1;
   state.d2 = result.d2 ?? state.d2;
-  const rebuild = state.at !== result.at || !surface;
+  const rebuild = state.at !== result.at || !surface || surface.material === checkerMaterial;
   state.at = result.at;
   if (rebuild) buildSurface();
   else paint();
@@ -410,6 +452,71 @@ async function computeGeodesic() {
   showTiming("geodesic distance (heat method) + isolines", result.ms);
 }
 
+async function computeParameterization() {
+  const method = ui.paramMethod.value;
+  if (!state.param || state.param.method !== method) {
+    const result = await call("parameterize", { method });
+    const box = [Infinity, Infinity, -Infinity, -Infinity];
+    for (let i = 0; i < result.uv.length; i += 2) {
+      if (!Number.isFinite(result.uv[i])) continue;
+      box[0] = Math.min(box[0], result.uv[i]);
+      box[1] = Math.min(box[1], result.uv[i + 1]);
+      box[2] = Math.max(box[2], result.uv[i]);
+      box[3] = Math.max(box[3], result.uv[i + 1]);
+    }
+    state.param = { ...result, method, box };
+    const label = ui.paramMethod.selectedOptions[0].textContent;
+    ui.paramInfo.textContent = `${label}: ${result.detail}. Area-weighted mean σ₁/σ₂ = ${result.meanConformal.toFixed(4)}` +
+      (result.removed ? `; opened by a hole of ${result.removed} faces (grey).` : ".");
+    ui.uvCaption.textContent = `parameter domain — ${label}`;
+    showTiming(`${label} (${result.detail})`, result.ms);
+  }
+  const { conformal, area } = state.param;
+  if (ui.paramColor.value === "qc") {
+    state.quantity = "qc";
+    state.values = conformal;
+  } else {
+    state.quantity = "area-distortion";
+    state.values = area.map((a) => Math.log2(a));
+  }
+  state.at = "face";
+  buildSurface();
+  drawOverlays();
+}
+
+/** The flattened mesh, each polygon filled with the current colour. */
+function drawInset(map, lo, hi) {
+  const canvas = ui.uvInset;
+  const g = canvas.getContext("2d");
+  const { uv, box } = state.param;
+  const { faceOffsets, faceVertices } = state.geometry;
+  const size = Math.max(box[2] - box[0], box[3] - box[1]) || 1;
+  const pad = 10;
+  const scale = (canvas.width - 2 * pad) / size;
+  const x = (u) => pad + (u - box[0]) * scale + ((size - (box[2] - box[0])) * scale) / 2;
+  const y = (w) => canvas.height - pad - (w - box[1]) * scale - ((size - (box[3] - box[1])) * scale) / 2;
+  g.fillStyle = "#ffffff";
+  g.fillRect(0, 0, canvas.width, canvas.height);
+  const faces = faceOffsets.length - 1;
+  g.lineWidth = 0.4;
+  g.strokeStyle = faces < 12000 ? "rgba(20, 25, 35, 0.35)" : "rgba(0, 0, 0, 0)";
+  for (let f = 0; f < faces; f++) {
+    const value = state.values[f];
+    if (!Number.isFinite(value)) continue;
+    g.beginPath();
+    for (let k = faceOffsets[f]; k < faceOffsets[f + 1]; k++) {
+      const v = faceVertices[k];
+      if (k === faceOffsets[f]) g.moveTo(x(uv[2 * v]), y(uv[2 * v + 1]));
+      else g.lineTo(x(uv[2 * v]), y(uv[2 * v + 1]));
+    }
+    g.closePath();
+    const [r, gr, b] = map((value - lo) / (hi - lo));
+    g.fillStyle = `rgb(${Math.round(255 * r)}, ${Math.round(255 * gr)}, ${Math.round(255 * b)})`;
+    g.fill();
+    g.stroke();
+  }
+}
+
 // Contours follow the camera: one request in flight, then the latest camera.
 let contoursInFlight = false;
 let contoursStale = false;
@@ -450,11 +557,18 @@ async function refreshMode() {
     field: "Drag on the surface to draw a stroke: its direction constrains the field. Right-drag to orbit.",
     geodesic: "Click a point on the surface: colour and isolines show the distance from it.",
     contours: "Orbit the camera: suggestive contours and silhouettes are recomputed for every view.",
+    param: "The checkerboard follows the parameterization; the inset shows the flattened mesh, coloured by distortion.",
   }[mode];
+  ui.uvBox.hidden = mode !== "param";
   controls.mouseButtons = mode === "field"
     ? { LEFT: null, MIDDLE: THREE.MOUSE.DOLLY, RIGHT: THREE.MOUSE.ROTATE }
     : { LEFT: THREE.MOUSE.ROTATE, MIDDLE: THREE.MOUSE.DOLLY, RIGHT: THREE.MOUSE.PAN };
   if (!state.geometry) return;
+  if (mode !== "param" && surface?.material === checkerMaterial) {
+    // Leaving the parameterization view: plain material, values recomputed.
+    state.values = null;
+    buildSurface();
+  }
   paint();
   if (mode === "view") await computeQuantity();
   if (mode === "field") {
@@ -470,6 +584,7 @@ async function refreshMode() {
     paint();
     await computeContours();
   }
+  if (mode === "param") await computeParameterization();
 }
 
 // --------------------------------------------------------------- loading ---
@@ -487,6 +602,7 @@ async function loadText(text, name) {
   state.d1 = state.d2 = null;
   state.values = null;
   state.geodesicMax = undefined;
+  state.param = null;
   surface && group.remove(surface);
   surface = null;
   updateConstraintCount();
@@ -550,6 +666,12 @@ ui.threshold.oninput = () => (ui.thresholdValue.textContent = ui.threshold.value
 ui.threshold.onchange = () => guarded(computeContours);
 ui.isolines.onchange = () => guarded(computeGeodesic);
 ui.flat.onchange = () => state.geometry && buildSurface();
+ui.paramMethod.onchange = () => guarded(computeParameterization);
+ui.paramColor.onchange = () => guarded(computeParameterization);
+ui.checker.oninput = () => {
+  ui.checkerValue.textContent = ui.checker.value;
+  if (ui.mode.value === "param" && state.param) buildSurface();
+};
 ui.wire.onchange = () => wire && ((wire.visible = ui.wire.checked), requestRender());
 for (const input of [ui.clip, ui.rangeMin, ui.rangeMax]) input.oninput = paint;
 

@@ -117,6 +117,75 @@ const handlers = {
     reply(id, { suggestive: lines.suggestive, silhouette: lines.silhouette, ms }, [lines.suggestive.buffer, lines.silhouette.buffer]);
   },
 
+  // Flattening: the mesh itself when it is a disk, else opened by a hole of
+  // F/25 faces around face 0. Values come back on the original vertices and
+  // faces (NaN where the hole is).
+  parameterize({ method }, id) {
+    requireMesh();
+    const stats = mesh.diagnostics();
+    const disk = stats.boundaryLoops === 1 && stats.components === 1 && stats.eulerCharacteristic === 1;
+    const closedSphere = stats.boundaryLoops === 0 && stats.components === 1 && stats.eulerCharacteristic === 2;
+    if (!disk && !closedSphere) {
+      throw new Error(
+        `parameterization needs a disk or a closed genus-0 mesh to open; this one has ${stats.components} component(s), ${stats.boundaryLoops} boundary loop(s) and Euler characteristic ${stats.eulerCharacteristic}`,
+      );
+    }
+    let target = mesh;
+    let vertices = null;
+    let faces = null;
+    if (closedSphere) {
+      progress(id, "opening the closed mesh with a hole");
+      const hole = Math.max(4, Math.round(mesh.faceCount / 25));
+      ({ mesh: target, vertices, faces } = mesh.cutHole(0, hole));
+    }
+    try {
+      progress(id, { spectral: "spectral conformal map (eigen-solver)", arap: "ARAP local/global", dirichlet: "symmetric Dirichlet (projected Newton)", tutte: "Tutte embedding" }[method] ?? method);
+      const [result, ms] = timed(() => {
+        switch (method) {
+          case "spectral": {
+            const r = target.spectralConformal();
+            return { uv: r.uv, detail: `${r.iterations} eigen iterations, ${r.linearIterations} CG iterations` };
+          }
+          case "arap": {
+            const r = target.arapParameterization();
+            return { uv: r.uv, detail: `${r.iterations} local/global iterations` };
+          }
+          case "dirichlet": {
+            const r = target.minimizeDistortion({ energy: "symmetric-dirichlet" });
+            return { uv: r.uv, detail: `${r.iterations} Newton iterations, |∇E|∞ ${r.gradientNorm.toExponential(1)}` };
+          }
+          case "tutte":
+            return { uv: target.tutteEmbedding(), detail: "uniform weights, boundary on the unit circle" };
+          default:
+            throw new Error(`unknown parameterization '${method}'`);
+        }
+      });
+      const d = target.parameterizationDistortion(result.uv);
+      const uv = new Float64Array(2 * mesh.vertexCount).fill(NaN);
+      const conformal = new Float64Array(mesh.faceCount).fill(NaN);
+      const area = new Float64Array(mesh.faceCount).fill(NaN);
+      for (let i = 0; i < target.vertexCount; i++) {
+        const v = vertices ? vertices[i] : i;
+        uv[2 * v] = result.uv[2 * i];
+        uv[2 * v + 1] = result.uv[2 * i + 1];
+      }
+      const areas = target.faceAreas();
+      let weighted = 0;
+      let total = 0;
+      for (let f = 0; f < target.faceCount; f++) {
+        const g = faces ? faces[f] : f;
+        conformal[g] = d.conformal[f];
+        area[g] = d.area[f];
+        weighted += d.conformal[f] * areas[f];
+        total += areas[f];
+      }
+      const removed = faces ? mesh.faceCount - faces.length : 0;
+      reply(id, { uv, conformal, area, meanConformal: weighted / total, removed, detail: result.detail, ms }, [uv.buffer, conformal.buffer, area.buffer]);
+    } finally {
+      if (target !== mesh) target.free();
+    }
+  },
+
   geodesic({ source, lambda, spacing }, id) {
     requireMesh();
     progress(id, "heat-method geodesic distance");

@@ -499,8 +499,9 @@ impl Mesh {
     }
 
     /// This mesh with a hole of `faces` faces around face `seed` (breadth
-    /// first): `{ mesh, vertices }`, `vertices[i]` the index here of the new
-    /// mesh's vertex i. Opens a closed genus-0 mesh into a disk.
+    /// first): `{ mesh, vertices, faces }`, `vertices[i]` and `faces[f]` the
+    /// indices here of the new mesh's vertex i and face f. Opens a closed
+    /// genus-0 mesh into a disk.
     #[wasm_bindgen(js_name = cutHole)]
     pub fn cut_hole(&self, seed: u32, faces: u32) -> Result<JsValue, JsError> {
         if seed as usize >= self.inner.face_count() {
@@ -509,10 +510,11 @@ impl Mesh {
         if faces as usize >= self.inner.face_count() {
             return Err(JsError::new(&format!("cannot remove {faces} of {} faces", self.inner.face_count())));
         }
-        let (cut, original) = crate::generate::cut_hole(&self.inner, seed as usize, faces as usize);
+        let (cut, vertices, kept_faces) = crate::generate::cut_hole(&self.inner, seed as usize, faces as usize);
         let object = Object::new();
         set(&object, "mesh", &Mesh::wrap(cut).into());
-        set(&object, "vertices", &Uint32Array::from(&original[..]).into());
+        set(&object, "vertices", &Uint32Array::from(&vertices[..]).into());
+        set(&object, "faces", &Uint32Array::from(&kept_faces[..]).into());
         Ok(object.into())
     }
 

@@ -135,6 +135,35 @@ try {
     assert.notEqual(await page.locator("#timing").innerText(), first, "new contours for the new view");
   });
 
+  await check("parameterization mode: checkerboard on the surface and the flattened mesh coloured by distortion", async () => {
+    await page.locator("#sample").selectOption("spot_quadrangulated.obj");
+    await idle();
+    const before = await picture();
+    await page.locator('[data-testid="mode"]').selectOption("param");
+    await idle();
+    assert.equal(await page.locator('[data-testid="uv-inset"]').isVisible(), true);
+    const info = await page.locator("#param-info").innerText();
+    const mean = Number(/mean σ₁\/σ₂ = ([\d.]+)/.exec(info)?.[1]);
+    assert.ok(mean >= 1 && mean < 1.05, `spectral conformal mean distortion ${mean} (${info})`);
+    assert.match(info, /hole of \d+ faces/);
+    assert.match(await text("legend"), /σ₁\/σ₂[\s\S]*\d/);
+    const spotted = await picture();
+    assert.notEqual(spotted.hash, before.hash);
+    // The inset is drawn: many distinct colours, not a blank square.
+    const colours = await page.evaluate(() => {
+      const c = document.querySelector('[data-testid="uv-inset"]');
+      const d = c.getContext("2d").getImageData(0, 0, c.width, c.height).data;
+      const seen = new Set();
+      for (let i = 0; i < d.length; i += 16) seen.add((d[i] << 16) | (d[i + 1] << 8) | d[i + 2]);
+      return seen.size;
+    });
+    assert.ok(colours > 20, `the flattened mesh shows ${colours} colours`);
+    await page.locator("#param-method").selectOption("arap");
+    await idle();
+    assert.notEqual((await picture()).hash, spotted.hash, "ARAP gives another picture");
+    assert.match(await page.locator("#param-info").innerText(), /ARAP/);
+  });
+
   await check("a broken OBJ shows an error and keeps the mesh", async () => {
     const stats = await text("mesh-stats");
     const broken = join(root, "target", "broken.obj");

@@ -348,8 +348,9 @@ test("Tutte and ARAP parameterizations of a disk, with distortion", () => {
 
 test("spectral conformal and projected Newton parameterizations of an opened closed mesh", () => {
   const closed = Mesh.fromObj(readFileSync(new URL("./meshes/hexaSphere.obj", import.meta.url), "utf8"));
-  const { mesh, vertices } = closed.cutHole(0, 100);
+  const { mesh, vertices, faces } = closed.cutHole(0, 100);
   assert.equal(vertices.length, mesh.vertexCount);
+  assert.equal(faces.length, closed.faceCount - 100);
   assert.ok(vertices.every((v) => v < closed.vertexCount));
   const conformalMap = mesh.spectralConformal();
   assert.equal(conformalMap.uv.length, 2 * mesh.vertexCount);
