@@ -13,8 +13,8 @@
 //!
 //! Commentary: B is singular, so the eigen-solver is inverse subspace
 //! iteration (each step one block-multigrid-preconditioned solve per block
-//! vector) rather than LOBPCG. The start block is the Tutte map z, its rotation iz,
-//! and z², iz² (the next conformal pair), which is close to the answer.
+//! vector) rather than LOBPCG. The start block is the Tutte map z and its
+//! rotation iz, already close to the answer: one or two block iterations.
 
 use super::{require_disk, unit_area, unit_tutte};
 use crate::dec;
@@ -151,17 +151,12 @@ pub fn spectral_conformal(mesh: &PolyMesh, options: &SpectralOptions) -> Result<
         b[2 * v as usize + 1] = 1.0;
     }
     let translations: Vec<Vec<f64>> = (0..2).map(|c| (0..2 * n).map(|i| if i % 2 == c { 1.0 } else { 0.0 }).collect()).collect();
-    // Start: z, iz, z², iz² from the Tutte map z = u + iv.
+    // Start: the Tutte map z = u + iv and its rotation iz. (Adding z², iz²,
+    // the next conformal pair, gave the same map in as many block iterations
+    // at twice the CG work.)
     let z = unit_tutte(&unit)?;
-    let start: Vec<Vec<f64>> = [
-        |p: &Vector2<f64>| [p.x, p.y],
-        |p: &Vector2<f64>| [-p.y, p.x],
-        |p: &Vector2<f64>| [p.x * p.x - p.y * p.y, 2.0 * p.x * p.y],
-        |p: &Vector2<f64>| [-2.0 * p.x * p.y, p.x * p.x - p.y * p.y],
-    ]
-    .iter()
-    .map(|map| z.iter().flat_map(map).collect())
-    .collect();
+    let start: Vec<Vec<f64>> =
+        [|p: &Vector2<f64>| [p.x, p.y], |p: &Vector2<f64>| [-p.y, p.x]].iter().map(|map| z.iter().flat_map(map).collect()).collect();
     // L_C is singular (translations, and on planar meshes the similarities,
     // are exactly conformal) while B is positive on all of these, so the
     // solves use L_C + s B with s tiny: same eigenvectors, σ shifted by s.
