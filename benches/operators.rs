@@ -158,6 +158,18 @@ fn application_benchmarks() {
         black_box(poisson_editing(&face, &targets, &[(0, pose[0])], &EditingOptions::default()).unwrap());
     });
     println!("| Poisson editing (Eq. 21), cube sphere | {} | {} | Laplacian + AMG setup + 3 solves to 1e-10 |", face.vertex_count(), ms(t));
+    let mut editor = polyddg::apps::editing::PoissonEditor::new(&face, &EditingOptions::default()).unwrap();
+    editor.solve(&face, &targets, &[(0, pose[0])]).unwrap();
+    let mut step = 0.0;
+    let t = median(9, || {
+        // The next frame of a drag: a slightly different stretch.
+        step += 0.01;
+        let next: Vec<nalgebra::Vector3<f64>> =
+            face.positions().iter().map(|p| nalgebra::Vector3::new(p.x * (1.2 + step), p.y, p.z * 0.9)).collect();
+        let targets = full_jacobians(&face, &next).unwrap();
+        black_box(editor.solve(&face, &targets, &[(0, next[0])]).unwrap());
+    });
+    println!("| Poisson editing re-solve (prepared, warm start), cube sphere | {} | {} | targets of the next drag frame (incl. their deformation gradients) + 3 warm solves |", face.vertex_count(), ms(t));
     for n in [36, 110] {
         let disk = cut_cube_sphere(n);
         let mut result = None;

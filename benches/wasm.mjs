@@ -10,12 +10,13 @@ import { cubeSphere, toObj } from "../tests/support/generated.mjs";
 
 await init();
 
-function median(runs, f) {
+/** Median seconds of `runs` calls of f; with `selfTimed`, f returns its own seconds. */
+function median(runs, f, selfTimed = false) {
   const times = [];
   for (let r = 0; r < runs; r++) {
     const t = performance.now();
-    f();
-    times.push((performance.now() - t) / 1e3);
+    const own = f();
+    times.push(selfTimed ? own : (performance.now() - t) / 1e3);
   }
   times.sort((a, b) => a - b);
   return times[Math.floor(times.length / 2)];
@@ -147,8 +148,25 @@ if (only === "" || only === "applications") {
   const mesh = Mesh.fromArrays(face.positions, face.sizes, face.faces);
   const pose = face.positions.map((x, i) => (i % 3 === 0 ? 1.2 * x : i % 3 === 2 ? 0.9 * x : x));
   const J = mesh.deformationGradients(pose, { complete: true });
-  const edit = median(5, () => mesh.poissonEditing(J, { fixedVertices: [0], fixedPositions: pose.subarray(0, 3) }));
-  console.log(`| Poisson editing (Eq. 21), cube sphere | ${mesh.vertexCount} | ${fmt(edit)} | Laplacian + AMG setup + 3 solves to 1e-10 |`);
+  // First call on fresh meshes (editor built), then the frames of a drag (editor kept, warm starts).
+  const edit = median(3, () => {
+    const fresh = Mesh.fromArrays(face.positions, face.sizes, face.faces);
+    const t = performance.now();
+    fresh.poissonEditing(J, { fixedVertices: [0], fixedPositions: pose.subarray(0, 3) });
+    const seconds = (performance.now() - t) / 1e3;
+    fresh.free();
+    return seconds;
+  }, true);
+  console.log(`| Poisson editing (Eq. 21), cube sphere | ${mesh.vertexCount} | ${fmt(edit)} | first call: Laplacian + AMG setup + 3 solves to 1e-10 |`);
+  mesh.poissonEditing(J, { fixedVertices: [0], fixedPositions: pose.subarray(0, 3) });
+  let step = 0;
+  const frame = median(9, () => {
+    step += 0.01;
+    const next = face.positions.map((x, i) => (i % 3 === 0 ? (1.2 + step) * x : i % 3 === 2 ? 0.9 * x : x));
+    const targets = mesh.deformationGradients(next, { complete: true });
+    mesh.poissonEditing(targets, { fixedVertices: [0], fixedPositions: next.subarray(0, 3) });
+  });
+  console.log(`| Poisson editing re-solve (editor kept, warm start), cube sphere | ${mesh.vertexCount} | ${fmt(frame)} | next drag frame: its deformation gradients + 3 warm solves |`);
   mesh.free();
   for (const n of [36, 110]) {
     const sphere = cubeSphere(n);

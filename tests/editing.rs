@@ -1,7 +1,9 @@
 //! §6.1: deformation gradients and Poisson shape editing (Eq. 21, Fig. 6, Fig. 9).
 
 use nalgebra::{Matrix3, Rotation3, Vector3};
-use polyddg::apps::editing::{blend_poses, deformation_gradients, full_jacobians, poisson_editing, EditingOptions, Stabilization};
+use polyddg::apps::editing::{
+    blend_poses, deformation_gradients, full_jacobians, poisson_editing, EditingOptions, PoissonEditor, Stabilization,
+};
 use polyddg::local::Face;
 use polyddg::{dec, generate, read_obj, PolyMesh};
 
@@ -121,4 +123,27 @@ fn blending_a_rigidly_moved_pose_reproduces_it_and_fixed_vertices_hold() {
     assert_eq!(blended[0], mesh.positions()[0]);
     assert_eq!(blended[100], pose[100]);
     assert!(blend_poses(&mesh, &[&pose], &[&half[1..]], &[], &EditingOptions::default()).is_err());
+}
+
+#[test]
+fn a_prepared_editor_re_solves_to_the_one_shot_result() {
+    let mesh = spot();
+    let options = EditingOptions::default();
+    let mut editor = PoissonEditor::new(&mesh, &options).unwrap();
+    let fixed = [(0usize, mesh.positions()[0])];
+    for step in 0..4 {
+        // A growing stretch, as an interactive drag would make.
+        let s = 1.0 + 0.05 * step as f64;
+        let pose: Vec<Vector3<f64>> = mesh.positions().iter().map(|p| Vector3::new(p.x * s, p.y, p.z / s)).collect();
+        let targets = full_jacobians(&mesh, &pose).unwrap();
+        let again = editor.solve(&mesh, &targets, &fixed).unwrap();
+        let once = poisson_editing(&mesh, &targets, &fixed, &options).unwrap();
+        let d = max_distance(&again, &once);
+        assert!(d < 1e-7, "step {step}: re-solve differs from the one-shot solve by {d}");
+    }
+    // Closed editing (no fixed vertices) keeps the centroid in both paths.
+    let targets = vec![Matrix3::identity(); mesh.face_count()];
+    let again = editor.solve(&mesh, &targets, &[]).unwrap();
+    assert!(max_distance(&again, mesh.positions()) < 1e-6);
+    assert!(editor.solve(&mesh, &targets[1..], &[]).is_err());
 }

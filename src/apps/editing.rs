@@ -98,77 +98,120 @@ impl Default for EditingOptions {
 /// Minimizes Eq. 21 for per-face targets J_f: L Y = Σ_f L_f X_f J_f, with the
 /// `fixed` vertices held at their positions. Without fixed vertices the mesh
 /// must be connected, and the translation is fixed by keeping the rest
-/// centroid (area-weighted).
+/// centroid (area-weighted). One-shot form of [`PoissonEditor`].
 pub fn poisson_editing(
     mesh: &PolyMesh,
     jacobians: &[Matrix3<f64>],
     fixed: &[(usize, Vector3<f64>)],
     options: &EditingOptions,
 ) -> Result<Vec<Vector3<f64>>> {
-    if jacobians.len() != mesh.face_count() {
-        return Err(Error::InvalidArgument(format!("{} Jacobians for {} faces", jacobians.len(), mesh.face_count())));
+    PoissonEditor::new(mesh, options)?.solve(mesh, jacobians, fixed)
+}
+
+/// Eq. 21 prepared for interactive editing: the Laplacian's multigrid
+/// hierarchy and each face's right-hand-side block are built once for the
+/// rest shape; every [`PoissonEditor::solve`] then assembles Σ_f B_f X_f J_f
+/// and warm-starts the three solves from the previous result.
+pub struct PoissonEditor {
+    options: EditingOptions,
+    /// Per face, B_f X_f (n_f × 3): L_f X_f, or a_f G_fᵗG_f X_f when flattening.
+    rest_blocks: Vec<DMatrix<f64>>,
+    solver: PreparedSolver,
+    vertex_areas: Vec<f64>,
+    connected: bool,
+    previous: Option<[Vec<f64>; 3]>,
+}
+
+impl PoissonEditor {
+    /// Prepares Eq. 21 on the rest shape `mesh` (the same mesh must be passed to [`PoissonEditor::solve`]).
+    pub fn new(mesh: &PolyMesh, options: &EditingOptions) -> Result<Self> {
+        let lambda = options.lambda;
+        let l = dec::laplacian(mesh, lambda)?;
+        let mut rest_blocks = Vec::with_capacity(mesh.face_count());
+        for face in mesh.faces() {
+            let rest = Face::new(face_points(mesh.positions(), face))?;
+            let block = match options.stabilization {
+                Stabilization::RestPoints => rest.laplacian(lambda),
+                Stabilization::Flatten => {
+                    let g = rest.gradient();
+                    g.transpose() * g * rest.area()
+                }
+            };
+            let x = DMatrix::from_fn(face.len(), 3, |i, c| mesh.positions()[face[i] as usize][c]);
+            rest_blocks.push(block * x);
+        }
+        Ok(Self {
+            options: options.clone(),
+            rest_blocks,
+            solver: PreparedSolver::new(l, PreconditionerKind::Amg, &AmgOptions::default())?,
+            vertex_areas: dec::vertex_areas(mesh),
+            connected: mesh.topology().component_count() == 1,
+            previous: None,
+        })
     }
-    if let Some(f) = jacobians.iter().position(|j| !j.iter().all(|c| c.is_finite())) {
-        return Err(Error::InvalidArgument(format!("the Jacobian of face {f} is not finite")));
+
+    /// The options it was prepared with.
+    pub fn options(&self) -> &EditingOptions {
+        &self.options
     }
-    let nv = mesh.vertex_count();
-    let lambda = options.lambda;
-    let l = dec::laplacian(mesh, lambda)?;
-    // Right-hand side Σ_f L_f (X_f J_f), or with the flattening variant
-    // Σ_f a_f G_fᵗ G_f (X_f J_f).
-    let mut rhs = vec![Vector3::zeros(); nv];
-    for (face, j) in mesh.faces().zip(jacobians) {
-        let rest = Face::new(face_points(mesh.positions(), face))?;
-        let target = DMatrix::from_fn(face.len(), 3, |i, c| (mesh.positions()[face[i] as usize].transpose() * j)[c]);
-        let block = match options.stabilization {
-            Stabilization::RestPoints => rest.laplacian(lambda),
-            Stabilization::Flatten => {
-                let g = rest.gradient();
-                g.transpose() * g * rest.area()
+
+    /// Solves Eq. 21 for `jacobians` (one per face) with `fixed` vertices, warm-started.
+    pub fn solve(&mut self, mesh: &PolyMesh, jacobians: &[Matrix3<f64>], fixed: &[(usize, Vector3<f64>)]) -> Result<Vec<Vector3<f64>>> {
+        if jacobians.len() != mesh.face_count() || self.rest_blocks.len() != mesh.face_count() {
+            return Err(Error::InvalidArgument(format!("{} Jacobians for {} faces", jacobians.len(), mesh.face_count())));
+        }
+        if let Some(f) = jacobians.iter().position(|j| !j.iter().all(|c| c.is_finite())) {
+            return Err(Error::InvalidArgument(format!("the Jacobian of face {f} is not finite")));
+        }
+        let nv = mesh.vertex_count();
+        let mut fixed_slots = vec![None; nv];
+        for &(v, p) in fixed {
+            if v >= nv || !p.iter().all(|c| c.is_finite()) {
+                return Err(Error::InvalidArgument(format!("fixed vertex {v} does not exist or its position is not finite")));
             }
-        };
-        let contribution = block * target;
-        for (i, &v) in face.iter().enumerate() {
-            for c in 0..3 {
-                rhs[v as usize][c] += contribution[(i, c)];
+            fixed_slots[v] = Some(p);
+        }
+        let closed = fixed.is_empty();
+        if closed && !self.connected {
+            return Err(Error::UnsupportedMesh(format!(
+                "editing without fixed vertices needs a connected mesh, but this one has {} components",
+                mesh.topology().component_count()
+            )));
+        }
+        // Right-hand side Σ_f (B_f X_f) J_f.
+        let mut rhs = vec![[0.0; 3]; nv];
+        for ((face, bx), j) in mesh.faces().zip(&self.rest_blocks).zip(jacobians) {
+            for (i, &v) in face.iter().enumerate() {
+                for c in 0..3 {
+                    rhs[v as usize][c] += (0..3).map(|k| bx[(i, k)] * j[(k, c)]).sum::<f64>();
+                }
             }
         }
-    }
-    let mut fixed_slots = vec![None; nv];
-    for &(v, p) in fixed {
-        if v >= nv || !p.iter().all(|c| c.is_finite()) {
-            return Err(Error::InvalidArgument(format!("fixed vertex {v} does not exist or its position is not finite")));
+        let pcg = PcgOptions { tolerance: self.options.tolerance, constant_nullspace: closed, ..PcgOptions::default() };
+        let mut columns: [Vec<f64>; 3] = Default::default();
+        for (c, column) in columns.iter_mut().enumerate() {
+            let b: Vec<f64> = rhs.iter().map(|r| r[c]).collect();
+            let slots: Vec<Option<f64>> = fixed_slots.iter().map(|p| p.map(|p: Vector3<f64>| p[c])).collect();
+            let guess = self.previous.as_ref().map(|p| &p[c][..]);
+            let request = PreparedSolve {
+                fixed: (!closed).then_some(&slots[..]),
+                initial_guess: guess,
+                cold: guess.is_none(),
+                ..PreparedSolve::default()
+            };
+            *column = self.solver.solve_with(&b, &pcg, request)?.x;
         }
-        fixed_slots[v] = Some(p);
-    }
-    let closed = fixed.is_empty();
-    if closed && mesh.topology().component_count() != 1 {
-        return Err(Error::UnsupportedMesh(format!(
-            "editing without fixed vertices needs a connected mesh, but this one has {} components",
-            mesh.topology().component_count()
-        )));
-    }
-    let pcg = PcgOptions { tolerance: options.tolerance, constant_nullspace: closed, ..PcgOptions::default() };
-    let mut solver = PreparedSolver::new(l, PreconditionerKind::Amg, &AmgOptions::default())?;
-    let mut out = vec![Vector3::zeros(); nv];
-    for c in 0..3 {
-        let b: Vec<f64> = rhs.iter().map(|r| r[c]).collect();
-        let slots: Vec<Option<f64>> = fixed_slots.iter().map(|p| p.map(|p: Vector3<f64>| p[c])).collect();
-        let request = PreparedSolve { fixed: (!closed).then_some(&slots[..]), cold: true, ..PreparedSolve::default() };
-        let solution = solver.solve_with(&b, &pcg, request)?;
-        for (v, x) in solution.x.iter().enumerate() {
-            out[v][c] = *x;
+        let mut out: Vec<Vector3<f64>> = (0..nv).map(|v| Vector3::new(columns[0][v], columns[1][v], columns[2][v])).collect();
+        self.previous = Some(columns);
+        if closed {
+            // The solve returns zero mean; put the area-weighted centroid back.
+            let total: f64 = self.vertex_areas.iter().sum();
+            let centroid = |p: &[Vector3<f64>]| p.iter().zip(&self.vertex_areas).map(|(p, a)| p * *a).sum::<Vector3<f64>>() / total;
+            let shift = centroid(mesh.positions()) - centroid(&out);
+            out.iter_mut().for_each(|p| *p += shift);
         }
+        Ok(out)
     }
-    if closed {
-        // The solve returns zero mean; put the area-weighted centroid back.
-        let areas = dec::vertex_areas(mesh);
-        let total: f64 = areas.iter().sum();
-        let centroid = |p: &[Vector3<f64>]| p.iter().zip(&areas).map(|(p, a)| p * *a).sum::<Vector3<f64>>() / total;
-        let shift = centroid(mesh.positions()) - centroid(&out);
-        out.iter_mut().for_each(|p| *p += shift);
-    }
-    Ok(out)
 }
 
 /// Poisson blending of poses (Fig. 9): per face J_f = I + Σ_k w_kf (J_kf − I)

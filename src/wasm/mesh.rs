@@ -23,11 +23,20 @@ pub struct Mesh {
     field_solver: std::cell::RefCell<Option<DirectionFieldSolver>>,
     /// Curvatures and gradients for contours, built on first use.
     contours: std::cell::OnceCell<contours::ContourExtractor>,
+    /// The last Poisson editor (its options), kept so that editing again
+    /// reuses the multigrid hierarchy and warm-starts.
+    editor: std::cell::RefCell<Option<editing::PoissonEditor>>,
 }
 
 impl Mesh {
     fn wrap(inner: PolyMesh) -> Mesh {
-        Mesh { inner, connection: Default::default(), field_solver: Default::default(), contours: Default::default() }
+        Mesh {
+            inner,
+            connection: Default::default(),
+            field_solver: Default::default(),
+            contours: Default::default(),
+            editor: Default::default(),
+        }
     }
 
     fn connection(&self) -> Result<&Connection, JsError> {
@@ -316,7 +325,9 @@ impl Mesh {
     /// row-major, e.g. blended `deformationGradients(pose, { complete: true })`).
     /// Options `{ fixedVertices, fixedPositions (3 per vertex), lambda = 1,
     /// stabilization: "rest" | "flatten" }`; without fixed vertices the
-    /// centroid is kept.
+    /// centroid is kept. The editor (Laplacian hierarchy, per-face blocks) is
+    /// kept for the next call with the same options, which warm-starts from
+    /// this result: interactive edits re-solve only.
     #[wasm_bindgen(js_name = poissonEditing)]
     pub fn poisson_editing(&self, jacobians: &[f64], options: JsValue) -> Result<Vec<f64>, JsError> {
         let input: EditingInput = if options.is_undefined() || options.is_null() {
@@ -348,7 +359,13 @@ impl Mesh {
             Some(other) => return Err(JsError::new(&format!("stabilization must be \"rest\" or \"flatten\", got '{other}'"))),
         };
         let options = editing::EditingOptions { lambda: input.lambda.unwrap_or(DEFAULT_LAMBDA), stabilization, ..Default::default() };
-        editing::poisson_editing(&self.inner, &targets, &fixed, &options).map(|y| flatten(&y)).map_err(js_error)
+        let mut cached = self.editor.borrow_mut();
+        if cached.as_ref().is_none_or(|e| e.options() != &options) {
+            *cached = None;
+            *cached = Some(editing::PoissonEditor::new(&self.inner, &options).map_err(js_error)?);
+        }
+        let editor = cached.as_mut().expect("just built");
+        editor.solve(&self.inner, &targets, &fixed).map(|y| flatten(&y)).map_err(js_error)
     }
 
     /// Suggestive contours and silhouettes seen from `camera` ([x, y, z]), §7.2:
