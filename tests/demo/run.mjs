@@ -145,6 +145,7 @@ try {
     const info = await page.locator("#param-info").innerText();
     const mean = Number(/mean σ₁\/σ₂ = ([\d.]+)/.exec(info)?.[1]);
     assert.ok(mean >= 1 && mean < 1.05, `spectral conformal mean distortion ${mean} (${info})`);
+    console.log(`  ${info}`);
     assert.match(info, /hole of \d+ faces/);
     assert.match(await text("legend"), /σ₁\/σ₂[\s\S]*\d/);
     const spotted = await picture();
@@ -161,7 +162,12 @@ try {
     await page.locator("#param-method").selectOption("arap");
     await idle();
     assert.notEqual((await picture()).hash, spotted.hash, "ARAP gives another picture");
-    assert.match(await page.locator("#param-info").innerText(), /ARAP/);
+    const arap = await page.locator("#param-info").innerText();
+    assert.match(arap, /ARAP/);
+    console.log(`  ${arap}`);
+    // Leave the spectral map on screen for the screenshot.
+    await page.locator("#param-method").selectOption("spectral");
+    await idle();
   });
 
   await check("a broken OBJ shows an error and keeps the mesh", async () => {

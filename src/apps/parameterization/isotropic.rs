@@ -66,7 +66,8 @@ pub enum DistortionEnergy {
     /// reflections cost).
     Arap,
     /// MIPS conformal energy (Hormann & Greiner 2000): σ₁/σ₂ + σ₂/σ₁ =
-    /// ‖F‖² / det F, 2 for a similarity, infinite on degenerate faces.
+    /// ‖F‖² / det F, 2 for a similarity, infinite on degenerate faces. Scale
+    /// invariant, so [`super::minimize_distortion`] holds two vertices.
     Conformal,
 }
 

@@ -241,6 +241,14 @@ pub fn minimize_distortion(mesh: &PolyMesh, options: &NewtonOptions) -> Result<N
     let mut fixed = vec![false; 2 * n];
     fixed[0] = true;
     fixed[1] = true;
+    if options.energy == DistortionEnergy::Conformal {
+        // MIPS is scale invariant but the stabilization is not, so the energy
+        // would shrink the map forever: hold a second vertex, the farthest
+        // from vertex 0, as LSCM does (scale and rotation fixed).
+        let far = (0..n).max_by(|&a, &b| (uv[a] - uv[0]).norm().total_cmp(&(uv[b] - uv[0]).norm())).unwrap_or(0);
+        fixed[2 * far] = true;
+        fixed[2 * far + 1] = true;
+    }
     let (mut iterations, mut linear_iterations) = (0, 0);
     let amg = AmgOptions::vector();
     let mut first_norm: Option<f64> = None;

@@ -36,23 +36,43 @@ pub fn tutte(mesh: &PolyMesh) -> Result<Vec<Vector2<f64>>> {
         neighbours[a as usize].push(b);
         neighbours[b as usize].push(a);
     }
+    // The interior block of the uniform graph Laplacian, boundary rows kept
+    // as identity, and the boundary's values moved to the right-hand side:
+    // definite, so the multigrid sees the Dirichlet problem itself.
     let mut indptr = vec![0u32];
     let (mut indices, mut values) = (Vec::new(), Vec::new());
+    let mut rhs = vec![[0.0; 2]; n];
     for (v, list) in neighbours.iter_mut().enumerate() {
+        if fixed[v] {
+            indices.push(v as u32);
+            values.push(1.0);
+            rhs[v] = [uv[v].x, uv[v].y];
+            indptr.push(indices.len() as u32);
+            continue;
+        }
+        let degree = list.len() as f64;
         list.push(v as u32);
         list.sort_unstable();
         for &w in list.iter() {
-            indices.push(w);
-            values.push(if w as usize == v { (list.len() - 1) as f64 } else { -1.0 });
+            if w as usize == v {
+                indices.push(w);
+                values.push(degree);
+            } else if fixed[w as usize] {
+                rhs[v][0] += uv[w as usize].x;
+                rhs[v][1] += uv[w as usize].y;
+            } else {
+                indices.push(w);
+                values.push(-1.0);
+            }
         }
         indptr.push(indices.len() as u32);
     }
-    let graph = csr_from_parts((n, n), indptr, indices, values);
-    let mut solver = PreparedSolver::new(graph, PreconditionerKind::Amg, &AmgOptions::default())?;
+    let system = csr_from_parts((n, n), indptr, indices, values);
+    let mut solver = PreparedSolver::new(system, PreconditionerKind::Amg, &AmgOptions::default())?;
     let options = PcgOptions { tolerance: 1e-12, ..PcgOptions::default() };
     for c in 0..2 {
-        let slots: Vec<Option<f64>> = (0..n).map(|v| fixed[v].then_some(uv[v][c])).collect();
-        let x = solver.solve_with(&vec![0.0; n], &options, PreparedSolve { fixed: Some(&slots), cold: true, ..Default::default() })?.x;
+        let b: Vec<f64> = rhs.iter().map(|r| r[c]).collect();
+        let x = solver.solve_with(&b, &options, PreparedSolve { cold: true, ..Default::default() })?.x;
         uv.iter_mut().zip(&x).for_each(|(u, x)| u[c] = *x);
     }
     // The boundary loop may run clockwise in the parameter plane: mirror then.
