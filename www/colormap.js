@@ -97,9 +97,13 @@ export function drawHistogram(canvas, values, lo, hi, map) {
 }
 
 /** Short numbers for the legend: 3 significant digits, exponent when needed. */
-export function formatNumber(x) {
+/** Short text for x; `span` (the legend's range) adds digits so that
+ * ticks over a narrow range, e.g. 1 … 1.01, stay distinct. */
+export function formatNumber(x, span = 0) {
   if (x === 0) return "0";
   const a = Math.abs(x);
   if (a >= 1e4 || a < 1e-3) return x.toExponential(2);
-  return x.toPrecision(3).replace(/\.?0+$/, "");
+  const digits = span > 0 ? Math.min(8, Math.max(3, Math.ceil(Math.log10(a / span)) + 2)) : 3;
+  const text = x.toPrecision(digits);
+  return text.includes(".") ? text.replace(/\.?0+$/, "") : text;
 }

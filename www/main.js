@@ -289,9 +289,9 @@ function paint() {
   ui.legendTitle.textContent = `${QUANTITIES[state.quantity].label}, per ${state.at}`;
   drawColorBar(ui.colorbar, map);
   drawHistogram(ui.histogram, state.values, lo, hi, map);
-  ui.tickLo.textContent = formatNumber(lo);
-  ui.tickMid.textContent = formatNumber((lo + hi) / 2);
-  ui.tickHi.textContent = formatNumber(hi);
+  ui.tickLo.textContent = formatNumber(lo, hi - lo);
+  ui.tickMid.textContent = formatNumber((lo + hi) / 2, hi - lo);
+  ui.tickHi.textContent = formatNumber(hi, hi - lo);
   requestRender();
 }
 
