@@ -89,17 +89,25 @@ try {
     writeFileSync(sphere, toObj(cubeSphere(41)));
     for (const file of [sphere, join(root, "meshes", "blub_quadrangulated.obj"), join(root, "meshes", "mountain.obj")]) {
       await page.locator('[data-testid="mesh-file"]').setInputFiles(file);
+      // The statistics name the new file once it is loaded (idle alone can race the file read).
+      const name = file.split("/").pop();
+      await page.waitForFunction((n) => document.querySelector('[data-testid="mesh-stats"]').textContent.startsWith(n), name, { timeout: 60_000 });
       await idle();
       const box = await canvasBox();
       const [cx, cy] = [box.x + box.width / 2, box.y + box.height / 2];
       const times = [];
       for (let s = 0; s < 3; s++) {
-        await page.mouse.move(cx - 60, cy - 30 + 25 * s);
+        // Strokes across the middle of the view, where every mesh is.
+        const before = await text("constraint-count");
+        await page.mouse.move(cx - 50, cy - 20 + 20 * s);
         await page.mouse.down();
-        for (let i = 1; i <= 8; i++) await page.mouse.move(cx - 60 + 15 * i, cy - 30 + 25 * s + 3 * i);
+        for (let i = 1; i <= 8; i++) await page.mouse.move(cx - 50 + 12 * i, cy - 20 + 20 * s + 2 * i);
         await page.mouse.up();
         await idle();
-        times.push(Number((await page.locator("#timing").innerText()).match(/: ([\d.]+) ms/)?.[1] ?? NaN));
+        assert.notEqual(await text("constraint-count"), before, `stroke ${s + 1} on ${file} adds constraints`);
+        const timing = await page.locator("#timing").innerText();
+        const [, value, unit] = timing.match(/: ([\d.]+) (ms|s) \(in the worker\)/) ?? [];
+        times.push(Number(value) * (unit === "s" ? 1000 : 1));
       }
       const vertices = (await text("mesh-stats")).match(/(\d+) vertices/)[1];
       console.log(`  ${file.split("/").pop()} (${vertices} vertices): field re-solve after a stroke ${times.map((t) => `${t} ms`).join(", ")} (worker time)`);
