@@ -121,25 +121,9 @@ fn main() {
 /// A disk-like quad mesh: a cube sphere without its top cap (z > 0.6).
 fn cut_cube_sphere(n: usize) -> PolyMesh {
     let sphere = generate::cube_sphere(n);
-    let mut id = vec![usize::MAX; sphere.vertex_count()];
-    let mut kept = Vec::new();
-    let faces: Vec<Vec<usize>> = sphere
-        .faces()
-        .filter(|f| f.iter().map(|&v| sphere.positions()[v as usize].z).sum::<f64>() / (f.len() as f64) < 0.6)
-        .map(|f| {
-            f.iter()
-                .map(|&v| {
-                    let v = v as usize;
-                    if id[v] == usize::MAX {
-                        id[v] = kept.len();
-                        kept.push(sphere.positions()[v]);
-                    }
-                    id[v]
-                })
-                .collect()
-        })
-        .collect();
-    PolyMesh::new(kept, &faces).unwrap()
+    let keep: Vec<bool> =
+        sphere.faces().map(|f| f.iter().map(|&v| sphere.positions()[v as usize].z).sum::<f64>() / (f.len() as f64) < 0.6).collect();
+    generate::keep_faces(&sphere, &keep).0
 }
 
 /// Issue 7's table: Poisson editing, ARAP parameterization, contours.

@@ -363,12 +363,19 @@ pub fn cut_hole(mesh: &PolyMesh, seed: usize, hole_faces: usize) -> (PolyMesh, V
             }
         }
     }
+    let keep: Vec<bool> = removed.iter().map(|r| !r).collect();
+    keep_faces(mesh, &keep)
+}
+
+/// The faces with `keep[f]` true, unused vertices dropped; also returns, per
+/// new vertex and per new face, its index in `mesh`.
+pub fn keep_faces(mesh: &PolyMesh, keep: &[bool]) -> (PolyMesh, Vec<u32>, Vec<u32>) {
     let mut id = vec![u32::MAX; mesh.vertex_count()];
     let mut original = Vec::new();
     let faces: Vec<Vec<usize>> = mesh
         .faces()
-        .zip(&removed)
-        .filter(|(_, &r)| !r)
+        .zip(keep)
+        .filter(|(_, &k)| k)
         .map(|(face, _)| {
             face.iter()
                 .map(|&v| {
@@ -382,6 +389,6 @@ pub fn cut_hole(mesh: &PolyMesh, seed: usize, hole_faces: usize) -> (PolyMesh, V
         })
         .collect();
     let positions = original.iter().map(|&v| mesh.positions()[v as usize]).collect();
-    let kept_faces = (0..mesh.face_count() as u32).filter(|&f| !removed[f as usize]).collect();
+    let kept_faces = (0..mesh.face_count() as u32).filter(|&f| keep[f as usize]).collect();
     (build(positions, &faces), original, kept_faces)
 }

@@ -1,6 +1,5 @@
-//! Parameterization (§6.1 Eq. 22, §7.2): Tutte and ARAP on disk-like polygon meshes.
+//! Parameterization (§6.1 Eq. 22, §7.2, Figs. 7 and 10): Tutte, ARAP, spectral conformal and projected Newton on disk-like polygon meshes.
 
-use nalgebra::Vector3;
 use polyddg::apps::parameterization::{
     arap, distortion, flipped_faces, mean_conformal_distortion, minimize_distortion, require_disk, spectral_conformal, tutte, ArapOptions,
     DistortionEnergy, NewtonOptions, SpectralOptions,
@@ -15,32 +14,9 @@ fn shared(name: &str) -> PolyMesh {
 /// A quad mesh of a disk-like region: the cube sphere with a cap cut off.
 fn cut_cube_sphere() -> PolyMesh {
     let sphere = generate::cube_sphere(16);
-    let keep: Vec<Vec<usize>> = sphere
-        .faces()
-        .filter(|f| f.iter().map(|&v| sphere.positions()[v as usize].z).sum::<f64>() / (f.len() as f64) < 0.6)
-        .map(|f| f.iter().map(|&v| v as usize).collect())
-        .collect();
-    compact(sphere.positions(), &keep)
-}
-
-fn compact(positions: &[Vector3<f64>], faces: &[Vec<usize>]) -> PolyMesh {
-    let mut id = vec![usize::MAX; positions.len()];
-    let mut kept = Vec::new();
-    let faces: Vec<Vec<usize>> = faces
-        .iter()
-        .map(|f| {
-            f.iter()
-                .map(|&v| {
-                    if id[v] == usize::MAX {
-                        id[v] = kept.len();
-                        kept.push(positions[v]);
-                    }
-                    id[v]
-                })
-                .collect()
-        })
-        .collect();
-    PolyMesh::new(kept, &faces).unwrap()
+    let keep: Vec<bool> =
+        sphere.faces().map(|f| f.iter().map(|&v| sphere.positions()[v as usize].z).sum::<f64>() / (f.len() as f64) < 0.6).collect();
+    generate::keep_faces(&sphere, &keep).0
 }
 
 fn disks() -> Vec<(&'static str, PolyMesh)> {

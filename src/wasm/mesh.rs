@@ -424,8 +424,7 @@ impl Mesh {
         };
         let result = parameterization::arap(&self.inner, &options).map_err(js_error)?;
         let object = Object::new();
-        let uv: Vec<f64> = result.uv.iter().flat_map(|u| [u.x, u.y]).collect();
-        set(&object, "uv", &Float64Array::from(&uv[..]).into());
+        set(&object, "uv", &uv_array(&result.uv).into());
         set(&object, "iterations", &JsValue::from(result.iterations as u32));
         set(&object, "energies", &Float64Array::from(&result.energies[..]).into());
         set(&object, "gradientNorm", &JsValue::from(result.gradient_norm));
@@ -460,8 +459,7 @@ impl Mesh {
         };
         let result = parameterization::spectral_conformal(&self.inner, &options).map_err(js_error)?;
         let object = Object::new();
-        let uv: Vec<f64> = result.uv.iter().flat_map(|u| [u.x, u.y]).collect();
-        set(&object, "uv", &Float64Array::from(&uv[..]).into());
+        set(&object, "uv", &uv_array(&result.uv).into());
         set(&object, "eigenvalue", &JsValue::from(result.eigenvalue));
         set(&object, "iterations", &JsValue::from(result.iterations as u32));
         set(&object, "linearIterations", &JsValue::from(result.linear_iterations as u32));
@@ -506,8 +504,7 @@ impl Mesh {
         };
         let result = parameterization::minimize_distortion(&self.inner, &options).map_err(js_error)?;
         let object = Object::new();
-        let uv: Vec<f64> = result.uv.iter().flat_map(|u| [u.x, u.y]).collect();
-        set(&object, "uv", &Float64Array::from(&uv[..]).into());
+        set(&object, "uv", &uv_array(&result.uv).into());
         set(&object, "iterations", &JsValue::from(result.iterations as u32));
         set(&object, "energies", &Float64Array::from(&result.energies[..]).into());
         set(&object, "gradientNorm", &JsValue::from(result.gradient_norm));
@@ -627,6 +624,12 @@ struct EditingInput {
     fixed_positions: Vec<f64>,
     lambda: Option<f64>,
     stabilization: Option<String>,
+}
+
+/// Parameter coordinates as a Float64Array (2V).
+fn uv_array(uv: &[nalgebra::Vector2<f64>]) -> Float64Array {
+    let flat: Vec<f64> = uv.iter().flat_map(|u| [u.x, u.y]).collect();
+    Float64Array::from(&flat[..])
 }
 
 #[derive(Deserialize, Default)]
