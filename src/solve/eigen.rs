@@ -87,6 +87,34 @@ fn m_orthonormal_basis(m: &[f64], fixed: &[Vec<f64>], candidates: Vec<Vec<f64>>)
     basis
 }
 
+/// Rayleigh–Ritz on an M-orthonormal `basis`: the eigen-decomposition of
+/// Bᵗ A B and its columns ordered by ascending eigenvalue.
+fn rayleigh_ritz(a: &Csr, basis: &[Vec<f64>]) -> (SymmetricEigen<f64, nalgebra::Dyn>, Vec<usize>) {
+    let dim = basis.len();
+    let a_basis: Vec<Vec<f64>> = basis
+        .iter()
+        .map(|v| {
+            let mut out = vec![0.0; v.len()];
+            spmv(a, v, &mut out);
+            out
+        })
+        .collect();
+    let h = DMatrix::from_fn(dim, dim, |i, j| basis[i].iter().zip(&a_basis[j]).map(|(a, b)| a * b).sum::<f64>());
+    let eig = SymmetricEigen::new((&h + h.transpose()) * 0.5);
+    let mut order: Vec<usize> = (0..dim).collect();
+    order.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
+    (eig, order)
+}
+
+/// Ritz vector `column` of [`rayleigh_ritz`], summed over the basis vectors from index `from` on.
+fn ritz_vector(basis: &[Vec<f64>], eig: &SymmetricEigen<f64, nalgebra::Dyn>, column: usize, from: usize) -> Vec<f64> {
+    let mut out = vec![0.0; basis.first().map_or(0, Vec::len)];
+    for (j, v) in basis.iter().enumerate().skip(from) {
+        axpy(eig.eigenvectors[(j, column)], v, &mut out);
+    }
+    out
+}
+
 /// The `count` smallest eigenpairs of A x = σ M x with x M-orthogonal to
 /// every vector of `orthogonal_to` (e.g. the constants for a Laplacian).
 pub fn smallest_eigenpairs(
@@ -165,30 +193,12 @@ pub fn smallest_eigenpairs_with(
         };
         let basis = m_orthonormal_basis(mass, &fixed, x.iter().cloned().chain(w).chain(p.iter().cloned()).collect());
         let dim = basis.len();
-        let ab: Vec<Vec<f64>> = basis
-            .iter()
-            .map(|b| {
-                let mut out = vec![0.0; n];
-                spmv(a, b, &mut out);
-                out
-            })
-            .collect();
-        let h = DMatrix::from_fn(dim, dim, |i, j| basis[i].iter().zip(&ab[j]).map(|(a, b)| a * b).sum::<f64>());
-        let eig = SymmetricEigen::new((&h + h.transpose()) * 0.5);
-        let mut order: Vec<usize> = (0..dim).collect();
-        order.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
+        let (eig, mut order) = rayleigh_ritz(a, &basis);
         order.truncate(block.min(dim));
-        let combine = |from: usize, c: usize| -> Vec<f64> {
-            let mut out = vec![0.0; n];
-            for (j, b) in basis.iter().enumerate().skip(from) {
-                axpy(eig.eigenvectors[(j, c)], b, &mut out);
-            }
-            out
-        };
         let x_len = x.len().min(dim);
-        let new_x: Vec<Vec<f64>> = order.iter().map(|&c| combine(0, c)).collect();
+        let new_x: Vec<Vec<f64>> = order.iter().map(|&c| ritz_vector(&basis, &eig, c, 0)).collect();
         // P: the part of the new X outside the old X's span (locally optimal direction).
-        p = if iteration == 0 { Vec::new() } else { order.iter().map(|&c| combine(x_len, c)).collect() };
+        p = if iteration == 0 { Vec::new() } else { order.iter().map(|&c| ritz_vector(&basis, &eig, c, x_len)).collect() };
         x = new_x;
         values = order.iter().map(|&c| eig.eigenvalues[c]).collect();
         // Residuals of the wanted pairs.
@@ -275,29 +285,8 @@ pub fn inverse_subspace_iteration(
         }
         // Rayleigh–Ritz on span Y, B-orthonormalized.
         let basis = m_orthonormal_basis(b, &constraints, y);
-        let dim = basis.len();
-        let a_basis: Vec<Vec<f64>> = basis
-            .iter()
-            .map(|v| {
-                let mut out = vec![0.0; n];
-                spmv(solver.matrix(), v, &mut out);
-                out
-            })
-            .collect();
-        let h = DMatrix::from_fn(dim, dim, |i, j| basis[i].iter().zip(&a_basis[j]).map(|(a, b)| a * b).sum::<f64>());
-        let eig = SymmetricEigen::new((&h + h.transpose()) * 0.5);
-        let mut order: Vec<usize> = (0..dim).collect();
-        order.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
-        x = order
-            .iter()
-            .map(|&c| {
-                let mut out = vec![0.0; n];
-                for (j, v) in basis.iter().enumerate() {
-                    axpy(eig.eigenvectors[(j, c)], v, &mut out);
-                }
-                out
-            })
-            .collect();
+        let (eig, order) = rayleigh_ritz(solver.matrix(), &basis);
+        x = order.iter().map(|&c| ritz_vector(&basis, &eig, c, 0)).collect();
         values = order.iter().map(|&c| eig.eigenvalues[c]).collect();
         worst = 0.0;
         for k in 0..count.min(x.len()) {
