@@ -263,6 +263,7 @@ export class Mesh {
     iterations: number;
     energies: Float64Array;
     gradientNorm: number;
+    linearIterations: number;
   };
   /** Spectral conformal parameterization (Mullen et al. 2008) with the polygon Laplacian; `uv` is scaled to the mesh's area. */
   spectralConformal(options?: {

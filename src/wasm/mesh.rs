@@ -408,7 +408,8 @@ impl Mesh {
     /// ARAP parameterization (Eq. 22 with Ψ(F) = ‖F − R‖², Liu et al. 2008),
     /// local/global from the Tutte embedding on the mesh rescaled to unit area:
     /// options `{ lambda = 1, gradientTolerance = 1e-4, maxIterations = 200 }`;
-    /// returns `{ uv (2V, mesh units), iterations, energies, gradientNorm }`.
+    /// returns `{ uv (2V, mesh units), iterations, energies, gradientNorm,
+    /// linearIterations }`.
     #[wasm_bindgen(js_name = arapParameterization)]
     pub fn arap_parameterization(&self, options: JsValue) -> Result<JsValue, JsError> {
         let input: ArapInput = if options.is_undefined() || options.is_null() {
@@ -422,13 +423,7 @@ impl Mesh {
             gradient_tolerance: input.gradient_tolerance.unwrap_or(defaults.gradient_tolerance),
             max_iterations: input.max_iterations.map(|m| m as usize).unwrap_or(defaults.max_iterations),
         };
-        let result = parameterization::arap(&self.inner, &options).map_err(js_error)?;
-        let object = Object::new();
-        set(&object, "uv", &uv_array(&result.uv).into());
-        set(&object, "iterations", &JsValue::from(result.iterations as u32));
-        set(&object, "energies", &Float64Array::from(&result.energies[..]).into());
-        set(&object, "gradientNorm", &JsValue::from(result.gradient_norm));
-        Ok(object.into())
+        parameterization::arap(&self.inner, &options).map(|r| parameterization_object(&r)).map_err(js_error)
     }
 
     /// Spectral conformal parameterization (Mullen et al. 2008) with the
@@ -502,14 +497,7 @@ impl Mesh {
             max_iterations: input.max_iterations.map(|m| m as usize).unwrap_or(defaults.max_iterations),
             initial,
         };
-        let result = parameterization::minimize_distortion(&self.inner, &options).map_err(js_error)?;
-        let object = Object::new();
-        set(&object, "uv", &uv_array(&result.uv).into());
-        set(&object, "iterations", &JsValue::from(result.iterations as u32));
-        set(&object, "energies", &Float64Array::from(&result.energies[..]).into());
-        set(&object, "gradientNorm", &JsValue::from(result.gradient_norm));
-        set(&object, "linearIterations", &JsValue::from(result.linear_iterations as u32));
-        Ok(object.into())
+        parameterization::minimize_distortion(&self.inner, &options).map(|r| parameterization_object(&r)).map_err(js_error)
     }
 
     /// This mesh with a hole of `faces` faces around face `seed` (breadth
@@ -624,6 +612,17 @@ struct EditingInput {
     fixed_positions: Vec<f64>,
     lambda: Option<f64>,
     stabilization: Option<String>,
+}
+
+/// `{ uv, iterations, energies, gradientNorm, linearIterations }` of an iterative parameterization.
+fn parameterization_object(result: &parameterization::Parameterization) -> JsValue {
+    let object = Object::new();
+    set(&object, "uv", &uv_array(&result.uv).into());
+    set(&object, "iterations", &JsValue::from(result.iterations as u32));
+    set(&object, "energies", &Float64Array::from(&result.energies[..]).into());
+    set(&object, "gradientNorm", &JsValue::from(result.gradient_norm));
+    set(&object, "linearIterations", &JsValue::from(result.linear_iterations as u32));
+    object.into()
 }
 
 /// Parameter coordinates as a Float64Array (2V).

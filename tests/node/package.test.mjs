@@ -335,9 +335,10 @@ test("Tutte and ARAP parameterizations of a disk, with distortion", () => {
   const mesh = Mesh.fromObj(readFileSync(new URL("./meshes/tetris.obj", import.meta.url), "utf8"));
   const tutte = mesh.tutteEmbedding();
   assert.equal(tutte.length, 2 * mesh.vertexCount);
-  const { uv, iterations, energies, gradientNorm } = mesh.arapParameterization();
+  const { uv, iterations, energies, gradientNorm, linearIterations } = mesh.arapParameterization();
   assert.equal(uv.length, 2 * mesh.vertexCount);
   assert.ok(iterations > 0 && gradientNorm < 1e-4 && energies.at(-1) <= energies[0]);
+  assert.ok(linearIterations >= iterations, "at least one CG iteration per global step");
   const { conformal, area } = mesh.parameterizationDistortion(uv);
   assert.equal(conformal.length, mesh.faceCount);
   assert.ok(conformal.every((c) => c >= 1 - 1e-9) && area.every((a) => a > 0), "no flipped faces");

@@ -5,12 +5,11 @@
 //! whose matrix is the polygon Laplacian (Eq. 14), fixed, so one multigrid
 //! hierarchy serves every iteration (warm-started).
 
-use super::{closest_rotation, require_disk, unit_area, unit_tutte, FaceJacobians};
+use super::{closest_rotation, require_disk, unit_area, unit_tutte, FaceJacobians, Parameterization};
 use crate::dec;
 use crate::error::Result;
 use crate::mesh::PolyMesh;
 use crate::solve::{AmgOptions, PcgOptions, PreconditionerKind, PreparedSolve, PreparedSolver};
-use nalgebra::Vector2;
 
 /// Options of [`arap`].
 #[derive(Debug, Clone, PartialEq)]
@@ -29,19 +28,6 @@ impl Default for ArapOptions {
     }
 }
 
-/// A parameterization and how it was reached.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Parameterization {
-    /// Parameter coordinates per vertex (in the mesh's units).
-    pub uv: Vec<Vector2<f64>>,
-    /// Iterations done.
-    pub iterations: usize,
-    /// ARAP energy per iteration (mesh at unit area), starting with the initial one.
-    pub energies: Vec<f64>,
-    /// The final energy gradient's L∞ norm (mesh at unit area).
-    pub gradient_norm: f64,
-}
-
 /// ARAP parameterization (local/global), started from the Tutte embedding.
 pub fn arap(mesh: &PolyMesh, options: &ArapOptions) -> Result<Parameterization> {
     require_disk(mesh)?;
@@ -52,7 +38,7 @@ pub fn arap(mesh: &PolyMesh, options: &ArapOptions) -> Result<Parameterization> 
     let mut uv = unit_tutte(&unit)?;
     let mut energies = Vec::new();
     let mut gradient_norm: f64;
-    let mut iterations = 0;
+    let (mut iterations, mut linear_iterations) = (0, 0);
     let mut warm: [Option<Vec<f64>>; 2] = [None, None];
     loop {
         // Local step: closest rotations; energy and right-hand side Σ a_f G_fᵗ T_f R_f.
@@ -102,11 +88,13 @@ pub fn arap(mesh: &PolyMesh, options: &ArapOptions) -> Result<Parameterization> 
             let tolerance = (0.25 * options.gradient_tolerance / norm).clamp(1e-12, 1e-6);
             let pcg = PcgOptions { tolerance, constant_nullspace: true, ..PcgOptions::default() };
             let request = PreparedSolve { initial_guess: warm[c].as_deref(), ..Default::default() };
-            let x = solver.solve_with(&b, &pcg, request)?.x;
+            let solution = solver.solve_with(&b, &pcg, request)?;
+            linear_iterations += solution.iterations;
+            let x = solution.x;
             uv.iter_mut().zip(&x).for_each(|(u, x)| u[c] = *x);
             warm[c] = Some(x);
         }
         iterations += 1;
     }
-    Ok(Parameterization { uv: uv.into_iter().map(|u| u / scale).collect(), iterations, energies, gradient_norm })
+    Ok(Parameterization { uv: uv.into_iter().map(|u| u / scale).collect(), iterations, energies, gradient_norm, linear_iterations })
 }

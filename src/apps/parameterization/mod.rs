@@ -22,9 +22,9 @@ mod newton;
 mod spectral;
 mod tutte;
 
-pub use arap::{arap, ArapOptions, Parameterization};
+pub use arap::{arap, ArapOptions};
 pub use isotropic::{DistortionEnergy, SignedSvd};
-pub use newton::{minimize_distortion, NewtonOptions, NewtonParameterization};
+pub use newton::{minimize_distortion, NewtonOptions};
 pub use spectral::{conformal_energy_matrix, spectral_conformal, AreaTerm, SpectralConformal, SpectralOptions};
 pub use tutte::tutte;
 
@@ -70,6 +70,21 @@ pub struct Distortion {
     pub conformal: f64,
     /// Area distortion σ₁ σ₂ (1 for an area-preserving map).
     pub area: f64,
+}
+
+/// A parameterization found by an iterative method ([`arap`], [`minimize_distortion`]) and how it was reached.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Parameterization {
+    /// Parameter coordinates per vertex (mesh units).
+    pub uv: Vec<Vector2<f64>>,
+    /// Iterations done (local/global or Newton).
+    pub iterations: usize,
+    /// Energy of Eq. 22 (mesh at unit area) per iteration, starting with the initial one.
+    pub energies: Vec<f64>,
+    /// The final energy gradient's L∞ norm (mesh at unit area).
+    pub gradient_norm: f64,
+    /// CG iterations summed over every linear solve.
+    pub linear_iterations: usize,
 }
 
 /// Per-face data every flattening reuses: K_f = T_fᵗ G_f (2 × n_f) and a_f.

@@ -16,7 +16,7 @@
 //! step keeping every face positive is the smallest positive root over the
 //! faces; we start at 0.9 of it (or 1) and backtrack to Armijo's condition.
 
-use super::{require_disk, unit_area, unit_tutte, DistortionEnergy, FaceJacobians, SignedSvd};
+use super::{require_disk, unit_area, unit_tutte, DistortionEnergy, FaceJacobians, Parameterization, SignedSvd};
 use crate::assembly::BlockPattern;
 use crate::error::{Error, Result};
 use crate::local::Face;
@@ -44,21 +44,6 @@ impl Default for NewtonOptions {
     fn default() -> Self {
         Self { energy: DistortionEnergy::SymmetricDirichlet, lambda: 1.0, gradient_tolerance: 1e-4, max_iterations: 100, initial: None }
     }
-}
-
-/// A parameterization found by projected Newton.
-#[derive(Debug, Clone, PartialEq)]
-pub struct NewtonParameterization {
-    /// Parameter coordinates per vertex (mesh units).
-    pub uv: Vec<Vector2<f64>>,
-    /// Newton iterations done.
-    pub iterations: usize,
-    /// Energy of Eq. 22 (mesh at unit area) per iteration, starting with the initial one.
-    pub energies: Vec<f64>,
-    /// The final energy gradient's L∞ norm (mesh at unit area).
-    pub gradient_norm: f64,
-    /// CG iterations summed over the Newton steps.
-    pub linear_iterations: usize,
 }
 
 /// Eq. 22 on the unit-area mesh: per-face data and the 2V×2V Hessian pattern.
@@ -221,7 +206,7 @@ fn first_positive_root(c0: f64, c1: f64, c2: f64) -> f64 {
 
 /// Minimizes Eq. 22 with Ψ = `options.energy` by projected Newton from the
 /// Tutte embedding (or `options.initial`), on the mesh at unit area.
-pub fn minimize_distortion(mesh: &PolyMesh, options: &NewtonOptions) -> Result<NewtonParameterization> {
+pub fn minimize_distortion(mesh: &PolyMesh, options: &NewtonOptions) -> Result<Parameterization> {
     require_disk(mesh)?;
     let (unit, scale) = unit_area(mesh)?;
     let problem = Problem::new(&unit, options.energy, options.lambda)?;
@@ -312,5 +297,5 @@ pub fn minimize_distortion(mesh: &PolyMesh, options: &NewtonOptions) -> Result<N
             None => break norm,
         }
     };
-    Ok(NewtonParameterization { uv: uv.into_iter().map(|u| u / scale).collect(), iterations, energies, gradient_norm, linear_iterations })
+    Ok(Parameterization { uv: uv.into_iter().map(|u| u / scale).collect(), iterations, energies, gradient_norm, linear_iterations })
 }
