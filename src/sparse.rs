@@ -4,15 +4,102 @@
 //! index bandwidth of `usize`, and enough for meshes of hundreds of millions of
 //! faces. `sprs` validates the structure when a matrix is built (indices
 //! sorted and in range), so the products here index without bounds checks.
+//!
+//! The kernels are generic over [`Scalar`] (`f64` and [`Complex`]): the
+//! n-direction vector Laplacian in vertex frames is a Hermitian complex
+//! matrix written out in real 2×2 blocks αI + βJ (J the quarter turn), and
+//! its multigrid stores it as [`ComplexCsr`], one complex entry per block
+//! ([`complex_form`]).
 
 use sprs::CsMatI;
+use std::ops::{Add, AddAssign, Mul, Neg, Sub, SubAssign};
 
 /// Compressed sparse row matrix of `f64` with `u32` indices.
 pub type Csr = CsMatI<f64, u32>;
 
+/// A complex number of `f64` (`#[repr(C)]`: re, im).
+pub type Complex = nalgebra::Complex<f64>;
+
+/// Compressed sparse row matrix of [`Complex`] with `u32` indices.
+pub type ComplexCsr = CsMatI<Complex, u32>;
+
+/// The entries the sparse kernels work on: `f64` and [`Complex`].
+pub trait Scalar:
+    Copy
+    + Default
+    + PartialEq
+    + std::fmt::Debug
+    + Send
+    + Sync
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Mul<f64, Output = Self>
+    + Neg<Output = Self>
+    + AddAssign
+    + SubAssign
+    + 'static
+{
+    /// The complex conjugate (the value itself for reals).
+    fn conj(self) -> Self;
+    /// |x|².
+    fn norm_sqr(self) -> f64;
+    /// The real part.
+    fn real(self) -> f64;
+    /// x as this type.
+    fn from_real(x: f64) -> Self;
+}
+
+impl Scalar for f64 {
+    fn conj(self) -> Self {
+        self
+    }
+    fn norm_sqr(self) -> f64 {
+        self * self
+    }
+    fn real(self) -> f64 {
+        self
+    }
+    fn from_real(x: f64) -> Self {
+        x
+    }
+}
+
+impl Scalar for Complex {
+    fn conj(self) -> Self {
+        Complex::new(self.re, -self.im)
+    }
+    fn norm_sqr(self) -> f64 {
+        self.re * self.re + self.im * self.im
+    }
+    fn real(self) -> f64 {
+        self.re
+    }
+    fn from_real(x: f64) -> Self {
+        Complex::new(x, 0.0)
+    }
+}
+
+/// Views interleaved (re, im) pairs as complex numbers.
+pub fn as_complex(x: &[f64]) -> &[Complex] {
+    assert!(x.len() % 2 == 0, "as_complex: odd length {}", x.len());
+    // SAFETY: `Complex<f64>` is `#[repr(C)]` with fields (re, im), so it has
+    // the size and alignment of `[f64; 2]`; the length is even.
+    unsafe { std::slice::from_raw_parts(x.as_ptr().cast::<Complex>(), x.len() / 2) }
+}
+
+/// Views interleaved (re, im) pairs as complex numbers, mutably.
+pub fn as_complex_mut(x: &mut [f64]) -> &mut [Complex] {
+    assert!(x.len() % 2 == 0, "as_complex_mut: odd length {}", x.len());
+    // SAFETY: as in `as_complex`; the borrow is unique.
+    unsafe { std::slice::from_raw_parts_mut(x.as_mut_ptr().cast::<Complex>(), x.len() / 2) }
+}
+
+const _: () = assert!(std::mem::size_of::<Complex>() == 16 && std::mem::align_of::<Complex>() == std::mem::align_of::<f64>());
+
 /// Builds a CSR matrix from parts that the caller guarantees are valid (sorted,
 /// in-range indices, monotone `indptr`); checked by `sprs` all the same.
-pub(crate) fn csr_from_parts(shape: (usize, usize), indptr: Vec<u32>, indices: Vec<u32>, values: Vec<f64>) -> Csr {
+pub(crate) fn csr_from_parts<T: Scalar>(shape: (usize, usize), indptr: Vec<u32>, indices: Vec<u32>, values: Vec<T>) -> CsMatI<T, u32> {
     CsMatI::try_new(shape, indptr, indices, values).unwrap_or_else(|(_, _, _, e)| unreachable!("internal CSR structure is invalid: {e}"))
 }
 
@@ -22,23 +109,41 @@ pub fn diagonal(values: &[f64]) -> Csr {
     csr_from_parts((n, n), (0..=n as u32).collect(), (0..n as u32).collect(), values.to_vec())
 }
 
+/// Σ_k values[k] x[indices[k]] over `start..end`, in two interleaved
+/// partial sums: a single running sum makes every product wait for the
+/// previous addition (a chain of floating-point latencies, which bounds
+/// these loops more than memory does); two cut the time of SpMV and
+/// Gauss–Seidel on the 100k-vertex vector Laplacian.
+///
+/// # Safety
+/// `start..end` must lie within `values` and `indices`, and every index in
+/// it must be < `x.len()`.
+#[inline(always)]
+pub(crate) unsafe fn sparse_dot<T: Scalar>(values: &[T], indices: &[u32], x: &[T], start: usize, end: usize) -> T {
+    let term = |k: usize| *values.get_unchecked(k) * *x.get_unchecked(*indices.get_unchecked(k) as usize);
+    let (mut even, mut odd) = (T::default(), T::default());
+    let mut k = start;
+    while k + 2 <= end {
+        even += term(k);
+        odd += term(k + 1);
+        k += 2;
+    }
+    if k < end {
+        even += term(k);
+    }
+    even + odd
+}
+
 /// y = A x for a CSR matrix (lengths checked by the caller: x.len() = cols, y.len() = rows).
-pub fn spmv(a: &Csr, x: &[f64], y: &mut [f64]) {
+pub fn spmv<T: Scalar>(a: &CsMatI<T, u32>, x: &[T], y: &mut [T]) {
     assert!(x.len() == a.cols() && y.len() == a.rows(), "spmv: dimension mismatch");
     let indptr = a.indptr();
     let indptr = indptr.raw_storage();
     let (indices, values) = (a.indices(), a.data());
     for (row, out) in y.iter_mut().enumerate() {
-        let (start, end) = (indptr[row] as usize, indptr[row + 1] as usize);
-        let mut sum = 0.0;
-        for k in start..end {
-            // SAFETY: sprs guarantees every index is < cols = x.len() and
-            // indptr is monotone within indices.len() = values.len().
-            unsafe {
-                sum += values.get_unchecked(k) * x.get_unchecked(*indices.get_unchecked(k) as usize);
-            }
-        }
-        *out = sum;
+        // SAFETY: sprs guarantees every index is < cols = x.len() and
+        // indptr is monotone within indices.len() = values.len().
+        *out = unsafe { sparse_dot(values, indices, x, indptr[row] as usize, indptr[row + 1] as usize) };
     }
 }
 
@@ -49,12 +154,12 @@ pub fn mul_vec(a: &Csr, x: &[f64]) -> Vec<f64> {
     y
 }
 
-/// The diagonal entries of a square matrix (zero where absent).
-pub fn diagonal_of(a: &Csr) -> Vec<f64> {
+/// The (real parts of the) diagonal entries of a square matrix (zero where absent).
+pub fn diagonal_of<T: Scalar>(a: &CsMatI<T, u32>) -> Vec<f64> {
     let mut d = vec![0.0; a.rows().min(a.cols())];
     for (row, vec) in a.outer_iterator().enumerate() {
         if let Some(&v) = vec.get(row) {
-            d[row] = v;
+            d[row] = v.real();
         }
     }
     d
@@ -70,18 +175,18 @@ pub fn asymmetry(a: &Csr) -> f64 {
 /// C = A B (Gustavson's row-by-row product with a dense accumulator; rows
 /// come out sorted). Faster than `sprs`'s generic product for the multigrid
 /// setup's Galerkin products, which dominate it.
-pub fn multiply(a: &Csr, b: &Csr) -> Csr {
+pub fn multiply<T: Scalar>(a: &CsMatI<T, u32>, b: &CsMatI<T, u32>) -> CsMatI<T, u32> {
     assert!(a.cols() == b.rows(), "multiply: dimension mismatch");
     let (a_ptr, a_idx, a_val) = (a.indptr(), a.indices(), a.data());
     let (b_ptr, b_idx, b_val) = (b.indptr(), b.indices(), b.data());
     let (a_ptr, b_ptr) = (a_ptr.raw_storage(), b_ptr.raw_storage());
     let cols = b.cols();
     let mut marker = vec![u32::MAX; cols];
-    let mut accumulator = vec![0.0; cols];
+    let mut accumulator = vec![T::default(); cols];
     let mut indptr = Vec::with_capacity(a.rows() + 1);
     indptr.push(0u32);
     let mut indices: Vec<u32> = Vec::with_capacity(a.nnz() + b.nnz());
-    let mut values: Vec<f64> = Vec::with_capacity(a.nnz() + b.nnz());
+    let mut values: Vec<T> = Vec::with_capacity(a.nnz() + b.nnz());
     for i in 0..a.rows() {
         let start = indices.len();
         for k in a_ptr[i] as usize..a_ptr[i + 1] as usize {
@@ -102,4 +207,63 @@ pub fn multiply(a: &Csr, b: &Csr) -> Csr {
         indptr.push(indices.len() as u32);
     }
     csr_from_parts((a.rows(), cols), indptr, indices, values)
+}
+
+/// Aᴴ, the conjugate transpose.
+pub fn adjoint<T: Scalar>(a: &CsMatI<T, u32>) -> CsMatI<T, u32> {
+    a.transpose_view().to_csr().map(|v| v.conj())
+}
+
+/// The complex form of a real 2n×2n matrix made of 2×2 blocks αI + βJ
+/// (J = [[0, −1], [1, 0]], unknowns 2v and 2v+1 of node v): the n×n matrix of
+/// entries α + iβ, and the defect max |A − (its complex form)| / max |A|.
+///
+/// Each block is projected to its αI + βJ part, (A + JᵗAJ)/2 overall, which
+/// is symmetric positive definite whenever A is; the defect says how far A
+/// was from that form (0 for the vector Laplacian, whose energy does not
+/// change when every vector turns by the same angle in its frame).
+pub fn complex_form(a: &Csr) -> (ComplexCsr, f64) {
+    assert!(a.rows() == a.cols() && a.rows() % 2 == 0, "complex_form: needs a square matrix of even size");
+    let nodes = a.rows() / 2;
+    let mut slot = vec![u32::MAX; nodes];
+    let mut indptr = Vec::with_capacity(nodes + 1);
+    indptr.push(0u32);
+    let mut indices: Vec<u32> = Vec::with_capacity(a.nnz() / 4);
+    let mut blocks: Vec<[f64; 4]> = Vec::new();
+    let mut values: Vec<Complex> = Vec::with_capacity(a.nnz() / 4);
+    let (mut defect, mut largest) = (0.0f64, 0.0f64);
+    for i in 0..nodes {
+        let start = indices.len();
+        blocks.clear();
+        for k in 0..2 {
+            if let Some(row) = a.outer_view(2 * i + k) {
+                for (col, &v) in row.iter() {
+                    let j = col / 2;
+                    if slot[j] == u32::MAX {
+                        slot[j] = (indices.len() - start) as u32;
+                        indices.push(j as u32);
+                        blocks.push([0.0; 4]);
+                    }
+                    blocks[slot[j] as usize][2 * k + col % 2] = v;
+                    largest = largest.max(v.abs());
+                }
+            }
+        }
+        let mut order: Vec<usize> = (start..indices.len()).collect();
+        order.sort_unstable_by_key(|&e| indices[e]);
+        for &e in &order {
+            let [b00, b01, b10, b11] = blocks[e - start];
+            defect = defect.max(0.5 * (b00 - b11).abs()).max(0.5 * (b10 + b01).abs());
+            values.push(Complex::new(0.5 * (b00 + b11), 0.5 * (b10 - b01)));
+        }
+        let sorted: Vec<u32> = order.iter().map(|&e| indices[e]).collect();
+        for &j in &sorted {
+            slot[j as usize] = u32::MAX;
+        }
+        indices.truncate(start);
+        indices.extend(sorted);
+        indptr.push(indices.len() as u32);
+    }
+    let relative = if largest > 0.0 { defect / largest } else { 0.0 };
+    (csr_from_parts((nodes, nodes), indptr, indices, values), relative)
 }

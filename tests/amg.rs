@@ -116,6 +116,31 @@ fn block_amg_converges_on_vector_laplacians() {
 }
 
 #[test]
+fn vector_laplacians_run_on_their_complex_form() {
+    // L^∇ is made of 2×2 blocks αI + βJ: its complex form multiplies alike,
+    // and the multigrid builds on it (one entry per block) unless asked a
+    // matrix without that structure, which keeps real 2×2 blocks.
+    let (a, b) = vector_system(&generate::cube_sphere(30), 4);
+    let (complex, defect) = polyddg::sparse::complex_form(&a);
+    assert_eq!(defect, 0.0);
+    assert!(complex.rows() == a.rows() / 2 && 4 * complex.nnz() >= a.nnz());
+    let mut y = vec![0.0; a.rows()];
+    polyddg::sparse::spmv(&complex, polyddg::sparse::as_complex(&b), polyddg::sparse::as_complex_mut(&mut y));
+    let reference = mul_vec(&a, &b);
+    let scale = reference.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    assert!(y.iter().zip(&reference).all(|(p, q)| (p - q).abs() <= 1e-14 * scale));
+    assert!(Amg::new(&a, &AmgOptions::vector()).unwrap().is_complex());
+    // Shifting only the first unknown of every vertex breaks the structure.
+    let skew: Vec<f64> = (0..a.rows()).map(|i| if i % 2 == 0 { 1e-3 * a.get(i, i).unwrap() } else { 0.0 }).collect();
+    let broken = &a + &diagonal(&skew);
+    assert!(polyddg::sparse::complex_form(&broken).1 > 1e-6);
+    assert!(!Amg::new(&broken, &AmgOptions::vector()).unwrap().is_complex());
+    let (on_complex, on_real) = (iterations(&a, &b, &AmgOptions::vector()), iterations(&broken, &b, &AmgOptions::vector()));
+    eprintln!("complex hierarchy {on_complex}, real 2×2 blocks {on_real} iterations");
+    assert!(on_complex <= on_real + 3 && on_real < 40, "complex {on_complex}, real {on_real}");
+}
+
+#[test]
 fn block_amg_does_not_depend_on_the_vertex_frames() {
     // The same planar vector Laplacian in aligned and in randomly rotated
     // vertex frames (A' = Qᵗ A Q): block AMG must converge alike.

@@ -142,6 +142,23 @@ pub fn pcg_with(
     control: PcgControl<'_>,
 ) -> Result<PcgSolution, SolveError> {
     check_system(a, b)?;
+    pcg_operator(&|x: &[f64], y: &mut [f64]| spmv(a, x, y), b, x0, preconditioner, options, control)
+}
+
+/// [`pcg_with`] on a symmetric operator y = A x given as a function (e.g. a
+/// matrix in another storage), which the caller has validated: `b` is only
+/// checked to be finite.
+pub(crate) fn pcg_operator(
+    a: &dyn Fn(&[f64], &mut [f64]),
+    b: &[f64],
+    x0: Option<&[f64]>,
+    preconditioner: &dyn Preconditioner,
+    options: &PcgOptions,
+    control: PcgControl<'_>,
+) -> Result<PcgSolution, SolveError> {
+    if b.iter().any(|v| !v.is_finite()) {
+        return Err(SolveError::NonFinite("right-hand side"));
+    }
     let n = b.len();
     let PcgControl { fixed, mut monitor, monitor_every } = control;
     if let Some(mask) = fixed {
@@ -172,7 +189,7 @@ pub fn pcg_with(
     // The effective right-hand side b_F − A_FB x_B sets the scale of the tolerance.
     if let Some(mask) = fixed {
         let boundary: Vec<f64> = x.iter().zip(mask).map(|(x, &f)| if f { *x } else { 0.0 }).collect();
-        spmv(a, &boundary, &mut r);
+        a(&boundary, &mut r);
         r.iter_mut().zip(&b).for_each(|(r, b)| *r = b - *r);
         zero_fixed(&mut r, fixed);
     } else {
@@ -181,7 +198,7 @@ pub fn pcg_with(
     let b_norm = dot(&r, &r).sqrt();
     let threshold = (options.tolerance * b_norm).max(options.absolute_tolerance);
     let max_iterations = options.max_iterations.unwrap_or((10 * n).max(1000));
-    spmv(a, &x, &mut r);
+    a(&x, &mut r);
     r.iter_mut().zip(&b).for_each(|(r, b)| *r = b - *r);
     zero_fixed(&mut r, fixed);
     let relative = |norm: f64| if b_norm > 0.0 { norm / b_norm } else { norm };
@@ -204,7 +221,7 @@ pub fn pcg_with(
     let mut q = vec![0.0; n];
     let mut rz = dot(&r, &z);
     for iteration in 1..=max_iterations {
-        spmv(a, &p, &mut q);
+        a(&p, &mut q);
         zero_fixed(&mut q, fixed);
         let curvature = dot(&p, &q);
         if !(curvature > 0.0) {

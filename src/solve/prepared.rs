@@ -12,11 +12,10 @@
 //! whole fixed boundary (measured 68 against 18 iterations on a grid), so a
 //! large change of the fixed set rebuilds it for the pinned matrix.
 
-use super::{
-    build_preconditioner, pcg_with, AmgOptions, PcgControl, PcgOptions, PcgSolution, Preconditioner, PreconditionerKind, Progress,
-};
+use super::pcg::pcg_operator;
+use super::{build_preconditioner, AmgOptions, PcgControl, PcgOptions, PcgSolution, Preconditioner, PreconditionerKind, Progress};
 use crate::error::SolveError;
-use crate::sparse::Csr;
+use crate::sparse::{as_complex, as_complex_mut, complex_form, spmv, ComplexCsr, Csr};
 
 /// A symmetric positive (semi-)definite matrix, its preconditioner and the
 /// last solution (the next solve's initial guess).
@@ -28,8 +27,13 @@ use crate::sparse::Csr;
 /// (more than one in fifty), it is rebuilt for the basis with those rows and
 /// columns pinned (replaced by their diagonal), which is what a reduced
 /// system would get; small edits reuse it as it is.
+///
+/// A 2×2-block matrix (AMG block size 2) that is exactly the real form of a
+/// complex one (every block αI + βJ, as the vector Laplacian) is multiplied
+/// in its complex form: the same products, with a quarter of the indices.
 pub struct PreparedSolver {
     a: Csr,
+    complex: Option<ComplexCsr>,
     basis: Csr,
     kind: PreconditionerKind,
     amg: AmgOptions,
@@ -101,7 +105,25 @@ impl PreparedSolver {
         }
         let preconditioner = build_preconditioner(kind, &basis, amg)?;
         let n = a.rows();
-        Ok(Self { a, basis, kind, amg: amg.clone(), preconditioner, pinned: vec![false; n], builds: 1, last: None })
+        let complex = Self::exact_complex_form(&a, amg);
+        Ok(Self { a, complex, basis, kind, amg: amg.clone(), preconditioner, pinned: vec![false; n], builds: 1, last: None })
+    }
+
+    /// The complex form of `a` when it is exactly one (block size 2, defect 0).
+    fn exact_complex_form(a: &Csr, amg: &AmgOptions) -> Option<ComplexCsr> {
+        if amg.block_size != 2 {
+            return None;
+        }
+        let (complex, defect) = complex_form(a);
+        (defect == 0.0).then_some(complex)
+    }
+
+    /// y = A x.
+    fn multiply(&self, x: &[f64], y: &mut [f64]) {
+        match &self.complex {
+            Some(c) => spmv(c, as_complex(x), as_complex_mut(y)),
+            None => spmv(&self.a, x, y),
+        }
     }
 
     /// The matrix.
@@ -149,6 +171,7 @@ impl PreparedSolver {
         }
         let shifted = &self.a + &crate::sparse::diagonal(shift);
         self.a = shifted;
+        self.complex = Self::exact_complex_form(&self.a, &self.amg);
         Ok(())
     }
 
@@ -220,7 +243,12 @@ impl PreparedSolver {
         }
         let monitor = monitor.map(|m| -> &mut dyn FnMut(Progress) -> bool { m });
         let control = PcgControl { fixed: fixed.is_some().then_some(&mask[..]), monitor, monitor_every };
-        let solution = pcg_with(&self.a, b, Some(&x0), self.preconditioner.as_ref(), options, control)?;
+        // The matrix was checked when it was set; b is checked for finiteness by CG.
+        if b.len() != n {
+            return Err(SolveError::DimensionMismatch(format!("the matrix has {n} rows but the right-hand side has length {}", b.len())));
+        }
+        let solution =
+            pcg_operator(&|x: &[f64], y: &mut [f64]| self.multiply(x, y), b, Some(&x0), self.preconditioner.as_ref(), options, control)?;
         self.last = Some(solution.x.clone());
         Ok(solution)
     }

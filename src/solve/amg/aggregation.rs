@@ -1,0 +1,283 @@
+//! Aggregation and tentative prolongators: greedy aggregation on the strong
+//! couplings of a matrix, and for 2×2-block matrices (real or complex) a
+//! parallel field on every aggregate (see the module notes of `amg`).
+
+use crate::sparse::{csr_from_parts, diagonal_of, Complex, ComplexCsr, Csr};
+
+/// Greedy aggregation; returns the aggregate of every row and their count.
+pub(super) fn aggregate(a: &Csr, diag: &[f64], theta: f64) -> (Vec<u32>, usize) {
+    let n = a.rows();
+    // Strong neighbours of every row, |a_ij| ≥ θ √(a_ii a_jj), as a CSR pattern.
+    let mut strong_ptr = Vec::with_capacity(n + 1);
+    strong_ptr.push(0usize);
+    let mut strong_idx: Vec<usize> = Vec::with_capacity(a.nnz());
+    for (i, row) in a.outer_iterator().enumerate() {
+        strong_idx.extend(row.iter().filter(|&(j, &v)| j != i && v.abs() >= theta * (diag[i] * diag[j]).abs().sqrt()).map(|(j, _)| j));
+        strong_ptr.push(strong_idx.len());
+    }
+    let strong = |i: usize| &strong_idx[strong_ptr[i]..strong_ptr[i + 1]];
+    const NONE: u32 = u32::MAX;
+    let mut agg = vec![NONE; n];
+    let mut count = 0u32;
+    // Pass 1: a root whose strong neighbours are all free takes them.
+    for i in 0..n {
+        if agg[i] != NONE {
+            continue;
+        }
+        if strong(i).iter().all(|&j| agg[j] == NONE) {
+            agg[i] = count;
+            for &j in strong(i) {
+                agg[j] = count;
+            }
+            count += 1;
+        }
+    }
+    // Pass 2: join a strongly connected aggregate.
+    let snapshot = agg.clone();
+    for (i, slot) in agg.iter_mut().enumerate() {
+        if *slot == NONE {
+            if let Some(&j) = strong(i).iter().find(|&&j| snapshot[j] != NONE) {
+                *slot = snapshot[j];
+            }
+        }
+    }
+    // Pass 3: what is left forms new aggregates with its free strong neighbours.
+    for i in 0..n {
+        if agg[i] == NONE {
+            agg[i] = count;
+            for &j in strong(i) {
+                if agg[j] == NONE {
+                    agg[j] = count;
+                }
+            }
+            count += 1;
+        }
+    }
+    (agg, count as usize)
+}
+
+/// The piecewise-constant tentative prolongator of a scalar matrix, or
+/// `None` when aggregation would not coarsen.
+pub(super) fn constant_prolongator(a: &Csr, diag: &[f64], theta: f64) -> Option<Csr> {
+    let n = a.rows();
+    let (agg, count) = aggregate(a, diag, theta);
+    (count < n).then(|| csr_from_parts((n, count), (0..=n as u32).collect(), agg, vec![1.0; n]))
+}
+
+/// The rotation closest to a 2×2 matrix `m` (row-major), as (cos, sin).
+fn closest_rotation(m: [f64; 4]) -> (f64, f64) {
+    let (c, s) = (m[0] + m[3], m[2] - m[1]);
+    let r = c.hypot(s);
+    if r > 0.0 {
+        (c / r, s / r)
+    } else {
+        (1.0, 0.0)
+    }
+}
+
+/// A max-heap key ordering couplings by strength (squared block norm).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Strength(f64);
+
+impl Eq for Strength {}
+
+impl PartialOrd for Strength {
+    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl Ord for Strength {
+    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+        self.0.total_cmp(&other.0)
+    }
+}
+
+/// The node graph of a 2×2-block matrix: each node's block columns
+/// (ascending) and the row-major 2×2 blocks in the same order.
+struct BlockGraph {
+    indptr: Vec<u32>,
+    indices: Vec<u32>,
+    blocks: Vec<[f64; 4]>,
+}
+
+impl BlockGraph {
+    /// The blocks of a real 2n×2n matrix (unknowns 2v, 2v+1 of node v).
+    fn of_real(a: &Csr) -> Self {
+        let nodes = a.rows() / 2;
+        let mut indptr = vec![0u32];
+        let (mut indices, mut blocks) = (Vec::new(), Vec::<[f64; 4]>::new());
+        let mut slot = vec![u32::MAX; nodes];
+        for i in 0..nodes {
+            let start = indices.len();
+            for k in 0..2 {
+                if let Some(row) = a.outer_view(2 * i + k) {
+                    for (col, &v) in row.iter() {
+                        let j = col / 2;
+                        if slot[j] == u32::MAX {
+                            slot[j] = indices.len() as u32;
+                            indices.push(j as u32);
+                            blocks.push([0.0; 4]);
+                        }
+                        blocks[slot[j] as usize][2 * k + col % 2] = v;
+                    }
+                }
+            }
+            // Sort this row's columns (CSR needs them ascending).
+            let mut order: Vec<usize> = (start..indices.len()).collect();
+            order.sort_unstable_by_key(|&e| indices[e]);
+            let sorted_indices: Vec<u32> = order.iter().map(|&e| indices[e]).collect();
+            let sorted_blocks: Vec<[f64; 4]> = order.iter().map(|&e| blocks[e]).collect();
+            for &j in &sorted_indices {
+                slot[j as usize] = u32::MAX;
+            }
+            indices.truncate(start);
+            blocks.truncate(start);
+            indices.extend(sorted_indices);
+            blocks.extend(sorted_blocks);
+            indptr.push(indices.len() as u32);
+        }
+        Self { indptr, indices, blocks }
+    }
+
+    /// The blocks αI + βJ of a complex matrix of entries α + iβ.
+    fn of_complex(a: &ComplexCsr) -> Self {
+        Self {
+            indptr: a.indptr().raw_storage().to_vec(),
+            indices: a.indices().to_vec(),
+            blocks: a.data().iter().map(|z| [z.re, -z.im, z.im, z.re]).collect(),
+        }
+    }
+
+    fn nodes(&self) -> usize {
+        self.indptr.len() - 1
+    }
+
+    /// Frobenius norms of the blocks, negated off the diagonal: the scalar
+    /// graph that aggregation reads strengths from.
+    fn strength_graph(&self) -> Csr {
+        let norms = (0..self.nodes())
+            .flat_map(|i| (self.indptr[i] as usize..self.indptr[i + 1] as usize).map(move |e| (i, e)))
+            .map(|(i, e)| {
+                let norm = self.blocks[e].iter().map(|x| x * x).sum::<f64>().sqrt();
+                if self.indices[e] as usize == i {
+                    norm
+                } else {
+                    -norm
+                }
+            })
+            .collect();
+        let n = self.nodes();
+        csr_from_parts((n, n), self.indptr.clone(), self.indices.clone(), norms)
+    }
+}
+
+/// Aggregates with a parallel field on each.
+struct TransportAggregates {
+    /// The aggregate of every node.
+    aggregate: Vec<u32>,
+    /// Number of aggregates.
+    count: usize,
+    /// (cos, sin) of every node's rotation in its aggregate's field.
+    rotation: Vec<(f64, f64)>,
+}
+
+/// Aggregates of a block graph and the rotation of every node in the
+/// parallel field of its aggregate, or `None` when aggregation would not coarsen.
+fn transport_aggregates(graph: &BlockGraph, theta: f64) -> Option<TransportAggregates> {
+    let nodes = graph.nodes();
+    let (indptr, indices, blocks) = (&graph.indptr, &graph.indices, &graph.blocks);
+    let strength = graph.strength_graph();
+    let strength_diagonal = diagonal_of(&strength);
+    let (mut agg, mut count) = aggregate(&strength, &strength_diagonal, theta);
+    if 2 * count > nodes {
+        // Coarsening stalls (few strong couplings left on coarse levels):
+        // aggregate again with a weaker notion of strength.
+        (agg, count) = aggregate(&strength, &strength_diagonal, theta / 4.0);
+    }
+    if count >= nodes {
+        return None;
+    }
+    // A parallel field on each aggregate: transport outwards from its root in
+    // order of coupling strength (Prim), each node taking the rotation of the
+    // Gauss–Seidel update −Σ_k A_jk R_k over its already placed neighbours k.
+    // With u_j ≈ R_jk u_k and A_jk = −w_jk R_jk that update is Σ_k w_jk R_j,
+    // so it is right whenever the positive weights dominate; a single block
+    // cannot tell R_jk from −R_jk (a negative weight, as across the diagonals
+    // of quads). The walk may pass through the aggregate's neighbours, so a
+    // member attached only by such a coupling still gets its sign from the
+    // edge-like couplings around it.
+    let mut members: Vec<Vec<usize>> = vec![Vec::new(); count];
+    for (i, &g) in agg.iter().enumerate() {
+        members[g as usize].push(i);
+    }
+    let mut rotation: Vec<(f64, f64)> = vec![(1.0, 0.0); nodes];
+    let mut local: Vec<(f64, f64)> = vec![(1.0, 0.0); nodes];
+    let mut region = vec![u32::MAX; nodes];
+    let mut placed = vec![u32::MAX; nodes];
+    let mut heap = std::collections::BinaryHeap::new();
+    for (g, group) in members.iter().enumerate() {
+        let g = g as u32;
+        for &i in group {
+            region[i] = g;
+            for e in indptr[i] as usize..indptr[i + 1] as usize {
+                region[indices[e] as usize] = g;
+            }
+        }
+        heap.push((Strength(f64::INFINITY), group[0]));
+        while let Some((_, j)) = heap.pop() {
+            if placed[j] == g {
+                continue;
+            }
+            let mut m = [0.0; 4];
+            let mut any = false;
+            for e in indptr[j] as usize..indptr[j + 1] as usize {
+                let k = indices[e] as usize;
+                if k != j && placed[k] == g {
+                    let (b, (c, s)) = (blocks[e], local[k]);
+                    m[0] -= b[0] * c + b[1] * s;
+                    m[1] -= -b[0] * s + b[1] * c;
+                    m[2] -= b[2] * c + b[3] * s;
+                    m[3] -= -b[2] * s + b[3] * c;
+                    any = true;
+                }
+            }
+            local[j] = if any { closest_rotation(m) } else { (1.0, 0.0) };
+            placed[j] = g;
+            for e in indptr[j] as usize..indptr[j + 1] as usize {
+                let k = indices[e] as usize;
+                if region[k] == g && placed[k] != g {
+                    heap.push((Strength(blocks[e].iter().map(|x| x * x).sum::<f64>()), k));
+                }
+            }
+        }
+        for &i in group {
+            rotation[i] = local[i];
+        }
+    }
+    Some(TransportAggregates { aggregate: agg, count, rotation })
+}
+
+/// Tentative prolongator of a real 2×2-block matrix: each node's two
+/// unknowns are its aggregate's two turned by the node's rotation.
+pub(super) fn real_transport_prolongator(a: &Csr, theta: f64) -> Option<Csr> {
+    let TransportAggregates { aggregate: agg, count, rotation } = transport_aggregates(&BlockGraph::of_real(a), theta)?;
+    let nodes = agg.len();
+    let mut indices = Vec::with_capacity(4 * nodes);
+    let mut values = Vec::with_capacity(4 * nodes);
+    for (&g, &(c, s)) in agg.iter().zip(&rotation) {
+        indices.extend_from_slice(&[2 * g, 2 * g + 1, 2 * g, 2 * g + 1]);
+        values.extend_from_slice(&[c, -s, s, c]);
+    }
+    let indptr = (0..=2 * nodes as u32).map(|r| 2 * r).collect();
+    Some(csr_from_parts((2 * nodes, 2 * count), indptr, indices, values))
+}
+
+/// Tentative prolongator of a complex matrix: each node's value is its
+/// aggregate's times the unit complex number of the node's rotation.
+pub(super) fn complex_transport_prolongator(a: &ComplexCsr, theta: f64) -> Option<ComplexCsr> {
+    let TransportAggregates { aggregate: agg, count, rotation } = transport_aggregates(&BlockGraph::of_complex(a), theta)?;
+    let nodes = agg.len();
+    let values = rotation.iter().map(|&(c, s)| Complex::new(c, s)).collect();
+    Some(csr_from_parts((nodes, count), (0..=nodes as u32).collect(), agg, values))
+}

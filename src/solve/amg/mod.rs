@@ -1,0 +1,222 @@
+//! Smoothed-aggregation algebraic multigrid (SA-AMG) as a V-cycle
+//! preconditioner for scalar Laplacian-type matrices (L, L + εM, M + tL,
+//! Dirichlet-reduced L).
+//!
+//! References: Vaněk, Mandel & Brezina, *Algebraic multigrid by smoothed
+//! aggregation for second and fourth order elliptic problems*, Computing 56,
+//! 1996; Stüben, *A review of algebraic multigrid*, J. Comput. Appl. Math.
+//! 128, 2001.
+//!
+//! Commentary: strength of connection |a_ij| ≥ θ √(a_ii a_jj); greedy
+//! aggregation in three passes; piecewise-constant tentative prolongator
+//! smoothed by one damped Jacobi step, ω = 4 / (3 ρ(D⁻¹A)); Galerkin coarse
+//! operators PᵗAP; one forward Gauss–Seidel sweep before and one backward
+//! sweep after the coarse correction, so the V-cycle is symmetric (as CG
+//! needs); a dense Cholesky factorization (ours) on the coarsest level, with a
+//! tiny diagonal regularization so that singular (closed-mesh) Laplacians work.
+//!
+//! For the vector Laplacian (block size 2) the near-kernel is not the constant
+//! vector but the locally parallel fields, whose coordinates rotate from one
+//! vertex frame to the next. Off-diagonal 2×2 blocks are −w R_ij with R_ij
+//! the discrete transport (Eq. 16, or its n-th power), so each block's
+//! closest rotation recovers the connection from the matrix alone. Aggregates
+//! are formed on the vertex graph (block strength by Frobenius norms), and
+//! the tentative prolongator maps an aggregate's two coarse unknowns to each
+//! member by the transport composed along a breadth-first tree from the
+//! aggregate's root: a parallel field on the aggregate. Coarse operators keep
+//! the 2×2 structure, so the construction recurses.
+//!
+//! When every 2×2 block has the form αI + βJ (the vector Laplacian, whose
+//! energy is unchanged when all vectors turn by one angle in their frames),
+//! the hierarchy is built and cycled on the complex form of the matrix
+//! ([`crate::sparse::complex_form`]): one complex entry and one index per
+//! block instead of four reals and four indices, and point Gauss–Seidel on
+//! the complex matrix is block Gauss–Seidel on the real one. The tentative
+//! prolongator's rotations are then unit complex numbers and every coarse
+//! operator stays complex Hermitian. Measured on the 100k-vertex 4-direction
+//! Laplacian: the same iterations, in about half the time per V-cycle.
+
+mod aggregation;
+mod cycle;
+
+use super::Preconditioner;
+use crate::error::SolveError;
+use crate::sparse::{adjoint, as_complex, as_complex_mut, complex_form, diagonal_of, multiply, spmv, Csr, Scalar};
+use cycle::{Hierarchy, Level};
+use sprs::CsMatI;
+
+/// Options of [`Amg::new`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct AmgOptions {
+    /// Strength threshold θ. Default 0.08.
+    pub strength_threshold: f64,
+    /// Stop coarsening below this many unknowns. Default 400.
+    pub max_coarse: usize,
+    /// At most this many levels. Default 25.
+    pub max_levels: usize,
+    /// Unknowns per mesh vertex: 1 for scalar operators, 2 for the 2V×2V
+    /// vector Laplacian in vertex frames (unknowns 2v, 2v+1). Default 1.
+    pub block_size: usize,
+}
+
+impl Default for AmgOptions {
+    fn default() -> Self {
+        Self { strength_threshold: 0.08, max_coarse: 400, max_levels: 25, block_size: 1 }
+    }
+}
+
+impl AmgOptions {
+    /// The options for the 2V×2V vector Laplacian (block size 2). Its
+    /// strength threshold is higher, 0.25: at 0.08 the quad stabilization's
+    /// diagonal couplings count as strong and aggregates straddle them (67
+    /// against 19 iterations on Blub); a level that then coarsens by less than
+    /// half is aggregated again at θ/4.
+    pub fn vector() -> Self {
+        Self { block_size: 2, strength_threshold: 0.25, ..Self::default() }
+    }
+}
+
+/// Relative defect ([`complex_form`]) below which a 2×2-block matrix is
+/// treated as complex: rounding, not structure.
+const COMPLEX_DEFECT: f64 = 1e-12;
+
+/// The two kinds of hierarchy.
+#[derive(Debug, Clone)]
+enum Cycle {
+    /// Scalar or real 2×2-block levels.
+    Real(Hierarchy<f64>),
+    /// Complex levels of a matrix of αI + βJ blocks, cycled on interleaved (re, im) vectors.
+    Complex(Hierarchy<crate::sparse::Complex>),
+}
+
+/// The multigrid hierarchy; `apply` runs one symmetric V-cycle.
+#[derive(Debug, Clone)]
+pub struct Amg {
+    cycle: Cycle,
+}
+
+/// Largest eigenvalue of D⁻¹A by power iteration (an estimate, from above for safety).
+fn spectral_radius<T: Scalar>(a: &CsMatI<T, u32>, diag: &[f64]) -> f64 {
+    let n = a.rows();
+    let mut x: Vec<T> = (0..n).map(|i| T::from_real(((i * 7 + 3) % 11) as f64 / 11.0 + 0.5)).collect();
+    let mut y = vec![T::default(); n];
+    let norm = |v: &[T]| v.iter().map(|v| v.norm_sqr()).sum::<f64>().sqrt();
+    let mut rho = 1.0;
+    for _ in 0..10 {
+        spmv(a, &x, &mut y);
+        y.iter_mut().zip(diag).for_each(|(y, d)| *y = *y * (1.0 / d));
+        let (ynorm, xnorm) = (norm(&y), norm(&x));
+        if ynorm == 0.0 || xnorm == 0.0 {
+            break;
+        }
+        rho = ynorm / xnorm;
+        x.iter_mut().zip(&y).for_each(|(x, y)| *x = *y * (1.0 / ynorm));
+    }
+    1.1 * rho
+}
+
+/// Coarsens `a` level by level: `tentative` gives each level's tentative
+/// prolongator (or `None` to stop), smoothed by one damped Jacobi step.
+fn build<T: Scalar>(
+    a: CsMatI<T, u32>,
+    options: &AmgOptions,
+    tentative: impl Fn(&CsMatI<T, u32>, &[f64]) -> Option<CsMatI<T, u32>>,
+) -> Result<Hierarchy<T>, SolveError> {
+    let mut levels = Vec::new();
+    let mut current = a;
+    while current.rows() > options.max_coarse && levels.len() + 1 < options.max_levels {
+        let diag = diagonal_of(&current);
+        if let Some(i) = diag.iter().position(|d| !(*d > 0.0)) {
+            return Err(SolveError::Preconditioner(format!("AMG needs a positive diagonal; row {i} has {}", diag[i])));
+        }
+        let Some(p0) = tentative(&current, &diag) else { break };
+        // P = (I − ω D⁻¹ A) P₀. The pattern of A P₀ contains P₀'s (a_ii ≠ 0),
+        // so P₀ is added in place.
+        let omega = 4.0 / 3.0 / spectral_radius(&current, &diag);
+        let mut p = multiply(&current, &p0);
+        let row_starts: Vec<u32> = p.indptr().raw_storage().to_vec();
+        let columns = p.indices().to_vec();
+        let values = p.data_mut();
+        for (row, d) in diag.iter().enumerate() {
+            let (start, end) = (row_starts[row] as usize, row_starts[row + 1] as usize);
+            let s = -omega / d;
+            values[start..end].iter_mut().for_each(|v| *v = *v * s);
+            let Some(tentative_row) = p0.outer_view(row) else { continue };
+            for (j, &v) in tentative_row.iter() {
+                let k = start + columns[start..end].partition_point(|&c| (c as usize) < j);
+                debug_assert!(columns[k] as usize == j, "A P0 lacks an entry of P0");
+                values[k] += v;
+            }
+        }
+        let r = adjoint(&p);
+        let coarse = multiply(&r, &multiply(&current, &p));
+        levels.push(Level::new(current, &diag, p, r));
+        current = coarse;
+    }
+    Hierarchy::new(levels, current)
+}
+
+impl Amg {
+    /// Builds the hierarchy of a symmetric matrix with positive diagonal.
+    pub fn new(a: &Csr, options: &AmgOptions) -> Result<Self, SolveError> {
+        if a.rows() != a.cols() {
+            return Err(SolveError::DimensionMismatch(format!("AMG needs a square matrix, got {}x{}", a.rows(), a.cols())));
+        }
+        if !(options.block_size == 1 || options.block_size == 2 && a.rows() % 2 == 0) {
+            return Err(SolveError::DimensionMismatch(format!(
+                "AMG block size must be 1, or 2 for a matrix of even size; got {} for {} rows",
+                options.block_size,
+                a.rows()
+            )));
+        }
+        let theta = options.strength_threshold;
+        let cycle = if options.block_size == 1 {
+            Cycle::Real(build(a.clone(), options, |m, d| aggregation::constant_prolongator(m, d, theta))?)
+        } else {
+            match complex_form(a) {
+                (complex, defect) if defect <= COMPLEX_DEFECT => {
+                    Cycle::Complex(build(complex, options, |m, _| aggregation::complex_transport_prolongator(m, theta))?)
+                }
+                _ => Cycle::Real(build(a.clone(), options, |m, _| aggregation::real_transport_prolongator(m, theta))?),
+            }
+        };
+        Ok(Self { cycle })
+    }
+
+    /// Number of levels (including the coarsest).
+    pub fn level_count(&self) -> usize {
+        self.level_sizes().len()
+    }
+
+    /// Unknowns per level, finest first (real unknowns: two per complex one).
+    pub fn level_sizes(&self) -> Vec<usize> {
+        match &self.cycle {
+            Cycle::Real(h) => h.level_sizes(),
+            Cycle::Complex(h) => h.level_sizes().into_iter().map(|n| 2 * n).collect(),
+        }
+    }
+
+    /// Stored entries of every level's matrix, finest first (a complex
+    /// hierarchy stores one per 2×2 block). Their sum over the first is the
+    /// operator complexity.
+    pub fn level_entries(&self) -> Vec<usize> {
+        match &self.cycle {
+            Cycle::Real(h) => h.level_entries(),
+            Cycle::Complex(h) => h.level_entries(),
+        }
+    }
+
+    /// Whether the hierarchy runs on the complex form of a 2×2-block matrix.
+    pub fn is_complex(&self) -> bool {
+        matches!(self.cycle, Cycle::Complex(_))
+    }
+}
+
+impl Preconditioner for Amg {
+    fn apply(&self, r: &[f64], z: &mut [f64]) {
+        match &self.cycle {
+            Cycle::Real(h) => h.apply(r, z),
+            Cycle::Complex(h) => h.apply(as_complex(r), as_complex_mut(z)),
+        }
+    }
+}
