@@ -147,6 +147,50 @@ pub fn spmv<T: Scalar>(a: &CsMatI<T, u32>, x: &[T], y: &mut [T]) {
     }
 }
 
+/// The lower triangle of a square matrix, diagonal included (the last entry
+/// of each row when present).
+pub fn lower_triangle<T: Scalar>(a: &CsMatI<T, u32>) -> CsMatI<T, u32> {
+    let mut indptr = Vec::with_capacity(a.rows() + 1);
+    indptr.push(0u32);
+    let (mut indices, mut values) = (Vec::with_capacity(a.nnz() / 2 + a.rows()), Vec::with_capacity(a.nnz() / 2 + a.rows()));
+    for (i, row) in a.outer_iterator().enumerate() {
+        for (j, &v) in row.iter().take_while(|&(j, _)| j <= i) {
+            indices.push(j as u32);
+            values.push(v);
+        }
+        indptr.push(indices.len() as u32);
+    }
+    csr_from_parts((a.rows(), a.cols()), indptr, indices, values)
+}
+
+/// y = A x for a Hermitian A given by its lower triangle L (diagonal
+/// included): y_i = Σ_{j≤i} l_ij x_j + Σ_{k>i} conj(l_ki) x_k, reading each
+/// stored entry once for both of its uses, half the matrix of [`spmv`].
+pub fn hermitian_spmv<T: Scalar>(lower: &CsMatI<T, u32>, x: &[T], y: &mut [T]) {
+    assert!(lower.rows() == lower.cols() && x.len() == lower.cols() && y.len() == lower.rows(), "hermitian_spmv: dimension mismatch");
+    let indptr = lower.indptr();
+    let indptr = indptr.raw_storage();
+    let (indices, values) = (lower.indices(), lower.data());
+    y.fill(T::default());
+    for i in 0..y.len() {
+        let (start, end) = (indptr[i] as usize, indptr[i + 1] as usize);
+        // SAFETY: sprs guarantees every index is < cols = x.len() = y.len()
+        // and indptr is monotone within indices.len() = values.len().
+        unsafe {
+            let xi = *x.get_unchecked(i);
+            let mut sum = T::default();
+            for k in start..end {
+                let (j, v) = (*indices.get_unchecked(k) as usize, *values.get_unchecked(k));
+                sum += v * *x.get_unchecked(j);
+                if j != i {
+                    *y.get_unchecked_mut(j) += v.conj() * xi;
+                }
+            }
+            *y.get_unchecked_mut(i) += sum;
+        }
+    }
+}
+
 /// x ↦ A x, allocating the result.
 pub fn mul_vec(a: &Csr, x: &[f64]) -> Vec<f64> {
     let mut y = vec![0.0; a.rows()];

@@ -129,6 +129,10 @@ fn vector_laplacians_run_on_their_complex_form() {
     let reference = mul_vec(&a, &b);
     let scale = reference.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     assert!(y.iter().zip(&reference).all(|(p, q)| (p - q).abs() <= 1e-14 * scale));
+    // Its lower triangle alone multiplies alike (the matrix is Hermitian).
+    let lower = polyddg::sparse::lower_triangle(&complex);
+    polyddg::sparse::hermitian_spmv(&lower, polyddg::sparse::as_complex(&b), polyddg::sparse::as_complex_mut(&mut y));
+    assert!(y.iter().zip(&reference).all(|(p, q)| (p - q).abs() <= 1e-14 * scale));
     assert!(Amg::new(&a, &AmgOptions::vector()).unwrap().is_complex());
     // Shifting only the first unknown of every vertex breaks the structure.
     let skew: Vec<f64> = (0..a.rows()).map(|i| if i % 2 == 0 { 1e-3 * a.get(i, i).unwrap() } else { 0.0 }).collect();

@@ -15,7 +15,7 @@
 use super::pcg::pcg_operator;
 use super::{build_preconditioner, AmgOptions, PcgControl, PcgOptions, PcgSolution, Preconditioner, PreconditionerKind, Progress};
 use crate::error::SolveError;
-use crate::sparse::{as_complex, as_complex_mut, complex_form, spmv, ComplexCsr, Csr};
+use crate::sparse::{adjoint, as_complex, as_complex_mut, complex_form, hermitian_spmv, lower_triangle, spmv, ComplexCsr, Csr};
 
 /// A symmetric positive (semi-)definite matrix, its preconditioner and the
 /// last solution (the next solve's initial guess).
@@ -29,10 +29,12 @@ use crate::sparse::{as_complex, as_complex_mut, complex_form, spmv, ComplexCsr, 
 /// system would get; small edits reuse it as it is.
 ///
 /// A 2×2-block matrix (AMG block size 2) that is exactly the real form of a
-/// complex one (every block αI + βJ, as the vector Laplacian) is multiplied
-/// in its complex form: the same products, with a quarter of the indices.
+/// Hermitian complex one (every block αI + βJ, as the vector Laplacian) is
+/// multiplied in that form, from its lower triangle: the same products,
+/// reading an eighth of the indices and half the values.
 pub struct PreparedSolver {
     a: Csr,
+    /// Lower triangle of the complex form of `a`, when it has one.
     complex: Option<ComplexCsr>,
     basis: Csr,
     kind: PreconditionerKind,
@@ -109,19 +111,20 @@ impl PreparedSolver {
         Ok(Self { a, complex, basis, kind, amg: amg.clone(), preconditioner, pinned: vec![false; n], builds: 1, last: None })
     }
 
-    /// The complex form of `a` when it is exactly one (block size 2, defect 0).
+    /// The lower triangle of the complex form of `a` when `a` is exactly the
+    /// real form of a Hermitian matrix (block size 2, defect 0).
     fn exact_complex_form(a: &Csr, amg: &AmgOptions) -> Option<ComplexCsr> {
         if amg.block_size != 2 {
             return None;
         }
         let (complex, defect) = complex_form(a);
-        (defect == 0.0).then_some(complex)
+        (defect == 0.0 && adjoint(&complex) == complex).then(|| lower_triangle(&complex))
     }
 
     /// y = A x.
     fn multiply(&self, x: &[f64], y: &mut [f64]) {
         match &self.complex {
-            Some(c) => spmv(c, as_complex(x), as_complex_mut(y)),
+            Some(lower) => hermitian_spmv(lower, as_complex(x), as_complex_mut(y)),
             None => spmv(&self.a, x, y),
         }
     }

@@ -3,32 +3,29 @@
 //! Cholesky solve on the coarsest level.
 
 use crate::error::SolveError;
-use crate::sparse::{sparse_dot, spmv, Scalar};
+use crate::sparse::{lower_triangle, sparse_dot, spmv, Scalar};
 use sprs::CsMatI;
 
-/// One level: its matrix, the prolongator from the next coarser level and
-/// the restriction Pᴴ.
+/// One level: the lower triangle of its (Hermitian) matrix, the prolongator
+/// from the next coarser level and the restriction Pᴴ.
 #[derive(Debug, Clone)]
 pub(super) struct Level<T: Scalar> {
-    pub(super) a: CsMatI<T, u32>,
+    /// Rows of entries j ≤ i; the diagonal, present in every row, is last.
+    lower: CsMatI<T, u32>,
     /// 1 / a_ii (real: the matrices are Hermitian).
     inverse_diagonal: Vec<f64>,
-    /// Position of a_ii in each row's entries (columns are sorted).
-    diagonal_slot: Vec<u32>,
     pub(super) p: CsMatI<T, u32>,
     pub(super) r: CsMatI<T, u32>,
 }
 
 impl<T: Scalar> Level<T> {
-    pub(super) fn new(a: CsMatI<T, u32>, diagonal: &[f64], p: CsMatI<T, u32>, r: CsMatI<T, u32>) -> Self {
-        let indptr = a.indptr().raw_storage().to_vec();
-        let diagonal_slot = (0..a.rows())
-            .map(|i| {
-                let row = &a.indices()[indptr[i] as usize..indptr[i + 1] as usize];
-                indptr[i] + row.partition_point(|&j| (j as usize) < i) as u32
-            })
-            .collect();
-        Self { inverse_diagonal: diagonal.iter().map(|d| 1.0 / d).collect(), diagonal_slot, a, p, r }
+    /// Keeps the lower triangle of `a`, whose diagonal is positive (checked by the caller).
+    pub(super) fn new(a: &CsMatI<T, u32>, diagonal: &[f64], p: CsMatI<T, u32>, r: CsMatI<T, u32>) -> Self {
+        Self { lower: lower_triangle(a), inverse_diagonal: diagonal.iter().map(|d| 1.0 / d).collect(), p, r }
+    }
+
+    fn rows(&self) -> usize {
+        self.lower.rows()
     }
 }
 
@@ -86,7 +83,7 @@ impl<T: Scalar> Hierarchy<T> {
                 dense[i * m + j] = s * (1.0 / d);
             }
         }
-        let sizes: Vec<usize> = levels.iter().map(|l| l.a.rows()).chain([m]).collect();
+        let sizes: Vec<usize> = levels.iter().map(Level::rows).chain([m]).collect();
         let workspace = sizes
             .windows(2)
             .map(|pair| Workspace {
@@ -100,12 +97,12 @@ impl<T: Scalar> Hierarchy<T> {
 
     /// Unknowns per level, finest first, the coarsest included.
     pub(super) fn level_sizes(&self) -> Vec<usize> {
-        self.levels.iter().map(|l| l.a.rows()).chain([self.coarse_size]).collect()
+        self.levels.iter().map(Level::rows).chain([self.coarse_size]).collect()
     }
 
-    /// Stored entries of every level's matrix, finest first.
+    /// Entries of every level's matrix (both triangles), finest first.
     pub(super) fn level_entries(&self) -> Vec<usize> {
-        self.levels.iter().map(|l| l.a.nnz()).chain([self.coarsest.nnz()]).collect()
+        self.levels.iter().map(|l| 2 * l.lower.nnz() - l.rows()).chain([self.coarsest.nnz()]).collect()
     }
 
     /// One symmetric V-cycle from z = 0: z ≈ A⁻¹ r.
@@ -135,23 +132,22 @@ impl<T: Scalar> Hierarchy<T> {
     /// Forward Gauss–Seidel from x = 0 and the residual b − A x, in one pass
     /// over the lower triangle: from a zero start the sweep reads only the
     /// strictly lower part of each row, and the residual of a forward sweep
-    /// is −(strictly upper part) · x, whose entries a_ij = conj(a_ji) (A is
-    /// Hermitian) are the lower parts of the later rows, scattered as each
-    /// x_j is found. Half the matrix is read, once.
+    /// is −(strictly upper part) · x, whose entries a_ij = conj(a_ji) are the
+    /// lower parts of the later rows, scattered as each x_j is found.
     fn presmooth(level: &Level<T>, b: &[T], x: &mut [T], residual: &mut [T]) {
-        let n = level.a.rows();
-        let indptr = level.a.indptr();
+        let n = level.rows();
+        let indptr = level.lower.indptr();
         let indptr = indptr.raw_storage();
-        let (indices, values) = (level.a.indices(), level.a.data());
+        let (indices, values) = (level.lower.indices(), level.lower.data());
         assert!(b.len() == n && x.len() == n && residual.len() == n && indptr.len() == n + 1);
         residual.fill(T::default());
         for j in 0..n {
             // SAFETY: sprs guarantees indptr is monotone within the index and
-            // value arrays and every column index is < n; diagonal_slot[j]
-            // lies in row j's range by construction; b, x and the residual
+            // value arrays and every column index is < n; every row ends with
+            // its diagonal, so start ≤ diagonal < end; b, x and the residual
             // have length n.
             unsafe {
-                let (start, diagonal) = (*indptr.get_unchecked(j) as usize, *level.diagonal_slot.get_unchecked(j) as usize);
+                let (start, diagonal) = (*indptr.get_unchecked(j) as usize, *indptr.get_unchecked(j + 1) as usize - 1);
                 let lower = sparse_dot(values, indices, x, start, diagonal);
                 let xj = (*b.get_unchecked(j) - lower) * *level.inverse_diagonal.get_unchecked(j);
                 *x.get_unchecked_mut(j) = xj;
@@ -163,20 +159,27 @@ impl<T: Scalar> Hierarchy<T> {
     }
 
     /// One backward Gauss–Seidel sweep (the adjoint of the forward one, so
-    /// the V-cycle is symmetric).
-    fn postsmooth(level: &Level<T>, b: &[T], x: &mut [T]) {
-        let n = level.a.rows();
-        let indptr = level.a.indptr();
+    /// the V-cycle is symmetric), also in one pass over the lower triangle:
+    /// row i's strictly lower part gathers the old x_j (j < i), and its
+    /// entries, conjugated, scatter the new x_i into `upper`, the sums
+    /// Σ_{k>j} a_jk x_k that the rows j < i still need.
+    fn postsmooth(level: &Level<T>, b: &[T], x: &mut [T], upper: &mut [T]) {
+        let n = level.rows();
+        let indptr = level.lower.indptr();
         let indptr = indptr.raw_storage();
-        let (indices, values) = (level.a.indices(), level.a.data());
-        assert!(b.len() == n && x.len() == n && indptr.len() == n + 1);
+        let (indices, values) = (level.lower.indices(), level.lower.data());
+        assert!(b.len() == n && x.len() == n && upper.len() == n && indptr.len() == n + 1);
+        upper.fill(T::default());
         for i in (0..n).rev() {
             // SAFETY: as in `presmooth`.
             unsafe {
-                let d = *level.diagonal_slot.get_unchecked(i) as usize;
-                let lower = sparse_dot(values, indices, x, *indptr.get_unchecked(i) as usize, d);
-                let upper = sparse_dot(values, indices, x, d + 1, *indptr.get_unchecked(i + 1) as usize);
-                *x.get_unchecked_mut(i) = (b[i] - lower - upper) * *level.inverse_diagonal.get_unchecked(i);
+                let (start, diagonal) = (*indptr.get_unchecked(i) as usize, *indptr.get_unchecked(i + 1) as usize - 1);
+                let lower = sparse_dot(values, indices, x, start, diagonal);
+                let xi = (*b.get_unchecked(i) - lower - *upper.get_unchecked(i)) * *level.inverse_diagonal.get_unchecked(i);
+                *x.get_unchecked_mut(i) = xi;
+                for k in start..diagonal {
+                    *upper.get_unchecked_mut(*indices.get_unchecked(k) as usize) += values.get_unchecked(k).conj() * xi;
+                }
             }
         }
     }
@@ -193,6 +196,6 @@ impl<T: Scalar> Hierarchy<T> {
         self.vcycle(k + 1, &work.coarse_rhs, &mut work.coarse_x, coarser);
         spmv(&level.p, &work.coarse_x, &mut work.residual);
         x.iter_mut().zip(&work.residual).for_each(|(x, c)| *x += *c);
-        Self::postsmooth(level, b, x);
+        Self::postsmooth(level, b, x, &mut work.residual);
     }
 }

@@ -150,7 +150,7 @@ fn build<T: Scalar>(
         }
         let r = adjoint(&p);
         let coarse = multiply(&r, &multiply(&current, &p));
-        levels.push(Level::new(current, &diag, p, r));
+        levels.push(Level::new(&current, &diag, p, r));
         current = coarse;
     }
     Hierarchy::new(levels, current)
