@@ -149,3 +149,75 @@ fn a_diagonal_shift_keeps_the_preconditioner_useful() {
     assert_eq!(solver.builds(), 2);
     assert!(solver.shift_diagonal(&mass[1..]).is_err());
 }
+
+/// A preconditioner with only `apply`: the trait's default masking, no fitting.
+struct MaskedOnly(Amg);
+
+impl polyddg::solve::Preconditioner for MaskedOnly {
+    fn apply(&self, r: &[f64], z: &mut [f64]) {
+        self.0.apply(r, z)
+    }
+}
+
+#[test]
+fn the_hierarchy_fits_changed_constraints_like_a_rebuild() {
+    use polyddg::solve::{pcg_with, PcgControl, Preconditioner};
+    let mesh = generate::cube_sphere(40);
+    let nv = mesh.vertex_count();
+    let connection = polyddg::vector::Connection::levi_civita(&mesh).unwrap();
+    let a = polyddg::vector::vector_laplacian(&mesh, &connection, 1.0, 4).unwrap();
+    let mass: Vec<f64> = dec::vertex_areas(&mesh).iter().flat_map(|&m| [1e-6 * m, 1e-6 * m]).collect();
+    let basis = &a + &polyddg::sparse::diagonal(&mass);
+    let constrain = |vertices: &[usize]| {
+        let mut fixed = vec![None; 2 * nv];
+        for (k, &v) in vertices.iter().enumerate() {
+            let angle = 0.7 * k as f64 + 0.2;
+            fixed[2 * v] = Some(angle.cos());
+            fixed[2 * v + 1] = Some(angle.sin());
+        }
+        fixed
+    };
+    let fixed = constrain(&[0, nv / 3, nv / 2, nv / 7]);
+    let mask: Vec<bool> = fixed.iter().map(Option::is_some).collect();
+    let x0: Vec<f64> = fixed.iter().map(|f| f.unwrap_or(0.0)).collect();
+    let rhs = vec![0.0; 2 * nv];
+    let options = PcgOptions { tolerance: 1e-9, ..Default::default() };
+    let solve = |p: &dyn Preconditioner| {
+        pcg_with(&a, &rhs, Some(&x0), p, &options, PcgControl { fixed: Some(&mask), ..Default::default() }).unwrap()
+    };
+    // The hierarchy of the unconstrained matrix, masked only.
+    let masked = solve(&MaskedOnly(Amg::new(&basis, &AmgOptions::vector()).unwrap()));
+    // A hierarchy built for the constrained matrix (fixed rows and columns replaced by their diagonal).
+    let mut pinned = sprs::TriMatI::<f64, u32>::new((2 * nv, 2 * nv));
+    for (i, row) in basis.outer_iterator().enumerate() {
+        for (j, &v) in row.iter().filter(|&(j, _)| (!mask[i] && !mask[j]) || i == j) {
+            pinned.add_triplet(i, j, v);
+        }
+    }
+    let rebuilt = solve(&Amg::new(&pinned.to_csr(), &AmgOptions::vector()).unwrap());
+    // The prepared solver fits its hierarchy to the constraints instead.
+    let mut prepared = PreparedSolver::with_basis(a.clone(), basis.clone(), PreconditionerKind::Amg, &AmgOptions::vector()).unwrap();
+    let fitted = prepared.solve_with(&rhs, &options, PreparedSolve { fixed: Some(&fixed), ..Default::default() }).unwrap();
+    eprintln!(
+        "masked only {}, rebuilt for the constraints {}, fitted {} iterations",
+        masked.iterations, rebuilt.iterations, fitted.iterations
+    );
+    assert!(fitted.iterations <= rebuilt.iterations + 1 && fitted.iterations < masked.iterations);
+    let scale = masked.x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let difference = fitted.x.iter().zip(&masked.x).fold(0.0f64, |m, (p, q)| m.max((p - q).abs()));
+    assert!(difference < 1e-7 * scale, "fitted and masked solutions differ by {difference}");
+    assert_eq!(prepared.builds(), 1, "fitting is not rebuilding");
+    // Other constraints, then none: the fit follows, and a cold solve from
+    // the refitted hierarchy agrees with a fresh solver's.
+    for vertices in [&[5, nv / 4][..], &[]] {
+        let fixed = constrain(vertices);
+        let b: Vec<f64> =
+            if vertices.is_empty() { mass.iter().enumerate().map(|(i, m)| m * (i % 5) as f64).collect() } else { rhs.clone() };
+        let refit = prepared.solve_with(&b, &options, PreparedSolve { fixed: Some(&fixed), cold: true, ..Default::default() }).unwrap();
+        let mut fresh = PreparedSolver::with_basis(a.clone(), basis.clone(), PreconditionerKind::Amg, &AmgOptions::vector()).unwrap();
+        let reference = fresh.solve_with(&b, &options, PreparedSolve { fixed: Some(&fixed), ..Default::default() }).unwrap();
+        assert_eq!(refit.iterations, reference.iterations, "{} constraints", vertices.len());
+        let difference = refit.x.iter().zip(&reference.x).fold(0.0f64, |m, (p, q)| m.max((p - q).abs()));
+        assert!(difference <= 1e-12 * reference.x.iter().fold(1.0f64, |m, v| m.max(v.abs())), "{difference}");
+    }
+}

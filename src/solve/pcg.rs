@@ -124,6 +124,13 @@ pub fn pcg(
     pcg_with(a, b, x0, preconditioner, options, PcgControl::default())
 }
 
+fn apply_preconditioner(preconditioner: &dyn Preconditioner, r: &[f64], z: &mut [f64], fixed: Option<&[bool]>) {
+    match fixed {
+        Some(fixed) => preconditioner.apply_fixed(r, z, fixed),
+        None => preconditioner.apply(r, z),
+    }
+}
+
 fn zero_fixed(v: &mut [f64], fixed: Option<&[bool]>) {
     if let Some(fixed) = fixed {
         v.iter_mut().zip(fixed).filter(|(_, &f)| f).for_each(|(v, _)| *v = 0.0);
@@ -212,8 +219,7 @@ pub(crate) fn pcg_operator(
         return Ok(PcgSolution { x, iterations: 0, residual: relative(r_norm) });
     }
     let mut z = vec![0.0; n];
-    preconditioner.apply(&r, &mut z);
-    zero_fixed(&mut z, fixed);
+    apply_preconditioner(preconditioner, &r, &mut z, fixed);
     if options.constant_nullspace {
         remove_mean(&mut z);
     }
@@ -246,8 +252,7 @@ pub(crate) fn pcg_operator(
                 }
             }
         }
-        preconditioner.apply(&r, &mut z);
-        zero_fixed(&mut z, fixed);
+        apply_preconditioner(preconditioner, &r, &mut z, fixed);
         if options.constant_nullspace {
             remove_mean(&mut z);
         }

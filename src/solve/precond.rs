@@ -8,6 +8,24 @@ use crate::sparse::{diagonal_of, Csr};
 pub trait Preconditioner {
     /// Applies the preconditioner: writes M⁻¹ r into z.
     fn apply(&self, r: &[f64], z: &mut [f64]);
+
+    /// Applies a preconditioner of the system whose `fixed` entries are held
+    /// (A_FF, see [`crate::solve::PcgControl::fixed`]); z must come out zero
+    /// on them. By default M⁻¹ r with those entries zeroed (P_F M⁻¹ P_F);
+    /// multigrid instead keeps them out of its finest smoothing, which is
+    /// Gauss–Seidel on A_FF itself.
+    fn apply_fixed(&self, r: &[f64], z: &mut [f64], fixed: &[bool]) {
+        self.apply(r, z);
+        z.iter_mut().zip(fixed).filter(|(_, &f)| f).for_each(|(z, _)| *z = 0.0);
+    }
+
+    /// Adapts the preconditioner to solves that hold the entries of `fixed`
+    /// (all false: none), for [`Preconditioner::apply_fixed`]; it stays valid
+    /// for any other set, only less effective. By default nothing to adapt.
+    fn fit_fixed(&mut self, fixed: &[bool]) -> Result<(), SolveError> {
+        let _ = fixed;
+        Ok(())
+    }
 }
 
 /// No preconditioning, z = r.

@@ -41,6 +41,8 @@ pub struct PreparedSolver {
     amg: AmgOptions,
     preconditioner: Box<dyn Preconditioner>,
     pinned: Vec<bool>,
+    /// The fixed set the preconditioner was last fitted to ([`Preconditioner::fit_fixed`]).
+    fitted: Vec<bool>,
     builds: usize,
     last: Option<Vec<f64>>,
 }
@@ -108,7 +110,18 @@ impl PreparedSolver {
         let preconditioner = build_preconditioner(kind, &basis, amg)?;
         let n = a.rows();
         let complex = Self::exact_complex_form(&a, amg);
-        Ok(Self { a, complex, basis, kind, amg: amg.clone(), preconditioner, pinned: vec![false; n], builds: 1, last: None })
+        Ok(Self {
+            a,
+            complex,
+            basis,
+            kind,
+            amg: amg.clone(),
+            preconditioner,
+            pinned: vec![false; n],
+            fitted: vec![false; n],
+            builds: 1,
+            last: None,
+        })
     }
 
     /// The lower triangle of the complex form of `a` when `a` is exactly the
@@ -182,6 +195,7 @@ impl PreparedSolver {
     pub fn rebuild(&mut self) -> Result<(), SolveError> {
         self.basis = self.a.clone();
         self.preconditioner = build_preconditioner(self.kind, &pin(&self.basis, &self.pinned), &self.amg)?;
+        self.fitted.fill(false);
         self.builds += 1;
         Ok(())
     }
@@ -202,7 +216,12 @@ impl PreparedSolver {
         if changed > self.a.rows() / 50 {
             self.preconditioner = build_preconditioner(self.kind, &pin(&self.basis, mask), &self.amg)?;
             self.pinned = mask.to_vec();
+            self.fitted.fill(false);
             self.builds += 1;
+        }
+        if mask != self.fitted.as_slice() {
+            self.preconditioner.fit_fixed(mask)?;
+            self.fitted.copy_from_slice(mask);
         }
         Ok(())
     }

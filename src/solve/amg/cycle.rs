@@ -3,7 +3,7 @@
 //! Cholesky solve on the coarsest level.
 
 use crate::error::SolveError;
-use crate::sparse::{lower_triangle, sparse_dot, spmv, Scalar};
+use crate::sparse::{lower_triangle, multiply, sparse_dot, spmv, Scalar};
 use sprs::CsMatI;
 
 /// One level: the lower triangle of its (Hermitian) matrix, the prolongator
@@ -27,6 +27,61 @@ impl<T: Scalar> Level<T> {
     fn rows(&self) -> usize {
         self.lower.rows()
     }
+
+    /// A ← A − Δ on the lower triangle (Δ's pattern lies in A's), keeping
+    /// the unpinned diagonal of unknowns Δ would decouple entirely.
+    fn subtract(&mut self, delta: &CsMatI<T, u32>, pristine_inverse_diagonal: &[f64]) {
+        let indptr = self.lower.indptr().raw_storage().to_vec();
+        let columns = self.lower.indices().to_vec();
+        let values = self.lower.data_mut();
+        for (i, row) in delta.outer_iterator().enumerate() {
+            let (start, end) = (indptr[i] as usize, indptr[i + 1] as usize);
+            for (j, &v) in row.iter().filter(|&(j, _)| j <= i) {
+                let k = start + columns[start..end].partition_point(|&c| (c as usize) < j);
+                if k < end && columns[k] as usize == j {
+                    values[k] -= v;
+                }
+            }
+            if row.nnz() > 0 {
+                let original = 1.0 / pristine_inverse_diagonal[i];
+                let d = values[end - 1].real();
+                if d > DECOUPLED * original {
+                    self.inverse_diagonal[i] = 1.0 / d;
+                } else {
+                    values[end - 1] = T::from_real(original);
+                    self.inverse_diagonal[i] = pristine_inverse_diagonal[i];
+                }
+            }
+        }
+    }
+}
+
+/// Row pointers and positions of the strictly upper part of a Hermitian
+/// matrix stored as its lower triangle: for row i, where the entries
+/// (k, i), k > i, sit in the lower triangle's arrays.
+fn upper_part<T: Scalar>(lower: &CsMatI<T, u32>) -> (Vec<u32>, Vec<u32>) {
+    let n = lower.rows();
+    let indptr = lower.indptr();
+    let (indptr, indices) = (indptr.raw_storage(), lower.indices());
+    let mut counts = vec![0u32; n + 1];
+    for k in 0..n {
+        for &i in &indices[indptr[k] as usize..indptr[k + 1] as usize - 1] {
+            counts[i as usize + 1] += 1;
+        }
+    }
+    for i in 0..n {
+        counts[i + 1] += counts[i];
+    }
+    let mut next = counts.clone();
+    let mut positions = vec![0u32; counts[n] as usize];
+    for k in 0..n {
+        let (start, diagonal) = (indptr[k] as usize, indptr[k + 1] as usize - 1);
+        for (e, &i) in indices[start..diagonal].iter().enumerate() {
+            positions[next[i as usize] as usize] = (start + e) as u32;
+            next[i as usize] += 1;
+        }
+    }
+    (counts, positions)
 }
 
 /// Scratch vectors of one level: the residual (fine size), the restricted
@@ -38,6 +93,22 @@ struct Workspace<T> {
     coarse_x: Vec<T>,
 }
 
+/// Unknowns held fixed on the finest level: node j is fixed when all of
+/// `mask[stride·j .. stride·(j+1)]` are (stride 2: the real unknowns of a
+/// complex one).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Fixed<'a> {
+    pub(super) mask: &'a [bool],
+    pub(super) stride: usize,
+}
+
+impl Fixed<'_> {
+    #[inline(always)]
+    fn holds(&self, j: usize) -> bool {
+        self.mask[self.stride * j..self.stride * (j + 1)].iter().all(|&f| f)
+    }
+}
+
 /// Levels finest first, and the Cholesky factor of the coarsest matrix.
 #[derive(Debug, Clone)]
 pub(super) struct Hierarchy<T: Scalar> {
@@ -47,6 +118,87 @@ pub(super) struct Hierarchy<T: Scalar> {
     coarse_size: usize,
     /// Row-major lower factor L of the coarsest matrix (regularized), A = L Lᴴ.
     coarse_factor: Vec<T>,
+    /// The unpinned values and inverse diagonals of levels 1.., kept once
+    /// [`Hierarchy::pin`] has changed them.
+    pristine: Vec<(Vec<T>, Vec<f64>)>,
+    /// For every row i of the finest level, the positions (in the lower
+    /// triangle's arrays) of the entries (k, i), k > i: row i's upper part.
+    upper_positions: Option<(Vec<u32>, Vec<u32>)>,
+}
+
+/// The dense lower Cholesky factor of a coarsest matrix (plus `delta`
+/// subtracted), with a tiny diagonal regularization so that singular
+/// closed-mesh operators work.
+fn factor_dense<T: Scalar>(coarsest: &CsMatI<T, u32>, delta: Option<&CsMatI<T, u32>>) -> Result<Vec<T>, SolveError> {
+    let m = coarsest.rows();
+    let mut dense = vec![T::default(); m * m];
+    for (i, row) in coarsest.outer_iterator().enumerate() {
+        for (j, &v) in row.iter() {
+            dense[i * m + j] = v;
+        }
+    }
+    let original: Vec<f64> = (0..m).map(|i| dense[i * m + i].real()).collect();
+    if let Some(delta) = delta {
+        for (i, row) in delta.outer_iterator().enumerate() {
+            for (j, &v) in row.iter() {
+                dense[i * m + j] -= v;
+            }
+        }
+        // A coarse unknown that only fixed fine ones fed is decoupled: keep its diagonal.
+        for (i, &d) in original.iter().enumerate() {
+            if !(dense[i * m + i].real() > DECOUPLED * d) {
+                dense[i * m + i] = T::from_real(d);
+            }
+        }
+    }
+    let scale = original.iter().fold(0.0f64, |s, d| s.max(d.abs())).max(f64::MIN_POSITIVE);
+    for i in 0..m {
+        dense[i * m + i] += T::from_real(1e-10 * scale);
+    }
+    // Dense Cholesky A = L Lᴴ, lower factor in place.
+    for j in 0..m {
+        let mut d = dense[j * m + j].real();
+        for k in 0..j {
+            d -= dense[j * m + k].norm_sqr();
+        }
+        if !(d > 0.0) {
+            return Err(SolveError::Preconditioner("AMG coarse matrix is not positive definite".into()));
+        }
+        let d = d.sqrt();
+        dense[j * m + j] = T::from_real(d);
+        for i in j + 1..m {
+            let mut s = dense[i * m + j];
+            for k in 0..j {
+                s -= dense[i * m + k] * dense[j * m + k].conj();
+            }
+            dense[i * m + j] = s * (1.0 / d);
+        }
+    }
+    Ok(dense)
+}
+
+/// A pinned coarse diagonal below this fraction of its unpinned value means
+/// the coarse unknown lost all its fine support.
+const DECOUPLED: f64 = 1e-8;
+
+/// Sparse accumulation of (row, column) → value, in row-major order.
+type Entries<T> = std::collections::BTreeMap<(u32, u32), T>;
+
+fn add_entry<T: Scalar>(entries: &mut Entries<T>, i: u32, j: u32, v: T) {
+    *entries.entry((i, j)).or_default() += v;
+}
+
+fn csr_of_entries<T: Scalar>(n: usize, entries: &Entries<T>) -> CsMatI<T, u32> {
+    let mut indptr = vec![0u32; n + 1];
+    for &(i, _) in entries.keys() {
+        indptr[i as usize + 1] += 1;
+    }
+    for i in 0..n {
+        indptr[i + 1] += indptr[i];
+    }
+    let indices = entries.keys().map(|&(_, j)| j).collect();
+    let values = entries.values().copied().collect();
+    crate::sparse::csr_from_parts((n, n), indptr, indices, values)
 }
 
 impl<T: Scalar> Hierarchy<T> {
@@ -54,35 +206,7 @@ impl<T: Scalar> Hierarchy<T> {
     /// that singular closed-mesh operators work) below the given levels.
     pub(super) fn new(levels: Vec<Level<T>>, coarsest: CsMatI<T, u32>) -> Result<Self, SolveError> {
         let m = coarsest.rows();
-        let mut dense = vec![T::default(); m * m];
-        for (i, row) in coarsest.outer_iterator().enumerate() {
-            for (j, &v) in row.iter() {
-                dense[i * m + j] = v;
-            }
-        }
-        let scale = (0..m).map(|i| dense[i * m + i].real().abs()).fold(0.0, f64::max).max(f64::MIN_POSITIVE);
-        for i in 0..m {
-            dense[i * m + i] += T::from_real(1e-10 * scale);
-        }
-        // Dense Cholesky A = L Lᴴ, lower factor in place.
-        for j in 0..m {
-            let mut d = dense[j * m + j].real();
-            for k in 0..j {
-                d -= dense[j * m + k].norm_sqr();
-            }
-            if !(d > 0.0) {
-                return Err(SolveError::Preconditioner("AMG coarse matrix is not positive definite".into()));
-            }
-            let d = d.sqrt();
-            dense[j * m + j] = T::from_real(d);
-            for i in j + 1..m {
-                let mut s = dense[i * m + j];
-                for k in 0..j {
-                    s -= dense[i * m + k] * dense[j * m + k].conj();
-                }
-                dense[i * m + j] = s * (1.0 / d);
-            }
-        }
+        let coarse_factor = factor_dense(&coarsest, None)?;
         let sizes: Vec<usize> = levels.iter().map(Level::rows).chain([m]).collect();
         let workspace = sizes
             .windows(2)
@@ -92,7 +216,93 @@ impl<T: Scalar> Hierarchy<T> {
                 coarse_x: vec![T::default(); pair[1]],
             })
             .collect();
-        Ok(Self { levels, coarsest, workspace: std::cell::RefCell::new(workspace), coarse_size: m, coarse_factor: dense })
+        Ok(Self {
+            levels,
+            coarsest,
+            workspace: std::cell::RefCell::new(workspace),
+            coarse_size: m,
+            coarse_factor,
+            pristine: Vec::new(),
+            upper_positions: None,
+        })
+    }
+
+    /// Fits the coarse operators to the finest level with the nodes of
+    /// `fixed` held: with P' = P_F P (the prolongator without the rows of
+    /// fixed nodes, as the masked V-cycle applies it), level 1 becomes
+    /// P'ᴴ A P' = A₁ − Δ₁, Δ₁ = DᴴAP + PᴴAD − DᴴAD with D = P − P', and
+    /// every coarser level Δ_{k+1} = P_kᴴ Δ_k P_k. D has a row per fixed node,
+    /// so the updates are small and sparse; the coarsest factor is
+    /// recomputed. Calling it again starts from the unpinned operators.
+    pub(super) fn pin(&mut self, fixed: &[bool]) -> Result<(), SolveError> {
+        if self.levels.is_empty() {
+            return Ok(());
+        }
+        // Back to the unpinned operators.
+        if self.pristine.is_empty() {
+            self.pristine = self.levels[1..].iter().map(|l| (l.lower.data().to_vec(), l.inverse_diagonal.clone())).collect();
+        } else {
+            for (level, (values, inverse_diagonal)) in self.levels[1..].iter_mut().zip(&self.pristine) {
+                level.lower.data_mut().copy_from_slice(values);
+                level.inverse_diagonal.clone_from(inverse_diagonal);
+            }
+        }
+        let nodes: Vec<usize> = (0..fixed.len()).filter(|&i| fixed[i]).collect();
+        if nodes.is_empty() {
+            self.coarse_factor = factor_dense(&self.coarsest, None)?;
+            return Ok(());
+        }
+        let fine = &self.levels[0];
+        let (upper_ptr, upper_pos) = self.upper_positions.get_or_insert_with(|| upper_part(&fine.lower));
+        let lower_ptr = fine.lower.indptr();
+        let (lower_ptr, lower_idx, lower_val) = (lower_ptr.raw_storage(), fine.lower.indices(), fine.lower.data());
+        // Row c of A: its lower part, then (k, c) of the later rows conjugated.
+        let row_of = |c: usize| -> Vec<(usize, T)> {
+            let lower = (lower_ptr[c] as usize..lower_ptr[c + 1] as usize).map(|e| (lower_idx[e] as usize, lower_val[e]));
+            let upper = (upper_ptr[c] as usize..upper_ptr[c + 1] as usize).map(|e| {
+                let position = upper_pos[e] as usize;
+                let row = lower_ptr.partition_point(|&start| start as usize <= position) - 1;
+                (row, lower_val[position].conj())
+            });
+            lower.chain(upper).collect()
+        };
+        let p = &fine.p;
+        let p_row =
+            |k: usize| -> Vec<(u32, T)> { p.outer_view(k).map(|r| r.iter().map(|(j, &v)| (j as u32, v)).collect()).unwrap_or_default() };
+        let mut delta: Entries<T> = Entries::new();
+        for &c in &nodes {
+            let dc = p_row(c);
+            // (A P)[c, :] and (A D)[c, :] (the latter over fixed neighbours only).
+            let mut ap: Entries<T> = Entries::new();
+            let mut ad: Entries<T> = Entries::new();
+            for (k, a_ck) in row_of(c) {
+                for (j, p_kj) in p_row(k) {
+                    add_entry(&mut ap, 0, j, a_ck * p_kj);
+                    if fixed[k] {
+                        add_entry(&mut ad, 0, j, a_ck * p_kj);
+                    }
+                }
+            }
+            for &(i, p_ci) in &dc {
+                let w = p_ci.conj();
+                for (&(_, j), &v) in &ap {
+                    // X = DᴴAP and its adjoint Xᴴ = PᴴAD.
+                    add_entry(&mut delta, i, j, w * v);
+                    add_entry(&mut delta, j, i, (w * v).conj());
+                }
+                for (&(_, j), &v) in &ad {
+                    add_entry(&mut delta, i, j, -(w * v));
+                }
+            }
+        }
+        let mut delta = csr_of_entries(self.levels[1..].first().map_or(self.coarse_size, Level::rows), &delta);
+        for k in 1..self.levels.len() {
+            let level = &mut self.levels[k];
+            level.subtract(&delta, &self.pristine[k - 1].1);
+            delta = multiply(&level.r, &multiply(&delta, &level.p));
+        }
+        self.coarse_factor = factor_dense(&self.coarsest, Some(&delta))?;
+        Ok(())
     }
 
     /// Unknowns per level, finest first, the coarsest included.
@@ -105,10 +315,14 @@ impl<T: Scalar> Hierarchy<T> {
         self.levels.iter().map(|l| 2 * l.lower.nnz() - l.rows()).chain([self.coarsest.nnz()]).collect()
     }
 
-    /// One symmetric V-cycle from z = 0: z ≈ A⁻¹ r.
-    pub(super) fn apply(&self, r: &[T], z: &mut [T]) {
+    /// One symmetric V-cycle from z = 0: z ≈ A⁻¹ r, or with `fixed` ≈ A_FF⁻¹ r
+    /// (z zero on the fixed nodes).
+    pub(super) fn apply(&self, r: &[T], z: &mut [T], fixed: Option<Fixed<'_>>) {
         let mut workspace = self.workspace.borrow_mut();
-        self.vcycle(0, r, z, &mut workspace);
+        if let Some(fixed) = fixed {
+            assert!(fixed.mask.len() == fixed.stride * z.len(), "a fixed-entry mask of the wrong length");
+        }
+        self.vcycle(0, r, z, &mut workspace, fixed);
     }
 
     fn coarse_solve(&self, b: &[T], x: &mut [T]) {
@@ -134,7 +348,7 @@ impl<T: Scalar> Hierarchy<T> {
     /// strictly lower part of each row, and the residual of a forward sweep
     /// is −(strictly upper part) · x, whose entries a_ij = conj(a_ji) are the
     /// lower parts of the later rows, scattered as each x_j is found.
-    fn presmooth(level: &Level<T>, b: &[T], x: &mut [T], residual: &mut [T]) {
+    fn presmooth(level: &Level<T>, b: &[T], x: &mut [T], residual: &mut [T], fixed: Option<Fixed<'_>>) {
         let n = level.rows();
         let indptr = level.lower.indptr();
         let indptr = indptr.raw_storage();
@@ -142,6 +356,10 @@ impl<T: Scalar> Hierarchy<T> {
         assert!(b.len() == n && x.len() == n && residual.len() == n && indptr.len() == n + 1);
         residual.fill(T::default());
         for j in 0..n {
+            if fixed.is_some_and(|f| f.holds(j)) {
+                x[j] = T::default();
+                continue;
+            }
             // SAFETY: sprs guarantees indptr is monotone within the index and
             // value arrays and every column index is < n; every row ends with
             // its diagonal, so start ≤ diagonal < end; b, x and the residual
@@ -156,6 +374,9 @@ impl<T: Scalar> Hierarchy<T> {
                 }
             }
         }
+        if let Some(fixed) = fixed {
+            residual.iter_mut().enumerate().filter(|&(j, _)| fixed.holds(j)).for_each(|(_, r)| *r = T::default());
+        }
     }
 
     /// One backward Gauss–Seidel sweep (the adjoint of the forward one, so
@@ -163,7 +384,7 @@ impl<T: Scalar> Hierarchy<T> {
     /// row i's strictly lower part gathers the old x_j (j < i), and its
     /// entries, conjugated, scatter the new x_i into `upper`, the sums
     /// Σ_{k>j} a_jk x_k that the rows j < i still need.
-    fn postsmooth(level: &Level<T>, b: &[T], x: &mut [T], upper: &mut [T]) {
+    fn postsmooth(level: &Level<T>, b: &[T], x: &mut [T], upper: &mut [T], fixed: Option<Fixed<'_>>) {
         let n = level.rows();
         let indptr = level.lower.indptr();
         let indptr = indptr.raw_storage();
@@ -171,6 +392,9 @@ impl<T: Scalar> Hierarchy<T> {
         assert!(b.len() == n && x.len() == n && upper.len() == n && indptr.len() == n + 1);
         upper.fill(T::default());
         for i in (0..n).rev() {
+            if fixed.is_some_and(|f| f.holds(i)) {
+                continue;
+            }
             // SAFETY: as in `presmooth`.
             unsafe {
                 let (start, diagonal) = (*indptr.get_unchecked(i) as usize, *indptr.get_unchecked(i + 1) as usize - 1);
@@ -184,18 +408,22 @@ impl<T: Scalar> Hierarchy<T> {
         }
     }
 
-    fn vcycle(&self, k: usize, b: &[T], x: &mut [T], workspace: &mut [Workspace<T>]) {
+    fn vcycle(&self, k: usize, b: &[T], x: &mut [T], workspace: &mut [Workspace<T>], fixed: Option<Fixed<'_>>) {
         if k == self.levels.len() {
             self.coarse_solve(b, x);
             return;
         }
         let level = &self.levels[k];
         let (work, coarser) = workspace.split_first_mut().unwrap_or_else(|| unreachable!("one workspace per level above the coarsest"));
-        Self::presmooth(level, b, x, &mut work.residual);
+        Self::presmooth(level, b, x, &mut work.residual, fixed);
         spmv(&level.r, &work.residual, &mut work.coarse_rhs);
-        self.vcycle(k + 1, &work.coarse_rhs, &mut work.coarse_x, coarser);
+        self.vcycle(k + 1, &work.coarse_rhs, &mut work.coarse_x, coarser, None);
         spmv(&level.p, &work.coarse_x, &mut work.residual);
-        x.iter_mut().zip(&work.residual).for_each(|(x, c)| *x += *c);
-        Self::postsmooth(level, b, x, &mut work.residual);
+        match fixed {
+            // The correction P_F e: zero on the fixed nodes, as the restriction Pᴴ P_F is.
+            Some(fixed) => x.iter_mut().zip(&work.residual).enumerate().filter(|&(j, _)| !fixed.holds(j)).for_each(|(_, (x, c))| *x += *c),
+            None => x.iter_mut().zip(&work.residual).for_each(|(x, c)| *x += *c),
+        }
+        Self::postsmooth(level, b, x, &mut work.residual, fixed);
     }
 }
