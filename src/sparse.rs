@@ -56,6 +56,8 @@ pub trait Scalar:
     /// `start..end` must lie within `values` and `indices`, and every index
     /// in it must be < `x.len()`.
     unsafe fn sparse_dot(values: &[Self], indices: &[u32], x: &[Self], start: usize, end: usize) -> Self;
+    /// Σ_k a_k conj(b_k) over the common length, in independent partial sums.
+    fn dot_conj(a: &[Self], b: &[Self]) -> Self;
 }
 
 impl Scalar for f64 {
@@ -84,6 +86,19 @@ impl Scalar for f64 {
         }
         if k < end {
             even += term(k);
+        }
+        even + odd
+    }
+    fn dot_conj(a: &[Self], b: &[Self]) -> Self {
+        let (mut even, mut odd) = (0.0, 0.0);
+        let mut pairs_a = a.chunks_exact(2);
+        let mut pairs_b = b.chunks_exact(2);
+        for (p, q) in (&mut pairs_a).zip(&mut pairs_b) {
+            even += p[0] * q[0];
+            odd += p[1] * q[1];
+        }
+        for (p, q) in pairs_a.remainder().iter().zip(pairs_b.remainder()) {
+            even += p * q;
         }
         even + odd
     }
@@ -116,6 +131,17 @@ impl Scalar for Complex {
             q1 += a.im * b.re;
         }
         Complex::new(p0 - q0, p1 + q1)
+    }
+    /// Σ a conj(b) = Σ re(b) (re a, im a) + Σ im(b) (im a, −re a), as `sparse_dot`.
+    fn dot_conj(a: &[Self], b: &[Self]) -> Self {
+        let (mut p0, mut p1, mut q0, mut q1) = (0.0, 0.0, 0.0, 0.0);
+        for (a, b) in a.iter().zip(b) {
+            p0 += b.re * a.re;
+            p1 += b.re * a.im;
+            q0 += b.im * a.im;
+            q1 += b.im * a.re;
+        }
+        Complex::new(p0 + q0, p1 - q1)
     }
 }
 

@@ -228,17 +228,33 @@ pub(crate) fn pcg_operator(
     let mut rz = dot(&r, &z);
     for iteration in 1..=max_iterations {
         a(&p, &mut q);
-        zero_fixed(&mut q, fixed);
+        // p is zero on fixed entries (so is every z), so pᵗq is the free
+        // part's and x keeps its fixed values; r must stay zero there.
         let curvature = dot(&p, &q);
         if !(curvature > 0.0) {
             return Err(SolveError::NotPositiveDefinite { iteration, curvature });
         }
         let alpha = rz / curvature;
-        for i in 0..n {
-            x[i] += alpha * p[i];
-            r[i] -= alpha * q[i];
+        let mut rr = 0.0;
+        match fixed {
+            Some(mask) => {
+                for i in 0..n {
+                    x[i] += alpha * p[i];
+                    if !mask[i] {
+                        r[i] -= alpha * q[i];
+                        rr += r[i] * r[i];
+                    }
+                }
+            }
+            None => {
+                for i in 0..n {
+                    x[i] += alpha * p[i];
+                    r[i] -= alpha * q[i];
+                    rr += r[i] * r[i];
+                }
+            }
         }
-        r_norm = dot(&r, &r).sqrt();
+        r_norm = rr.sqrt();
         if r_norm <= threshold {
             if options.constant_nullspace {
                 remove_mean(&mut x);

@@ -157,21 +157,17 @@ fn factor_dense<T: Scalar>(coarsest: &CsMatI<T, u32>, delta: Option<&CsMatI<T, u
     }
     // Dense Cholesky A = L Lᴴ, lower factor in place.
     for j in 0..m {
-        let mut d = dense[j * m + j].real();
-        for k in 0..j {
-            d -= dense[j * m + k].norm_sqr();
-        }
+        let row_j = &dense[j * m..j * m + j];
+        let d = dense[j * m + j].real() - T::dot_conj(row_j, row_j).real();
         if !(d > 0.0) {
             return Err(SolveError::Preconditioner("AMG coarse matrix is not positive definite".into()));
         }
         let d = d.sqrt();
         dense[j * m + j] = T::from_real(d);
         for i in j + 1..m {
-            let mut s = dense[i * m + j];
-            for k in 0..j {
-                s -= dense[i * m + k] * dense[j * m + k].conj();
-            }
-            dense[i * m + j] = s * (1.0 / d);
+            let (above, below) = dense.split_at_mut(i * m);
+            let s = below[j] - T::dot_conj(&below[..j], &above[j * m..j * m + j]);
+            below[j] = s * (1.0 / d);
         }
     }
     Ok(dense)
