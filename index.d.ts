@@ -111,7 +111,7 @@ export class PreparedSolver {
   readonly setupMs: number;
   /** Number of unknowns. */
   readonly rows: number;
-  /** Times the preconditioner was built (it is rebuilt when the fixed set changes by more than n/50 entries). */
+  /** Times the preconditioner was built (it is rebuilt when the fixed set changes by more than n/50 entries, and refitted by a sparse update for smaller changes). */
   readonly builds: number;
   /** Adds `shift` (n values) to the diagonal of A, keeping the preconditioner (e.g. a new time step or penalty weights). */
   shiftDiagonal(shift: Float64Array | number[]): void;

@@ -7,10 +7,13 @@
 //! the preconditioner of the full matrix keeps serving when constraints move.
 //! The masked preconditioner P_F M⁻¹ P_F is symmetric and positive definite
 //! on the free entries whenever M⁻¹ is, so CG stays valid. A hierarchy built
-//! without the constraints stays a good preconditioner for a few scattered
-//! fixed entries (direction constraints: same iteration count), but not for a
-//! whole fixed boundary (measured 68 against 18 iterations on a grid), so a
-//! large change of the fixed set rebuilds it for the pinned matrix.
+//! without the constraints, only masked, costs CG a few iterations for a few
+//! scattered fixed entries (22 against 18 for four direction constraints on
+//! a 100k sphere) and many for a whole fixed boundary (68 against 18 on a
+//! grid). So small changes of the fixed set refit the multigrid
+//! ([`Preconditioner::fit_fixed`]: smoothing without the fixed unknowns and
+//! Galerkin coarse operators of the pinned matrix, a sparse update), and a
+//! large change rebuilds it for the pinned matrix.
 
 use super::pcg::pcg_operator;
 use super::{build_preconditioner, AmgOptions, PcgControl, PcgOptions, PcgSolution, Preconditioner, PreconditionerKind, Progress};
@@ -26,7 +29,7 @@ use crate::sparse::{adjoint, as_complex, as_complex_mut, complex_form, hermitian
 /// fixes many more or other entries than the preconditioner was built for
 /// (more than one in fifty), it is rebuilt for the basis with those rows and
 /// columns pinned (replaced by their diagonal), which is what a reduced
-/// system would get; small edits reuse it as it is.
+/// system would get; small edits refit it ([`Preconditioner::fit_fixed`]).
 ///
 /// A 2×2-block matrix (AMG block size 2) that is exactly the real form of a
 /// Hermitian complex one (every block αI + βJ, as the vector Laplacian) is
