@@ -269,24 +269,24 @@ impl<T: Scalar> Hierarchy<T> {
         for &c in &nodes {
             let dc = p_row(c);
             // (A P)[c, :] and (A D)[c, :] (the latter over fixed neighbours only).
-            let mut ap: Entries<T> = Entries::new();
-            let mut ad: Entries<T> = Entries::new();
+            let mut ap: std::collections::BTreeMap<u32, T> = Default::default();
+            let mut ad: std::collections::BTreeMap<u32, T> = Default::default();
             for (k, a_ck) in row_of(c) {
                 for (j, p_kj) in p_row(k) {
-                    add_entry(&mut ap, 0, j, a_ck * p_kj);
+                    *ap.entry(j).or_default() += a_ck * p_kj;
                     if fixed[k] {
-                        add_entry(&mut ad, 0, j, a_ck * p_kj);
+                        *ad.entry(j).or_default() += a_ck * p_kj;
                     }
                 }
             }
             for &(i, p_ci) in &dc {
                 let w = p_ci.conj();
-                for (&(_, j), &v) in &ap {
+                for (&j, &v) in &ap {
                     // X = DᴴAP and its adjoint Xᴴ = PᴴAD.
                     add_entry(&mut delta, i, j, w * v);
                     add_entry(&mut delta, j, i, (w * v).conj());
                 }
-                for (&(_, j), &v) in &ad {
+                for (&j, &v) in &ad {
                     add_entry(&mut delta, i, j, -(w * v));
                 }
             }
