@@ -312,6 +312,55 @@ pub fn adjoint<T: Scalar>(a: &CsMatI<T, u32>) -> CsMatI<T, u32> {
     a.transpose_view().to_csr().map(|v| v.conj())
 }
 
+/// A real 2n×2n matrix as n×n rows of 2×2 blocks (unknowns 2v, 2v+1 of node
+/// v): each node's block columns, ascending, and the row-major blocks in the
+/// same order.
+pub(crate) struct BlockRows {
+    pub(crate) indptr: Vec<u32>,
+    pub(crate) indices: Vec<u32>,
+    pub(crate) blocks: Vec<[f64; 4]>,
+}
+
+/// Gathers the 2×2 blocks of a square matrix of even size.
+pub(crate) fn block_rows(a: &Csr) -> BlockRows {
+    assert!(a.rows() == a.cols() && a.rows() % 2 == 0, "block_rows: needs a square matrix of even size");
+    let nodes = a.rows() / 2;
+    let mut indptr = Vec::with_capacity(nodes + 1);
+    indptr.push(0u32);
+    let (mut indices, mut blocks) = (Vec::with_capacity(a.nnz() / 4), Vec::<[f64; 4]>::with_capacity(a.nnz() / 4));
+    let mut slot = vec![u32::MAX; nodes];
+    for i in 0..nodes {
+        let start = indices.len();
+        for k in 0..2 {
+            if let Some(row) = a.outer_view(2 * i + k) {
+                for (col, &v) in row.iter() {
+                    let j = col / 2;
+                    if slot[j] == u32::MAX {
+                        slot[j] = indices.len() as u32;
+                        indices.push(j as u32);
+                        blocks.push([0.0; 4]);
+                    }
+                    blocks[slot[j] as usize][2 * k + col % 2] = v;
+                }
+            }
+        }
+        // Sort this row's columns (CSR needs them ascending).
+        let mut order: Vec<usize> = (start..indices.len()).collect();
+        order.sort_unstable_by_key(|&e| indices[e]);
+        let sorted_indices: Vec<u32> = order.iter().map(|&e| indices[e]).collect();
+        let sorted_blocks: Vec<[f64; 4]> = order.iter().map(|&e| blocks[e]).collect();
+        for &j in &sorted_indices {
+            slot[j as usize] = u32::MAX;
+        }
+        indices.truncate(start);
+        blocks.truncate(start);
+        indices.extend(sorted_indices);
+        blocks.extend(sorted_blocks);
+        indptr.push(indices.len() as u32);
+    }
+    BlockRows { indptr, indices, blocks }
+}
+
 /// The complex form of a real 2n×2n matrix made of 2×2 blocks αI + βJ
 /// (J = [[0, −1], [1, 0]], unknowns 2v and 2v+1 of node v): the n×n matrix of
 /// entries α + iβ, and the defect max |A − (its complex form)| / max |A|.
@@ -321,47 +370,17 @@ pub fn adjoint<T: Scalar>(a: &CsMatI<T, u32>) -> CsMatI<T, u32> {
 /// was from that form (0 for the vector Laplacian, whose energy does not
 /// change when every vector turns by the same angle in its frame).
 pub fn complex_form(a: &Csr) -> (ComplexCsr, f64) {
-    assert!(a.rows() == a.cols() && a.rows() % 2 == 0, "complex_form: needs a square matrix of even size");
-    let nodes = a.rows() / 2;
-    let mut slot = vec![u32::MAX; nodes];
-    let mut indptr = Vec::with_capacity(nodes + 1);
-    indptr.push(0u32);
-    let mut indices: Vec<u32> = Vec::with_capacity(a.nnz() / 4);
-    let mut blocks: Vec<[f64; 4]> = Vec::new();
-    let mut values: Vec<Complex> = Vec::with_capacity(a.nnz() / 4);
-    let (mut defect, mut largest) = (0.0f64, 0.0f64);
-    for i in 0..nodes {
-        let start = indices.len();
-        blocks.clear();
-        for k in 0..2 {
-            if let Some(row) = a.outer_view(2 * i + k) {
-                for (col, &v) in row.iter() {
-                    let j = col / 2;
-                    if slot[j] == u32::MAX {
-                        slot[j] = (indices.len() - start) as u32;
-                        indices.push(j as u32);
-                        blocks.push([0.0; 4]);
-                    }
-                    blocks[slot[j] as usize][2 * k + col % 2] = v;
-                    largest = largest.max(v.abs());
-                }
-            }
-        }
-        let mut order: Vec<usize> = (start..indices.len()).collect();
-        order.sort_unstable_by_key(|&e| indices[e]);
-        for &e in &order {
-            let [b00, b01, b10, b11] = blocks[e - start];
+    let BlockRows { indptr, indices, blocks } = block_rows(a);
+    let largest = a.data().iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let mut defect = 0.0f64;
+    let values = blocks
+        .iter()
+        .map(|&[b00, b01, b10, b11]| {
             defect = defect.max(0.5 * (b00 - b11).abs()).max(0.5 * (b10 + b01).abs());
-            values.push(Complex::new(0.5 * (b00 + b11), 0.5 * (b10 - b01)));
-        }
-        let sorted: Vec<u32> = order.iter().map(|&e| indices[e]).collect();
-        for &j in &sorted {
-            slot[j as usize] = u32::MAX;
-        }
-        indices.truncate(start);
-        indices.extend(sorted);
-        indptr.push(indices.len() as u32);
-    }
+            Complex::new(0.5 * (b00 + b11), 0.5 * (b10 - b01))
+        })
+        .collect();
     let relative = if largest > 0.0 { defect / largest } else { 0.0 };
+    let nodes = a.rows() / 2;
     (csr_from_parts((nodes, nodes), indptr, indices, values), relative)
 }

@@ -2,7 +2,7 @@
 //! couplings of a matrix, and for 2×2-block matrices (real or complex) a
 //! parallel field on every aggregate (see the module notes of `amg`).
 
-use crate::sparse::{csr_from_parts, diagonal_of, Complex, ComplexCsr, Csr};
+use crate::sparse::{block_rows, csr_from_parts, diagonal_of, BlockRows, Complex, ComplexCsr, Csr};
 
 /// Greedy aggregation; returns the aggregate of every row and their count.
 pub(super) fn aggregate(a: &Csr, diag: &[f64], theta: f64) -> (Vec<u32>, usize) {
@@ -95,72 +95,31 @@ impl Ord for Strength {
 
 /// The node graph of a 2×2-block matrix: each node's block columns
 /// (ascending) and the row-major 2×2 blocks in the same order.
-struct BlockGraph {
-    indptr: Vec<u32>,
-    indices: Vec<u32>,
-    blocks: Vec<[f64; 4]>,
-}
+struct BlockGraph(BlockRows);
 
 impl BlockGraph {
-    /// The blocks of a real 2n×2n matrix (unknowns 2v, 2v+1 of node v).
-    fn of_real(a: &Csr) -> Self {
-        let nodes = a.rows() / 2;
-        let mut indptr = vec![0u32];
-        let (mut indices, mut blocks) = (Vec::new(), Vec::<[f64; 4]>::new());
-        let mut slot = vec![u32::MAX; nodes];
-        for i in 0..nodes {
-            let start = indices.len();
-            for k in 0..2 {
-                if let Some(row) = a.outer_view(2 * i + k) {
-                    for (col, &v) in row.iter() {
-                        let j = col / 2;
-                        if slot[j] == u32::MAX {
-                            slot[j] = indices.len() as u32;
-                            indices.push(j as u32);
-                            blocks.push([0.0; 4]);
-                        }
-                        blocks[slot[j] as usize][2 * k + col % 2] = v;
-                    }
-                }
-            }
-            // Sort this row's columns (CSR needs them ascending).
-            let mut order: Vec<usize> = (start..indices.len()).collect();
-            order.sort_unstable_by_key(|&e| indices[e]);
-            let sorted_indices: Vec<u32> = order.iter().map(|&e| indices[e]).collect();
-            let sorted_blocks: Vec<[f64; 4]> = order.iter().map(|&e| blocks[e]).collect();
-            for &j in &sorted_indices {
-                slot[j as usize] = u32::MAX;
-            }
-            indices.truncate(start);
-            blocks.truncate(start);
-            indices.extend(sorted_indices);
-            blocks.extend(sorted_blocks);
-            indptr.push(indices.len() as u32);
-        }
-        Self { indptr, indices, blocks }
-    }
-
     /// The blocks αI + βJ of a complex matrix of entries α + iβ.
     fn of_complex(a: &ComplexCsr) -> Self {
-        Self {
+        Self(BlockRows {
             indptr: a.indptr().raw_storage().to_vec(),
             indices: a.indices().to_vec(),
             blocks: a.data().iter().map(|z| [z.re, -z.im, z.im, z.re]).collect(),
-        }
+        })
     }
 
     fn nodes(&self) -> usize {
-        self.indptr.len() - 1
+        self.0.indptr.len() - 1
     }
 
     /// Frobenius norms of the blocks, negated off the diagonal: the scalar
     /// graph that aggregation reads strengths from.
     fn strength_graph(&self) -> Csr {
+        let BlockRows { indptr, indices, blocks } = &self.0;
         let norms = (0..self.nodes())
-            .flat_map(|i| (self.indptr[i] as usize..self.indptr[i + 1] as usize).map(move |e| (i, e)))
+            .flat_map(|i| (indptr[i] as usize..indptr[i + 1] as usize).map(move |e| (i, e)))
             .map(|(i, e)| {
-                let norm = self.blocks[e].iter().map(|x| x * x).sum::<f64>().sqrt();
-                if self.indices[e] as usize == i {
+                let norm = blocks[e].iter().map(|x| x * x).sum::<f64>().sqrt();
+                if indices[e] as usize == i {
                     norm
                 } else {
                     -norm
@@ -168,7 +127,7 @@ impl BlockGraph {
             })
             .collect();
         let n = self.nodes();
-        csr_from_parts((n, n), self.indptr.clone(), self.indices.clone(), norms)
+        csr_from_parts((n, n), indptr.clone(), indices.clone(), norms)
     }
 }
 
@@ -186,7 +145,7 @@ struct TransportAggregates {
 /// parallel field of its aggregate, or `None` when aggregation would not coarsen.
 fn transport_aggregates(graph: &BlockGraph, theta: f64) -> Option<TransportAggregates> {
     let nodes = graph.nodes();
-    let (indptr, indices, blocks) = (&graph.indptr, &graph.indices, &graph.blocks);
+    let BlockRows { indptr, indices, blocks } = &graph.0;
     let strength = graph.strength_graph();
     let strength_diagonal = diagonal_of(&strength);
     let (mut agg, mut count) = aggregate(&strength, &strength_diagonal, theta);
@@ -261,7 +220,7 @@ fn transport_aggregates(graph: &BlockGraph, theta: f64) -> Option<TransportAggre
 /// Tentative prolongator of a real 2×2-block matrix: each node's two
 /// unknowns are its aggregate's two turned by the node's rotation.
 pub(super) fn real_transport_prolongator(a: &Csr, theta: f64) -> Option<Csr> {
-    let TransportAggregates { aggregate: agg, count, rotation } = transport_aggregates(&BlockGraph::of_real(a), theta)?;
+    let TransportAggregates { aggregate: agg, count, rotation } = transport_aggregates(&BlockGraph(block_rows(a)), theta)?;
     let nodes = agg.len();
     let mut indices = Vec::with_capacity(4 * nodes);
     let mut values = Vec::with_capacity(4 * nodes);
