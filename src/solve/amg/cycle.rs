@@ -347,28 +347,15 @@ impl<T: Scalar> Hierarchy<T> {
     fn presmooth(level: &Level<T>, b: &[T], x: &mut [T], residual: &mut [T], fixed: Option<Fixed<'_>>) {
         let n = level.rows();
         let indptr = level.lower.indptr();
-        let indptr = indptr.raw_storage();
-        let (indices, values) = (level.lower.indices(), level.lower.data());
-        assert!(b.len() == n && x.len() == n && residual.len() == n && indptr.len() == n + 1);
+        assert!(b.len() == n && x.len() == n && residual.len() == n && indptr.raw_storage().len() == n + 1);
         residual.fill(T::default());
         for j in 0..n {
             if fixed.is_some_and(|f| f.holds(j)) {
                 x[j] = T::default();
                 continue;
             }
-            // SAFETY: sprs guarantees indptr is monotone within the index and
-            // value arrays and every column index is < n; every row ends with
-            // its diagonal, so start ≤ diagonal < end; b, x and the residual
-            // have length n.
-            unsafe {
-                let (start, diagonal) = (*indptr.get_unchecked(j) as usize, *indptr.get_unchecked(j + 1) as usize - 1);
-                let lower = sparse_dot(values, indices, x, start, diagonal);
-                let xj = (*b.get_unchecked(j) - lower) * *level.inverse_diagonal.get_unchecked(j);
-                *x.get_unchecked_mut(j) = xj;
-                for k in start..diagonal {
-                    *residual.get_unchecked_mut(*indices.get_unchecked(k) as usize) -= values.get_unchecked(k).conj() * xj;
-                }
-            }
+            // SAFETY: j < n; see `relax_row`.
+            unsafe { Self::relax_row::<true>(level, j, *b.get_unchecked(j), x, residual) };
         }
         if let Some(fixed) = fixed {
             residual.iter_mut().enumerate().filter(|&(j, _)| fixed.holds(j)).for_each(|(_, r)| *r = T::default());
@@ -383,23 +370,43 @@ impl<T: Scalar> Hierarchy<T> {
     fn postsmooth(level: &Level<T>, b: &[T], x: &mut [T], upper: &mut [T], fixed: Option<Fixed<'_>>) {
         let n = level.rows();
         let indptr = level.lower.indptr();
-        let indptr = indptr.raw_storage();
-        let (indices, values) = (level.lower.indices(), level.lower.data());
-        assert!(b.len() == n && x.len() == n && upper.len() == n && indptr.len() == n + 1);
+        assert!(b.len() == n && x.len() == n && upper.len() == n && indptr.raw_storage().len() == n + 1);
         upper.fill(T::default());
         for i in (0..n).rev() {
             if fixed.is_some_and(|f| f.holds(i)) {
                 continue;
             }
-            // SAFETY: as in `presmooth`.
-            unsafe {
-                let (start, diagonal) = (*indptr.get_unchecked(i) as usize, *indptr.get_unchecked(i + 1) as usize - 1);
-                let lower = sparse_dot(values, indices, x, start, diagonal);
-                let xi = (*b.get_unchecked(i) - lower - *upper.get_unchecked(i)) * *level.inverse_diagonal.get_unchecked(i);
-                *x.get_unchecked_mut(i) = xi;
-                for k in start..diagonal {
-                    *upper.get_unchecked_mut(*indices.get_unchecked(k) as usize) += values.get_unchecked(k).conj() * xi;
-                }
+            // SAFETY: i < n; see `relax_row`.
+            unsafe { Self::relax_row::<false>(level, i, *b.get_unchecked(i) - *upper.get_unchecked(i), x, upper) };
+        }
+    }
+
+    /// The Gauss–Seidel update of row j from its lower triangle,
+    /// x_j = (rhs − Σ_{k<j} a_jk x_k) / a_jj, followed by the scatter of the
+    /// new x_j into the rows above: sums[k] ± conj(a_jk) x_j for k < j
+    /// (subtracted when `SUBTRACT`).
+    ///
+    /// # Safety
+    /// j < n, and x and sums have length n. sprs guarantees that the index
+    /// pointers are monotone within the index and value arrays and that
+    /// every column index is < n; every row ends with its diagonal, so the
+    /// strictly lower part is `start..end − 1`.
+    #[inline(always)]
+    unsafe fn relax_row<const SUBTRACT: bool>(level: &Level<T>, j: usize, rhs: T, x: &mut [T], sums: &mut [T]) {
+        let indptr = level.lower.indptr();
+        let indptr = indptr.raw_storage();
+        let (indices, values) = (level.lower.indices(), level.lower.data());
+        let (start, diagonal) = (*indptr.get_unchecked(j) as usize, *indptr.get_unchecked(j + 1) as usize - 1);
+        let lower = sparse_dot(values, indices, x, start, diagonal);
+        let xj = (rhs - lower) * *level.inverse_diagonal.get_unchecked(j);
+        *x.get_unchecked_mut(j) = xj;
+        for k in start..diagonal {
+            let term = values.get_unchecked(k).conj() * xj;
+            let sum = sums.get_unchecked_mut(*indices.get_unchecked(k) as usize);
+            if SUBTRACT {
+                *sum -= term;
+            } else {
+                *sum += term;
             }
         }
     }
