@@ -49,8 +49,9 @@ pub trait Scalar:
     /// x as this type.
     fn from_real(x: f64) -> Self;
     /// Σ_k `values[k] x[indices[k]]` over `start..end`, in independent
-    /// partial sums (a single running sum makes every product wait for the
-    /// previous addition).
+    /// partial sums: a single running sum makes every product wait for the
+    /// previous addition (a chain of floating-point latencies, which bounds
+    /// these loops more than memory does).
     ///
     /// # Safety
     /// `start..end` must lie within `values` and `indices`, and every index
@@ -174,20 +175,6 @@ pub fn diagonal(values: &[f64]) -> Csr {
     csr_from_parts((n, n), (0..=n as u32).collect(), (0..n as u32).collect(), values.to_vec())
 }
 
-/// Σ_k `values[k] x[indices[k]]` over `start..end`, in independent partial
-/// sums: a single running sum makes every product wait for the previous
-/// addition (a chain of floating-point latencies, which bounds these loops
-/// more than memory does). Reals keep two interleaved sums; complex numbers
-/// four real ones, in the shape the compiler turns into SIMD.
-///
-/// # Safety
-/// `start..end` must lie within `values` and `indices`, and every index in
-/// it must be < `x.len()`.
-#[inline(always)]
-pub(crate) unsafe fn sparse_dot<T: Scalar>(values: &[T], indices: &[u32], x: &[T], start: usize, end: usize) -> T {
-    T::sparse_dot(values, indices, x, start, end)
-}
-
 /// y = A x for a CSR matrix (lengths checked by the caller: x.len() = cols, y.len() = rows).
 pub fn spmv<T: Scalar>(a: &CsMatI<T, u32>, x: &[T], y: &mut [T]) {
     assert!(x.len() == a.cols() && y.len() == a.rows(), "spmv: dimension mismatch");
@@ -197,7 +184,7 @@ pub fn spmv<T: Scalar>(a: &CsMatI<T, u32>, x: &[T], y: &mut [T]) {
     for (row, out) in y.iter_mut().enumerate() {
         // SAFETY: sprs guarantees every index is < cols = x.len() and
         // indptr is monotone within indices.len() = values.len().
-        *out = unsafe { sparse_dot(values, indices, x, indptr[row] as usize, indptr[row + 1] as usize) };
+        *out = unsafe { T::sparse_dot(values, indices, x, indptr[row] as usize, indptr[row + 1] as usize) };
     }
 }
 

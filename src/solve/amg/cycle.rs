@@ -3,7 +3,7 @@
 //! Cholesky solve on the coarsest level.
 
 use crate::error::SolveError;
-use crate::sparse::{lower_triangle, multiply, sparse_dot, spmv, Scalar};
+use crate::sparse::{lower_triangle, multiply, spmv, Scalar};
 use sprs::CsMatI;
 
 /// One level: the lower triangle of its (Hermitian) matrix, the prolongator
@@ -397,7 +397,7 @@ impl<T: Scalar> Hierarchy<T> {
         let indptr = indptr.raw_storage();
         let (indices, values) = (level.lower.indices(), level.lower.data());
         let (start, diagonal) = (*indptr.get_unchecked(j) as usize, *indptr.get_unchecked(j + 1) as usize - 1);
-        let lower = sparse_dot(values, indices, x, start, diagonal);
+        let lower = T::sparse_dot(values, indices, x, start, diagonal);
         let xj = (rhs - lower) * *level.inverse_diagonal.get_unchecked(j);
         *x.get_unchecked_mut(j) = xj;
         for k in start..diagonal {
