@@ -7,7 +7,7 @@
 //! side and every preconditioned residual are projected to zero mean, so CG
 //! runs in the range of A and returns the zero-mean solution.
 
-use super::precond::Preconditioner;
+use super::precond::{zero_fixed, Preconditioner};
 use crate::error::SolveError;
 use crate::sparse::{spmv, Csr};
 
@@ -131,12 +131,6 @@ fn apply_preconditioner(preconditioner: &dyn Preconditioner, r: &[f64], z: &mut 
     }
 }
 
-fn zero_fixed(v: &mut [f64], fixed: Option<&[bool]>) {
-    if let Some(fixed) = fixed {
-        v.iter_mut().zip(fixed).filter(|(_, &f)| f).for_each(|(v, _)| *v = 0.0);
-    }
-}
-
 /// [`pcg`] with fixed entries and a progress monitor (see [`PcgControl`]).
 /// The relative residual is measured against the free part of
 /// b − A x_B, x_B being the fixed values.
@@ -198,7 +192,7 @@ pub(crate) fn pcg_operator(
         let boundary: Vec<f64> = x.iter().zip(mask).map(|(x, &f)| if f { *x } else { 0.0 }).collect();
         a(&boundary, &mut r);
         r.iter_mut().zip(&b).for_each(|(r, b)| *r = b - *r);
-        zero_fixed(&mut r, fixed);
+        zero_fixed(&mut r, mask);
     } else {
         r.copy_from_slice(&b);
     }
@@ -207,7 +201,9 @@ pub(crate) fn pcg_operator(
     let max_iterations = options.max_iterations.unwrap_or((10 * n).max(1000));
     a(&x, &mut r);
     r.iter_mut().zip(&b).for_each(|(r, b)| *r = b - *r);
-    zero_fixed(&mut r, fixed);
+    if let Some(mask) = fixed {
+        zero_fixed(&mut r, mask);
+    }
     let relative = |norm: f64| if b_norm > 0.0 { norm / b_norm } else { norm };
     let mut r_norm = dot(&r, &r).sqrt();
     if let Some(monitor) = monitor.as_mut() {

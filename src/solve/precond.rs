@@ -16,7 +16,7 @@ pub trait Preconditioner {
     /// Gauss–Seidel on A_FF itself.
     fn apply_fixed(&self, r: &[f64], z: &mut [f64], fixed: &[bool]) {
         self.apply(r, z);
-        z.iter_mut().zip(fixed).filter(|(_, &f)| f).for_each(|(z, _)| *z = 0.0);
+        zero_fixed(z, fixed);
     }
 
     /// Adapts the preconditioner to solves that hold the entries of `fixed`
@@ -26,6 +26,11 @@ pub trait Preconditioner {
         let _ = fixed;
         Ok(())
     }
+}
+
+/// Sets the entries of `v` that `fixed` marks to zero.
+pub(crate) fn zero_fixed(v: &mut [f64], fixed: &[bool]) {
+    v.iter_mut().zip(fixed).filter(|(_, &f)| f).for_each(|(v, _)| *v = 0.0);
 }
 
 /// No preconditioning, z = r.

@@ -234,7 +234,8 @@ impl Preconditioner for Amg {
             Cycle::Real(h) => h.apply(r, z, Some(cycle::Fixed { mask: fixed, stride: 1 })),
             Cycle::Complex(h) => h.apply(as_complex(r), as_complex_mut(z), Some(cycle::Fixed { mask: fixed, stride: 2 })),
         }
-        z.iter_mut().zip(fixed).filter(|(_, &f)| f).for_each(|(z, _)| *z = 0.0);
+        // A vertex with only one of its two unknowns fixed was smoothed as free.
+        super::precond::zero_fixed(z, fixed);
     }
 
     /// Makes the coarse operators the Galerkin products of the pinned
