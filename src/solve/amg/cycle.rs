@@ -56,10 +56,13 @@ impl<T: Scalar> Level<T> {
     }
 }
 
-/// Row pointers and positions of the strictly upper part of a Hermitian
-/// matrix stored as its lower triangle: for row i, where the entries
-/// (k, i), k > i, sit in the lower triangle's arrays.
-fn upper_part<T: Scalar>(lower: &CsMatI<T, u32>) -> (Vec<u32>, Vec<u32>) {
+/// Row pointers and (row, position) entries of a strictly upper part.
+type UpperPart = (Vec<u32>, Vec<(u32, u32)>);
+
+/// The strictly upper part of a Hermitian matrix stored as its lower
+/// triangle: row pointers, and for each entry (i, k), k > i, the row k and
+/// the position of the stored (k, i) in the lower triangle's arrays.
+fn upper_part<T: Scalar>(lower: &CsMatI<T, u32>) -> UpperPart {
     let n = lower.rows();
     let indptr = lower.indptr();
     let (indptr, indices) = (indptr.raw_storage(), lower.indices());
@@ -73,15 +76,15 @@ fn upper_part<T: Scalar>(lower: &CsMatI<T, u32>) -> (Vec<u32>, Vec<u32>) {
         counts[i + 1] += counts[i];
     }
     let mut next = counts.clone();
-    let mut positions = vec![0u32; counts[n] as usize];
+    let mut entries = vec![(0u32, 0u32); counts[n] as usize];
     for k in 0..n {
         let (start, diagonal) = (indptr[k] as usize, indptr[k + 1] as usize - 1);
         for (e, &i) in indices[start..diagonal].iter().enumerate() {
-            positions[next[i as usize] as usize] = (start + e) as u32;
+            entries[next[i as usize] as usize] = (k as u32, (start + e) as u32);
             next[i as usize] += 1;
         }
     }
-    (counts, positions)
+    (counts, entries)
 }
 
 /// Scratch vectors of one level: the residual (fine size), the restricted
@@ -121,9 +124,10 @@ pub(super) struct Hierarchy<T: Scalar> {
     /// The unpinned values and inverse diagonals of levels 1.., kept once
     /// [`Hierarchy::pin`] has changed them.
     pristine: Vec<(Vec<T>, Vec<f64>)>,
-    /// For every row i of the finest level, the positions (in the lower
-    /// triangle's arrays) of the entries (k, i), k > i: row i's upper part.
-    upper_positions: Option<(Vec<u32>, Vec<u32>)>,
+    /// The finest level's strictly upper part ([`upper_part`]), built by the first pin.
+    upper: Option<UpperPart>,
+    /// The coarsest factor of the unpinned hierarchy, kept once a pin replaced it.
+    pristine_factor: Option<Vec<T>>,
 }
 
 /// The dense lower Cholesky factor of a coarsest matrix (plus `delta`
@@ -219,7 +223,8 @@ impl<T: Scalar> Hierarchy<T> {
             coarse_size: m,
             coarse_factor,
             pristine: Vec::new(),
-            upper_positions: None,
+            upper: None,
+            pristine_factor: None,
         })
     }
 
@@ -245,21 +250,21 @@ impl<T: Scalar> Hierarchy<T> {
         }
         let nodes: Vec<usize> = (0..fixed.len()).filter(|&i| fixed[i]).collect();
         if nodes.is_empty() {
-            self.coarse_factor = factor_dense(&self.coarsest, None)?;
+            if let Some(factor) = self.pristine_factor.take() {
+                self.coarse_factor = factor;
+            }
             return Ok(());
         }
         let fine = &self.levels[0];
-        let (upper_ptr, upper_pos) = self.upper_positions.get_or_insert_with(|| upper_part(&fine.lower));
+        let (upper_ptr, upper_entries) = self.upper.get_or_insert_with(|| upper_part(&fine.lower));
         let lower_ptr = fine.lower.indptr();
         let (lower_ptr, lower_idx, lower_val) = (lower_ptr.raw_storage(), fine.lower.indices(), fine.lower.data());
         // Row c of A: its lower part, then (k, c) of the later rows conjugated.
         let row_of = |c: usize| -> Vec<(usize, T)> {
             let lower = (lower_ptr[c] as usize..lower_ptr[c + 1] as usize).map(|e| (lower_idx[e] as usize, lower_val[e]));
-            let upper = (upper_ptr[c] as usize..upper_ptr[c + 1] as usize).map(|e| {
-                let position = upper_pos[e] as usize;
-                let row = lower_ptr.partition_point(|&start| start as usize <= position) - 1;
-                (row, lower_val[position].conj())
-            });
+            let upper = upper_entries[upper_ptr[c] as usize..upper_ptr[c + 1] as usize]
+                .iter()
+                .map(|&(row, position)| (row as usize, lower_val[position as usize].conj()));
             lower.chain(upper).collect()
         };
         let p = &fine.p;
@@ -297,7 +302,9 @@ impl<T: Scalar> Hierarchy<T> {
             level.subtract(&delta, &self.pristine[k - 1].1);
             delta = multiply(&level.r, &multiply(&delta, &level.p));
         }
-        self.coarse_factor = factor_dense(&self.coarsest, Some(&delta))?;
+        let pinned = factor_dense(&self.coarsest, Some(&delta))?;
+        let unpinned = std::mem::replace(&mut self.coarse_factor, pinned);
+        self.pristine_factor.get_or_insert(unpinned);
         Ok(())
     }
 
