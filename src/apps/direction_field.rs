@@ -81,6 +81,41 @@ pub fn power_of(u: &Vector2<f64>, n: u32) -> Vector2<f64> {
     Vector2::new(angle.cos(), angle.sin())
 }
 
+/// The unit direction of angle arg(u) / n in the frame (the first of the n
+/// directions whose n-th power is u), or (1, 0) for u = 0. For n a power of
+/// two it takes principal square roots instead of atan2, cos and sin: a
+/// third of the re-solve's time outside CG went to that trigonometry.
+fn root_of(u: &Vector2<f64>, n: u32) -> Vector2<f64> {
+    // hypot only when |u|² under- or overflows.
+    let squared = u.norm_squared();
+    let length = if squared.is_normal() { squared.sqrt() } else { u.x.hypot(u.y) };
+    if !(length > 0.0) {
+        return Vector2::new(1.0, 0.0);
+    }
+    if !n.is_power_of_two() {
+        let theta = u.y.atan2(u.x) / n as f64;
+        return Vector2::new(theta.cos(), theta.sin());
+    }
+    let mut root = u / length;
+    for _ in 0..n.trailing_zeros() {
+        root = principal_sqrt(&root);
+    }
+    root
+}
+
+/// √(c + i s) for c² + s² = 1, argument in (−π/2, π/2] as atan2's half:
+/// each part from the one that does not cancel.
+fn principal_sqrt(unit: &Vector2<f64>) -> Vector2<f64> {
+    let (c, s) = (unit.x, unit.y);
+    if c >= 0.0 {
+        let re = ((1.0 + c) / 2.0).sqrt();
+        Vector2::new(re, s / (2.0 * re))
+    } else {
+        let im = ((1.0 - c) / 2.0).sqrt().copysign(s);
+        Vector2::new(s / (2.0 * im), im)
+    }
+}
+
 /// Computes the smoothest n-direction field, optionally through constraints.
 /// For repeated solves on one mesh (an editor), keep a [`DirectionFieldSolver`].
 pub fn smoothest_direction_field(mesh: &PolyMesh, options: &DirectionFieldOptions) -> Result<DirectionField> {
@@ -223,13 +258,7 @@ impl DirectionFieldSolver {
             .iter()
             .enumerate()
             .map(|(v, u)| {
-                let local = match constrained[v] {
-                    Some(c) => c,
-                    None => {
-                        let theta = if u.norm_squared() > 0.0 { u.y.atan2(u.x) / n as f64 } else { 0.0 };
-                        Vector2::new(theta.cos(), theta.sin())
-                    }
-                };
+                let local = constrained[v].unwrap_or_else(|| root_of(u, n));
                 self.connection.vertex_frames[v] * local
             })
             .collect();
@@ -238,10 +267,15 @@ impl DirectionFieldSolver {
     }
 }
 
+/// The angle in (−π, π]. The multiple of 2π comes from rounding, not from
+/// `rem_euclid` (a division loop in wasm's libm): the singularity search
+/// wraps every corner of the mesh.
 fn wrap(angle: f64) -> f64 {
-    let a = (angle + PI).rem_euclid(TAU) - PI;
+    let a = angle - TAU * (angle / TAU).round_ties_even();
     if a <= -PI {
         a + TAU
+    } else if a > PI {
+        a - TAU
     } else {
         a
     }
@@ -314,5 +348,48 @@ impl EdgeTransport {
             }
         }
         Ok(out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Angles on a fine grid plus the branch cut's neighbourhood.
+    fn angles() -> impl Iterator<Item = f64> {
+        let grid = (0..=4000).map(|k| -PI + TAU * k as f64 / 4000.0);
+        let cut = [PI, -PI, PI - 1e-15, -PI + 1e-15, 0.0, -0.0, 1e-300, PI / 2.0, -PI / 2.0];
+        grid.chain(cut)
+    }
+
+    #[test]
+    fn roots_match_the_trigonometric_formula() {
+        for n in 1..=12u32 {
+            for theta in angles() {
+                for length in [1e-200, 0.3, 1.0, 7e150] {
+                    let u = Vector2::new(theta.cos(), theta.sin()) * length;
+                    let expected = {
+                        let t = u.y.atan2(u.x) / n as f64;
+                        Vector2::new(t.cos(), t.sin())
+                    };
+                    let root = root_of(&u, n);
+                    assert!((root - expected).norm() < 1e-14, "n = {n}, θ = {theta}: {root:?} against {expected:?}");
+                }
+            }
+        }
+        assert_eq!(root_of(&Vector2::zeros(), 4), Vector2::new(1.0, 0.0));
+    }
+
+    #[test]
+    fn wrap_lands_in_the_half_open_interval() {
+        for theta in angles() {
+            for turns in -3..=3 {
+                let a = wrap(theta + TAU * turns as f64);
+                assert!(a > -PI && a <= PI, "{theta} + {turns} turns wrapped to {a}");
+                let reference = (theta + PI).rem_euclid(TAU) - PI;
+                let difference = (a - reference).abs();
+                assert!(difference < 1e-14 || (difference - TAU).abs() < 1e-14, "{theta} + {turns} turns: {a} against {reference}");
+            }
+        }
     }
 }
