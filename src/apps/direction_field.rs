@@ -342,7 +342,9 @@ impl EdgeTransport {
                 turning += wrap(angle[w] - angle[v] - n * self.corner_angles[corner]);
                 corner += 1;
             }
-            let winding = ((turning + n * self.holonomy[f]) / TAU).round() as i32;
+            // A multiple of 2π up to rounding; round_ties_even is one wasm
+            // instruction where round is a libm call.
+            let winding = ((turning + n * self.holonomy[f]) / TAU).round_ties_even() as i32;
             if winding != 0 {
                 out.push(Singularity { face: f, winding, index: winding as f64 / n });
             }
