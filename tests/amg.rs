@@ -176,3 +176,58 @@ fn one_million_unknowns_in_under_sixty_iterations() {
     eprintln!("AMG-PCG to 1e-10: {small} iterations at 10k unknowns, {large} at 1M");
     assert!(large < 60 && large <= 2 * small, "10k: {small}, 1M: {large}");
 }
+
+/// The V-cycle's z and the product B z it reports, checked against B z
+/// multiplied out (B with the fixed rows and columns left out).
+fn check_product(a: &Csr, options: &AmgOptions, fixed: Option<&[bool]>) -> bool {
+    use polyddg::solve::Preconditioner;
+    let amg = Amg::new(a, options).unwrap();
+    let n = a.rows();
+    let free = |i: usize| fixed.is_none_or(|f| !f[i]);
+    let r: Vec<f64> = (0..n).map(|i| if free(i) { ((i * 37 % 11) as f64 - 5.0) * (1.0 + 0.1 * (i % 3) as f64) } else { 0.0 }).collect();
+    let (mut z, mut product) = (vec![0.0; n], vec![f64::NAN; n]);
+    let done = amg.apply_with_product(&r, &mut z, &mut product, fixed);
+    // z is the preconditioner's, product or not.
+    let mut reference = vec![0.0; n];
+    match fixed {
+        Some(mask) => amg.apply_fixed(&r, &mut reference, mask),
+        None => amg.apply(&r, &mut reference),
+    }
+    assert_eq!(z, reference);
+    assert!((0..n).all(|i| free(i) || z[i] == 0.0), "z is not zero on the fixed entries");
+    if done {
+        let explicit = mul_vec(a, &z);
+        let scale = explicit.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        for i in 0..n {
+            let expected = if free(i) { explicit[i] } else { 0.0 };
+            assert!((product[i] - expected).abs() <= 1e-12 * scale, "row {i}: {} against {expected}", product[i]);
+        }
+    }
+    done
+}
+
+#[test]
+fn the_last_sweep_gives_the_product_of_z_with_the_matrix() {
+    // Scalar, complex and real 2×2-block hierarchies, free and with fixed
+    // entries (whole vertices for the vector systems).
+    let grid = generate::grid_quads(60, 60);
+    let scalar = &dec::laplacian(&grid, 1.0).unwrap() + &diagonal(&dec::vertex_areas(&grid));
+    let every_seventh: Vec<bool> = (0..scalar.rows()).map(|i| i % 7 == 3).collect();
+    assert!(check_product(&scalar, &AmgOptions::default(), None));
+    assert!(check_product(&scalar, &AmgOptions::default(), Some(&every_seventh)));
+    let (vector, _) = vector_system(&generate::cube_sphere(20), 4);
+    let vertices: Vec<bool> = (0..vector.rows()).map(|i| (i / 2) % 5 == 1).collect();
+    assert!(Amg::new(&vector, &AmgOptions::vector()).unwrap().is_complex());
+    assert!(check_product(&vector, &AmgOptions::vector(), None));
+    assert!(check_product(&vector, &AmgOptions::vector(), Some(&vertices)));
+    // One unknown of a vertex fixed alone: smoothed as free, so no product.
+    let halves: Vec<bool> = (0..vector.rows()).map(|i| i == 10).collect();
+    assert!(!check_product(&vector, &AmgOptions::vector(), Some(&halves)));
+    let skew: Vec<f64> = (0..vector.rows()).map(|i| if i % 2 == 0 { 1e-3 * vector.get(i, i).unwrap() } else { 0.0 }).collect();
+    let real_blocks = &vector + &diagonal(&skew);
+    assert!(!Amg::new(&real_blocks, &AmgOptions::vector()).unwrap().is_complex());
+    assert!(check_product(&real_blocks, &AmgOptions::vector(), Some(&vertices)));
+    // A matrix small enough to be its own coarsest level has no sweep.
+    let small = &dec::laplacian(&generate::grid_quads(8, 8), 1.0).unwrap() + &diagonal(&[1.0; 81]);
+    assert!(!check_product(&small, &AmgOptions::default(), Some(&every_seventh[..81])));
+}

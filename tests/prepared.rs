@@ -150,6 +150,16 @@ fn a_diagonal_shift_keeps_the_preconditioner_useful() {
     assert!(solver.shift_diagonal(&mass[1..]).is_err());
 }
 
+/// The 4-direction vector Laplacian of a 9.6k-vertex cube sphere: vertex
+/// count, L^∇ (2V × 2V) and the lumped mass repeated per unknown.
+fn sphere_cross_field_system() -> (usize, polyddg::Csr, Vec<f64>) {
+    let mesh = generate::cube_sphere(40);
+    let connection = polyddg::vector::Connection::levi_civita(&mesh).unwrap();
+    let a = polyddg::vector::vector_laplacian(&mesh, &connection, 1.0, 4).unwrap();
+    let mass = dec::vertex_areas(&mesh).iter().flat_map(|&m| [m, m]).collect();
+    (mesh.vertex_count(), a, mass)
+}
+
 /// A preconditioner with only `apply`: the trait's default masking, no fitting.
 struct MaskedOnly(Amg);
 
@@ -162,11 +172,8 @@ impl polyddg::solve::Preconditioner for MaskedOnly {
 #[test]
 fn the_hierarchy_fits_changed_constraints_like_a_rebuild() {
     use polyddg::solve::{pcg_with, PcgControl, Preconditioner};
-    let mesh = generate::cube_sphere(40);
-    let nv = mesh.vertex_count();
-    let connection = polyddg::vector::Connection::levi_civita(&mesh).unwrap();
-    let a = polyddg::vector::vector_laplacian(&mesh, &connection, 1.0, 4).unwrap();
-    let mass: Vec<f64> = dec::vertex_areas(&mesh).iter().flat_map(|&m| [1e-6 * m, 1e-6 * m]).collect();
+    let (nv, a, lumped) = sphere_cross_field_system();
+    let mass: Vec<f64> = lumped.iter().map(|m| 1e-6 * m).collect();
     let basis = &a + &polyddg::sparse::diagonal(&mass);
     let constrain = |vertices: &[usize]| {
         let mut fixed = vec![None; 2 * nv];
@@ -220,4 +227,76 @@ fn the_hierarchy_fits_changed_constraints_like_a_rebuild() {
         let difference = refit.x.iter().zip(&reference.x).fold(0.0f64, |m, (p, q)| m.max((p - q).abs()));
         assert!(difference <= 1e-12 * reference.x.iter().fold(1.0f64, |m, v| m.max(v.abs())), "{difference}");
     }
+}
+
+#[test]
+fn products_from_the_last_sweep_give_the_multiplied_solves() {
+    // A prepared solver takes A p from its multigrid's last sweep when its
+    // basis differs from A only on the diagonal (and its pinned set is fixed).
+    // The same preconditioner with CG's own products must give the same
+    // iterates up to rounding: same iterations, same solution, and a true
+    // residual as small as the reported one.
+    use polyddg::solve::pcg_with;
+    let (nv, a, mass) = sphere_cross_field_system();
+    let shift: Vec<f64> = mass.iter().map(|m| 1e-6 * m).collect();
+    let basis = &a + &polyddg::sparse::diagonal(&shift);
+    let mut fixed = vec![None; 2 * nv];
+    for (k, v) in [0, nv / 3, nv / 2].into_iter().enumerate() {
+        fixed[2 * v] = Some((0.9 * k as f64).cos());
+        fixed[2 * v + 1] = Some((0.9 * k as f64).sin());
+    }
+    let mask: Vec<bool> = fixed.iter().map(Option::is_some).collect();
+    let x0: Vec<f64> = fixed.iter().map(|f| f.unwrap_or(0.0)).collect();
+    let b: Vec<f64> = mass.iter().enumerate().map(|(i, m)| m * ((i % 7) as f64 - 3.0)).collect();
+    let options = PcgOptions { tolerance: 1e-10, ..Default::default() };
+    let mut prepared = PreparedSolver::with_basis(a.clone(), basis, PreconditionerKind::Amg, &AmgOptions::vector()).unwrap();
+    let swept = prepared.solve_with(&b, &options, PreparedSolve { fixed: Some(&fixed), ..Default::default() }).unwrap();
+    let multiplied = pcg_with(&a, &b, Some(&x0), prepared.preconditioner(), &options, control_for(&mask)).unwrap();
+    let scale = multiplied.x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let difference = swept.x.iter().zip(&multiplied.x).fold(0.0f64, |m, (p, q)| m.max((p - q).abs()));
+    eprintln!(
+        "products from the sweep: {} iterations, multiplied: {}; solutions differ by {difference:.1e} of {scale:.1e}",
+        swept.iterations, multiplied.iterations
+    );
+    assert!(swept.iterations.abs_diff(multiplied.iterations) <= 1);
+    assert!(difference <= 1e-8 * scale);
+    // The true residual of the free rows against the effective right-hand side.
+    let ax = polyddg::sparse::mul_vec(&a, &swept.x);
+    let boundary: Vec<f64> = x0.iter().zip(&mask).map(|(x, &f)| if f { *x } else { 0.0 }).collect();
+    let ab = polyddg::sparse::mul_vec(&a, &boundary);
+    let norm = |v: Vec<f64>| v.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let residual = norm((0..2 * nv).map(|i| if mask[i] { 0.0 } else { b[i] - ax[i] }).collect());
+    let effective = norm((0..2 * nv).map(|i| if mask[i] { 0.0 } else { b[i] - ab[i] }).collect());
+    assert!(residual <= 2e-10 * effective, "true relative residual {:.2e}", residual / effective);
+    assert!(swept.x.iter().zip(&x0).zip(&mask).all(|((x, x0), &f)| !f || x == x0), "fixed values moved");
+    // After a shift of A the correction follows: the shifted system solves alike.
+    prepared.shift_diagonal(&mass).unwrap();
+    let shifted = prepared.solve_with(&b, &options, PreparedSolve { fixed: Some(&fixed), cold: true, ..Default::default() }).unwrap();
+    let reference = pcg_with(prepared.matrix(), &b, Some(&x0), prepared.preconditioner(), &options, control_for(&mask)).unwrap();
+    let difference = shifted.x.iter().zip(&reference.x).fold(0.0f64, |m, (p, q)| m.max((p - q).abs()));
+    assert!(difference <= 1e-8 * reference.x.iter().fold(0.0f64, |m, v| m.max(v.abs())), "after the shift: {difference}");
+}
+
+fn control_for(mask: &[bool]) -> polyddg::solve::PcgControl<'_> {
+    polyddg::solve::PcgControl { fixed: Some(mask), ..Default::default() }
+}
+
+#[test]
+fn products_from_the_last_sweep_keep_a_constant_nullspace() {
+    // A closed mesh's Laplacian, solved with its constant kernel projected
+    // out: z loses its mean after every V-cycle, and so must the product.
+    let mesh = generate::cube_sphere(40);
+    let l = dec::laplacian(&mesh, 1.0).unwrap();
+    let b: Vec<f64> = dec::vertex_areas(&mesh).iter().zip(mesh.positions()).map(|(a, p)| a * (p.x * p.y + p.z)).collect();
+    let options = PcgOptions { tolerance: 1e-10, constant_nullspace: true, ..Default::default() };
+    let mut prepared = PreparedSolver::new(l.clone(), PreconditionerKind::Amg, &AmgOptions::default()).unwrap();
+    let swept = prepared.solve(&b, &options).unwrap();
+    let multiplied = polyddg::solve::pcg(&l, &b, None, prepared.preconditioner(), &options).unwrap();
+    let scale = multiplied.x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let difference = swept.x.iter().zip(&multiplied.x).fold(0.0f64, |m, (p, q)| m.max((p - q).abs()));
+    eprintln!(
+        "Neumann: {} against {} iterations, solutions differ by {difference:.1e} of {scale:.1e}",
+        swept.iterations, multiplied.iterations
+    );
+    assert!(swept.iterations.abs_diff(multiplied.iterations) <= 1 && difference <= 1e-8 * scale);
 }

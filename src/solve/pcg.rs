@@ -46,9 +46,11 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
-fn remove_mean(v: &mut [f64]) {
+/// Subtracts the mean of `v` from it and returns that mean.
+fn remove_mean(v: &mut [f64]) -> f64 {
     let mean = v.iter().sum::<f64>() / v.len().max(1) as f64;
     v.iter_mut().for_each(|x| *x -= mean);
+    mean
 }
 
 /// Checks that `a` is square, finite and sized like `b`.
@@ -94,6 +96,12 @@ pub struct PcgControl<'a> {
     pub monitor: Option<&'a mut dyn FnMut(Progress) -> bool>,
     /// Iterations between monitor calls (0 is treated as 1).
     pub monitor_every: usize,
+    /// `Some(c)` declares that the preconditioner was built from A + diag(c)
+    /// (c all zero: from A itself), with at most the fixed entries' rows and
+    /// columns left out. CG then takes A p from the preconditioner's
+    /// product B z ([`Preconditioner::apply_with_product`]): with p = z + β p′,
+    /// A p = B z − c∘z + β A p′, and skips its own multiplication.
+    pub product_correction: Option<&'a [f64]>,
 }
 
 impl std::fmt::Debug for PcgControl<'_> {
@@ -102,6 +110,7 @@ impl std::fmt::Debug for PcgControl<'_> {
             .field("fixed", &self.fixed.map(|m| m.iter().filter(|&&v| v).count()))
             .field("monitor", &self.monitor.is_some())
             .field("monitor_every", &self.monitor_every)
+            .field("product_correction", &self.product_correction.is_some())
             .finish()
     }
 }
@@ -161,7 +170,14 @@ pub(crate) fn pcg_operator(
         return Err(SolveError::NonFinite("right-hand side"));
     }
     let n = b.len();
-    let PcgControl { fixed, mut monitor, monitor_every } = control;
+    let PcgControl { fixed, mut monitor, monitor_every, product_correction } = control;
+    let correction = product_correction;
+    if correction.is_some_and(|c| c.len() != n) {
+        return Err(SolveError::DimensionMismatch(format!(
+            "a product correction of length {}, expected {n}",
+            correction.map_or(0, <[f64]>::len)
+        )));
+    }
     if let Some(mask) = fixed {
         if mask.len() != n {
             return Err(SolveError::DimensionMismatch(format!("the fixed-entry mask has length {}, expected {n}", mask.len())));
@@ -215,15 +231,49 @@ pub(crate) fn pcg_operator(
         return Ok(PcgSolution { x, iterations: 0, residual: relative(r_norm) });
     }
     let mut z = vec![0.0; n];
-    apply_preconditioner(preconditioner, &r, &mut z, fixed);
-    if options.constant_nullspace {
-        remove_mean(&mut z);
-    }
+    // B z from the preconditioner, when it gives it (see `product_correction`).
+    let mut product = vec![0.0; if correction.is_some() { n } else { 0 }];
+    // With a constant nullspace z loses its mean μ after the preconditioner,
+    // and B z loses μ B1 = μ (A1 + c).
+    let ones_image: Vec<f64> = match correction {
+        Some(c) if options.constant_nullspace => {
+            let mut image = vec![0.0; n];
+            a(&vec![1.0; n], &mut image);
+            image.iter_mut().zip(c).for_each(|(v, c)| *v += c);
+            image
+        }
+        _ => Vec::new(),
+    };
+    let precondition = |r: &[f64], z: &mut [f64], product: &mut [f64]| {
+        let have_product = match correction {
+            Some(_) => preconditioner.apply_with_product(r, z, product, fixed),
+            None => {
+                apply_preconditioner(preconditioner, r, z, fixed);
+                false
+            }
+        };
+        if options.constant_nullspace {
+            let mean = remove_mean(z);
+            if have_product {
+                product.iter_mut().zip(&ones_image).for_each(|(p, v)| *p -= mean * v);
+            }
+        }
+        have_product
+    };
+    let mut have_product = precondition(&r, &mut z, &mut product);
     let mut p = z.clone();
     let mut q = vec![0.0; n];
+    if let (true, Some(c)) = (have_product, correction) {
+        for i in 0..n {
+            q[i] = product[i] - c[i] * z[i];
+        }
+    }
     let mut rz = dot(&r, &z);
     for iteration in 1..=max_iterations {
-        a(&p, &mut q);
+        // q = A p, from the preconditioner's product when it gave one.
+        if !have_product {
+            a(&p, &mut q);
+        }
         // p is zero on fixed entries (so is every z), so pᵗq is the free
         // part's and x keeps its fixed values; r must stay zero there.
         let curvature = dot(&p, &q);
@@ -264,15 +314,22 @@ pub(crate) fn pcg_operator(
                 }
             }
         }
-        apply_preconditioner(preconditioner, &r, &mut z, fixed);
-        if options.constant_nullspace {
-            remove_mean(&mut z);
-        }
+        have_product = precondition(&r, &mut z, &mut product);
         let rz_next = dot(&r, &z);
         let beta = rz_next / rz;
         rz = rz_next;
-        for i in 0..n {
-            p[i] = z[i] + beta * p[i];
+        match (have_product, correction) {
+            (true, Some(c)) => {
+                for i in 0..n {
+                    p[i] = z[i] + beta * p[i];
+                    q[i] = product[i] - c[i] * z[i] + beta * q[i];
+                }
+            }
+            _ => {
+                for i in 0..n {
+                    p[i] = z[i] + beta * p[i];
+                }
+            }
         }
     }
     Err(SolveError::NotConverged { iterations: max_iterations, residual: relative(r_norm), tolerance: options.tolerance })

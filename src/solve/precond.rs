@@ -19,6 +19,23 @@ pub trait Preconditioner {
         zero_fixed(z, fixed);
     }
 
+    /// [`Preconditioner::apply_fixed`] (or [`Preconditioner::apply`] when
+    /// `fixed` is `None`) that also writes `product` = B z, B the matrix the
+    /// preconditioner was built from with the fixed rows and columns left
+    /// out (`product` zero on the fixed entries), when the preconditioner
+    /// gets that product for less than a multiplication. Returns whether it
+    /// wrote it; by default it does not. Multigrid does, from its last
+    /// Gauss–Seidel sweep, and CG then skips its multiplication by A
+    /// ([`crate::solve::PcgControl::product_correction`]).
+    fn apply_with_product(&self, r: &[f64], z: &mut [f64], product: &mut [f64], fixed: Option<&[bool]>) -> bool {
+        let _ = product;
+        match fixed {
+            Some(fixed) => self.apply_fixed(r, z, fixed),
+            None => self.apply(r, z),
+        }
+        false
+    }
+
     /// Adapts the preconditioner to solves that hold the entries of `fixed`
     /// (all false: none), for [`Preconditioner::apply_fixed`]; it stays valid
     /// for any other set, only less effective. By default nothing to adapt.

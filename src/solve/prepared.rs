@@ -48,6 +48,10 @@ pub struct PreparedSolver {
     fitted: Vec<bool>,
     builds: usize,
     last: Option<Vec<f64>>,
+    /// c with basis = A + diag(c), when the two differ only on the diagonal
+    /// (then CG takes A p from the multigrid's last sweep, see
+    /// [`PcgControl::product_correction`]).
+    correction: Option<Vec<f64>>,
 }
 
 impl std::fmt::Debug for PreparedSolver {
@@ -92,6 +96,20 @@ fn pin(m: &Csr, pinned: &[bool]) -> Csr {
     crate::sparse::csr_from_parts((m.rows(), m.cols()), indptr, indices, values)
 }
 
+/// c with `basis` = `a` + diag(c), or `None` when they differ off the
+/// diagonal (an entry stored in one and not the other must be zero).
+fn diagonal_difference(a: &Csr, basis: &Csr) -> Option<Vec<f64>> {
+    let mut c = vec![0.0; a.rows()];
+    for (i, (row_a, row_b)) in a.outer_iterator().zip(basis.outer_iterator()).enumerate() {
+        let nonzero_off = |(j, &v): (usize, &f64)| (j != i && v != 0.0).then_some((j, v));
+        if !row_a.iter().filter_map(nonzero_off).eq(row_b.iter().filter_map(nonzero_off)) {
+            return None;
+        }
+        c[i] = row_b.get(i).copied().unwrap_or(0.0) - row_a.get(i).copied().unwrap_or(0.0);
+    }
+    Some(c)
+}
+
 impl PreparedSolver {
     /// Builds the preconditioner of `a` (AMG with `amg` options, or another kind).
     pub fn new(a: Csr, kind: PreconditionerKind, amg: &AmgOptions) -> Result<Self, SolveError> {
@@ -113,6 +131,7 @@ impl PreparedSolver {
         let preconditioner = build_preconditioner(kind, &basis, amg)?;
         let n = a.rows();
         let complex = Self::exact_complex_form(&a, amg);
+        let correction = diagonal_difference(&a, &basis);
         Ok(Self {
             a,
             complex,
@@ -124,6 +143,7 @@ impl PreparedSolver {
             fitted: vec![false; n],
             builds: 1,
             last: None,
+            correction,
         })
     }
 
@@ -190,6 +210,10 @@ impl PreparedSolver {
         }
         let shifted = &self.a + &crate::sparse::diagonal(shift);
         self.a = shifted;
+        // basis = A + diag(c) before, so A + diag(shift) + diag(c − shift) now.
+        if let Some(correction) = &mut self.correction {
+            correction.iter_mut().zip(shift).for_each(|(c, s)| *c -= s);
+        }
         self.complex = Self::exact_complex_form(&self.a, &self.amg);
         Ok(())
     }
@@ -197,6 +221,7 @@ impl PreparedSolver {
     /// Rebuilds the preconditioner for the current matrix (after large shifts).
     pub fn rebuild(&mut self) -> Result<(), SolveError> {
         self.basis = self.a.clone();
+        self.correction = Some(vec![0.0; self.a.rows()]);
         self.preconditioner = build_preconditioner(self.kind, &pin(&self.basis, &self.pinned), &self.amg)?;
         self.fitted.fill(false);
         self.builds += 1;
@@ -267,7 +292,12 @@ impl PreparedSolver {
             });
         }
         let monitor = monitor.map(|m| -> &mut dyn FnMut(Progress) -> bool { m });
-        let control = PcgControl { fixed: fixed.is_some().then_some(&mask[..]), monitor, monitor_every };
+        // The preconditioner's matrix is the basis with the rows and columns
+        // of `pinned` left out: on the free entries it is the basis itself
+        // when every pinned entry is fixed now.
+        let product_correction =
+            self.correction.as_deref().filter(|_| self.pinned.iter().zip(&mask).all(|(&pinned, &fixed)| !pinned || fixed));
+        let control = PcgControl { fixed: fixed.is_some().then_some(&mask[..]), monitor, monitor_every, product_correction };
         // The matrix was checked when it was set; b is checked for finiteness by CG.
         if b.len() != n {
             return Err(SolveError::DimensionMismatch(format!("the matrix has {n} rows but the right-hand side has length {}", b.len())));

@@ -195,7 +195,7 @@ pub fn solve_symmetric(matrix: JsValue, rhs: &[f64], options: JsValue) -> Result
     let setup_ms = now_ms() - start;
     let mut bridge = ProgressBridge { callback: on_progress, thrown: None };
     let mut monitor = |p: Progress| bridge.call(p);
-    let control = PcgControl { fixed: None, monitor: Some(&mut monitor), monitor_every: every };
+    let control = PcgControl { monitor: Some(&mut monitor), monitor_every: every, ..PcgControl::default() };
     let start = now_ms();
     let solution = pcg_with(&a, rhs, parsed.initial_guess.as_deref(), preconditioner.as_ref(), &pcg, control);
     let solve_ms = now_ms() - start;

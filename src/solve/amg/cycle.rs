@@ -325,7 +325,25 @@ impl<T: Scalar> Hierarchy<T> {
         if let Some(fixed) = fixed {
             assert!(fixed.mask.len() == fixed.stride * z.len(), "a fixed-entry mask of the wrong length");
         }
-        self.vcycle(0, r, z, &mut workspace, fixed);
+        self.vcycle(0, r, z, &mut workspace, fixed, None);
+    }
+
+    /// [`Hierarchy::apply`] that also writes `product` = A z (A the finest
+    /// matrix; zero on the fixed nodes, where A_FF z has no rows), from the
+    /// last sweep instead of a multiplication (see [`Hierarchy::postsmooth`]).
+    /// Returns false, doing nothing, when there is no finest level to sweep
+    /// (the coarsest matrix is the whole matrix).
+    pub(super) fn apply_with_product(&self, r: &[T], z: &mut [T], product: &mut [T], fixed: Option<Fixed<'_>>) -> bool {
+        if self.levels.is_empty() {
+            return false;
+        }
+        let mut workspace = self.workspace.borrow_mut();
+        if let Some(fixed) = fixed {
+            assert!(fixed.mask.len() == fixed.stride * z.len(), "a fixed-entry mask of the wrong length");
+        }
+        assert!(product.len() == z.len(), "a product vector of the wrong length");
+        self.vcycle(0, r, z, &mut workspace, fixed, Some(product));
+        true
     }
 
     fn coarse_solve(&self, b: &[T], x: &mut [T]) {
@@ -374,24 +392,50 @@ impl<T: Scalar> Hierarchy<T> {
     /// row i's strictly lower part gathers the old x_j (j < i), and its
     /// entries, conjugated, scatter the new x_i into `upper`, the sums
     /// Σ_{k>j} a_jk x_k that the rows j < i still need.
-    fn postsmooth(level: &Level<T>, b: &[T], x: &mut [T], upper: &mut [T], fixed: Option<Fixed<'_>>) {
+    ///
+    /// With `product`, it also leaves there A x of the new x (zero on the
+    /// fixed nodes): row i of the sweep solves
+    /// a_ii x_i + Σ_{k>i} a_ik x_k = b_i − Σ_{j<i} a_ij x_j^old, so
+    /// (A x)_i = b_i + Σ_{j<i} a_ij (x_j − x_j^old). The sweep keeps each
+    /// Σ_{j<i} a_ij x_j^old it gathers, and one more gather over the strictly
+    /// lower part finishes the product: half the work of multiplying by the
+    /// stored triangle, which also scatters.
+    fn postsmooth(level: &Level<T>, b: &[T], x: &mut [T], upper: &mut [T], fixed: Option<Fixed<'_>>, product: Option<&mut [T]>) {
         let n = level.rows();
         let indptr = level.lower.indptr();
         assert!(b.len() == n && x.len() == n && upper.len() == n && indptr.raw_storage().len() == n + 1);
+        assert!(product.as_ref().is_none_or(|p| p.len() == n));
         upper.fill(T::default());
+        let mut product = product;
         for i in (0..n).rev() {
             if fixed.is_some_and(|f| f.holds(i)) {
                 continue;
             }
             // SAFETY: i < n; see `relax_row`.
-            unsafe { Self::relax_row::<false>(level, i, *b.get_unchecked(i) - *upper.get_unchecked(i), x, upper) };
+            let old = unsafe { Self::relax_row::<false>(level, i, *b.get_unchecked(i) - *upper.get_unchecked(i), x, upper) };
+            if let Some(product) = product.as_deref_mut() {
+                product[i] = old;
+            }
+        }
+        let Some(product) = product else { return };
+        let indptr = indptr.raw_storage();
+        let (indices, values) = (level.lower.indices(), level.lower.data());
+        for i in 0..n {
+            if fixed.is_some_and(|f| f.holds(i)) {
+                product[i] = T::default();
+                continue;
+            }
+            let (start, diagonal) = (indptr[i] as usize, indptr[i + 1] as usize - 1);
+            // SAFETY: as in `relax_row`.
+            let new = unsafe { T::sparse_dot(values, indices, x, start, diagonal) };
+            product[i] = b[i] - product[i] + new;
         }
     }
 
     /// The Gauss–Seidel update of row j from its lower triangle,
     /// x_j = (rhs − Σ_{k<j} a_jk x_k) / a_jj, followed by the scatter of the
     /// new x_j into the rows above: sums[k] ± conj(a_jk) x_j for k < j
-    /// (subtracted when `SUBTRACT`).
+    /// (subtracted when `SUBTRACT`). Returns the gathered Σ_{k<j} a_jk x_k.
     ///
     /// # Safety
     /// j < n, and x and sums have length n. sprs guarantees that the index
@@ -399,7 +443,7 @@ impl<T: Scalar> Hierarchy<T> {
     /// every column index is < n; every row ends with its diagonal, so the
     /// strictly lower part is `start..end − 1`.
     #[inline(always)]
-    unsafe fn relax_row<const SUBTRACT: bool>(level: &Level<T>, j: usize, rhs: T, x: &mut [T], sums: &mut [T]) {
+    unsafe fn relax_row<const SUBTRACT: bool>(level: &Level<T>, j: usize, rhs: T, x: &mut [T], sums: &mut [T]) -> T {
         let indptr = level.lower.indptr();
         let indptr = indptr.raw_storage();
         let (indices, values) = (level.lower.indices(), level.lower.data());
@@ -416,9 +460,10 @@ impl<T: Scalar> Hierarchy<T> {
                 *sum += term;
             }
         }
+        lower
     }
 
-    fn vcycle(&self, k: usize, b: &[T], x: &mut [T], workspace: &mut [Workspace<T>], fixed: Option<Fixed<'_>>) {
+    fn vcycle(&self, k: usize, b: &[T], x: &mut [T], workspace: &mut [Workspace<T>], fixed: Option<Fixed<'_>>, product: Option<&mut [T]>) {
         if k == self.levels.len() {
             self.coarse_solve(b, x);
             return;
@@ -427,13 +472,13 @@ impl<T: Scalar> Hierarchy<T> {
         let (work, coarser) = workspace.split_first_mut().unwrap_or_else(|| unreachable!("one workspace per level above the coarsest"));
         Self::presmooth(level, b, x, &mut work.residual, fixed);
         spmv(&level.r, &work.residual, &mut work.coarse_rhs);
-        self.vcycle(k + 1, &work.coarse_rhs, &mut work.coarse_x, coarser, None);
+        self.vcycle(k + 1, &work.coarse_rhs, &mut work.coarse_x, coarser, None, None);
         spmv(&level.p, &work.coarse_x, &mut work.residual);
         match fixed {
             // The correction P_F e: zero on the fixed nodes, as the restriction Pᴴ P_F is.
             Some(fixed) => x.iter_mut().zip(&work.residual).enumerate().filter(|&(j, _)| !fixed.holds(j)).for_each(|(_, (x, c))| *x += *c),
             None => x.iter_mut().zip(&work.residual).for_each(|(x, c)| *x += *c),
         }
-        Self::postsmooth(level, b, x, &mut work.residual, fixed);
+        Self::postsmooth(level, b, x, &mut work.residual, fixed, product);
     }
 }

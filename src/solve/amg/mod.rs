@@ -238,6 +238,29 @@ impl Preconditioner for Amg {
         super::precond::zero_fixed(z, fixed);
     }
 
+    /// The V-cycle of [`Preconditioner::apply_fixed`] with the product of z
+    /// and the finest matrix from its last sweep (see `cycle`). On a complex
+    /// hierarchy a vertex with only one of its unknowns fixed is smoothed as
+    /// free and zeroed afterwards, which the sweep's product would not see:
+    /// such masks get no product.
+    fn apply_with_product(&self, r: &[f64], z: &mut [f64], product: &mut [f64], fixed: Option<&[bool]>) -> bool {
+        let done = match &self.cycle {
+            Cycle::Real(h) => h.apply_with_product(r, z, product, fixed.map(|mask| cycle::Fixed { mask, stride: 1 })),
+            Cycle::Complex(_) if fixed.is_some_and(|mask| mask.chunks_exact(2).any(|pair| pair[0] != pair[1])) => false,
+            Cycle::Complex(h) => {
+                let fixed = fixed.map(|mask| cycle::Fixed { mask, stride: 2 });
+                h.apply_with_product(as_complex(r), as_complex_mut(z), as_complex_mut(product), fixed)
+            }
+        };
+        if !done {
+            match fixed {
+                Some(mask) => self.apply_fixed(r, z, mask),
+                None => self.apply(r, z),
+            }
+        }
+        done
+    }
+
     /// Makes the coarse operators the Galerkin products of the pinned
     /// finest level (see the `cycle` notes): a low-rank update per fixed
     /// vertex instead of a rebuild. With it the re-solve after a constraint
