@@ -53,5 +53,9 @@ pub fn solve_symmetric(
     options: &PcgOptions,
 ) -> Result<PcgSolution, SolveError> {
     check_system(a, b)?;
-    pcg(a, b, x0, build_preconditioner(kind, a, &AmgOptions::default())?.as_ref(), options)
+    let preconditioner = build_preconditioner(kind, a, &AmgOptions::default())?;
+    // Built from A itself: CG may take A p from the multigrid's last sweep.
+    let exact = vec![0.0; a.rows()];
+    let control = PcgControl { product_correction: Some(&exact), ..PcgControl::default() };
+    pcg_with(a, b, x0, preconditioner.as_ref(), options, control)
 }
