@@ -100,9 +100,8 @@ pub fn adjoint_gradient(mesh: &PolyMesh, connection: &Connection, face_values: &
     }
     let mut out = vec![Vector3::zeros(); mesh.vertex_count()];
     // (Q_f^v)ᵗ transports the face vector back to the vertex's tangent plane.
-    let areas = adjoint_sum(mesh, connection, face_values, |v, _, corner, ag, phi| {
-        out[v] -= connection.vertex_to_face[corner].transpose() * ag * phi
-    })?;
+    let areas =
+        adjoint_sum(mesh, connection, face_values, |v, f, _, ag, phi| out[v] -= connection.vertex_to_face(v, f).transpose() * ag * phi)?;
     out.iter_mut().zip(&areas).for_each(|(g, a)| *g /= *a);
     Ok(out)
 }
@@ -129,8 +128,8 @@ pub fn adjoint_covariant_derivative(mesh: &PolyMesh, connection: &Connection, fa
 pub fn adjoint_shape_operator(mesh: &PolyMesh, connection: &Connection) -> Result<Vec<Matrix2<f64>>> {
     let mut gn = vec![Matrix3::zeros(); mesh.vertex_count()];
     let normals: Vec<Vector3<f64>> = connection.faces.iter().map(|f| f.normal).collect();
-    let areas = adjoint_sum(mesh, connection, &normals, |v, _, corner, ag, n| {
-        gn[v] -= connection.vertex_to_face[corner].transpose() * ag * n.transpose()
+    let areas = adjoint_sum(mesh, connection, &normals, |v, f, _, ag, n| {
+        gn[v] -= connection.vertex_to_face(v, f).transpose() * ag * n.transpose()
     })?;
     Ok(gn
         .iter()

@@ -79,6 +79,18 @@ pub struct TangentFrames {
 }
 
 impl TangentFrames {
+    /// Q_f^v, the minimal rotation n_v → n_f (§5.1) of vertex v of face f;
+    /// the identity on a degenerate face, which has no normal. Computed on
+    /// demand: stored per corner it would be 72 bytes, 290 MB at 1M quads.
+    pub fn vertex_to_face(&self, v: usize, f: usize) -> Matrix3<f64> {
+        let face = &self.faces[f];
+        if face.degenerate {
+            Matrix3::identity()
+        } else {
+            minimal_rotation(&self.vertex_normals[v], &face.normal)
+        }
+    }
+
     /// Builds the normals and frames. Fails on vertices without a normal
     /// (isolated, or whose vector areas cancel).
     pub fn new(mesh: &PolyMesh) -> Result<Self> {
@@ -111,8 +123,6 @@ impl TangentFrames {
 pub struct Connection {
     /// Normals and frames.
     pub frames: TangentFrames,
-    /// Per corner (vertex v of face f): Q_f^v, n_v → n_f.
-    pub vertex_to_face: Vec<Matrix3<f64>>,
     /// Per corner: R_f^v = T_fᵗ Q_f^v T_v (Eq. 16).
     pub rotations: Vec<Matrix2<f64>>,
 }
@@ -121,22 +131,34 @@ impl Connection {
     /// Builds frames and R_f^v for every corner. Fails on vertices without a
     /// normal (isolated, or whose vector areas cancel).
     pub fn levi_civita(mesh: &PolyMesh) -> Result<Self> {
-        let frames = TangentFrames::new(mesh)?;
-        let TangentFrames { vertex_normals, vertex_frames, faces, face_frames } = &frames;
-        let mut vertex_to_face = Vec::with_capacity(mesh.corner_count());
+        Self::from_frames(mesh, TangentFrames::new(mesh)?)
+    }
+
+    /// [`Connection::levi_civita`] on frames already built for `mesh` (by
+    /// [`TangentFrames::new`]), which it keeps: a caller that needed only
+    /// the frames first pays for them once. Fails when their counts are not
+    /// the mesh's.
+    pub fn from_frames(mesh: &PolyMesh, frames: TangentFrames) -> Result<Self> {
+        if frames.vertex_frames.len() != mesh.vertex_count() || frames.face_frames.len() != mesh.face_count() {
+            return Err(Error::InvalidArgument(format!(
+                "frames for {} vertices and {} faces given for a mesh of {} and {}",
+                frames.vertex_frames.len(),
+                frames.face_frames.len(),
+                mesh.vertex_count(),
+                mesh.face_count()
+            )));
+        }
+        let TangentFrames { vertex_frames, faces, face_frames, .. } = &frames;
         let mut rotations = Vec::with_capacity(mesh.corner_count());
         for (f, face) in mesh.faces().enumerate() {
-            let nf = if faces[f].degenerate { None } else { Some(faces[f].normal) };
             for &v in face {
                 let v = v as usize;
                 // Degenerate faces have no normal: transport them as if flat at the vertex.
-                let q = nf.map_or(Matrix3::identity(), |nf| minimal_rotation(&vertex_normals[v], &nf));
-                let tf = if nf.is_some() { face_frames[f] } else { vertex_frames[v] };
-                vertex_to_face.push(q);
-                rotations.push(tf.transpose() * q * vertex_frames[v]);
+                let tf = if faces[f].degenerate { vertex_frames[v] } else { face_frames[f] };
+                rotations.push(tf.transpose() * frames.vertex_to_face(v, f) * vertex_frames[v]);
             }
         }
-        Ok(Self { frames, vertex_to_face, rotations })
+        Ok(Self { frames, rotations })
     }
 }
 

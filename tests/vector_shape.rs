@@ -307,3 +307,24 @@ fn vector_energies_dirichlet_matches_the_vector_laplacian_and_killing_vanishes_o
     assert!(energy(&hodge, &gradient).abs() < 1e-12);
     assert!((energy(&killing, &gradient) - 2.0 * area).abs() < 1e-10);
 }
+
+#[test]
+fn a_connection_built_on_given_frames_is_the_levi_civita_one() {
+    let mesh = generate::torus(1.0, 0.4, 20, 10, TorusTiling::ShearedQuads);
+    let reference = Connection::levi_civita(&mesh).unwrap();
+    let frames = vector::TangentFrames::new(&mesh).unwrap();
+    let connection = Connection::from_frames(&mesh, frames.clone()).unwrap();
+    assert_eq!(connection.rotations, reference.rotations);
+    // Q_f^v takes n_v to n_f, corner by corner.
+    for (f, face) in mesh.faces().enumerate() {
+        for &v in face {
+            let q = connection.vertex_to_face(v as usize, f);
+            assert!((q * connection.vertex_normals[v as usize] - connection.faces[f].normal).norm() < 1e-12);
+            assert!((q.transpose() * q - Matrix3::identity()).norm() < 1e-12 && q.determinant() > 0.0);
+        }
+    }
+    // Frames of another mesh are refused.
+    let other = generate::torus(1.0, 0.4, 20, 12, TorusTiling::ShearedQuads);
+    let error = Connection::from_frames(&other, frames).unwrap_err().to_string();
+    assert!(error.contains("frames for"), "{error}");
+}
