@@ -170,8 +170,7 @@ pub(crate) fn pcg_operator(
         return Err(SolveError::NonFinite("right-hand side"));
     }
     let n = b.len();
-    let PcgControl { fixed, mut monitor, monitor_every, product_correction } = control;
-    let correction = product_correction;
+    let PcgControl { fixed, mut monitor, monitor_every, product_correction: correction } = control;
     if correction.is_some_and(|c| c.len() != n) {
         return Err(SolveError::DimensionMismatch(format!(
             "a product correction of length {}, expected {n}",
@@ -234,17 +233,9 @@ pub(crate) fn pcg_operator(
     // B z from the preconditioner, when it gives it (see `product_correction`).
     let mut product = vec![0.0; if correction.is_some() { n } else { 0 }];
     // With a constant nullspace z loses its mean μ after the preconditioner,
-    // and B z loses μ B1 = μ (A1 + c).
-    let ones_image: Vec<f64> = match correction {
-        Some(c) if options.constant_nullspace => {
-            let mut image = vec![0.0; n];
-            a(&vec![1.0; n], &mut image);
-            image.iter_mut().zip(c).for_each(|(v, c)| *v += c);
-            image
-        }
-        _ => Vec::new(),
-    };
-    let precondition = |r: &[f64], z: &mut [f64], product: &mut [f64]| {
+    // and B z loses μ B1 = μ (A1 + c), multiplied out once when first needed.
+    let mut ones_image: Option<Vec<f64>> = None;
+    let mut precondition = |r: &[f64], z: &mut [f64], product: &mut [f64]| {
         let have_product = match correction {
             Some(_) => preconditioner.apply_with_product(r, z, product, fixed),
             None => {
@@ -254,8 +245,14 @@ pub(crate) fn pcg_operator(
         };
         if options.constant_nullspace {
             let mean = remove_mean(z);
-            if have_product {
-                product.iter_mut().zip(&ones_image).for_each(|(p, v)| *p -= mean * v);
+            if let (true, Some(c)) = (have_product, correction) {
+                let image = ones_image.get_or_insert_with(|| {
+                    let mut image = vec![0.0; n];
+                    a(&vec![1.0; n], &mut image);
+                    image.iter_mut().zip(c).for_each(|(v, c)| *v += c);
+                    image
+                });
+                product.iter_mut().zip(image.iter()).for_each(|(p, v)| *p -= mean * v);
             }
         }
         have_product
