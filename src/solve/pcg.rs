@@ -133,13 +133,6 @@ pub fn pcg(
     pcg_with(a, b, x0, preconditioner, options, PcgControl::default())
 }
 
-fn apply_preconditioner(preconditioner: &dyn Preconditioner, r: &[f64], z: &mut [f64], fixed: Option<&[bool]>) {
-    match fixed {
-        Some(fixed) => preconditioner.apply_fixed(r, z, fixed),
-        None => preconditioner.apply(r, z),
-    }
-}
-
 /// [`pcg`] with fixed entries and a progress monitor (see [`PcgControl`]).
 /// The relative residual is measured against the free part of
 /// b − A x_B, x_B being the fixed values.
@@ -239,7 +232,7 @@ pub(crate) fn pcg_operator(
         let have_product = match correction {
             Some(_) => preconditioner.apply_with_product(r, z, product, fixed),
             None => {
-                apply_preconditioner(preconditioner, r, z, fixed);
+                preconditioner.apply_masked(r, z, fixed);
                 false
             }
         };

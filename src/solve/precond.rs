@@ -29,11 +29,17 @@ pub trait Preconditioner {
     /// ([`crate::solve::PcgControl::product_correction`]).
     fn apply_with_product(&self, r: &[f64], z: &mut [f64], product: &mut [f64], fixed: Option<&[bool]>) -> bool {
         let _ = product;
+        self.apply_masked(r, z, fixed);
+        false
+    }
+
+    /// [`Preconditioner::apply_fixed`] with a mask, [`Preconditioner::apply`]
+    /// without one.
+    fn apply_masked(&self, r: &[f64], z: &mut [f64], fixed: Option<&[bool]>) {
         match fixed {
             Some(fixed) => self.apply_fixed(r, z, fixed),
             None => self.apply(r, z),
         }
-        false
     }
 
     /// Adapts the preconditioner to solves that hold the entries of `fixed`

@@ -253,10 +253,7 @@ impl Preconditioner for Amg {
             }
         };
         if !done {
-            match fixed {
-                Some(mask) => self.apply_fixed(r, z, mask),
-                None => self.apply(r, z),
-            }
+            self.apply_masked(r, z, fixed);
         }
         done
     }
