@@ -321,11 +321,7 @@ impl<T: Scalar> Hierarchy<T> {
     /// One symmetric V-cycle from z = 0: z ≈ A⁻¹ r, or with `fixed` ≈ A_FF⁻¹ r
     /// (z zero on the fixed nodes).
     pub(super) fn apply(&self, r: &[T], z: &mut [T], fixed: Option<Fixed<'_>>) {
-        let mut workspace = self.workspace.borrow_mut();
-        if let Some(fixed) = fixed {
-            assert!(fixed.mask.len() == fixed.stride * z.len(), "a fixed-entry mask of the wrong length");
-        }
-        self.vcycle(0, r, z, &mut workspace, fixed, None);
+        self.cycle_from_finest(r, z, fixed, None);
     }
 
     /// [`Hierarchy::apply`] that also writes `product` = A z (A the finest
@@ -337,13 +333,17 @@ impl<T: Scalar> Hierarchy<T> {
         if self.levels.is_empty() {
             return false;
         }
+        assert!(product.len() == z.len(), "a product vector of the wrong length");
+        self.cycle_from_finest(r, z, fixed, Some(product));
+        true
+    }
+
+    fn cycle_from_finest(&self, r: &[T], z: &mut [T], fixed: Option<Fixed<'_>>, product: Option<&mut [T]>) {
         let mut workspace = self.workspace.borrow_mut();
         if let Some(fixed) = fixed {
             assert!(fixed.mask.len() == fixed.stride * z.len(), "a fixed-entry mask of the wrong length");
         }
-        assert!(product.len() == z.len(), "a product vector of the wrong length");
-        self.vcycle(0, r, z, &mut workspace, fixed, Some(product));
-        true
+        self.vcycle(0, r, z, &mut workspace, fixed, product);
     }
 
     fn coarse_solve(&self, b: &[T], x: &mut [T]) {
@@ -400,13 +400,11 @@ impl<T: Scalar> Hierarchy<T> {
     /// Σ_{j<i} a_ij x_j^old it gathers, and one more gather over the strictly
     /// lower part finishes the product: half the work of multiplying by the
     /// stored triangle, which also scatters.
-    fn postsmooth(level: &Level<T>, b: &[T], x: &mut [T], upper: &mut [T], fixed: Option<Fixed<'_>>, product: Option<&mut [T]>) {
+    fn postsmooth(level: &Level<T>, b: &[T], x: &mut [T], upper: &mut [T], fixed: Option<Fixed<'_>>, mut product: Option<&mut [T]>) {
         let n = level.rows();
         let indptr = level.lower.indptr();
         assert!(b.len() == n && x.len() == n && upper.len() == n && indptr.raw_storage().len() == n + 1);
-        assert!(product.as_ref().is_none_or(|p| p.len() == n));
         upper.fill(T::default());
-        let mut product = product;
         for i in (0..n).rev() {
             if fixed.is_some_and(|f| f.holds(i)) {
                 continue;
