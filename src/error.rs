@@ -156,6 +156,35 @@ pub enum SolveError {
     /// A preconditioner could not be built.
     #[error("preconditioner failed: {0}")]
     Preconditioner(String),
+    /// The matrix's structure is malformed (see [`crate::sparse::csr_from_raw`]).
+    #[error("invalid CSR matrix: {0}")]
+    InvalidMatrix(String),
+    /// A solver for symmetric matrices was given a non-symmetric one.
+    #[error("the matrix is not symmetric: entry ({row}, {col}) is {value:e} but ({col}, {row}) is {transposed:e}{hint}")]
+    NotSymmetric {
+        /// Row of the first mismatching entry.
+        row: usize,
+        /// Its column.
+        col: usize,
+        /// a_row,col.
+        value: f64,
+        /// a_col,row.
+        transposed: f64,
+        /// What to do instead, when the pattern says why (e.g. rows replaced by identity rows).
+        hint: String,
+    },
+    /// CG reported convergence but the true residual ‖b − Ax‖ / ‖b‖,
+    /// recomputed from x, misses the tolerance by more than a factor of 10
+    /// (the recurrence drifted: an ill-conditioned or inconsistent system).
+    #[error("the solve is inaccurate: the true relative residual is {actual:.3e}, the tolerance {tolerance:.1e} (conjugate gradient's recurrence claimed {claimed:.3e}); the system may be inconsistent or too ill-conditioned")]
+    Inaccurate {
+        /// The true relative residual.
+        actual: f64,
+        /// The recurrence's value.
+        claimed: f64,
+        /// Requested tolerance.
+        tolerance: f64,
+    },
 }
 
 /// The crate's error type.

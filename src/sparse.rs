@@ -4,6 +4,12 @@
 //! index bandwidth of `usize`, and enough for meshes of hundreds of millions of
 //! faces. `sprs` validates the structure when a matrix is built (indices
 //! sorted and in range), so the products here index without bounds checks.
+//! `sprs` also admits an `indptr` that does not start at 0 (a view of a
+//! larger matrix's rows); every kernel here reads row ranges through
+//! `proper_indptr` (borrowed when it starts at 0), which subtracts that offset, so its unchecked indexing
+//! stays within the index and value arrays for any matrix `sprs` accepts.
+//! Matrices from outside the crate (JavaScript) go through [`csr_from_raw`],
+//! which checks everything and names the first problem.
 //!
 //! The kernels are generic over [`Scalar`] (`f64` and [`Complex`]): the
 //! n-direction vector Laplacian in vertex frames is a Hermitian complex
@@ -169,6 +175,72 @@ pub(crate) fn csr_from_parts<T: Scalar>(shape: (usize, usize), indptr: Vec<u32>,
     CsMatI::try_new(shape, indptr, indices, values).unwrap_or_else(|(_, _, _, e)| unreachable!("internal CSR structure is invalid: {e}"))
 }
 
+/// Builds a CSR matrix from raw parts given by a user, checking all of it:
+/// `indptr` has rows + 1 entries, starts at 0, never decreases and ends at
+/// nnz; `indices` and `values` have nnz entries; every column index is below
+/// `cols`, and strictly increasing within its row; every value is finite.
+/// The error names the first offending row, position or value.
+pub fn csr_from_raw(shape: (usize, usize), indptr: Vec<u32>, indices: Vec<u32>, values: Vec<f64>) -> Result<Csr, String> {
+    let (rows, cols) = shape;
+    if indptr.len() != rows + 1 {
+        return Err(format!("indptr has length {}, expected rows + 1 = {}", indptr.len(), rows + 1));
+    }
+    if indices.len() != values.len() {
+        return Err(format!("{} indices but {} values", indices.len(), values.len()));
+    }
+    if indptr[0] != 0 {
+        return Err(format!("indptr must start at 0, got indptr[0] = {}", indptr[0]));
+    }
+    if let Some(i) = indptr.windows(2).position(|w| w[1] < w[0]) {
+        return Err(format!("indptr decreases at row {i}: indptr[{i}] = {} > indptr[{}] = {}", indptr[i], i + 1, indptr[i + 1]));
+    }
+    if indptr[rows] as usize != indices.len() {
+        return Err(format!("indptr ends at {}, but there are {} indices (nnz)", indptr[rows], indices.len()));
+    }
+    for i in 0..rows {
+        let row = &indices[indptr[i] as usize..indptr[i + 1] as usize];
+        if let Some(&j) = row.iter().find(|&&j| j as usize >= cols) {
+            return Err(format!("row {i} has column index {j}, but the matrix has {cols} columns"));
+        }
+        if let Some(w) = row.windows(2).find(|w| w[1] <= w[0]) {
+            let what = if w[1] == w[0] { "a duplicate" } else { "an unsorted" };
+            return Err(format!("row {i} has {what} column index ({} after {}); indices must increase within each row", w[1], w[0]));
+        }
+    }
+    if let Some(k) = values.iter().position(|v| !v.is_finite()) {
+        let row = indptr.partition_point(|&p| p as usize <= k) - 1;
+        return Err(format!("entry ({row}, {}) is {}; values must be finite", indices[k], values[k]));
+    }
+    Ok(csr_from_parts(shape, indptr, indices, values))
+}
+
+/// The first entry (i, j), i < j in row order, where a_ij and a_ji differ by
+/// more than `relative` · max(|a_ij|, |a_ji|) (an entry stored on one side
+/// only counts as 0 on the other), with both values; `None` for a symmetric
+/// matrix. One pass over the entries and one over the transpose.
+pub fn first_asymmetry(a: &Csr, relative: f64) -> Option<(usize, usize, f64, f64)> {
+    let t = a.transpose_view().to_csr();
+    let (ap, tp) = (a.proper_indptr(), t.proper_indptr());
+    let (ai, av, ti, tv) = (a.indices(), a.data(), t.indices(), t.data());
+    for i in 0..a.rows() {
+        // Merge row i of A with row i of Aᵗ (column i of A), both sorted.
+        let (mut p, mut q) = (ap[i] as usize, tp[i] as usize);
+        let (pe, qe) = (ap[i + 1] as usize, tp[i + 1] as usize);
+        while p < pe || q < qe {
+            let (jp, jq) = (if p < pe { ai[p] } else { u32::MAX }, if q < qe { ti[q] } else { u32::MAX });
+            let j = jp.min(jq);
+            let x = if jp == j { av[p] } else { 0.0 };
+            let y = if jq == j { tv[q] } else { 0.0 };
+            p += usize::from(jp == j);
+            q += usize::from(jq == j);
+            if (x - y).abs() > relative * x.abs().max(y.abs()) {
+                return Some((i, j as usize, x, y));
+            }
+        }
+    }
+    None
+}
+
 /// The square diagonal matrix diag(values).
 pub fn diagonal(values: &[f64]) -> Csr {
     let n = values.len();
@@ -178,12 +250,11 @@ pub fn diagonal(values: &[f64]) -> Csr {
 /// y = A x for a CSR matrix (lengths checked by the caller: x.len() = cols, y.len() = rows).
 pub fn spmv<T: Scalar>(a: &CsMatI<T, u32>, x: &[T], y: &mut [T]) {
     assert!(x.len() == a.cols() && y.len() == a.rows(), "spmv: dimension mismatch");
-    let indptr = a.indptr();
-    let indptr = indptr.raw_storage();
+    let indptr = a.proper_indptr();
     let (indices, values) = (a.indices(), a.data());
     for (row, out) in y.iter_mut().enumerate() {
-        // SAFETY: sprs guarantees every index is < cols = x.len() and
-        // indptr is monotone within indices.len() = values.len().
+        // SAFETY: sprs guarantees every index is < cols = x.len(), and the
+        // proper indptr is monotone within indices.len() = values.len().
         *out = unsafe { T::sparse_dot(values, indices, x, indptr[row] as usize, indptr[row + 1] as usize) };
     }
 }
@@ -209,14 +280,13 @@ pub fn lower_triangle<T: Scalar>(a: &CsMatI<T, u32>) -> CsMatI<T, u32> {
 /// stored entry once for both of its uses, half the matrix of [`spmv`].
 pub fn hermitian_spmv<T: Scalar>(lower: &CsMatI<T, u32>, x: &[T], y: &mut [T]) {
     assert!(lower.rows() == lower.cols() && x.len() == lower.cols() && y.len() == lower.rows(), "hermitian_spmv: dimension mismatch");
-    let indptr = lower.indptr();
-    let indptr = indptr.raw_storage();
+    let indptr = lower.proper_indptr();
     let (indices, values) = (lower.indices(), lower.data());
     y.fill(T::default());
     for i in 0..y.len() {
         let (start, end) = (indptr[i] as usize, indptr[i + 1] as usize);
-        // SAFETY: sprs guarantees every index is < cols = x.len() = y.len()
-        // and indptr is monotone within indices.len() = values.len().
+        // SAFETY: sprs guarantees every index is < cols = x.len() = y.len(),
+        // and the proper indptr is monotone within indices.len() = values.len().
         unsafe {
             let xi = *x.get_unchecked(i);
             let mut sum = T::default();
@@ -262,9 +332,9 @@ pub fn asymmetry(a: &Csr) -> f64 {
 /// setup's Galerkin products, which dominate it.
 pub fn multiply<T: Scalar>(a: &CsMatI<T, u32>, b: &CsMatI<T, u32>) -> CsMatI<T, u32> {
     assert!(a.cols() == b.rows(), "multiply: dimension mismatch");
-    let (a_ptr, a_idx, a_val) = (a.indptr(), a.indices(), a.data());
-    let (b_ptr, b_idx, b_val) = (b.indptr(), b.indices(), b.data());
-    let (a_ptr, b_ptr) = (a_ptr.raw_storage(), b_ptr.raw_storage());
+    let (a_idx, a_val) = (a.indices(), a.data());
+    let (b_idx, b_val) = (b.indices(), b.data());
+    let (a_ptr, b_ptr) = (a.proper_indptr(), b.proper_indptr());
     let cols = b.cols();
     let mut marker = vec![u32::MAX; cols];
     let mut accumulator = vec![T::default(); cols];

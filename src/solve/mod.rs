@@ -12,7 +12,7 @@ mod prepared;
 
 pub use amg::{Amg, AmgOptions};
 pub use eigen::{inverse_subspace_iteration, smallest_eigenpairs, smallest_eigenpairs_with, EigenOptions, Eigenpairs, InverseIteration};
-pub use pcg::{check_system, pcg, pcg_with, PcgControl, PcgOptions, PcgSolution, Progress};
+pub use pcg::{check_symmetric, check_system, pcg, pcg_with, PcgControl, PcgOptions, PcgSolution, Progress, SYMMETRY_TOLERANCE};
 pub use precond::{Identity, IncompleteCholesky, Jacobi, Preconditioner};
 pub use prepared::{PreparedSolve, PreparedSolver};
 
@@ -44,7 +44,8 @@ pub fn build_preconditioner(kind: PreconditionerKind, a: &Csr, amg: &AmgOptions)
 }
 
 /// Solves a symmetric positive (semi-)definite system A x = b with PCG,
-/// building the chosen preconditioner.
+/// building the chosen preconditioner. A non-symmetric matrix is refused
+/// ([`check_symmetric`]); the returned residual is the true one.
 pub fn solve_symmetric(
     a: &Csr,
     b: &[f64],
@@ -53,6 +54,7 @@ pub fn solve_symmetric(
     options: &PcgOptions,
 ) -> Result<PcgSolution, SolveError> {
     check_system(a, b)?;
+    check_symmetric(a)?;
     let preconditioner = build_preconditioner(kind, a, &AmgOptions::default())?;
     // Built from A itself: CG may take A p from the multigrid's last sweep.
     let exact = vec![0.0; a.rows()];

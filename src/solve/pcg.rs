@@ -38,7 +38,8 @@ pub struct PcgSolution {
     pub x: Vec<f64>,
     /// Iterations taken.
     pub iterations: usize,
-    /// Final relative residual |b − A x| / |b| (the recurrence's value).
+    /// Final relative residual ‖b − A x‖ / ‖b‖, recomputed from x (over the
+    /// free entries, against b_F − A_FB x_B, when entries are fixed).
     pub residual: f64,
 }
 
@@ -72,6 +73,29 @@ pub fn check_system(a: &Csr, b: &[f64]) -> Result<(), SolveError> {
         return Err(SolveError::NonFinite("right-hand side"));
     }
     Ok(())
+}
+
+/// Relative tolerance of [`check_symmetric`]: |a_ij − a_ji| ≤ 1e-12 · max(|a_ij|, |a_ji|).
+pub const SYMMETRY_TOLERANCE: f64 = 1e-12;
+
+/// Checks that `a` is symmetric to a relative [`SYMMETRY_TOLERANCE`] (one pass
+/// over A and its transpose). The error names the first mismatching entry;
+/// when one of its two rows holds nothing but its diagonal while its column
+/// does (rows replaced by identity rows, the usual way of writing a Dirichlet
+/// condition into a matrix), it says how to keep the system symmetric.
+pub fn check_symmetric(a: &Csr) -> Result<(), SolveError> {
+    let Some((row, col, value, transposed)) = crate::sparse::first_asymmetry(a, SYMMETRY_TOLERANCE) else { return Ok(()) };
+    let only_diagonal = |i: usize| a.outer_view(i).is_some_and(|r| r.iter().all(|(j, &v)| j == i || v == 0.0));
+    let replaced = [row, col].into_iter().find(|&i| only_diagonal(i));
+    let hint = match replaced {
+        Some(k) => format!(
+            "; row {k} holds only its diagonal but column {k} does not, as when a Dirichlet condition replaces rows. \
+             Keep the system symmetric: eliminate the fixed unknowns (move A_FB x_B to the right-hand side and drop their rows \
+             and columns), or keep the matrix and pass them as `fixed` to a prepared solver"
+        ),
+        None => String::new(),
+    };
+    Err(SolveError::NotSymmetric { row, col, value, transposed, hint })
 }
 
 /// Progress of a running solve, passed to a [`PcgControl::monitor`].
@@ -205,6 +229,14 @@ pub(crate) fn pcg_operator(
         r.copy_from_slice(&b);
     }
     let b_norm = dot(&r, &r).sqrt();
+    // A zero (effective) right-hand side has the solution zero on the free
+    // entries: return it instead of iterating towards a relative residual
+    // that has no scale.
+    if b_norm == 0.0 {
+        let fixed_value = |i: usize| fixed.is_some_and(|mask| mask[i]);
+        let x = (0..n).map(|i| if fixed_value(i) { x[i] } else { 0.0 }).collect();
+        return Ok(PcgSolution { x, iterations: 0, residual: 0.0 });
+    }
     let threshold = (options.tolerance * b_norm).max(options.absolute_tolerance);
     let max_iterations = options.max_iterations.unwrap_or((10 * n).max(1000));
     a(&x, &mut r);
@@ -212,7 +244,29 @@ pub(crate) fn pcg_operator(
     if let Some(mask) = fixed {
         zero_fixed(&mut r, mask);
     }
-    let relative = |norm: f64| if b_norm > 0.0 { norm / b_norm } else { norm };
+    let relative = |norm: f64| norm / b_norm;
+    // The residual recomputed from x: the recurrence's r drifts from b − A x
+    // on ill-conditioned or inconsistent systems, and a solve must not report
+    // a convergence it did not reach.
+    let true_residual = |x: &[f64], work: &mut [f64]| -> f64 {
+        a(x, work);
+        let mut rr = 0.0;
+        for i in 0..n {
+            if !fixed.is_some_and(|mask| mask[i]) {
+                let d = b[i] - work[i];
+                rr += d * d;
+            }
+        }
+        rr.sqrt()
+    };
+    let finish = |x: Vec<f64>, iterations: usize, claimed: f64, work: &mut [f64]| -> Result<PcgSolution, SolveError> {
+        let actual = true_residual(&x, work);
+        let allowed = 10.0 * threshold.max(f64::EPSILON * b_norm);
+        if actual > allowed {
+            return Err(SolveError::Inaccurate { actual: relative(actual), claimed, tolerance: options.tolerance });
+        }
+        Ok(PcgSolution { x, iterations, residual: relative(actual) })
+    };
     let mut r_norm = dot(&r, &r).sqrt();
     if let Some(monitor) = monitor.as_mut() {
         if !monitor(Progress { iteration: 0, residual: relative(r_norm) }) {
@@ -220,7 +274,8 @@ pub(crate) fn pcg_operator(
         }
     }
     if r_norm <= threshold {
-        return Ok(PcgSolution { x, iterations: 0, residual: relative(r_norm) });
+        let claimed = relative(r_norm);
+        return finish(x, 0, claimed, &mut r);
     }
     let mut z = vec![0.0; n];
     // B z from the preconditioner, when it gives it (see `product_correction`).
@@ -295,7 +350,8 @@ pub(crate) fn pcg_operator(
             if options.constant_nullspace {
                 remove_mean(&mut x);
             }
-            return Ok(PcgSolution { x, iterations: iteration, residual: relative(r_norm) });
+            let claimed = relative(r_norm);
+            return finish(x, iteration, claimed, &mut q);
         }
         if iteration % monitor_every == 0 {
             if let Some(monitor) = monitor.as_mut() {

@@ -121,6 +121,7 @@ impl PreparedSolver {
     /// size; e.g. A + s M with a small s when A is singular).
     pub fn with_basis(a: Csr, basis: Csr, kind: PreconditionerKind, amg: &AmgOptions) -> Result<Self, SolveError> {
         super::check_system(&a, &vec![0.0; a.rows()])?;
+        super::check_symmetric(&a)?;
         if basis.shape() != a.shape() {
             return Err(SolveError::DimensionMismatch(format!(
                 "the preconditioner's matrix is {:?}, the system's {:?}",

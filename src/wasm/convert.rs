@@ -2,6 +2,7 @@
 //! objects, option objects (with unknown keys rejected), flat vector arrays,
 //! and errors.
 
+use crate::sparse::csr_from_raw;
 use crate::Csr;
 use js_sys::{Float64Array, Object, Reflect, Uint32Array};
 use nalgebra::Vector3;
@@ -47,19 +48,30 @@ fn dimension(object: &JsValue, key: &str) -> Result<usize, JsError> {
     Ok(value as usize)
 }
 
+/// An array of indices: a `Uint32Array` as it is, or any array-like whose
+/// every element is an integer in 0..2³² (a plain array with -1, 1.5 or NaN
+/// is refused rather than wrapped or truncated as a typed-array copy would).
+pub(crate) fn index_array(value: &JsValue, what: &str) -> Result<Vec<u32>, JsError> {
+    if let Some(typed) = value.dyn_ref::<Uint32Array>() {
+        return Ok(typed.to_vec());
+    }
+    if !value.is_object() {
+        return Err(JsError::new(&format!("{what} must be a Uint32Array or an array of indices")));
+    }
+    let values = Float64Array::new(value).to_vec();
+    if let Some((k, v)) = values.iter().enumerate().find(|(_, v)| !(v.fract() == 0.0 && **v >= 0.0 && **v <= u32::MAX as f64)) {
+        return Err(JsError::new(&format!("{what}[{k}] = {v} is not a valid index (a non-negative integer below 2^32)")));
+    }
+    Ok(values.into_iter().map(|v| v as u32).collect())
+}
+
 /// Reads `{ rows, cols, indptr, indices, values }` into a validated CSR matrix.
 pub(crate) fn csr_from_js(object: &JsValue) -> Result<Csr, JsError> {
     let (rows, cols) = (dimension(object, "rows")?, dimension(object, "cols")?);
-    let indptr = Uint32Array::new(&get(object, "indptr")?).to_vec();
-    let indices = Uint32Array::new(&get(object, "indices")?).to_vec();
+    let indptr = index_array(&get(object, "indptr")?, "indptr")?;
+    let indices = index_array(&get(object, "indices")?, "indices")?;
     let values = Float64Array::new(&get(object, "values")?).to_vec();
-    if indptr.len() != rows + 1 {
-        return Err(JsError::new(&format!("the matrix's indptr has length {}, expected rows + 1 = {}", indptr.len(), rows + 1)));
-    }
-    if indices.len() != values.len() {
-        return Err(JsError::new(&format!("the matrix has {} indices but {} values", indices.len(), values.len())));
-    }
-    Csr::try_new((rows, cols), indptr, indices, values).map_err(|(_, _, _, e)| JsError::new(&format!("invalid CSR matrix: {e}")))
+    csr_from_raw((rows, cols), indptr, indices, values).map_err(|e| JsError::new(&format!("invalid CSR matrix: {e}")))
 }
 
 /// Deserializes an options object, rejecting keys not in `known` (serde-wasm-bindgen

@@ -4,8 +4,8 @@
 
 use super::convert::{csr_from_js, js_error, now_ms, parse_options, set};
 use crate::solve::{
-    build_preconditioner, check_system, pcg_with, AmgOptions, PcgControl, PcgOptions, PcgSolution, PreconditionerKind, PreparedSolve,
-    PreparedSolver as Prepared, Progress,
+    build_preconditioner, check_symmetric, check_system, pcg_with, AmgOptions, PcgControl, PcgOptions, PcgSolution, PreconditionerKind,
+    PreparedSolve, PreparedSolver as Prepared, Progress,
 };
 use crate::SolveError;
 use js_sys::{Float64Array, Function, Object, Reflect, Uint32Array};
@@ -190,6 +190,7 @@ pub fn solve_symmetric(matrix: JsValue, rhs: &[f64], options: JsValue) -> Result
     let pcg = pcg_options(&parsed)?;
     let every = progress_every(&parsed)?;
     check_system(&a, rhs).map_err(js_error)?;
+    check_symmetric(&a).map_err(js_error)?;
     let start = now_ms();
     let preconditioner = build_preconditioner(kind, &a, &AmgOptions::default()).map_err(js_error)?;
     let setup_ms = now_ms() - start;

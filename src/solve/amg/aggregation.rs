@@ -4,7 +4,21 @@
 
 use crate::sparse::{block_rows, csr_from_parts, diagonal_of, BlockRows, Complex, ComplexCsr, Csr};
 
-/// Greedy aggregation; returns the aggregate of every row and their count.
+/// The aggregate of a node that has no strong coupling and whose diagonal
+/// dominates its row (a_ii ≥ [`DOMINANCE`] · Σ_{j≠i} |a_ij|): it gets no
+/// coarse unknown (its row of the tentative prolongator is empty), since
+/// Gauss–Seidel alone resolves such a row (Vaněk, Mandel & Brezina 1996,
+/// §4). A level of such rows (a mass matrix, M + tL with small t) needs no
+/// coarse level. A row without strong couplings that its diagonal does not
+/// dominate (many weak ones, as at a high-valence vertex of a Laplacian)
+/// still carries the near-kernel and forms an aggregate of its own.
+pub(super) const ISOLATED: u32 = u32::MAX;
+
+/// Diagonal dominance that lets a row without strong couplings go without a coarse unknown.
+const DOMINANCE: f64 = 2.0;
+
+/// Greedy aggregation; returns the aggregate of every row ([`ISOLATED`] for
+/// rows without strong couplings) and the number of aggregates.
 pub(super) fn aggregate(a: &Csr, diag: &[f64], theta: f64) -> (Vec<u32>, usize) {
     let n = a.rows();
     // Strong neighbours of every row, |a_ij| ≥ θ √(a_ii a_jj), as a CSR pattern.
@@ -16,15 +30,19 @@ pub(super) fn aggregate(a: &Csr, diag: &[f64], theta: f64) -> (Vec<u32>, usize) 
         strong_ptr.push(strong_idx.len());
     }
     let strong = |i: usize| &strong_idx[strong_ptr[i]..strong_ptr[i + 1]];
-    const NONE: u32 = u32::MAX;
-    let mut agg = vec![NONE; n];
+    let dominated = |i: usize, row: sprs::CsVecViewI<'_, f64, u32>| {
+        diag[i] >= DOMINANCE * row.iter().filter(|&(j, _)| j != i).map(|(_, v)| v.abs()).sum::<f64>()
+    };
+    const FREE: u32 = u32::MAX - 1;
+    let mut agg: Vec<u32> =
+        a.outer_iterator().enumerate().map(|(i, row)| if strong(i).is_empty() && dominated(i, row) { ISOLATED } else { FREE }).collect();
     let mut count = 0u32;
     // Pass 1: a root whose strong neighbours are all free takes them.
     for i in 0..n {
-        if agg[i] != NONE {
+        if agg[i] != FREE {
             continue;
         }
-        if strong(i).iter().all(|&j| agg[j] == NONE) {
+        if strong(i).iter().all(|&j| agg[j] == FREE) {
             agg[i] = count;
             for &j in strong(i) {
                 agg[j] = count;
@@ -35,18 +53,18 @@ pub(super) fn aggregate(a: &Csr, diag: &[f64], theta: f64) -> (Vec<u32>, usize) 
     // Pass 2: join a strongly connected aggregate.
     let snapshot = agg.clone();
     for (i, slot) in agg.iter_mut().enumerate() {
-        if *slot == NONE {
-            if let Some(&j) = strong(i).iter().find(|&&j| snapshot[j] != NONE) {
+        if *slot == FREE {
+            if let Some(&j) = strong(i).iter().find(|&&j| snapshot[j] < FREE) {
                 *slot = snapshot[j];
             }
         }
     }
     // Pass 3: what is left forms new aggregates with its free strong neighbours.
     for i in 0..n {
-        if agg[i] == NONE {
+        if agg[i] == FREE {
             agg[i] = count;
             for &j in strong(i) {
-                if agg[j] == NONE {
+                if agg[j] == FREE {
                     agg[j] = count;
                 }
             }
@@ -56,12 +74,37 @@ pub(super) fn aggregate(a: &Csr, diag: &[f64], theta: f64) -> (Vec<u32>, usize) 
     (agg, count as usize)
 }
 
+/// Whether `count` aggregates of `n` nodes make a useful coarse level: at
+/// least one, and fewer than the nodes.
+fn coarsens(count: usize, n: usize) -> bool {
+    count > 0 && count < n
+}
+
+/// Row pointers of a prolongator with one entry per aggregated row and none
+/// for [`ISOLATED`] ones, `width` entries per row.
+fn prolongator_indptr(agg: &[u32], width: u32) -> Vec<u32> {
+    let mut indptr = Vec::with_capacity(agg.len() + 1);
+    indptr.push(0u32);
+    let mut total = 0u32;
+    for &g in agg {
+        total += if g == ISOLATED { 0 } else { width };
+        indptr.push(total);
+    }
+    indptr
+}
+
 /// The piecewise-constant tentative prolongator of a scalar matrix, or
 /// `None` when aggregation would not coarsen.
 pub(super) fn constant_prolongator(a: &Csr, diag: &[f64], theta: f64) -> Option<Csr> {
     let n = a.rows();
     let (agg, count) = aggregate(a, diag, theta);
-    (count < n).then(|| csr_from_parts((n, count), (0..=n as u32).collect(), agg, vec![1.0; n]))
+    if !coarsens(count, n) {
+        return None;
+    }
+    let indptr = prolongator_indptr(&agg, 1);
+    let indices: Vec<u32> = agg.into_iter().filter(|&g| g != ISOLATED).collect();
+    let values = vec![1.0; indices.len()];
+    Some(csr_from_parts((n, count), indptr, indices, values))
 }
 
 /// The rotation closest to a 2×2 matrix `m` (row-major), as (cos, sin).
@@ -154,7 +197,7 @@ fn transport_aggregates(graph: &BlockGraph, theta: f64) -> Option<TransportAggre
         // aggregate again with a weaker notion of strength.
         (agg, count) = aggregate(&strength, &strength_diagonal, theta / 4.0);
     }
-    if count >= nodes {
+    if !coarsens(count, nodes) {
         return None;
     }
     // A parallel field on each aggregate: transport outwards from its root in
@@ -167,7 +210,7 @@ fn transport_aggregates(graph: &BlockGraph, theta: f64) -> Option<TransportAggre
     // member attached only by such a coupling still gets its sign from the
     // edge-like couplings around it.
     let mut members: Vec<Vec<usize>> = vec![Vec::new(); count];
-    for (i, &g) in agg.iter().enumerate() {
+    for (i, &g) in agg.iter().enumerate().filter(|&(_, &g)| g != ISOLATED) {
         members[g as usize].push(i);
     }
     let mut rotation: Vec<(f64, f64)> = vec![(1.0, 0.0); nodes];
@@ -224,11 +267,13 @@ pub(super) fn real_transport_prolongator(a: &Csr, theta: f64) -> Option<Csr> {
     let nodes = agg.len();
     let mut indices = Vec::with_capacity(4 * nodes);
     let mut values = Vec::with_capacity(4 * nodes);
-    for (&g, &(c, s)) in agg.iter().zip(&rotation) {
+    for (&g, &(c, s)) in agg.iter().zip(&rotation).filter(|&(&g, _)| g != ISOLATED) {
         indices.extend_from_slice(&[2 * g, 2 * g + 1, 2 * g, 2 * g + 1]);
         values.extend_from_slice(&[c, -s, s, c]);
     }
-    let indptr = (0..=2 * nodes as u32).map(|r| 2 * r).collect();
+    // Two rows per node, two entries per row of an aggregated node.
+    let rows: Vec<u32> = agg.iter().flat_map(|&g| [g, g]).collect();
+    let indptr = prolongator_indptr(&rows, 2);
     Some(csr_from_parts((2 * nodes, 2 * count), indptr, indices, values))
 }
 
@@ -237,6 +282,8 @@ pub(super) fn real_transport_prolongator(a: &Csr, theta: f64) -> Option<Csr> {
 pub(super) fn complex_transport_prolongator(a: &ComplexCsr, theta: f64) -> Option<ComplexCsr> {
     let TransportAggregates { aggregate: agg, count, rotation } = transport_aggregates(&BlockGraph::of_complex(a), theta)?;
     let nodes = agg.len();
-    let values = rotation.iter().map(|&(c, s)| Complex::new(c, s)).collect();
-    Some(csr_from_parts((nodes, count), (0..=nodes as u32).collect(), agg, values))
+    let indptr = prolongator_indptr(&agg, 1);
+    let (indices, values): (Vec<u32>, Vec<Complex>) =
+        agg.iter().zip(&rotation).filter(|&(&g, _)| g != ISOLATED).map(|(&g, &(c, s))| (g, Complex::new(c, s))).unzip();
+    Some(csr_from_parts((nodes, count), indptr, indices, values))
 }

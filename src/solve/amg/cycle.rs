@@ -1,19 +1,36 @@
 //! The multigrid hierarchy of real or complex levels and its symmetric
-//! V-cycle: Gauss–Seidel smoothing, restriction, prolongation and a dense
-//! Cholesky solve on the coarsest level.
+//! V-cycle: Gauss–Seidel smoothing, restriction, prolongation and, on the
+//! coarsest level, a dense Cholesky solve when that level is small
+//! ([`MAX_DENSE_COARSE`] unknowns) or a symmetric Gauss–Seidel sweep when
+//! coarsening stopped early (weakly coupled, diagonally dominant rows that
+//! no aggregate takes, where smoothing alone converges).
 
 use crate::error::SolveError;
 use crate::sparse::{lower_triangle, multiply, spmv, Scalar};
 use sprs::CsMatI;
 
-/// One level: the lower triangle of its (Hermitian) matrix, the prolongator
-/// from the next coarser level and the restriction Pᴴ.
+/// Largest coarsest level factored densely (m³/3 flops, m² values); a
+/// larger one, left by coarsening that stalled, is smoothed instead.
+pub(super) const MAX_DENSE_COARSE: usize = 1000;
+
+/// The Gauss–Seidel smoother of one (Hermitian) matrix: its lower triangle
+/// and inverse diagonal.
 #[derive(Debug, Clone)]
-pub(super) struct Level<T: Scalar> {
+pub(super) struct Smoother<T: Scalar> {
     /// Rows of entries j ≤ i; the diagonal, present in every row, is last.
+    /// Built by [`lower_triangle`], so its indptr starts at 0 and every row
+    /// range lies within the index and value arrays (what `relax_row`'s
+    /// unchecked reads rely on).
     lower: CsMatI<T, u32>,
     /// 1 / a_ii (real: the matrices are Hermitian).
     inverse_diagonal: Vec<f64>,
+}
+
+/// One level: its smoother, the prolongator from the next coarser level and
+/// the restriction Pᴴ.
+#[derive(Debug, Clone)]
+pub(super) struct Level<T: Scalar> {
+    smoother: Smoother<T>,
     pub(super) p: CsMatI<T, u32>,
     pub(super) r: CsMatI<T, u32>,
 }
@@ -21,7 +38,23 @@ pub(super) struct Level<T: Scalar> {
 impl<T: Scalar> Level<T> {
     /// Keeps the lower triangle of `a`, whose diagonal is positive (checked by the caller).
     pub(super) fn new(a: &CsMatI<T, u32>, diagonal: &[f64], p: CsMatI<T, u32>, r: CsMatI<T, u32>) -> Self {
-        Self { lower: lower_triangle(a), inverse_diagonal: diagonal.iter().map(|d| 1.0 / d).collect(), p, r }
+        Self { smoother: Smoother::new(a, diagonal), p, r }
+    }
+
+    fn rows(&self) -> usize {
+        self.smoother.rows()
+    }
+}
+
+impl<T: Scalar> Smoother<T> {
+    /// The smoother of `a`; every diagonal entry must be positive (checked by the caller).
+    fn new(a: &CsMatI<T, u32>, diagonal: &[f64]) -> Self {
+        let lower = lower_triangle(a);
+        debug_assert!(
+            (0..a.rows()).all(|i| lower.outer_view(i).and_then(|r| r.indices().last().copied()) == Some(i as u32)),
+            "every row of a smoothed matrix ends with its diagonal"
+        );
+        Self { lower, inverse_diagonal: diagonal.iter().map(|d| 1.0 / d).collect() }
     }
 
     fn rows(&self) -> usize {
@@ -112,22 +145,32 @@ impl Fixed<'_> {
     }
 }
 
-/// Levels finest first, and the Cholesky factor of the coarsest matrix.
+/// How the coarsest level is solved.
+#[derive(Debug, Clone)]
+enum CoarseSolver<T: Scalar> {
+    /// Row-major lower factor L of the coarsest matrix (regularized), A = L Lᴴ.
+    Dense(Vec<T>),
+    /// One symmetric Gauss–Seidel sweep (forward, then backward), for a
+    /// coarsest level too large to factor: symmetric positive definite, as
+    /// CG needs, and exact for a diagonal matrix.
+    Smoothed(Smoother<T>),
+}
+
+/// Levels finest first, and the solver of the coarsest matrix.
 #[derive(Debug, Clone)]
 pub(super) struct Hierarchy<T: Scalar> {
     levels: Vec<Level<T>>,
     coarsest: CsMatI<T, u32>,
     workspace: std::cell::RefCell<Vec<Workspace<T>>>,
     coarse_size: usize,
-    /// Row-major lower factor L of the coarsest matrix (regularized), A = L Lᴴ.
-    coarse_factor: Vec<T>,
+    coarse: CoarseSolver<T>,
     /// The unpinned values and inverse diagonals of levels 1.., kept once
     /// [`Hierarchy::pin`] has changed them.
     pristine: Vec<(Vec<T>, Vec<f64>)>,
     /// The finest level's strictly upper part ([`upper_part`]), built by the first pin.
     upper: Option<UpperPart>,
-    /// The coarsest factor of the unpinned hierarchy, kept once a pin replaced it.
-    pristine_factor: Option<Vec<T>>,
+    /// The coarsest solver of the unpinned hierarchy, kept once a pin replaced it.
+    pristine_coarse: Option<CoarseSolver<T>>,
 }
 
 /// The dense lower Cholesky factor of a coarsest matrix (plus `delta`
@@ -203,12 +246,21 @@ fn csr_of_entries<T: Scalar>(n: usize, entries: &Entries<T>) -> CsMatI<T, u32> {
 
 impl<T: Scalar> Hierarchy<T> {
     /// Factors the coarsest matrix (with a tiny diagonal regularization, so
-    /// that singular closed-mesh operators work) below the given levels.
+    /// that singular closed-mesh operators work) below the given levels, or,
+    /// when it has more than [`MAX_DENSE_COARSE`] unknowns, smooths it.
     pub(super) fn new(levels: Vec<Level<T>>, coarsest: CsMatI<T, u32>) -> Result<Self, SolveError> {
         let m = coarsest.rows();
-        let coarse_factor = factor_dense(&coarsest, None)?;
+        let coarse = if m <= MAX_DENSE_COARSE {
+            CoarseSolver::Dense(factor_dense(&coarsest, None)?)
+        } else {
+            let diagonal = crate::sparse::diagonal_of(&coarsest);
+            if let Some(i) = diagonal.iter().position(|d| !(*d > 0.0)) {
+                return Err(SolveError::Preconditioner(format!("AMG needs a positive diagonal; coarse row {i} has {}", diagonal[i])));
+            }
+            CoarseSolver::Smoothed(Smoother::new(&coarsest, &diagonal))
+        };
         let sizes: Vec<usize> = levels.iter().map(Level::rows).chain([m]).collect();
-        let workspace = sizes
+        let mut workspace: Vec<Workspace<T>> = sizes
             .windows(2)
             .map(|pair| Workspace {
                 residual: vec![T::default(); pair[0]],
@@ -216,16 +268,23 @@ impl<T: Scalar> Hierarchy<T> {
                 coarse_x: vec![T::default(); pair[1]],
             })
             .collect();
+        // The coarsest level's own scratch (the smoother's sums).
+        workspace.push(Workspace { residual: vec![T::default(); m], coarse_rhs: Vec::new(), coarse_x: Vec::new() });
         Ok(Self {
             levels,
             coarsest,
             workspace: std::cell::RefCell::new(workspace),
             coarse_size: m,
-            coarse_factor,
+            coarse,
             pristine: Vec::new(),
             upper: None,
-            pristine_factor: None,
+            pristine_coarse: None,
         })
+    }
+
+    /// Whether the coarsest level is smoothed rather than factored.
+    pub(super) fn coarsest_is_smoothed(&self) -> bool {
+        matches!(self.coarse, CoarseSolver::Smoothed(_))
     }
 
     /// Fits the coarse operators to the finest level with the nodes of
@@ -241,21 +300,22 @@ impl<T: Scalar> Hierarchy<T> {
         }
         // Back to the unpinned operators.
         if self.pristine.is_empty() {
-            self.pristine = self.levels[1..].iter().map(|l| (l.lower.data().to_vec(), l.inverse_diagonal.clone())).collect();
+            self.pristine =
+                self.levels[1..].iter().map(|l| (l.smoother.lower.data().to_vec(), l.smoother.inverse_diagonal.clone())).collect();
         } else {
             for (level, (values, inverse_diagonal)) in self.levels[1..].iter_mut().zip(&self.pristine) {
-                level.lower.data_mut().copy_from_slice(values);
-                level.inverse_diagonal.clone_from(inverse_diagonal);
+                level.smoother.lower.data_mut().copy_from_slice(values);
+                level.smoother.inverse_diagonal.clone_from(inverse_diagonal);
             }
         }
         let nodes: Vec<usize> = (0..fixed.len()).filter(|&i| fixed[i]).collect();
         if nodes.is_empty() {
-            if let Some(factor) = self.pristine_factor.take() {
-                self.coarse_factor = factor;
+            if let Some(coarse) = self.pristine_coarse.take() {
+                self.coarse = coarse;
             }
             return Ok(());
         }
-        let fine = &self.levels[0];
+        let fine = &self.levels[0].smoother;
         let (upper_ptr, upper_entries) = self.upper.get_or_insert_with(|| upper_part(&fine.lower));
         let lower_ptr = fine.lower.indptr();
         let (lower_ptr, lower_idx, lower_val) = (lower_ptr.raw_storage(), fine.lower.indices(), fine.lower.data());
@@ -267,7 +327,7 @@ impl<T: Scalar> Hierarchy<T> {
                 .map(|&(row, position)| (row as usize, lower_val[position as usize].conj()));
             lower.chain(upper).collect()
         };
-        let p = &fine.p;
+        let p = &self.levels[0].p;
         let p_row =
             |k: usize| -> Vec<(u32, T)> { p.outer_view(k).map(|r| r.iter().map(|(j, &v)| (j as u32, v)).collect()).unwrap_or_default() };
         let mut delta: Entries<T> = Entries::new();
@@ -299,12 +359,18 @@ impl<T: Scalar> Hierarchy<T> {
         let mut delta = csr_of_entries(self.levels[1..].first().map_or(self.coarse_size, Level::rows), &delta);
         for k in 1..self.levels.len() {
             let level = &mut self.levels[k];
-            level.subtract(&delta, &self.pristine[k - 1].1);
+            level.smoother.subtract(&delta, &self.pristine[k - 1].1);
             delta = multiply(&level.r, &multiply(&delta, &level.p));
         }
-        let pinned = factor_dense(&self.coarsest, Some(&delta))?;
-        let unpinned = std::mem::replace(&mut self.coarse_factor, pinned);
-        self.pristine_factor.get_or_insert(unpinned);
+        let unpinned = self.pristine_coarse.get_or_insert_with(|| self.coarse.clone());
+        self.coarse = match unpinned {
+            CoarseSolver::Dense(_) => CoarseSolver::Dense(factor_dense(&self.coarsest, Some(&delta))?),
+            CoarseSolver::Smoothed(smoother) => {
+                let mut pinned = smoother.clone();
+                pinned.subtract(&delta, &smoother.inverse_diagonal);
+                CoarseSolver::Smoothed(pinned)
+            }
+        };
         Ok(())
     }
 
@@ -315,7 +381,7 @@ impl<T: Scalar> Hierarchy<T> {
 
     /// Entries of every level's matrix (both triangles), finest first.
     pub(super) fn level_entries(&self) -> Vec<usize> {
-        self.levels.iter().map(|l| 2 * l.lower.nnz() - l.rows()).chain([self.coarsest.nnz()]).collect()
+        self.levels.iter().map(|l| 2 * l.smoother.lower.nnz() - l.rows()).chain([self.coarsest.nnz()]).collect()
     }
 
     /// One symmetric V-cycle from z = 0: z ≈ A⁻¹ r, or with `fixed` ≈ A_FF⁻¹ r
@@ -327,10 +393,10 @@ impl<T: Scalar> Hierarchy<T> {
     /// [`Hierarchy::apply`] that also writes `product` = A z (A the finest
     /// matrix; zero on the fixed nodes, where A_FF z has no rows), from the
     /// last sweep instead of a multiplication (see [`Hierarchy::postsmooth`]).
-    /// Returns false, doing nothing, when there is no finest level to sweep
-    /// (the coarsest matrix is the whole matrix).
+    /// Returns false, doing nothing, when there is no level to sweep (the
+    /// whole matrix is the factored coarsest one).
     pub(super) fn apply_with_product(&self, r: &[T], z: &mut [T], product: &mut [T], fixed: Option<Fixed<'_>>) -> bool {
-        if self.levels.is_empty() {
+        if self.levels.is_empty() && !self.coarsest_is_smoothed() {
             return false;
         }
         assert!(product.len() == z.len(), "a product vector of the wrong length");
@@ -346,8 +412,17 @@ impl<T: Scalar> Hierarchy<T> {
         self.vcycle(0, r, z, &mut workspace, fixed, product);
     }
 
-    fn coarse_solve(&self, b: &[T], x: &mut [T]) {
-        let (m, l) = (self.coarse_size, &self.coarse_factor);
+    /// The coarsest level's solve (`fixed` only when it is the finest level).
+    fn coarse_solve(&self, b: &[T], x: &mut [T], work: &mut Workspace<T>, fixed: Option<Fixed<'_>>, product: Option<&mut [T]>) {
+        let l = match &self.coarse {
+            CoarseSolver::Dense(l) => l,
+            CoarseSolver::Smoothed(smoother) => {
+                Self::presmooth(smoother, b, x, &mut work.residual, fixed);
+                Self::postsmooth(smoother, b, x, &mut work.residual, fixed, product);
+                return;
+            }
+        };
+        let m = self.coarse_size;
         for i in 0..m {
             let mut s = b[i];
             for k in 0..i {
@@ -369,7 +444,7 @@ impl<T: Scalar> Hierarchy<T> {
     /// strictly lower part of each row, and the residual of a forward sweep
     /// is −(strictly upper part) · x, whose entries a_ij = conj(a_ji) are the
     /// lower parts of the later rows, scattered as each x_j is found.
-    fn presmooth(level: &Level<T>, b: &[T], x: &mut [T], residual: &mut [T], fixed: Option<Fixed<'_>>) {
+    fn presmooth(level: &Smoother<T>, b: &[T], x: &mut [T], residual: &mut [T], fixed: Option<Fixed<'_>>) {
         let n = level.rows();
         let indptr = level.lower.indptr();
         assert!(b.len() == n && x.len() == n && residual.len() == n && indptr.raw_storage().len() == n + 1);
@@ -400,7 +475,7 @@ impl<T: Scalar> Hierarchy<T> {
     /// Σ_{j<i} a_ij x_j^old it gathers, and one more gather over the strictly
     /// lower part finishes the product: half the work of multiplying by the
     /// stored triangle, which also scatters.
-    fn postsmooth(level: &Level<T>, b: &[T], x: &mut [T], upper: &mut [T], fixed: Option<Fixed<'_>>, mut product: Option<&mut [T]>) {
+    fn postsmooth(level: &Smoother<T>, b: &[T], x: &mut [T], upper: &mut [T], fixed: Option<Fixed<'_>>, mut product: Option<&mut [T]>) {
         let n = level.rows();
         let indptr = level.lower.indptr();
         assert!(b.len() == n && x.len() == n && upper.len() == n && indptr.raw_storage().len() == n + 1);
@@ -436,12 +511,13 @@ impl<T: Scalar> Hierarchy<T> {
     /// (subtracted when `SUBTRACT`). Returns the gathered Σ_{k<j} a_jk x_k.
     ///
     /// # Safety
-    /// j < n, and x and sums have length n. sprs guarantees that the index
-    /// pointers are monotone within the index and value arrays and that
-    /// every column index is < n; every row ends with its diagonal, so the
-    /// strictly lower part is `start..end − 1`.
+    /// j < n, and x and sums have length n. The lower triangle comes from
+    /// [`lower_triangle`] (see [`Smoother::lower`]): its index pointers start
+    /// at 0 and are monotone within the index and value arrays, and every
+    /// column index is < n; every row ends with its diagonal, so the strictly
+    /// lower part is `start..end − 1`.
     #[inline(always)]
-    unsafe fn relax_row<const SUBTRACT: bool>(level: &Level<T>, j: usize, rhs: T, x: &mut [T], sums: &mut [T]) -> T {
+    unsafe fn relax_row<const SUBTRACT: bool>(level: &Smoother<T>, j: usize, rhs: T, x: &mut [T], sums: &mut [T]) -> T {
         let indptr = level.lower.indptr();
         let indptr = indptr.raw_storage();
         let (indices, values) = (level.lower.indices(), level.lower.data());
@@ -462,13 +538,13 @@ impl<T: Scalar> Hierarchy<T> {
     }
 
     fn vcycle(&self, k: usize, b: &[T], x: &mut [T], workspace: &mut [Workspace<T>], fixed: Option<Fixed<'_>>, product: Option<&mut [T]>) {
+        let (work, coarser) = workspace.split_first_mut().unwrap_or_else(|| unreachable!("one workspace per level"));
         if k == self.levels.len() {
-            self.coarse_solve(b, x);
+            self.coarse_solve(b, x, work, fixed, product);
             return;
         }
         let level = &self.levels[k];
-        let (work, coarser) = workspace.split_first_mut().unwrap_or_else(|| unreachable!("one workspace per level above the coarsest"));
-        Self::presmooth(level, b, x, &mut work.residual, fixed);
+        Self::presmooth(&level.smoother, b, x, &mut work.residual, fixed);
         spmv(&level.r, &work.residual, &mut work.coarse_rhs);
         self.vcycle(k + 1, &work.coarse_rhs, &mut work.coarse_x, coarser, None, None);
         spmv(&level.p, &work.coarse_x, &mut work.residual);
@@ -477,6 +553,6 @@ impl<T: Scalar> Hierarchy<T> {
             Some(fixed) => x.iter_mut().zip(&work.residual).enumerate().filter(|&(j, _)| !fixed.holds(j)).for_each(|(_, (x, c))| *x += *c),
             None => x.iter_mut().zip(&work.residual).for_each(|(x, c)| *x += *c),
         }
-        Self::postsmooth(level, b, x, &mut work.residual, fixed, product);
+        Self::postsmooth(&level.smoother, b, x, &mut work.residual, fixed, product);
     }
 }

@@ -206,6 +206,16 @@ impl Amg {
         }
     }
 
+    /// Whether the coarsest level is smoothed (symmetric Gauss–Seidel) rather
+    /// than factored densely: when coarsening stopped above the dense limit
+    /// of 1000 unknowns, as on weakly coupled, diagonally dominant matrices.
+    pub fn coarsest_is_smoothed(&self) -> bool {
+        match &self.cycle {
+            Cycle::Real(h) => h.coarsest_is_smoothed(),
+            Cycle::Complex(h) => h.coarsest_is_smoothed(),
+        }
+    }
+
     /// Whether the hierarchy runs on the complex form of a 2×2-block matrix.
     pub fn is_complex(&self) -> bool {
         matches!(self.cycle, Cycle::Complex(_))
