@@ -263,7 +263,7 @@ fn solver_benchmarks(wanted: &str) {
         let options = |constraints: &[(usize, nalgebra::Vector3<f64>)], tolerance: f64| DirectionFieldOptions {
             degree: 4,
             constraints: constraints.to_vec(),
-            tolerance,
+            tolerance: Some(tolerance),
             ..Default::default()
         };
         let first = median(3, || {

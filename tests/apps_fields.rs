@@ -17,9 +17,11 @@ fn sphere_laplacian_eigenvalues_are_l_times_l_plus_one() {
     let eig = smallest_eigenpairs(&l, &mass, 4, &ones, &EigenOptions::default()).unwrap();
     eprintln!("sphere eigenvalues {:?} in {} iterations", eig.values, eig.iterations);
     for k in 0..3 {
-        assert!((eig.values[k] - 2.0).abs() < 0.02, "σ{k} = {}", eig.values[k]);
+        // Measured 6.9e-5.
+        assert!((eig.values[k] - 2.0).abs() < 1.5e-4, "σ{k} = {}", eig.values[k]);
     }
-    assert!((eig.values[3] - 6.0).abs() < 0.1, "σ3 = {}", eig.values[3]);
+    // Measured 5.5e-3.
+    assert!((eig.values[3] - 6.0).abs() < 0.011, "σ3 = {}", eig.values[3]);
     for v in &eig.vectors {
         let mean: f64 = v.iter().zip(&mass).map(|(x, m)| x * m).sum();
         assert!(mean.abs() < 1e-9, "the constant vector must be excluded");
@@ -31,6 +33,8 @@ fn index_sum(mesh: &PolyMesh, degree: u32, constraints: Vec<(usize, Vector3<f64>
     (field.singularities.iter().map(|s| s.index).sum(), field.singularities.len())
 }
 
+/// A sanity check only: the index sum is χ for any field, so this cannot
+/// tell a smooth field from a wrong one (`tests/direction_fields.rs` does).
 #[test]
 fn poincare_hopf_on_sphere_and_torus() {
     let sphere = generate::cube_sphere(10);
@@ -49,33 +53,6 @@ fn poincare_hopf_on_sphere_and_torus() {
     // Indices are multiples of 1/n.
     let field = smoothest_direction_field(&sphere, &DirectionFieldOptions { degree: 4, ..Default::default() }).unwrap();
     assert!(field.singularities.iter().all(|s| (s.index * 4.0 - (s.index * 4.0).round()).abs() < 1e-12));
-}
-
-#[test]
-fn constraints_are_met_exactly_and_fields_are_unit_tangent() {
-    let mesh = generate::cube_sphere(8);
-    let normals = dec::vertex_normals(&mesh);
-    let constraints = vec![(0, Vector3::new(1.0, 2.0, 0.5)), (100, Vector3::new(0.0, 0.0, 1.0)), (250, Vector3::new(-1.0, 0.3, 0.2))];
-    for degree in [1, 2, 4, 6] {
-        let field =
-            smoothest_direction_field(&mesh, &DirectionFieldOptions { degree, constraints: constraints.clone(), ..Default::default() })
-                .unwrap();
-        for &(v, d) in &constraints {
-            let projected = (d - normals[v] * normals[v].dot(&d)).normalize();
-            assert!((field.directions[v] - projected).norm() < 1e-12, "n = {degree}, vertex {v}");
-        }
-        for (d, n) in field.directions.iter().zip(&normals) {
-            assert!((d.norm() - 1.0).abs() < 1e-12 && d.dot(n).abs() < 1e-12);
-        }
-    }
-    // Soft alignment pulls towards the constraints without meeting them exactly.
-    let soft = smoothest_direction_field(
-        &mesh,
-        &DirectionFieldOptions { degree: 1, constraints: constraints.clone(), alignment_weight: Some(10.0), ..Default::default() },
-    )
-    .unwrap();
-    let d0 = (constraints[0].1 - normals[0] * normals[0].dot(&constraints[0].1)).normalize();
-    assert!(soft.directions[0].dot(&d0) > 0.9);
 }
 
 #[test]
@@ -121,7 +98,8 @@ fn fields_change_little_under_small_perturbations() {
     };
     let (dl, dx) = (change(&base, &other_lambda), change(&base, &other_positions));
     eprintln!("mean change of the 4-direction field (radians): λ 1 → 1.05: {dl:.2e}; positions ±5e-5: {dx:.2e}");
-    assert!(dl < 0.02 && dx < 1e-3, "λ: {dl}, positions: {dx}");
+    // Measured 1.7e-3 and 3.1e-5.
+    assert!(dl < 3.5e-3 && dx < 6.5e-5, "λ: {dl}, positions: {dx}");
 }
 
 fn great_circle(a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
@@ -137,13 +115,15 @@ fn geodesic_mean_error(mesh: &PolyMesh, factor: f64) -> f64 {
 
 #[test]
 fn heat_geodesics_on_spheres_converge() {
-    for (name, meshes) in
-        [("quad sphere", [8, 16, 32].map(generate::cube_sphere).to_vec()), ("hex sphere", (2..=4).map(generate::hexagon_sphere).collect())]
-    {
+    // Finest mean errors measured: 0.020 (quads), 0.025 (hexagons).
+    for (name, meshes, bound) in [
+        ("quad sphere", [8, 16, 32].map(generate::cube_sphere).to_vec(), 0.04),
+        ("hex sphere", (2..=4).map(generate::hexagon_sphere).collect(), 0.05),
+    ] {
         let errors: Vec<f64> = meshes.iter().map(|m| geodesic_mean_error(m, 1.0)).collect();
         eprintln!("{name}: faces {:?}, mean errors {errors:?}", meshes.iter().map(|m| m.face_count()).collect::<Vec<_>>());
         assert!(errors.windows(2).all(|w| w[1] < w[0]), "{name}: error must decrease");
-        assert!(errors[2] < 0.05, "{name}: mean error {} at {} faces", errors[2], meshes[2].face_count());
+        assert!(errors[2] < bound, "{name}: mean error {} at {} faces", errors[2], meshes[2].face_count());
     }
 }
 

@@ -94,15 +94,13 @@ fn figure_6_identity_jacobians_reproduce_the_rest_shape_and_flattening_or_lambda
         eprintln!("λ = {lambda}: |L checkerboard| = {norm:.2e}");
         assert_eq!(norm < 1e-12, singular, "λ = {lambda}: |L c| = {norm}");
     }
-    let spurious = poisson_editing(&mesh, &identity, &[], &EditingOptions { lambda: 0.0, ..Default::default() });
-    match spurious {
-        Err(e) => eprintln!("λ = 0 on Spot: {e}"),
-        Ok(y) => {
-            let d = max_distance(&y, mesh.positions());
-            eprintln!("λ = 0 on Spot: max |Y − X| = {d:.2e}");
-            assert!(d > 1e-6 * scale, "λ = 0 should not reproduce the rest shape exactly");
-        }
-    }
+    // On Spot (quads) the spurious modes make the identity edit drift from
+    // the rest shape; with λ = 1 it reproduces it (asserted above).
+    let y = poisson_editing(&mesh, &identity, &[], &EditingOptions { lambda: 0.0, ..Default::default() }).unwrap();
+    let d = max_distance(&y, mesh.positions());
+    eprintln!("λ = 0 on Spot: max |Y − X| = {d:.2e} (mesh scale {scale:.2e})");
+    // Measured 1.1e-3 of the mesh scale.
+    assert!(d > 5e-4 * scale, "λ = 0 should not reproduce the rest shape: max |Y − X| = {d}");
 }
 
 #[test]

@@ -45,15 +45,17 @@ fn rate(name: &str, meshes: &[PolyMesh], error: impl Fn(&PolyMesh) -> f64) -> f6
 #[test]
 fn fig3_gradient_converges_linearly_on_every_tessellation() {
     let levels = [8, 16, 32, 64, 128];
-    let families: Vec<(&str, Vec<PolyMesh>)> = vec![
-        ("triangles", levels.iter().map(|&n| generate::grid_triangles(n, n)).collect()),
-        ("quads", levels.iter().map(|&n| generate::grid_quads(n, n)).collect()),
-        ("hexagons", levels.iter().map(|&n| generate::grid_hexagons(n)).collect()),
-        ("concave zigzag", levels.iter().map(|&n| generate::grid_zigzag(n, n, 0.25)).collect()),
+    // Measured slopes 1.04, 1.96, 1.97, 1.24: first order on triangles and
+    // the concave zigzag, second (superconvergent) on regular quads and hexagons.
+    let families: Vec<(&str, Vec<PolyMesh>, f64)> = vec![
+        ("triangles", levels.iter().map(|&n| generate::grid_triangles(n, n)).collect(), 0.95),
+        ("quads", levels.iter().map(|&n| generate::grid_quads(n, n)).collect(), 1.85),
+        ("hexagons", levels.iter().map(|&n| generate::grid_hexagons(n)).collect(), 1.85),
+        ("concave zigzag", levels.iter().map(|&n| generate::grid_zigzag(n, n, 0.25)).collect(), 1.1),
     ];
-    for (name, meshes) in &families {
+    for (name, meshes, bound) in &families {
         let slope = rate(name, meshes, gradient_error);
-        assert!(slope >= 0.9, "{name}: gradient convergence slope {slope:.3} < 0.9");
+        assert!(slope >= *bound, "{name}: gradient convergence slope {slope:.3} < {bound}");
     }
 }
 
@@ -77,7 +79,8 @@ fn fig4_poisson_on_the_sphere_converges_quadratically_and_lambda_one_is_best() {
     ];
     for (name, meshes) in &families {
         let slope = rate(name, meshes, |m| poisson_error(m, 1.0));
-        assert!(slope >= 1.8, "{name}: Poisson convergence slope {slope:.3} < 1.8");
+        // Measured 1.96 on both.
+        assert!(slope >= 1.85, "{name}: Poisson convergence slope {slope:.3} < 1.85");
         for mesh in &meshes[1..] {
             let errors: Vec<f64> = [0.5, 1.0, 2.0].iter().map(|&l| poisson_error(mesh, l)).collect();
             eprintln!(
@@ -112,7 +115,9 @@ fn fig2_triangulating_a_hexagonal_torus_hurts_mean_curvature() {
             "hexagonal torus {} faces: L∞ error {polygon_error:.3} (polygons) vs {fan_error:.3} (fan triangles)",
             hexagons.face_count()
         );
-        assert!(polygon_error <= 0.25 * fan_error, "polygon L∞ {polygon_error} not ≤ ¼ of fan L∞ {fan_error}");
+        // Measured ratios 0.039 and 0.022; polygon errors 0.145 and 0.092.
+        assert!(polygon_error <= 0.08 * fan_error, "polygon L∞ {polygon_error} not ≤ 0.08 of fan L∞ {fan_error}");
+        assert!(polygon_error < 0.2, "polygon L∞ {polygon_error}");
     }
 }
 
@@ -123,8 +128,9 @@ fn mean_curvature_of_the_unit_sphere_converges_to_one() {
     // valence-3 corners of the cube sphere stay near 2, as cotan with
     // barycentric areas does on triangle meshes), so we measure the
     // area-weighted RMS error, which converges.
-    for (name, meshes) in
-        [("quad sphere", [6, 12, 24, 48].map(generate::cube_sphere)), ("hex sphere", [1, 2, 3, 4].map(generate::hexagon_sphere))]
+    // Measured slopes 1.05 and 0.57, finest errors 0.0149 and 0.0155.
+    for (name, meshes, bound) in
+        [("quad sphere", [6, 12, 24, 48].map(generate::cube_sphere), 0.95), ("hex sphere", [1, 2, 3, 4].map(generate::hexagon_sphere), 0.5)]
     {
         let rms = |m: &PolyMesh| {
             let h = mean_curvature(m, 1.0).unwrap();
@@ -132,7 +138,7 @@ fn mean_curvature_of_the_unit_sphere_converges_to_one() {
             (h.iter().zip(&a).map(|(h, a)| a * (h - 1.0).powi(2)).sum::<f64>() / a.iter().sum::<f64>()).sqrt()
         };
         let slope = rate(name, &meshes, rms);
-        assert!(slope > 0.4, "{name}: mean curvature RMS error does not converge (slope {slope})");
+        assert!(slope > bound, "{name}: mean curvature RMS error converges too slowly (slope {slope})");
         assert!(rms(&meshes[3]) < 0.02, "{name}: mean curvature RMS error {} too large", rms(&meshes[3]));
     }
 }

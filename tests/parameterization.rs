@@ -89,12 +89,13 @@ fn opened(name: &str, mesh: &PolyMesh, fraction: f64) -> (String, PolyMesh) {
 fn spectral_conformal_is_conformal_within_one_percent_and_beats_triangulations() {
     // Fig. 10: the paper reports an area-weighted mean σ₁/σ₂ of 1.0014 on
     // Blub, against 1.0063 and 1.0085 for two triangulations.
+    // Measured mean σ₁/σ₂ − 1: 4.3e-4, 1.6e-3, 1.3e-4.
     let cases = [
-        opened("cube sphere", &generate::cube_sphere(16), 0.2),
-        opened("spot", &shared("spot_quadrangulated.obj"), 0.05),
-        opened("hexagon sphere", &generate::hexagon_sphere(3), 0.05),
+        (opened("cube sphere", &generate::cube_sphere(16), 0.2), 1e-3),
+        (opened("spot", &shared("spot_quadrangulated.obj"), 0.05), 3.5e-3),
+        (opened("hexagon sphere", &generate::hexagon_sphere(3), 0.05), 3e-4),
     ];
-    for (name, mesh) in cases {
+    for ((name, mesh), bound) in cases {
         let polygons = spectral_conformal(&mesh, &SpectralOptions::default()).unwrap();
         let qc = mean_conformal_distortion(&mesh, &polygons.uv).unwrap();
         let triangles = spectral_conformal(&generate::fan_triangulate(&mesh), &SpectralOptions::default()).unwrap();
@@ -105,7 +106,7 @@ fn spectral_conformal_is_conformal_within_one_percent_and_beats_triangulations()
             polygons.eigenvalue, polygons.iterations, polygons.linear_iterations
         );
         assert!(flipped_faces(&mesh, &polygons.uv).is_empty(), "{name}: flipped faces");
-        assert!(qc < 1.01, "{name}: mean quasi-conformal distortion {qc}");
+        assert!(qc - 1.0 < bound, "{name}: mean quasi-conformal distortion {qc}");
         assert!(qc < qc_triangles, "{name}: polygons {qc} should beat the fan triangulation {qc_triangles}");
     }
     // A planar disk maps by a similarity, hexagons and concave zigzags included.

@@ -110,8 +110,12 @@ fn direction_field_re_solves_reuse_the_hierarchy() {
     let nv = mesh.vertex_count();
     let mut solver = DirectionFieldSolver::new(&mesh, 4, 1.0).unwrap();
     let mut constraints = vec![(0, Vector3::new(0.3, 1.0, 0.2)), (nv / 2, Vector3::new(1.0, 0.0, 0.0))];
-    let options =
-        |c: &[(usize, Vector3<f64>)]| DirectionFieldOptions { degree: 4, constraints: c.to_vec(), tolerance: 1e-8, ..Default::default() };
+    let options = |c: &[(usize, Vector3<f64>)]| DirectionFieldOptions {
+        degree: 4,
+        constraints: c.to_vec(),
+        tolerance: Some(1e-8),
+        ..Default::default()
+    };
     let first = solver.solve(&mesh, &options(&constraints)).unwrap();
     constraints.push((nv / 3, Vector3::new(0.0, 0.0, 1.0)));
     let second = solver.solve(&mesh, &options(&constraints)).unwrap();

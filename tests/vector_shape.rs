@@ -144,12 +144,13 @@ fn sphere_field_derivative(p: &Vector3<f64>) -> Matrix3<f64> {
 
 #[test]
 fn fig3_covariant_derivative_converges_on_spheres() {
-    let families: Vec<(&str, Vec<PolyMesh>)> = vec![
-        ("quad sphere", [4, 8, 16, 32].map(generate::cube_sphere).to_vec()),
-        ("hex sphere", (1..=4).map(generate::hexagon_sphere).collect()),
-        ("triangle sphere", (1..=4).map(generate::icosphere).collect()),
+    // Measured slopes 1.80, 1.89, 1.03.
+    let families: Vec<(&str, Vec<PolyMesh>, f64)> = vec![
+        ("quad sphere", [4, 8, 16, 32].map(generate::cube_sphere).to_vec(), 1.65),
+        ("hex sphere", (1..=4).map(generate::hexagon_sphere).collect(), 1.75),
+        ("triangle sphere", (1..=4).map(generate::icosphere).collect(), 0.95),
     ];
-    for (name, meshes) in families {
+    for (name, meshes, bound) in families {
         let resolution: Vec<f64> = meshes.iter().map(|m| 1.0 / m.mean_edge_length()).collect();
         let errors: Vec<f64> = meshes
             .iter()
@@ -168,7 +169,7 @@ fn fig3_covariant_derivative_converges_on_spheres() {
             .collect();
         let slope = log_log_slope(&resolution, &errors);
         eprintln!("{name}: covariant derivative errors {errors:?}, slope {slope:.3}");
-        assert!(slope >= 0.9, "{name}: slope {slope}");
+        assert!(slope >= bound, "{name}: slope {slope}");
     }
 }
 
@@ -315,6 +316,24 @@ fn a_connection_built_on_given_frames_is_the_levi_civita_one() {
     let frames = vector::TangentFrames::new(&mesh).unwrap();
     let connection = Connection::from_frames(&mesh, frames.clone()).unwrap();
     assert_eq!(connection.rotations, reference.rotations);
+    // R_f^v = T_fᵗ Q T_v (Eq. 16), with Q the rotation about n_v × n_f taking
+    // n_v to n_f written out here (Rodrigues), corner by corner in face order.
+    let mut corner = 0;
+    for (f, face) in mesh.faces().enumerate() {
+        let nf = frames.faces[f].normal;
+        for &v in face {
+            let nv = frames.vertex_normals[v as usize];
+            let axis = nv.cross(&nf);
+            let (sin, cos) = (axis.norm(), nv.dot(&nf));
+            let k = if sin > 0.0 { axis / sin } else { Vector3::zeros() };
+            let kx = Matrix3::new(0.0, -k.z, k.y, k.z, 0.0, -k.x, -k.y, k.x, 0.0);
+            let q = Matrix3::identity() + kx * sin + kx * kx * (1.0 - cos);
+            let expected = frames.face_frames[f].transpose() * q * frames.vertex_frames[v as usize];
+            assert!((connection.rotations[corner] - expected).norm() < 1e-12, "face {f}, vertex {v}");
+            corner += 1;
+        }
+    }
+    assert_eq!(corner, connection.rotations.len());
     // Q_f^v takes n_v to n_f, corner by corner.
     for (f, face) in mesh.faces().enumerate() {
         for &v in face {

@@ -30,13 +30,24 @@ pub struct DirectionFieldOptions {
     /// `None`: constraints are met exactly. `Some(w)`: soft alignment, minimizing
     /// uᵗ L^∇ u + w Σ_c a_c |u_c − ĉ|².
     pub alignment_weight: Option<f64>,
-    /// Relative residual of the linear solves. Default 1e-9.
-    pub tolerance: f64,
+    /// Convergence tolerance: the relative residual of the linear solve
+    /// with constraints (default [`LINEAR_TOLERANCE`]), the relative
+    /// eigen-residual of the smallest eigenvector without (default
+    /// [`EIGEN_TOLERANCE`]). `None` takes the default of the path.
+    pub tolerance: Option<f64>,
 }
+
+/// Default relative residual of the constrained (linear) solve.
+pub const LINEAR_TOLERANCE: f64 = 1e-9;
+
+/// Default relative eigen-residual of the unconstrained solve: the field's
+/// energy is then within ~1e-10 of the minimum, and clustered spectra
+/// (symmetric meshes) converge slowly below it.
+pub const EIGEN_TOLERANCE: f64 = 1e-5;
 
 impl Default for DirectionFieldOptions {
     fn default() -> Self {
-        Self { degree: 1, lambda: 1.0, constraints: Vec::new(), alignment_weight: None, tolerance: 1e-9 }
+        Self { degree: 1, lambda: 1.0, constraints: Vec::new(), alignment_weight: None, tolerance: None }
     }
 }
 
@@ -56,8 +67,10 @@ pub struct Singularity {
 pub struct DirectionField {
     /// n.
     pub degree: u32,
-    /// One unit world-space representative direction per vertex (at constrained
-    /// vertices, the given direction projected and normalized).
+    /// One unit world-space representative direction per vertex: of the n
+    /// directions of the solved field, the first in the vertex frame, or at
+    /// a constrained vertex the one nearest the constraint (with hard
+    /// constraints that is the given direction, projected and normalized).
     pub directions: Vec<Vector3<f64>>,
     /// The n-th power representation u_v in T_v (the solved unknowns).
     pub power: Vec<Vector2<f64>>,
@@ -101,6 +114,20 @@ fn root_of(u: &Vector2<f64>, n: u32) -> Vector2<f64> {
         root = principal_sqrt(&root);
     }
     root
+}
+
+/// Of the n directions whose n-th power is along u, the one nearest the
+/// unit vector `near`.
+fn nearest_root(u: &Vector2<f64>, n: u32, near: &Vector2<f64>) -> Vector2<f64> {
+    let first = root_of(u, n);
+    let step = TAU / n as f64;
+    (0..n)
+        .map(|k| {
+            let (s, c) = (k as f64 * step).sin_cos();
+            Vector2::new(c * first.x - s * first.y, s * first.x + c * first.y)
+        })
+        .max_by(|a, b| a.dot(near).total_cmp(&b.dot(near)))
+        .unwrap_or(first)
 }
 
 /// √(c + i s) for c² + s² = 1, argument in (−π/2, π/2] as atan2's half:
@@ -173,13 +200,21 @@ impl DirectionFieldSolver {
         self.lambda
     }
 
+    /// The unknowns the next constrained solve starts from (interleaved u_v
+    /// in the vertex frames): the last field of any path, `None` before the first.
+    pub fn last_field(&self) -> Option<&[f64]> {
+        self.solver.last_solution()
+    }
+
     /// The connection (vertex and face frames, R_f^v).
     pub fn connection(&self) -> &Connection {
         &self.connection
     }
 
     /// Solves for the field through `options.constraints` (whose degree and λ
-    /// must be this solver's), warm-starting from the previous solution.
+    /// must be this solver's). A constrained solve (hard or soft) starts from
+    /// the previous field of any path; the unconstrained eigen-solve starts
+    /// afresh.
     pub fn solve(&mut self, mesh: &PolyMesh, options: &DirectionFieldOptions) -> Result<DirectionField> {
         if mesh.vertex_count() != self.vertex_count {
             return Err(Error::InvalidArgument(format!(
@@ -202,7 +237,16 @@ impl DirectionFieldSolver {
             }
             constrained[v] = Some(unit_tangent(&self.connection, v, &d)?);
         }
-        let pcg = PcgOptions { tolerance: options.tolerance, ..PcgOptions::default() };
+        let soft = match options.alignment_weight {
+            Some(weight) if !(weight > 0.0 && weight.is_finite()) => {
+                return Err(Error::InvalidArgument(format!("alignment weight must be a positive number, got {weight}")))
+            }
+            other => other,
+        };
+        if let Some(t) = options.tolerance.filter(|t| !(*t > 0.0 && *t < 1.0)) {
+            return Err(Error::InvalidArgument(format!("tolerance must be in (0, 1), got {t}")));
+        }
+        let pcg = PcgOptions { tolerance: options.tolerance.unwrap_or(LINEAR_TOLERANCE), ..PcgOptions::default() };
         let (solution, iterations): (Vec<f64>, usize) = if options.constraints.is_empty() {
             if mesh.topology().component_count() != 1 {
                 return Err(Error::UnsupportedMesh(format!(
@@ -210,23 +254,24 @@ impl DirectionFieldSolver {
                     mesh.topology().component_count()
                 )));
             }
-            // Residual 1e-5 relative: the field's energy is then within ~1e-10 of the
-            // minimum, and clustered spectra (symmetric meshes) converge slowly below it.
-            let eigen = EigenOptions { tolerance: 1e-5, shift: Some(self.shift), ..EigenOptions::default() };
+            let tolerance = options.tolerance.unwrap_or(EIGEN_TOLERANCE);
+            let eigen = EigenOptions { tolerance, shift: Some(self.shift), ..EigenOptions::default() };
             self.solver.prepare_for(&vec![false; 2 * nv])?;
             let eig = smallest_eigenpairs_with(&self.laplacian, &self.mass, 1, &[], &eigen, Some(self.solver.preconditioner()))?;
             let iterations = eig.iterations;
-            (eig.vectors.into_iter().next().unwrap_or_default(), iterations)
+            let mut u = eig.vectors.into_iter().next().unwrap_or_default();
+            // ‖u‖_M = 1 from the eigen-solver; scaled to mean |u_v|² = 1, the
+            // magnitude constraints have, so that it warm-starts the next solve.
+            let total_area: f64 = self.areas.iter().sum();
+            let scale = (total_area / u.iter().zip(&self.mass).map(|(x, m)| m * x * x).sum::<f64>()).sqrt();
+            if scale.is_finite() {
+                u.iter_mut().for_each(|x| *x *= scale);
+            }
+            (u, iterations)
         } else {
             let mut fixed = vec![None; 2 * nv];
             let mut rhs = vec![0.0; 2 * nv];
             let mut penalty = vec![0.0; 2 * nv];
-            let soft = match options.alignment_weight {
-                Some(weight) if !(weight > 0.0 && weight.is_finite()) => {
-                    return Err(Error::InvalidArgument(format!("alignment weight must be positive, got {weight}")))
-                }
-                other => other,
-            };
             for (v, c) in constrained.iter().enumerate() {
                 if let Some(c) = c {
                     let target = power_of(c, n);
@@ -253,12 +298,19 @@ impl DirectionFieldSolver {
             };
             (solution.x, solution.iterations)
         };
+        // Every path warm-starts the next constrained solve.
+        self.solver.remember(solution.clone());
         let power: Vec<Vector2<f64>> = solution.chunks_exact(2).map(|c| Vector2::new(c[0], c[1])).collect();
         let directions = power
             .iter()
             .enumerate()
             .map(|(v, u)| {
-                let local = constrained[v].unwrap_or_else(|| root_of(u, n));
+                let local = match constrained[v] {
+                    // Hard: the solved u_v is the constraint's power exactly.
+                    Some(c) if soft.is_none() => c,
+                    Some(c) => nearest_root(u, n, &c),
+                    None => root_of(u, n),
+                };
                 self.connection.vertex_frames[v] * local
             })
             .collect();

@@ -229,6 +229,14 @@ impl PreparedSolver {
         Ok(())
     }
 
+    /// Makes `x` the last solution, the next solve's initial guess (e.g. a
+    /// solution found by another method with this matrix).
+    pub fn remember(&mut self, x: Vec<f64>) {
+        if x.len() == self.a.rows() && x.iter().all(|v| v.is_finite()) {
+            self.last = Some(x);
+        }
+    }
+
     /// Forgets the last solution: the next solve starts from zero.
     pub fn reset(&mut self) {
         self.last = None;

@@ -607,11 +607,7 @@ impl DirectionFieldInput {
             lambda: input.lambda.unwrap_or(DEFAULT_LAMBDA),
             constraints: input.constraints.iter().map(|c| (c.vertex, Vector3::from(c.direction))).collect(),
             alignment_weight: input.alignment_weight,
-            tolerance: match input.tolerance {
-                Some(t) if !(t > 0.0 && t < 1.0) => return Err(JsError::new(&format!("tolerance must be in (0, 1), got {t}"))),
-                Some(t) => t,
-                None => DirectionFieldOptions::default().tolerance,
-            },
+            tolerance: input.tolerance,
         })
     }
 }

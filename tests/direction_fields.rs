@@ -1,0 +1,227 @@
+//! Smoothest n-direction fields checked on what a wrong field would change:
+//! the energy (zero on flat meshes, minimal among nearby fields on curved
+//! ones), the singular faces, the solved values at constraints, soft
+//! alignment, and the options of every path.
+
+mod common;
+
+use common::Rng;
+use nalgebra::{Vector2, Vector3};
+use polyddg::apps::direction_field::{power_of, smoothest_direction_field, DirectionField, DirectionFieldOptions, DirectionFieldSolver};
+use polyddg::generate::{self, TorusTiling};
+use polyddg::sparse::mul_vec;
+use polyddg::vector::{vector_laplacian, Connection};
+use polyddg::{dec, PolyMesh};
+use std::f64::consts::TAU;
+
+/// The Rayleigh quotient uᵗ L^∇ u / uᵗ M u of a field's n-th power representation.
+fn energy(mesh: &PolyMesh, degree: u32, power: &[Vector2<f64>]) -> f64 {
+    let connection = Connection::levi_civita(mesh).unwrap();
+    let l = vector_laplacian(mesh, &connection, 1.0, degree as i32).unwrap();
+    let areas = dec::vertex_areas(mesh);
+    let u: Vec<f64> = power.iter().flat_map(|p| [p.x, p.y]).collect();
+    let lu = mul_vec(&l, &u);
+    let numerator: f64 = u.iter().zip(&lu).map(|(a, b)| a * b).sum();
+    let denominator: f64 = power.iter().zip(&areas).map(|(p, a)| a * p.norm_squared()).sum();
+    numerator / denominator
+}
+
+fn field(mesh: &PolyMesh, degree: u32) -> DirectionField {
+    smoothest_direction_field(mesh, &DirectionFieldOptions { degree, ..Default::default() }).unwrap()
+}
+
+/// A quad sheet rolled onto a cylinder of radius 1 (three quarters of a turn): developable.
+fn rolled_sheet() -> PolyMesh {
+    let mut mesh = generate::grid_quads(30, 12);
+    let rolled = mesh
+        .positions()
+        .iter()
+        .map(|p| {
+            let angle = 0.75 * TAU * p.x;
+            Vector3::new(angle.cos(), angle.sin(), p.y)
+        })
+        .collect();
+    mesh.set_positions(rolled).unwrap();
+    mesh
+}
+
+#[test]
+fn smoothest_fields_are_parallel_on_flat_and_developable_meshes() {
+    // A random field has energy of order 1/h²; the smoothest is parallel.
+    for (name, mesh) in [("planar quad grid", generate::grid_quads(20, 20)), ("rolled sheet", rolled_sheet())] {
+        for degree in [1, 4] {
+            let e = energy(&mesh, degree, &field(&mesh, degree).power);
+            eprintln!("{name}, n = {degree}: energy {e:.3e}");
+            assert!(e < 1e-8, "{name}, n = {degree}: energy {e}");
+        }
+    }
+}
+
+#[test]
+fn smoothest_fields_beat_nearby_and_constant_fields_on_curved_meshes() {
+    let meshes = [
+        ("cube sphere", generate::cube_sphere(10)),
+        ("hexagon torus", generate::torus(1.0, 0.4, 24, 12, TorusTiling::Hexagons)),
+        ("Spot", polyddg::read_obj(&std::fs::read_to_string("meshes/spot_quadrangulated.obj").unwrap()).unwrap()),
+    ];
+    let mut rng = Rng::new(7);
+    for (name, mesh) in &meshes {
+        let connection = Connection::levi_civita(mesh).unwrap();
+        for degree in [1, 4] {
+            let best = field(mesh, degree);
+            let e = energy(mesh, degree, &best.power);
+            // Turned by a small random angle per vertex.
+            let turned: Vec<Vector2<f64>> = best
+                .power
+                .iter()
+                .map(|u| {
+                    let (s, c) = rng.range(-0.1, 0.1).sin_cos();
+                    Vector2::new(c * u.x - s * u.y, s * u.x + c * u.y)
+                })
+                .collect();
+            // A constant world direction projected to every tangent plane.
+            let constant: Vec<Vector2<f64>> = connection
+                .vertex_frames
+                .iter()
+                .map(|t| {
+                    let local = t.transpose() * Vector3::new(0.3, 0.5, 0.8);
+                    power_of(&local, degree) * local.norm()
+                })
+                .collect();
+            let (e_turned, e_constant) = (energy(mesh, degree, &turned), energy(mesh, degree, &constant));
+            eprintln!("{name}, n = {degree}: smoothest {e:.4}, turned {e_turned:.4}, constant {e_constant:.4}");
+            assert!(e < e_turned && e < e_constant, "{name}, n = {degree}: {e} against {e_turned} and {e_constant}");
+        }
+    }
+}
+
+#[test]
+fn sphere_fields_have_2n_singularities_of_index_one_over_n() {
+    // Poincaré–Hopf alone holds for any field; the smoothest field on a
+    // sphere also has the fewest singularities, 2n of index 1/n.
+    let sphere = generate::cube_sphere(10);
+    for degree in [1, 2, 4, 6] {
+        let f = field(&sphere, degree);
+        let sum: f64 = f.singularities.iter().map(|s| s.index).sum();
+        assert!((sum - 2.0).abs() < 1e-9, "n = {degree}: index sum {sum}");
+        assert_eq!(f.singularities.len(), 2 * degree as usize, "n = {degree}");
+        assert!(f.singularities.iter().all(|s| s.winding == 1), "n = {degree}: {:?}", f.singularities);
+    }
+    // A random field still sums to 2, with many singular faces: the count is what tells.
+    let connection = Connection::levi_civita(&sphere).unwrap();
+    let mut rng = Rng::new(3);
+    let random: Vec<Vector2<f64>> = (0..sphere.vertex_count())
+        .map(|_| {
+            let a = rng.range(0.0, TAU);
+            Vector2::new(a.cos(), a.sin())
+        })
+        .collect();
+    let found = polyddg::apps::direction_field::singularities(&sphere, &connection, &random, 1).unwrap();
+    let sum: f64 = found.iter().map(|s| s.index).sum();
+    assert!((sum - 2.0).abs() < 1e-9 && found.len() > 20, "{} singular faces, sum {sum}", found.len());
+}
+
+#[test]
+fn hard_constraints_are_met_by_the_solved_field() {
+    let mesh = generate::cube_sphere(8);
+    let connection = Connection::levi_civita(&mesh).unwrap();
+    let constraints = vec![(0, Vector3::new(1.0, 2.0, 0.5)), (100, Vector3::new(0.0, 0.0, 1.0)), (250, Vector3::new(-1.0, 0.3, 0.2))];
+    for degree in [1, 2, 4] {
+        let f = smoothest_direction_field(&mesh, &DirectionFieldOptions { degree, constraints: constraints.clone(), ..Default::default() })
+            .unwrap();
+        for &(v, d) in &constraints {
+            // The solved unknown u_v, not the echoed input.
+            let target = power_of(&(connection.vertex_frames[v].transpose() * d).normalize(), degree);
+            assert!((f.power[v] - target).norm() < 1e-12, "n = {degree}, vertex {v}: {} against {target}", f.power[v]);
+        }
+        // Elsewhere the representative is a root of the solved power.
+        for (v, (d, u)) in f.directions.iter().zip(&f.power).enumerate() {
+            let local = connection.vertex_frames[v].transpose() * d;
+            assert!((d.norm() - 1.0).abs() < 1e-12 && (local.norm() - 1.0).abs() < 1e-12);
+            assert!((power_of(&local, degree) - u.normalize()).norm() < 1e-9, "n = {degree}, vertex {v}");
+        }
+    }
+}
+
+#[test]
+fn soft_constraints_return_the_solved_field() {
+    let mesh = generate::cube_sphere(8);
+    let connection = Connection::levi_civita(&mesh).unwrap();
+    let constraints = vec![(0, Vector3::new(1.0, 2.0, 0.5)), (250, Vector3::new(-1.0, 0.3, 0.2))];
+    let angle = |a: &Vector3<f64>, b: &Vector3<f64>| a.cross(b).norm().atan2(a.dot(b));
+    let mut previous = f64::INFINITY;
+    for weight in [1e-12, 1.0, 1e3, 1e8] {
+        let options =
+            DirectionFieldOptions { degree: 1, constraints: constraints.clone(), alignment_weight: Some(weight), ..Default::default() };
+        let f = smoothest_direction_field(&mesh, &options).unwrap();
+        let (v, d) = constraints[0];
+        let local = connection.vertex_frames[v].transpose() * f.directions[v];
+        assert!((power_of(&local, 1) - f.power[v].normalize()).norm() < 1e-9, "weight {weight}: the output is not the solved field");
+        let projected = connection.vertex_frames[v] * (connection.vertex_frames[v].transpose() * d).normalize();
+        let miss = angle(&f.directions[v], &projected);
+        eprintln!("alignment weight {weight:e}: {:.3}° from the constraint", miss.to_degrees());
+        // The stronger the weight, the closer; the weakest is far off.
+        assert!(miss <= previous + 1e-12, "weight {weight}: {miss} after {previous}");
+        previous = miss;
+        if weight == 1e-12 {
+            assert!(miss.to_degrees() > 5.0, "a negligible weight met the constraint: {miss}");
+        }
+        if weight == 1e8 {
+            assert!(miss < 1e-4, "a huge weight missed by {miss}");
+        }
+    }
+}
+
+#[test]
+fn every_option_is_honoured_on_every_path() {
+    let mesh = generate::cube_sphere(12);
+    // tolerance on the unconstrained (eigen) path.
+    let run = |tolerance: f64| {
+        smoothest_direction_field(&mesh, &DirectionFieldOptions { degree: 4, tolerance: Some(tolerance), ..Default::default() }).unwrap()
+    };
+    let (loose, tight) = (run(1e-2), run(1e-8));
+    eprintln!("eigen path: tolerance 1e-2 {} iterations, 1e-8 {}", loose.iterations, tight.iterations);
+    assert!(loose.iterations < tight.iterations);
+    assert!(energy(&mesh, 4, &tight.power) <= energy(&mesh, 4, &loose.power) * (1.0 + 1e-12));
+    // An invalid alignment weight or tolerance is refused on every path.
+    for constraints in [vec![], vec![(0, Vector3::x())]] {
+        for weight in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            let options =
+                DirectionFieldOptions { degree: 4, constraints: constraints.clone(), alignment_weight: Some(weight), ..Default::default() };
+            let message = smoothest_direction_field(&mesh, &options).unwrap_err().to_string();
+            assert!(message.contains("alignment weight"), "{message}");
+        }
+        for tolerance in [0.0, 1.0, f64::NAN] {
+            let options =
+                DirectionFieldOptions { degree: 4, constraints: constraints.clone(), tolerance: Some(tolerance), ..Default::default() };
+            assert!(smoothest_direction_field(&mesh, &options).unwrap_err().to_string().contains("tolerance"));
+        }
+    }
+}
+
+#[test]
+fn every_path_warm_starts_the_next_constrained_solve() {
+    let mesh = generate::cube_sphere(20);
+    let nv = mesh.vertex_count();
+    let spread: Vec<usize> = (0..40).map(|k| k * nv / 40).collect();
+    let along = |f: &DirectionField| DirectionFieldOptions {
+        degree: 4,
+        constraints: spread.iter().map(|&v| (v, f.directions[v])).collect(),
+        ..Default::default()
+    };
+    let cold = |options: &DirectionFieldOptions| DirectionFieldSolver::new(&mesh, 4, 1.0).unwrap().solve(&mesh, options).unwrap();
+    // The unconstrained field is kept for the next solve.
+    let mut solver = DirectionFieldSolver::new(&mesh, 4, 1.0).unwrap();
+    assert!(solver.last_field().is_none());
+    let free = solver.solve(&mesh, &DirectionFieldOptions { degree: 4, ..Default::default() }).unwrap();
+    let kept = solver.last_field().unwrap();
+    let directions_of = |u: &[f64]| -> Vec<Vector2<f64>> { u.chunks_exact(2).map(|c| Vector2::new(c[0], c[1]).normalize()).collect() };
+    assert!(directions_of(kept).iter().zip(&free.power).all(|(k, p)| (k - p.normalize()).norm() < 1e-12));
+    // After a soft solve with a stiff weight.
+    let soft = DirectionFieldOptions { alignment_weight: Some(1e8), ..along(&free) };
+    let soft_field = solver.solve(&mesh, &soft).unwrap();
+    let (warm, cold_run) = (solver.solve(&mesh, &along(&soft_field)).unwrap(), cold(&along(&soft_field)));
+    eprintln!("after a soft solve: warm {} iterations, cold {}", warm.iterations, cold_run.iterations);
+    // Measured 8 against 14.
+    assert!(warm.iterations + 4 <= cold_run.iterations, "warm {}, cold {}", warm.iterations, cold_run.iterations);
+}
