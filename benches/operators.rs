@@ -2,7 +2,8 @@
 //! bandwidth bound, and PCG Poisson solves on quad and hexagon meshes of 10k,
 //! 100k and 1M faces. Run with `cargo bench`; prints a Markdown table of
 //! medians. `POLYDDG_BENCH_SIZES=10k,100k` restricts the sizes;
-//! `POLYDDG_BENCH_ONLY=directional` runs only the §5–§7 table.
+//! `POLYDDG_BENCH_ONLY=directional` runs only the §5–§7 table (`solvers`,
+//! `applications`, `polygons`: the others).
 
 use polyddg::solve::{solve_symmetric, PcgOptions, PreconditionerKind};
 use polyddg::{dec, generate, read_obj, sparse, write_obj, PolyMesh};
@@ -60,6 +61,9 @@ fn main() {
     }
     if only.is_empty() || only == "applications" {
         application_benchmarks();
+    }
+    if only.is_empty() || only == "polygons" {
+        large_polygon_benchmarks();
     }
     println!();
     if !only.is_empty() {
@@ -344,6 +348,29 @@ fn directional_benchmarks(wanted: &str) {
             show(field),
             show(geodesic)
         );
+    }
+}
+
+/// One large non-planar star polygon: Laplacian assembly (O(n²) per face),
+/// pattern included.
+fn large_polygon_benchmarks() {
+    println!("\n| one n-gon (native) | Laplacian (first, with pattern) | entries |");
+    println!("|---|---|---|");
+    for n in [1_000, 2_000, 5_000, 10_000] {
+        let positions: Vec<nalgebra::Vector3<f64>> = (0..n)
+            .map(|k| {
+                let a = std::f64::consts::TAU * k as f64 / n as f64;
+                let r = if k % 2 == 0 { 1.0 } else { 0.6 };
+                nalgebra::Vector3::new(r * a.cos(), r * a.sin(), 0.2 * (3.0 * a).sin())
+            })
+            .collect();
+        let faces = [(0..n).collect::<Vec<usize>>()];
+        let mut entries = 0;
+        let time = median(3, || {
+            let mesh = PolyMesh::new(positions.clone(), &faces).unwrap();
+            entries = black_box(dec::laplacian(&mesh, 1.0).unwrap()).nnz();
+        });
+        println!("| {n} | {} | {entries} |", ms(time));
     }
 }
 

@@ -32,17 +32,27 @@ impl BlockPattern {
         };
         // Corners of each global index.
         let (start, corners) = bucket(items, size);
+        // Each face's items, sorted once: the row of an index that lies on a
+        // single face is that list (a large polygon's rows would otherwise
+        // each sort n_f items again).
+        let mut sorted_items = items.to_vec();
+        for w in face_offsets.windows(2) {
+            sorted_items[w[0] as usize..w[1] as usize].sort_unstable();
+        }
         let mut indptr = Vec::with_capacity(size + 1);
         indptr.push(0u32);
         let mut indices: Vec<u32> = Vec::with_capacity(items.len() * 3);
         for r in 0..size {
             let row_start = indices.len();
-            for &c in &corners[start[r] as usize..start[r + 1] as usize] {
+            let row_corners = &corners[start[r] as usize..start[r + 1] as usize];
+            for &c in row_corners {
                 let f = corner_face[c as usize] as usize;
-                indices.extend_from_slice(&items[face_offsets[f] as usize..face_offsets[f + 1] as usize]);
+                indices.extend_from_slice(&sorted_items[face_offsets[f] as usize..face_offsets[f + 1] as usize]);
             }
             let row = &mut indices[row_start..];
-            row.sort_unstable();
+            if row_corners.len() > 1 {
+                row.sort_unstable();
+            }
             let mut kept = 0;
             for k in 0..row.len() {
                 if k == 0 || row[k] != row[kept - 1] {
@@ -54,17 +64,30 @@ impl BlockPattern {
             indptr.push(indices.len() as u32);
         }
         let block_len: usize = face_offsets.windows(2).map(|w| ((w[1] - w[0]) as usize).pow(2)).sum();
-        let mut slots = Vec::with_capacity(block_len);
+        let mut slots = vec![0u32; block_len];
+        let mut order: Vec<usize> = Vec::new();
+        let mut cursor = 0;
         for w in face_offsets.windows(2) {
             let face = &items[w[0] as usize..w[1] as usize];
-            for &r in face {
+            let n = face.len();
+            // The face's corners by ascending item: each row is then matched
+            // in one merge walk, O(n_f + row length), where a search per
+            // entry would cost O(n_f² log n_f) on a large polygon.
+            order.clear();
+            order.extend(0..n);
+            order.sort_unstable_by_key(|&i| face[i]);
+            for (i, &r) in face.iter().enumerate() {
                 let (s, e) = (indptr[r as usize] as usize, indptr[r as usize + 1] as usize);
                 let row = &indices[s..e];
-                for &col in face {
-                    let k = row.partition_point(|&x| x < col);
-                    slots.push((s + k) as u32);
+                let mut k = 0;
+                for &j in &order {
+                    while row[k] < face[j] {
+                        k += 1;
+                    }
+                    slots[cursor + i * n + j] = (s + k) as u32;
                 }
             }
+            cursor += n * n;
         }
         Self { size, indptr, indices, slots }
     }

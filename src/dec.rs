@@ -127,7 +127,7 @@ pub fn star0(mesh: &PolyMesh) -> Csr {
 /// Eq. 13 with the face's edge signs S_f.
 pub fn star1(mesh: &PolyMesh, lambda: f64) -> Result<Csr> {
     check_lambda(lambda)?;
-    mesh.require_assemblable("star1")?;
+    mesh.require_assemblable("star1", 1)?;
     let topo = mesh.topology();
     let offsets = mesh.face_offsets();
     let mut x = Vec::new();
@@ -166,7 +166,7 @@ pub fn curl(mesh: &PolyMesh) -> Csr {
 /// semi-definite; equal to d0ᵗ star1 d0 and, on triangles, to the cotan Laplacian.
 pub fn laplacian(mesh: &PolyMesh, lambda: f64) -> Result<Csr> {
     check_lambda(lambda)?;
-    mesh.require_assemblable("the Laplacian")?;
+    mesh.require_assemblable("the Laplacian", 1)?;
     let mut x = Vec::new();
     let mut scratch = Scratch::default();
     Ok(mesh.vertex_block_pattern().assemble(mesh.face_offsets(), |f, block| {

@@ -278,7 +278,6 @@ fn previous(i: usize, n: usize) -> usize {
 #[derive(Debug, Default, Clone)]
 pub struct Scratch {
     columns: Vec<Vector3<f64>>,
-    residual: Vec<f64>,
 }
 
 /// Gradient vectors g_f^v of every corner (Eq. 8) into `out`; zeros for
@@ -327,38 +326,58 @@ fn sharp_columns_into(x: &[Vector3<f64>], frame: &FaceFrame, out: &mut [Vector3<
 /// tangent `columns` and W = `base` − E_f C with E_f the edge vectors. For
 /// C = G_f, base = D_f this is L_f (Eqs. 14–15, since V_f G_f = E_f G_f); for
 /// C = U_f, base = I it is M_f (Eq. 13).
+///
+/// W is a low-rank update of the base (E_f C has rank ≤ 3), so
+/// WᵗW = BᵗB − Cᵗ Y − Yᵗ C + Cᵗ S C with Y = E_fᵗ B (3 × n) and S = E_fᵗ E_f
+/// (3 × 3): O(n²) work per face instead of the O(n³) of forming W and
+/// multiplying, which froze assembly on one large polygon.
+/// `work` holds 2n vectors of scratch.
 fn stabilized_gram(
     x: &[Vector3<f64>],
     area: f64,
     lambda: f64,
     columns: &[Vector3<f64>],
     base_is_difference: bool,
-    residual: &mut [f64],
+    work: &mut [Vector3<f64>],
     out: &mut [f64],
 ) {
     let n = x.len();
+    let edge = |i: usize| x[next(i, n)] - x[i];
+    let mut s = Matrix3::zeros();
     for i in 0..n {
-        let e = x[next(i, n)] - x[i];
-        let row = &mut residual[i * n..(i + 1) * n];
-        for (r, c) in row.iter_mut().zip(columns) {
-            *r = -e.dot(c);
-        }
-        if base_is_difference {
-            row[i] -= 1.0;
-            row[next(i, n)] += 1.0;
-        } else {
-            row[i] += 1.0;
-        }
+        let e = edge(i);
+        s += e * e.transpose();
     }
-    for j in 0..n {
-        for k in j..n {
-            let mut s = 0.0;
-            for i in 0..n {
-                s += residual[i * n + j] * residual[i * n + k];
+    // Column k of Y = E_fᵗ B: Σ_i e_i B_ik, that is e_k for B = I, and
+    // e_{k−1} − e_k for B = D_f (row i of D_f is −1 at i and +1 at i + 1).
+    let y = |k: usize| if base_is_difference { edge(previous(k, n)) - edge(k) } else { edge(k) };
+    // (BᵗB)_jk: I, or the cyclic path Laplacian DᵗD (2 on the diagonal, −1 between neighbours).
+    let base_gram = |j: usize, k: usize| -> f64 {
+        match (base_is_difference, j == k) {
+            (false, true) => 1.0,
+            (false, false) => 0.0,
+            (true, true) => 2.0,
+            (true, false) => -(f64::from(u8::from(k == next(j, n))) + f64::from(u8::from(j == next(k, n)))),
+        }
+    };
+    let (sc, ys) = work[..2 * n].split_at_mut(n);
+    for k in 0..n {
+        sc[k] = s * columns[k];
+        ys[k] = y(k);
+    }
+    // The upper triangle, mirrored tile by tile so that the mirrored writes
+    // stay in cache on large blocks.
+    const TILE: usize = 32;
+    for jb in (0..n).step_by(TILE) {
+        for kb in (jb..n).step_by(TILE) {
+            for j in jb..(jb + TILE).min(n) {
+                for k in kb.max(j)..(kb + TILE).min(n) {
+                    let w = base_gram(j, k) - columns[j].dot(&ys[k]) - ys[j].dot(&columns[k]) + columns[j].dot(&sc[k]);
+                    let value = area * columns[j].dot(&columns[k]) + lambda * w;
+                    out[j * n + k] = value;
+                    out[k * n + j] = value;
+                }
             }
-            let value = area * columns[j].dot(&columns[k]) + lambda * s;
-            out[j * n + k] = value;
-            out[k * n + j] = value;
         }
     }
 }
@@ -393,16 +412,15 @@ fn face_block(
     let frame = FaceFrame::new(x);
     if n <= STACK_DEGREE {
         let mut columns = [Vector3::zeros(); STACK_DEGREE];
-        let mut residual = [0.0; STACK_DEGREE * STACK_DEGREE];
+        let mut work = [Vector3::zeros(); 2 * STACK_DEGREE];
         columns_of(x, &frame, &mut columns[..n]);
-        stabilized_gram(x, frame.area, lambda, &columns[..n], base_is_difference, &mut residual[..n * n], out);
+        stabilized_gram(x, frame.area, lambda, &columns[..n], base_is_difference, &mut work, out);
     } else {
         scratch.columns.clear();
-        scratch.columns.resize(n, Vector3::zeros());
-        scratch.residual.clear();
-        scratch.residual.resize(n * n, 0.0);
-        columns_of(x, &frame, &mut scratch.columns);
-        stabilized_gram(x, frame.area, lambda, &scratch.columns, base_is_difference, &mut scratch.residual, out);
+        scratch.columns.resize(3 * n, Vector3::zeros());
+        let (columns, work) = scratch.columns.split_at_mut(n);
+        columns_of(x, &frame, columns);
+        stabilized_gram(x, frame.area, lambda, columns, base_is_difference, work, out);
     }
     frame
 }

@@ -234,7 +234,7 @@ fn vector_block_pattern(mesh: &PolyMesh) -> (Vec<u32>, BlockPattern) {
 /// since a_f ‖G_f^∇ u‖²_F + λ ‖P_f^∇ u‖²_F = Σ_jk (L_f)_jk (R_j u_j)·(R_k u_k).
 pub fn vector_laplacian(mesh: &PolyMesh, connection: &Connection, lambda: f64, degree: i32) -> Result<Csr> {
     check_lambda(lambda)?;
-    mesh.require_assemblable("the vector Laplacian")?;
+    mesh.require_assemblable("the vector Laplacian", 2)?;
     let (doubled_offsets, pattern) = vector_block_pattern(mesh);
     let offsets = mesh.face_offsets();
     let (mut x, mut scalar, mut rotations) = (Vec::new(), Vec::new(), Vec::new());
@@ -290,7 +290,8 @@ pub enum VectorEnergy {
 /// with E one of the quadratic forms of [`VectorEnergy`] (§5.4).
 pub fn vector_energy(mesh: &PolyMesh, connection: &Connection, lambda: f64, energy: VectorEnergy) -> Result<Csr> {
     check_lambda(lambda)?;
-    mesh.require_assemblable("a vector energy")?;
+    mesh.require_assemblable("a vector energy", 2)?;
+    mesh.require_dense_faces("a vector energy")?;
     let (doubled_offsets, pattern) = vector_block_pattern(mesh);
     let offsets = mesh.face_offsets();
     let (mut x, mut g, mut scalar, mut stabilization) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());

@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{max_abs, random_polygon, rank, Rng};
+use common::{max_abs, random_polygon, random_polygon_of, rank, Rng};
 use nalgebra::{DMatrix, DVector, Vector3};
 use polyddg::local::{self, Face, Scratch};
 
@@ -198,6 +198,20 @@ fn fast_kernels_match_the_reference_matrices() {
         let reference = f.inner_product_1form(lambda);
         assert!(max_abs(&(DMatrix::from_row_slice(n, n, &block) - &reference)) < TOL * max_abs(&reference).max(1.0));
     });
+    // Large polygons take the heap path of the kernels.
+    let mut rng = Rng::new(15);
+    for n in [9, 13, 40, 150] {
+        let (x, _) = random_polygon_of(&mut rng, n);
+        let f = Face::new(x.clone()).unwrap();
+        let lambda = rng.range(0.0, 3.0);
+        let mut block = vec![0.0; n * n];
+        local::laplacian_block(&x, lambda, &mut scratch, &mut block);
+        let reference = f.laplacian(lambda);
+        assert!(max_abs(&(DMatrix::from_row_slice(n, n, &block) - &reference)) < TOL * max_abs(&reference).max(1.0), "n = {n}");
+        local::inner_product_block(&x, lambda, &mut scratch, &mut block);
+        let reference = f.inner_product_1form(lambda);
+        assert!(max_abs(&(DMatrix::from_row_slice(n, n, &block) - &reference)) < TOL * max_abs(&reference).max(1.0), "n = {n}");
+    }
 }
 
 #[test]

@@ -128,10 +128,18 @@ impl PoissonEditor {
         let lambda = options.lambda;
         let l = dec::laplacian(mesh, lambda)?;
         let mut rest_blocks = Vec::with_capacity(mesh.face_count());
+        let mut scratch = crate::local::Scratch::default();
         for face in mesh.faces() {
-            let rest = Face::new(face_points(mesh.positions(), face))?;
+            let points = face_points(mesh.positions(), face);
+            let n = face.len();
+            let rest = Face::new(points.clone())?;
             let block = match options.stabilization {
-                Stabilization::RestPoints => rest.laplacian(lambda),
+                // The O(n_f²) kernel: the dense reference is O(n_f³) per face.
+                Stabilization::RestPoints => {
+                    let mut values = vec![0.0; n * n];
+                    crate::local::laplacian_block(&points, lambda, &mut scratch, &mut values);
+                    DMatrix::from_row_slice(n, n, &values)
+                }
                 Stabilization::Flatten => {
                     let g = rest.gradient();
                     g.transpose() * g * rest.area()

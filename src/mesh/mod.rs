@@ -192,21 +192,52 @@ impl PolyMesh {
         &self.topology
     }
 
-    /// Largest Σ_f n_f² (entries of all dense face blocks) the assembled operators accept.
-    pub const MAX_BLOCK_ENTRIES: u64 = 1 << 27;
+    /// Largest Σ_f (k n_f)² (entries of all dense face blocks, k unknowns
+    /// per corner) the assembled operators accept: about 2.4 GB of
+    /// assembly buffers natively (a single 10,000-gon fits), 0.8 GB in wasm,
+    /// whose memory ends at 4 GiB.
+    pub const MAX_BLOCK_ENTRIES: u64 = if cfg!(target_arch = "wasm32") { 1 << 25 } else { 1 << 27 };
 
-    /// Fails when the dense n_f × n_f face blocks of the Laplacian-type operators
-    /// would not fit in memory (e.g. one polygon with tens of thousands of vertices).
-    pub fn require_assemblable(&self, operation: &str) -> crate::Result<()> {
-        let total: u64 = self.face_offsets.windows(2).map(|w| ((w[1] - w[0]) as u64).pow(2)).sum();
+    /// Largest Σ_f n_f³ the operations that work on dense per-face matrices
+    /// accept (the covariant projection of vector energies): about a second
+    /// of work, one 1,000-gon.
+    pub const MAX_DENSE_FACE_WORK: u64 = 1_000_000_000;
+
+    /// Fails when the dense (k n_f) × (k n_f) face blocks of an assembled
+    /// operator (k = `unknowns_per_corner`: 1 for the Laplacian, 2 for the
+    /// vector Laplacian and Newton Hessians) would not fit in memory, e.g.
+    /// one polygon with tens of thousands of vertices. Assembly takes
+    /// O(Σ (k n_f)²) time, so this bounds its time too.
+    pub fn require_assemblable(&self, operation: &str, unknowns_per_corner: u64) -> crate::Result<()> {
+        let k = unknowns_per_corner;
+        let total: u64 = self.face_offsets.windows(2).map(|w| (k * (w[1] - w[0]) as u64).pow(2)).sum();
         if total > Self::MAX_BLOCK_ENTRIES {
-            let (f, n) = (0..self.face_count()).map(|f| (f, self.face_degree(f))).max_by_key(|p| p.1).unwrap_or((0, 0));
+            let (f, n) = self.largest_face();
             return Err(crate::Error::UnsupportedMesh(format!(
-                "{operation} needs Σ n_f² = {total} dense block entries (more than {}); the largest face, {f}, has {n} vertices",
+                "{operation} needs {total} dense face-block entries (more than {}); the largest face, {f}, has {n} vertices",
                 Self::MAX_BLOCK_ENTRIES
             )));
         }
         Ok(())
+    }
+
+    /// Fails when dense per-face matrix products (O(n_f³) each) would take
+    /// more than [`PolyMesh::MAX_DENSE_FACE_WORK`] operations.
+    pub fn require_dense_faces(&self, operation: &str) -> crate::Result<()> {
+        let total: u64 = self.face_offsets.windows(2).map(|w| ((w[1] - w[0]) as u64).pow(3)).sum();
+        if total > Self::MAX_DENSE_FACE_WORK {
+            let (f, n) = self.largest_face();
+            return Err(crate::Error::UnsupportedMesh(format!(
+                "{operation} needs Σ n_f³ = {total} operations of dense per-face algebra (more than {}); the largest face, {f}, has {n} vertices",
+                Self::MAX_DENSE_FACE_WORK
+            )));
+        }
+        Ok(())
+    }
+
+    /// The face with the most vertices and its degree.
+    fn largest_face(&self) -> (usize, usize) {
+        (0..self.face_count()).map(|f| (f, self.face_degree(f))).max_by_key(|p| p.1).unwrap_or((0, 0))
     }
 
     /// Pattern of vertex-indexed face blocks (the Laplacian's), built on first use.

@@ -42,6 +42,11 @@ impl Rng {
 /// randomly rotated, scaled by 10^[-3, 3] and translated.
 pub fn random_polygon(rng: &mut Rng) -> (Vec<Vector3<f64>>, f64) {
     let n = 3 + rng.index(10);
+    random_polygon_of(rng, n)
+}
+
+/// [`random_polygon`] with `n` vertices.
+pub fn random_polygon_of(rng: &mut Rng, n: usize) -> (Vec<Vector3<f64>>, f64) {
     let scale = 10f64.powf(rng.range(-3.0, 3.0));
     let rotation = rng.rotation();
     let offset = rng.vector(3.0 * scale);

@@ -19,7 +19,6 @@
 use super::{require_disk, unit_area, unit_tutte, DistortionEnergy, FaceJacobians, Parameterization, SignedSvd};
 use crate::assembly::BlockPattern;
 use crate::error::{Error, Result};
-use crate::local::Face;
 use crate::mesh::PolyMesh;
 use crate::solve::{pcg_with, Amg, AmgOptions, PcgControl, PcgOptions};
 use nalgebra::Vector2;
@@ -61,12 +60,23 @@ impl<'a> Problem<'a> {
     fn new(mesh: &'a PolyMesh, energy: DistortionEnergy, lambda: f64) -> Result<Self> {
         crate::dec::check_lambda(lambda)?;
         let jacobians = FaceJacobians::new(mesh)?;
+        mesh.require_assemblable("the Newton Hessian", 2)?;
         let mut stabilization = Vec::with_capacity(mesh.face_count());
+        let (mut x, mut scratch) = (Vec::new(), crate::local::Scratch::default());
         for (f, face) in mesh.faces().enumerate() {
-            let rest = Face::new(face.iter().map(|&v| mesh.positions()[v as usize]).collect())?;
+            // λ (P_f D_f)ᵗ (P_f D_f) = L_f − a_f K_fᵗ K_f, row-major.
+            mesh.face_positions_into(f, &mut x);
+            let n = face.len();
+            let mut s = vec![0.0; n * n];
+            crate::local::laplacian_block(&x, lambda, &mut scratch, &mut s);
             let k = &jacobians.tangent_gradients[f];
-            let s = rest.laplacian(lambda) - k.transpose() * k * jacobians.areas[f];
-            stabilization.push(s.transpose().as_slice().to_vec());
+            let a = jacobians.areas[f];
+            for i in 0..n {
+                for j in 0..n {
+                    s[i * n + j] -= a * (k[(0, i)] * k[(0, j)] + k[(1, i)] * k[(1, j)]);
+                }
+            }
+            stabilization.push(s);
         }
         // Unknowns 2v, 2v + 1 per vertex; each face's block is 2n_f × 2n_f.
         let mut offsets = vec![0u32];
