@@ -134,9 +134,9 @@ export interface DirectionFieldOptions {
   constraints?: DirectionConstraint[];
   /** Stabilization λ of the vector Laplacian. Default 1. */
   lambda?: number;
-  /** Soft alignment weight; omitted: constraints are met exactly. */
+  /** Soft alignment weight (a positive number): the field then minimizes its energy plus weight · Σ a_v |u_v − ĉ_v|², and is returned as solved (at a constrained vertex, its direction nearest the constraint). Omitted: constraints are met exactly. */
   alignmentWeight?: number;
-  /** Relative residual of the solve. Default 1e-9; 1e-6 is plenty for display and makes interactive re-solves faster. */
+  /** Convergence tolerance in (0, 1): with constraints the relative residual of the linear solve (default 1e-9; 1e-6 is plenty for display and makes interactive re-solves faster), without them the relative eigen-residual of the smoothest field (default 1e-5). */
   tolerance?: number;
 }
 
@@ -147,13 +147,24 @@ export interface GeodesicOptions {
   lambda?: number;
 }
 
-/** Loads the WebAssembly module once; later calls return at once. */
+/**
+ * Loads the WebAssembly module once; later calls return the same promise. In Node a path or a file
+ * URL is read from disk. A later call with a different input rejects with an Error (the module
+ * loads once per page, worker or process).
+ */
 export function init(input?: string | URL | Response | BufferSource | WebAssembly.Module): Promise<void>;
 
 /** Bytes of WebAssembly linear memory in use by the module (grows, never shrinks; freed memory is reused). */
 export function wasmMemoryBytes(): number;
 
-/** Preconditioned conjugate gradient on a symmetric positive (semi-)definite matrix. Throws when it does not converge. */
+/**
+ * Preconditioned conjugate gradient on a symmetric positive (semi-)definite matrix. Throws an Error
+ * when the matrix is malformed (the message names the row or entry), not symmetric (relative 1e-12;
+ * for rows replaced by identity rows it says how to eliminate fixed unknowns instead), when the
+ * solve does not converge, or when the true residual misses the tolerance by more than 10×. The
+ * returned `residual` is the true relative residual ‖b − Ax‖ / ‖b‖; a zero right-hand side returns
+ * x = 0 at once.
+ */
 export function solveSymmetric(matrix: Csr, rhs: Float64Array | number[], options?: SolveOptions): SolveResult;
 
 /** Arrays for a three.js BufferGeometry (indexed: vertices shared by the display triangles). */
@@ -192,8 +203,16 @@ export interface FlatBufferGeometryArrays {
 export function bufferGeometryArrays(mesh: Mesh, options?: { flat?: false }): BufferGeometryArrays;
 export function bufferGeometryArrays(mesh: Mesh, options: { flat: true }): FlatBufferGeometryArrays;
 
-/** A triangle Mesh from BufferGeometry arrays (position 3N, optional index 3T); merges identical positions by default. */
-export function meshFromBufferGeometryArrays(position: ArrayLike<number>, index?: ArrayLike<number> | null, options?: { mergeVertices?: boolean }): Mesh;
+/**
+ * A triangle Mesh from BufferGeometry arrays (position 3N, optional index 3T); merges identical
+ * positions by default. Triangles that collapse in the merge are dropped and counted in
+ * `droppedTriangles`; an index that is not an integer in range throws.
+ */
+export function meshFromBufferGeometryArrays(
+  position: ArrayLike<number>,
+  index?: ArrayLike<number> | null,
+  options?: { mergeVertices?: boolean },
+): Mesh & { readonly droppedTriangles: number };
 
 /** Builds the preconditioner of a symmetric positive (semi-)definite matrix once, for many solves. */
 export function prepareSolver(matrix: Csr, options?: PrepareOptions): PreparedSolver;
@@ -234,7 +253,7 @@ export class Mesh {
   principalCurvatures(): { mean: Float64Array; gaussian: Float64Array; k1: Float64Array; k2: Float64Array; d1: Float64Array; d2: Float64Array };
   /** Covariant derivative (Eq. 17) of a tangent vector field u (3V): per face the world 3×3 tensor T_f(G_f^∇u)T_fᵗ, row-major, row = derivative direction (9F). */
   covariantDerivative(u: Float64Array | number[]): Float64Array;
-  /** Smoothest n-direction field (Knöppel et al. 2013, vector Laplacian of Eq. 20): one unit tangent representative per vertex (3V). Constrained vertices take the given direction (projected to the tangent plane) exactly, unless alignmentWeight asks for soft alignment. The mesh keeps the solver of the last degree and λ: calling again with new constraints reuses its multigrid hierarchy and warm-starts. */
+  /** Smoothest n-direction field (Knöppel et al. 2013, vector Laplacian of Eq. 20): one unit tangent representative per vertex (3V). Constrained vertices take the given direction (projected to the tangent plane) exactly, unless alignmentWeight asks for soft alignment. The mesh keeps the solver of the last degree and λ: calling again with new constraints reuses its multigrid hierarchy, and a constrained solve warm-starts from the previous field of any call. Unknown option names throw. */
   smoothestDirectionField(options?: DirectionFieldOptions): Float64Array;
   /** Faces around which an n-direction field (one representative per vertex, 3V) turns; indices are multiples of 1/n and add up to the Euler characteristic. */
   directionFieldSingularities(directions: Float64Array | number[], degree: number): { faces: Uint32Array; indices: Float64Array };
@@ -264,6 +283,8 @@ export class Mesh {
     energies: Float64Array;
     gradientNorm: number;
     linearIterations: number;
+    /** Faces whose rest polygon is degenerate, left out of the distortion energy. */
+    skippedFaces: number;
   };
   /** Spectral conformal parameterization (Mullen et al. 2008) with the polygon Laplacian; `uv` is scaled to the mesh's area. */
   spectralConformal(options?: {
@@ -279,15 +300,15 @@ export class Mesh {
     gradientTolerance?: number;
     maxIterations?: number;
     initial?: Float64Array | number[];
-  }): { uv: Float64Array; iterations: number; energies: Float64Array; gradientNorm: number; linearIterations: number };
+  }): { uv: Float64Array; iterations: number; energies: Float64Array; gradientNorm: number; linearIterations: number; skippedFaces: number };
   /** This mesh with a hole of `faces` faces around face `seed` (breadth first); `vertices[i]` and `faces[f]` are the indices here of the new mesh's vertex i and face f. */
   cutHole(seed: number, faces: number): { mesh: Mesh; vertices: Uint32Array; faces: Uint32Array };
-  /** Per-face distortion of a parameterization (2V): quasi-conformal σ₁/σ₂ and area σ₁σ₂, F each. */
+  /** Per-face distortion of a parameterization (2V): quasi-conformal σ₁/σ₂ and area σ₁σ₂, F each; NaN on faces whose rest polygon is degenerate. */
   parameterizationDistortion(uv: Float64Array | number[]): { conformal: Float64Array; area: Float64Array };
   /** Triangles for display only (ear clipping of each polygon in its plane; no operator uses them). */
   displayTriangles(): { indices: Uint32Array; triangleFaces: Uint32Array };
   /** The mesh as OBJ text. */
   toObj(): string;
-  /** Releases the WebAssembly memory of this mesh. */
+  /** Releases the WebAssembly memory of this mesh. Using the mesh afterwards, or freeing it twice, throws an Error. */
   free(): void;
 }

@@ -6,51 +6,220 @@ import initWasm, {
   PreparedSolver,
   prepareSolver as prepareSolverWasm,
   solveSymmetric as solveSymmetricWasm,
+  takePanicMessage,
   wasmMemoryBytes as wasmMemoryBytesWasm,
+  __panicForTesting as panicForTestingWasm,
 } from "./pkg/polyddg.js";
 
 let ready = null;
 let loaded = false;
+let initInput;
 
 function requireInit(name) {
   if (!loaded) throw new Error(`polyddg: call \`await init()\` before ${name}`);
 }
 
-// Calls made before init() would fail deep in the bindings; make them say why.
-for (const name of ["fromObj", "fromArrays"]) {
-  const original = Mesh[name];
-  Mesh[name] = function (...args) {
-    requireInit(`Mesh.${name}`);
+// ---- Errors: every failure reaches the caller as an Error that says what happened.
+
+/** Objects that saw an internal error (a trap), with the message they now throw. */
+const unusable = new WeakMap();
+/** Objects whose memory was released by `free()`. */
+const freed = new WeakSet();
+
+/**
+ * A WebAssembly trap (an internal panic, which no input should reach) becomes an Error naming what
+ * and where; the object it happened on is marked unusable, since its Rust state may be half-updated.
+ */
+function translate(error, target, what) {
+  if (!(error instanceof WebAssembly.RuntimeError)) return error;
+  let detail = null;
+  try {
+    detail = takePanicMessage() ?? null;
+  } catch {
+    // The module could not even report: keep the trap's own message.
+  }
+  const message = `polyddg: internal error in ${what}: ${detail ?? error.message}. Please report it with the input that caused it.`;
+  if (target) unusable.set(target, `${message} This object can no longer be used; create it again.`);
+  return new Error(message, { cause: error });
+}
+
+function checkUsable(target, className) {
+  if (freed.has(target)) throw new Error(`polyddg: this ${className} was freed with free(); create a new one`);
+  const reason = unusable.get(target);
+  if (reason) throw new Error(reason);
+}
+
+const guarded = Symbol.for("polyddg.guarded");
+
+/** Wraps every method and getter of a class exported by the bindings (once, should this module load twice). */
+function guardClass(Class, className) {
+  const proto = Class.prototype;
+  if (proto[guarded]) return false;
+  Object.defineProperty(proto, guarded, { value: true });
+  for (const key of Object.getOwnPropertyNames(proto)) {
+    if (key === "constructor" || key === "__destroy_into_raw") continue;
+    const descriptor = Object.getOwnPropertyDescriptor(proto, key);
+    if (key === "free") {
+      const original = descriptor.value;
+      proto.free = function () {
+        if (freed.has(this)) throw new Error(`polyddg: this ${className} was already freed`);
+        freed.add(this);
+        return original.call(this);
+      };
+    } else if (typeof descriptor.value === "function") {
+      const original = descriptor.value;
+      proto[key] = function (...args) {
+        checkUsable(this, className);
+        try {
+          return original.apply(this, args);
+        } catch (error) {
+          throw translate(error, this, `${className}.${key}`);
+        }
+      };
+    } else if (descriptor.get) {
+      const getter = descriptor.get;
+      Object.defineProperty(proto, key, {
+        ...descriptor,
+        get() {
+          checkUsable(this, className);
+          try {
+            return getter.call(this);
+          } catch (error) {
+            throw translate(error, this, `${className}.${key}`);
+          }
+        },
+      });
+    }
+  }
+  return true;
+}
+
+/** A function of the bindings that throws Errors, never traps, and says when it is called before init(). */
+function guardFunction(name, original) {
+  return function (...args) {
+    requireInit(name);
+    try {
+      return original.apply(this, args);
+    } catch (error) {
+      throw translate(error, null, name);
+    }
+  };
+}
+
+// ---- Arguments the bindings would convert silently (a plain -1 becomes 4294967295, 1.5 becomes 1).
+
+function indexArray(name, value) {
+  if (value instanceof Uint32Array) return value;
+  if (value === null || typeof value !== "object" || typeof value.length !== "number") {
+    throw new Error(`polyddg: ${name} must be a Uint32Array or an array of vertex indices`);
+  }
+  const out = new Uint32Array(value.length);
+  for (let i = 0; i < value.length; i++) {
+    const v = value[i];
+    if (!Number.isInteger(v) || v < 0 || v > 0xffffffff) {
+      throw new Error(`polyddg: ${name}[${i}] = ${v} is not a valid index (a non-negative integer below 2^32)`);
+    }
+    out[i] = v;
+  }
+  return out;
+}
+
+function indexScalar(name, value) {
+  if (!Number.isInteger(value) || value < 0 || value > 0xffffffff) {
+    throw new Error(`polyddg: ${name} must be a non-negative integer, got ${value}`);
+  }
+  return value;
+}
+
+const firstCopy = guardClass(Mesh, "Mesh");
+guardClass(PreparedSolver, "PreparedSolver");
+
+/** Index-array (or index) parameters of Mesh methods, by position. */
+const indexParameters = {
+  geodesicDistance: [["sources", indexArray]],
+  interpolateScalars: [["vertices", indexArray]],
+  interpolateVectors: [["vertices", indexArray]],
+  cutHole: [
+    ["seed", indexScalar],
+    ["faces", indexScalar],
+  ],
+  directionFieldSingularities: [null, ["degree", indexScalar]],
+};
+for (const [method, parameters] of firstCopy ? Object.entries(indexParameters) : []) {
+  const original = Mesh.prototype[method];
+  Mesh.prototype[method] = function (...args) {
+    parameters.forEach((parameter, i) => {
+      if (parameter) args[i] = parameter[1](`${method}: ${parameter[0]}`, args[i]);
+    });
     return original.apply(this, args);
   };
 }
+
+if (firstCopy) {
+  const fromObj = Mesh.fromObj;
+  const fromArrays = Mesh.fromArrays;
+  Mesh.fromObj = guardFunction("Mesh.fromObj", function (text) {
+    if (typeof text !== "string") throw new Error(`polyddg: Mesh.fromObj expects the OBJ text as a string, got ${typeof text}`);
+    return fromObj.call(Mesh, text);
+  });
+  Mesh.fromArrays = guardFunction("Mesh.fromArrays", function (positions, faceSizes, faceVertices) {
+    const sizes = indexArray("fromArrays: faceSizes", faceSizes);
+    return fromArrays.call(Mesh, positions, sizes, indexArray("fromArrays: faceVertices", faceVertices));
+  });
+}
+
+// ---- Loading.
 
 function isNode() {
   return typeof process === "object" && process !== null && typeof process.versions?.node === "string";
 }
 
+/** In Node, a file URL or a path is read from disk (Node's fetch cannot read files). */
+async function nodeBytes(input) {
+  const fs = "node:fs/promises";
+  const { readFile } = await import(/* @vite-ignore */ /* webpackIgnore: true */ fs);
+  if (input === undefined) return readFile(new URL("./pkg/polyddg_bg.wasm", import.meta.url));
+  const url = input instanceof URL ? input : /^[a-z][a-z0-9+.-]*:/i.test(input) && !/^[a-z]:[\\/]/i.test(input) ? new URL(input) : null;
+  if (url === null) return readFile(input);
+  if (url.protocol === "file:") return readFile(url);
+  return input;
+}
+
 async function load(input) {
-  if (input === undefined && isNode()) {
-    const fs = "node:fs/promises";
-    const { readFile } = await import(/* @vite-ignore */ /* webpackIgnore: true */ fs);
-    input = await readFile(new URL("./pkg/polyddg_bg.wasm", import.meta.url));
+  if (isNode() && (input === undefined || typeof input === "string" || input instanceof URL)) {
+    input = await nodeBytes(input);
   }
   await initWasm(input === undefined ? undefined : { module_or_path: input });
   loaded = true;
 }
 
+function sameInput(a, b) {
+  if (a === b) return true;
+  const text = (x) => (typeof x === "string" || x instanceof URL ? String(x) : null);
+  return text(a) !== null && text(a) === text(b);
+}
+
 /**
- * Loads the WebAssembly module. Idempotent: later calls return the same promise.
+ * Loads the WebAssembly module. Idempotent: later calls return the same promise. A later call
+ * with a different input rejects: the module loads once per page, worker or process.
  * @param {string | URL | Response | BufferSource | WebAssembly.Module} [input]
- *   where to find `polyddg_bg.wasm` (defaults to the file beside this module).
+ *   where to find `polyddg_bg.wasm` (defaults to the file beside this module; in Node a path or a
+ *   file URL is read from disk).
  */
 export function init(input) {
-  if (ready === null) {
-    ready = load(input).catch((error) => {
-      ready = null;
-      throw error;
-    });
+  if (ready !== null) {
+    if (input !== undefined && !sameInput(input, initInput)) {
+      const first = initInput === undefined ? "the default location" : String(initInput);
+      return Promise.reject(new Error(`polyddg: init() was already called with ${first}; the module loads once, so a different input is not used`));
+    }
+    return ready;
   }
+  initInput = input;
+  ready = load(input).catch((error) => {
+    ready = null;
+    initInput = undefined;
+    throw error;
+  });
   return ready;
 }
 
@@ -59,25 +228,16 @@ export function init(input) {
  * conjugate gradient (multigrid by default). Throws an Error when it does not
  * converge.
  */
-export function solveSymmetric(matrix, rhs, options) {
-  requireInit("solveSymmetric");
-  return solveSymmetricWasm(matrix, rhs, options);
-}
+export const solveSymmetric = guardFunction("solveSymmetric", solveSymmetricWasm);
 
 /**
  * Builds the preconditioner of a symmetric positive (semi-)definite matrix
  * once, for many solves (warm starts, changing fixed values).
  */
-export function prepareSolver(matrix, options) {
-  requireInit("prepareSolver");
-  return prepareSolverWasm(matrix, options);
-}
+export const prepareSolver = guardFunction("prepareSolver", prepareSolverWasm);
 
 /** Bytes of WebAssembly linear memory (grows, never shrinks; freed memory is reused). */
-export function wasmMemoryBytes() {
-  requireInit("wasmMemoryBytes");
-  return wasmMemoryBytesWasm();
-}
+export const wasmMemoryBytes = guardFunction("wasmMemoryBytes", wasmMemoryBytesWasm);
 
 /**
  * Arrays for a three.js `BufferGeometry` (three.js is not a dependency):
@@ -92,6 +252,9 @@ export function wasmMemoryBytes() {
  * Everything is a fresh copy.
  */
 export function bufferGeometryArrays(mesh, { flat = false } = {}) {
+  if (!(mesh instanceof Mesh)) {
+    throw new Error("polyddg: bufferGeometryArrays expects a Mesh created by this copy of polyddg (is the package loaded twice?)");
+  }
   const positions = mesh.positions();
   const normals = mesh.vertexNormals();
   const { indices, triangleFaces } = mesh.displayTriangles();
@@ -131,6 +294,9 @@ export function bufferGeometryArrays(mesh, { flat = false } = {}) {
  * merged (three.js duplicates them at UV or normal seams) unless
  * `{ mergeVertices: false }`. The faces are triangles, so this is for meshes
  * that only exist as triangles; polygon meshes should come from OBJ or arrays.
+ * Triangles whose corners merge into fewer than three vertices are dropped;
+ * their number is the returned mesh's `droppedTriangles`. An index that is not
+ * an integer in range throws.
  */
 export function meshFromBufferGeometryArrays(position, index = null, { mergeVertices = true } = {}) {
   requireInit("meshFromBufferGeometryArrays");
@@ -156,11 +322,26 @@ export function meshFromBufferGeometryArrays(position, index = null, { mergeVert
     }
     points = Float64Array.from(merged);
   }
-  const faces = Uint32Array.from(corners, (v) => {
-    if (v >= count) throw new Error(`polyddg: index refers to vertex ${v}, but position has ${count}`);
-    return remap[v];
-  });
-  return Mesh.fromArrays(points, new Uint32Array(faces.length / 3).fill(3), faces);
+  // Triangles whose corners merged into fewer than three vertices are dropped (and counted).
+  const faces = [];
+  let droppedTriangles = 0;
+  for (let t = 0; t < corners.length; t += 3) {
+    const triangle = [0, 1, 2].map((k) => {
+      const v = corners[t + k];
+      if (!Number.isInteger(v) || v < 0 || v >= count) {
+        throw new Error(`polyddg: index[${t + k}] = ${v} is not a vertex (position has ${count})`);
+      }
+      return remap[v];
+    });
+    if (triangle[0] === triangle[1] || triangle[1] === triangle[2] || triangle[0] === triangle[2]) droppedTriangles++;
+    else faces.push(...triangle);
+  }
+  const mesh = Mesh.fromArrays(points, new Uint32Array(faces.length / 3).fill(3), Uint32Array.from(faces));
+  Object.defineProperty(mesh, "droppedTriangles", { value: droppedTriangles, enumerable: true });
+  return mesh;
 }
+
+/** Panics inside the module on purpose: for tests of the error translation only. */
+export const __panicForTesting = guardFunction("__panicForTesting", panicForTestingWasm);
 
 export { Mesh, PreparedSolver };

@@ -160,7 +160,7 @@ pub enum SolveError {
     #[error("invalid CSR matrix: {0}")]
     InvalidMatrix(String),
     /// A solver for symmetric matrices was given a non-symmetric one.
-    #[error("the matrix is not symmetric: entry ({row}, {col}) is {value:e} but ({col}, {row}) is {transposed:e}{hint}")]
+    #[error("the matrix is not symmetric: entry ({row}, {col}) is {value} but ({col}, {row}) is {transposed}{hint}")]
     NotSymmetric {
         /// Row of the first mismatching entry.
         row: usize,

@@ -1,8 +1,8 @@
 //! Parameterization (§6.1 Eq. 22, §7.2, Figs. 7 and 10): Tutte, ARAP, spectral conformal and projected Newton on disk-like polygon meshes.
 
 use polyddg::apps::parameterization::{
-    arap, distortion, flipped_faces, mean_conformal_distortion, minimize_distortion, require_disk, spectral_conformal, tutte, ArapOptions,
-    DistortionEnergy, NewtonOptions, SpectralOptions,
+    arap, distortion, flipped_faces, mean_conformal_distortion, mean_distortion, minimize_distortion, require_disk, spectral_conformal,
+    tutte, ArapOptions, DistortionEnergy, NewtonOptions, SpectralOptions,
 };
 use polyddg::{generate, read_obj, PolyMesh};
 
@@ -195,4 +195,58 @@ fn conformal_energy_is_positive_semi_definite_for_every_lambda() {
     let a = dense(&conformal_energy_matrix(&quads, 0.1, AreaTerm::DeformationGradient).unwrap());
     let b = dense(&conformal_energy_matrix(&quads, 0.1, AreaTerm::PolygonAreas).unwrap());
     assert!((a - b).amax() < 1e-12, "quads: the two area terms agree");
+}
+
+/// A triangulated grid with one interior vertex moved onto the opposite edge
+/// of one of its triangles: that triangle has zero area, its neighbours do not.
+fn grid_with_a_collapsed_triangle() -> (PolyMesh, usize) {
+    let grid = generate::grid_triangles(8, 8);
+    let boundary = grid.topology().boundary_vertices(grid.vertex_count());
+    for (f, face) in grid.faces().enumerate().filter(|(_, face)| !boundary[face[0] as usize]) {
+        let mut mesh = grid.clone();
+        let mut positions = mesh.positions().to_vec();
+        positions[face[0] as usize] = (positions[face[1] as usize] + positions[face[2] as usize]) / 2.0;
+        mesh.set_positions(positions).unwrap();
+        let degenerate: Vec<usize> =
+            polyddg::dec::face_frames(&mesh).iter().enumerate().filter(|(_, x)| x.degenerate).map(|(g, _)| g).collect();
+        if degenerate == [f] {
+            return (mesh, f);
+        }
+    }
+    unreachable!("some interior vertex collapses exactly one triangle")
+}
+
+#[test]
+fn degenerate_rest_faces_are_skipped_in_distortion_and_energies() {
+    let (mesh, collapsed) = grid_with_a_collapsed_triangle();
+    let start = tutte(&mesh).unwrap();
+    let per_face = distortion(&mesh, &start).unwrap();
+    assert!(per_face[collapsed].conformal.is_nan() && per_face[collapsed].area.is_nan());
+    let bad: Vec<(usize, f64, f64)> = per_face
+        .iter()
+        .enumerate()
+        .filter(|(f, d)| *f != collapsed && !(d.conformal.is_finite() && d.area.is_finite()))
+        .map(|(f, d)| (f, d.conformal, d.area))
+        .collect();
+    assert!(bad.is_empty(), "collapsed {collapsed}, not finite: {bad:?}");
+    let mean = mean_distortion(&mesh, &start).unwrap();
+    assert!(mean.mean.is_finite() && mean.mean >= 1.0 && mean.skipped_faces == 1, "{mean:?}");
+    // The mean over the other faces, computed here.
+    let areas = polyddg::dec::face_areas(&mesh);
+    let (sum, weight) =
+        per_face.iter().zip(&areas).filter(|(d, _)| !d.conformal.is_nan()).fold((0.0, 0.0), |(s, w), (d, a)| (s + d.conformal * a, w + a));
+    assert!((mean.mean - sum / weight).abs() < 1e-14);
+    for energy in [DistortionEnergy::SymmetricDirichlet, DistortionEnergy::Arap, DistortionEnergy::Conformal] {
+        let result = minimize_distortion(&mesh, &NewtonOptions { energy, ..Default::default() }).unwrap();
+        assert_eq!(result.skipped_faces, 1);
+        assert!(
+            result.energies.iter().all(|e| e.is_finite()) && result.energies.last() < result.energies.first(),
+            "{energy:?}: {:?}",
+            result.energies
+        );
+        let flipped: Vec<usize> = flipped_faces(&mesh, &result.uv).into_iter().filter(|&f| f != collapsed).collect();
+        assert!(flipped.is_empty(), "{energy:?}: flipped {flipped:?}");
+    }
+    let result = arap(&mesh, &ArapOptions::default()).unwrap();
+    assert!(result.skipped_faces == 1 && result.energies.iter().all(|e| e.is_finite()));
 }

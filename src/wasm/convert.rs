@@ -74,15 +74,109 @@ pub(crate) fn csr_from_js(object: &JsValue) -> Result<Csr, JsError> {
     csr_from_raw((rows, cols), indptr, indices, values).map_err(|e| JsError::new(&format!("invalid CSR matrix: {e}")))
 }
 
-/// Deserializes an options object, rejecting keys not in `known` (serde-wasm-bindgen
-/// only reads the fields it knows, so a misspelt option would pass silently).
-pub(crate) fn parse_options<T: serde::de::DeserializeOwned>(options: JsValue, known: &[&str], what: &str) -> Result<T, JsError> {
-    if let Some(object) = options.dyn_ref::<Object>() {
-        if let Some(key) = Object::keys(object).iter().filter_map(|k| k.as_string()).find(|k| !known.contains(&k.as_str())) {
-            return Err(JsError::new(&format!("invalid {what}: unknown option '{key}' (known: {})", known.join(", "))));
+/// Deserializes an options object into `T` (its defaults for `undefined` or
+/// `null`), rejecting keys that are not among `T`'s fields: serde-wasm-bindgen
+/// reads only the fields it knows, so a misspelt option would otherwise pass
+/// silently. The field names come from `T`'s own `Deserialize` (see
+/// [`field_names`]), so every options struct is checked by this one path.
+pub(crate) fn parse_options<T: serde::de::DeserializeOwned + Default>(options: JsValue, what: &str) -> Result<T, JsError> {
+    if options.is_undefined() || options.is_null() {
+        return Ok(T::default());
+    }
+    parse_options_with_keys(options, field_names::<T>(), what)
+}
+
+/// [`parse_options`] with the accepted keys given (for options structs
+/// shared by calls that accept different subsets).
+pub(crate) fn parse_options_with_keys<T: serde::de::DeserializeOwned>(options: JsValue, known: &[&str], what: &str) -> Result<T, JsError> {
+    let Some(object) = options.dyn_ref::<Object>().filter(|_| !js_sys::Array::is_array(&options)) else {
+        return Err(JsError::new(&format!("invalid {what}: expected an object, got {}", describe(&options))));
+    };
+    reject_unknown_keys(object, known, what, "option")?;
+    serde_wasm_bindgen::from_value(options).map_err(|e| JsError::new(&format!("invalid {what}: {e}")))
+}
+
+/// An `Error` naming the first key of `object` that is not in `known`.
+pub(crate) fn reject_unknown_keys(object: &Object, known: &[&str], what: &str, kind: &str) -> Result<(), JsError> {
+    match Object::keys(object).iter().filter_map(|k| k.as_string()).find(|k| !known.contains(&k.as_str())) {
+        Some(key) => Err(JsError::new(&format!("invalid {what}: unknown {kind} '{key}' (known: {})", known.join(", ")))),
+        None => Ok(()),
+    }
+}
+
+/// Checks the objects of an array option (e.g. direction constraints) for
+/// unknown keys with [`field_names`] of `T`, their element type.
+pub(crate) fn reject_unknown_element_keys<T: serde::de::DeserializeOwned>(array: &JsValue, what: &str) -> Result<(), JsError> {
+    if !js_sys::Array::is_array(array) {
+        return Ok(());
+    }
+    for (i, element) in js_sys::Array::from(array).iter().enumerate() {
+        if let Some(object) = element.dyn_ref::<Object>() {
+            reject_unknown_keys(object, field_names::<T>(), &format!("{what} [{i}]"), "key")?;
         }
     }
-    serde_wasm_bindgen::from_value(options).map_err(|e| JsError::new(&format!("invalid {what}: {e}")))
+    Ok(())
+}
+
+/// A short description of a JS value's type for error messages.
+fn describe(value: &JsValue) -> String {
+    match value.js_typeof().as_string().as_deref() {
+        Some("object") if js_sys::Array::is_array(value) => "an array".into(),
+        Some(t) => format!("a {t}"),
+        None => "a value".into(),
+    }
+}
+
+/// The (renamed) field names of a struct that derives `Deserialize`, read
+/// from the list serde's derive passes to `deserialize_struct`.
+pub(crate) fn field_names<T: serde::de::DeserializeOwned>() -> &'static [&'static str] {
+    let names = std::cell::Cell::new(&[][..]);
+    let _ = T::deserialize(FieldProbe(&names));
+    names.get()
+}
+
+/// A deserializer that only records the fields a struct asks for.
+struct FieldProbe<'a>(&'a std::cell::Cell<&'static [&'static str]>);
+
+/// The probe's way of stopping a deserialization it has read enough of.
+#[derive(Debug)]
+struct ProbeDone;
+
+impl std::fmt::Display for ProbeDone {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("field names probed")
+    }
+}
+
+impl std::error::Error for ProbeDone {}
+
+impl serde::de::Error for ProbeDone {
+    fn custom<M: std::fmt::Display>(_: M) -> Self {
+        ProbeDone
+    }
+}
+
+impl<'de> serde::Deserializer<'de> for FieldProbe<'_> {
+    type Error = ProbeDone;
+
+    fn deserialize_any<V: serde::de::Visitor<'de>>(self, _: V) -> Result<V::Value, ProbeDone> {
+        Err(ProbeDone)
+    }
+
+    fn deserialize_struct<V: serde::de::Visitor<'de>>(
+        self,
+        _: &'static str,
+        fields: &'static [&'static str],
+        _: V,
+    ) -> Result<V::Value, ProbeDone> {
+        self.0.set(fields);
+        Err(ProbeDone)
+    }
+
+    serde::forward_to_deserialize_any! {
+        bool i8 i16 i32 i64 i128 u8 u16 u32 u64 u128 f32 f64 char str string bytes byte_buf option unit unit_struct
+        newtype_struct seq tuple tuple_struct map enum identifier ignored_any
+    }
 }
 
 pub(crate) fn flatten(vectors: &[Vector3<f64>]) -> Vec<f64> {

@@ -33,6 +33,12 @@ pub struct Mesh {
     editor: std::cell::RefCell<Option<editing::PoissonEditor>>,
 }
 
+/// A mutable borrow of one of the mesh's caches, or an `Error` (never a
+/// panic) when an earlier call that failed internally left it borrowed.
+fn borrow<T>(cell: &std::cell::RefCell<T>) -> Result<std::cell::RefMut<'_, T>, JsError> {
+    cell.try_borrow_mut().map_err(|_| JsError::new("this mesh's cached state is in use by an interrupted call; create the mesh again"))
+}
+
 impl Mesh {
     fn wrap(inner: PolyMesh) -> Mesh {
         Mesh {
@@ -49,7 +55,7 @@ impl Mesh {
         if let Some(c) = self.connection.get() {
             return Ok(c);
         }
-        let frames = match self.frames.borrow_mut().take() {
+        let frames = match borrow(&self.frames)?.take() {
             Some(frames) => frames,
             None => TangentFrames::new(&self.inner).map_err(js_error)?,
         };
@@ -63,7 +69,7 @@ impl Mesh {
         if let Some(c) = self.connection.get() {
             return Ok(f(c));
         }
-        let mut slot = self.frames.borrow_mut();
+        let mut slot = borrow(&self.frames)?;
         let frames = match &mut *slot {
             Some(frames) => frames,
             empty => empty.insert(TangentFrames::new(&self.inner).map_err(js_error)?),
@@ -223,7 +229,7 @@ impl Mesh {
     #[wasm_bindgen(js_name = smoothestDirectionField)]
     pub fn smoothest_direction_field(&self, options: JsValue) -> Result<Vec<f64>, JsError> {
         let options = DirectionFieldInput::parse(options)?;
-        let mut cache = self.field_solver.borrow_mut();
+        let mut cache = borrow(&self.field_solver)?;
         let reusable = cache.as_ref().is_some_and(|s| s.degree() == options.degree && s.lambda() == options.lambda);
         if !reusable {
             *cache = None;
@@ -258,11 +264,7 @@ impl Mesh {
     /// h the longest polygon diagonal). Distance 0 at the sources.
     #[wasm_bindgen(js_name = geodesicDistance)]
     pub fn geodesic_distance(&self, sources: &[u32], options: JsValue) -> Result<Vec<f64>, JsError> {
-        let input: GeodesicInput = if options.is_undefined() || options.is_null() {
-            GeodesicInput::default()
-        } else {
-            parse_options(options, &["timeFactor", "lambda"], "geodesic options")?
-        };
+        let input: GeodesicInput = parse_options(options, "geodesic options")?;
         let defaults = GeodesicOptions::default();
         let options = GeodesicOptions {
             time_factor: input.time_factor.unwrap_or(defaults.time_factor),
@@ -332,11 +334,7 @@ impl Mesh {
     /// the form `poissonEditing` expects.
     #[wasm_bindgen(js_name = deformationGradients)]
     pub fn deformation_gradients(&self, pose: &[f64], options: JsValue) -> Result<Vec<f64>, JsError> {
-        let input: GradientInput = if options.is_undefined() || options.is_null() {
-            GradientInput::default()
-        } else {
-            parse_options(options, &["complete"], "deformation gradient options")?
-        };
+        let input: GradientInput = parse_options(options, "deformation gradient options")?;
         let pose = vectors_from(pose, self.inner.vertex_count(), "pose")?;
         let gradients =
             if input.complete { editing::full_jacobians(&self.inner, &pose) } else { editing::deformation_gradients(&self.inner, &pose) }
@@ -354,11 +352,7 @@ impl Mesh {
     /// this result: interactive edits re-solve only.
     #[wasm_bindgen(js_name = poissonEditing)]
     pub fn poisson_editing(&self, jacobians: &[f64], options: JsValue) -> Result<Vec<f64>, JsError> {
-        let input: EditingInput = if options.is_undefined() || options.is_null() {
-            EditingInput::default()
-        } else {
-            parse_options(options, &["fixedVertices", "fixedPositions", "lambda", "stabilization"], "editing options")?
-        };
+        let input: EditingInput = parse_options(options, "editing options")?;
         if jacobians.len() != 9 * self.inner.face_count() {
             return Err(JsError::new(&format!("expected 9 values per face ({}), got {}", 9 * self.inner.face_count(), jacobians.len())));
         }
@@ -383,7 +377,7 @@ impl Mesh {
             Some(other) => return Err(JsError::new(&format!("stabilization must be \"rest\" or \"flatten\", got '{other}'"))),
         };
         let options = editing::EditingOptions { lambda: input.lambda.unwrap_or(DEFAULT_LAMBDA), stabilization, ..Default::default() };
-        let mut cached = self.editor.borrow_mut();
+        let mut cached = borrow(&self.editor)?;
         if cached.as_ref().is_none_or(|e| e.options() != &options) {
             *cached = None;
             *cached = Some(editing::PoissonEditor::new(&self.inner, &options).map_err(js_error)?);
@@ -436,11 +430,7 @@ impl Mesh {
     /// linearIterations }`.
     #[wasm_bindgen(js_name = arapParameterization)]
     pub fn arap_parameterization(&self, options: JsValue) -> Result<JsValue, JsError> {
-        let input: ArapInput = if options.is_undefined() || options.is_null() {
-            ArapInput::default()
-        } else {
-            parse_options(options, &["lambda", "gradientTolerance", "maxIterations"], "ARAP options")?
-        };
+        let input: ArapInput = parse_options(options, "ARAP options")?;
         let defaults = parameterization::ArapOptions::default();
         let options = parameterization::ArapOptions {
             lambda: input.lambda.unwrap_or(defaults.lambda),
@@ -457,11 +447,7 @@ impl Mesh {
     /// linearIterations }`. Throws for non-disks.
     #[wasm_bindgen(js_name = spectralConformal)]
     pub fn spectral_conformal(&self, options: JsValue) -> Result<JsValue, JsError> {
-        let input: SpectralInput = if options.is_undefined() || options.is_null() {
-            SpectralInput::default()
-        } else {
-            parse_options(options, &["lambda", "area", "tolerance", "maxIterations"], "spectral conformal options")?
-        };
+        let input: SpectralInput = parse_options(options, "spectral conformal options")?;
         let defaults = parameterization::SpectralOptions::default();
         let area = match input.area.as_deref() {
             None | Some("deformation-gradient") => parameterization::AreaTerm::DeformationGradient,
@@ -492,11 +478,7 @@ impl Mesh {
     /// returns `{ uv (2V), iterations, energies, gradientNorm, linearIterations }`.
     #[wasm_bindgen(js_name = minimizeDistortion)]
     pub fn minimize_distortion(&self, options: JsValue) -> Result<JsValue, JsError> {
-        let input: NewtonInput = if options.is_undefined() || options.is_null() {
-            NewtonInput::default()
-        } else {
-            parse_options(options, &["energy", "lambda", "gradientTolerance", "maxIterations", "initial"], "distortion options")?
-        };
+        let input: NewtonInput = parse_options(options, "distortion options")?;
         let defaults = parameterization::NewtonOptions::default();
         let energy = match input.energy.as_deref() {
             None | Some("symmetric-dirichlet") => parameterization::DistortionEnergy::SymmetricDirichlet,
@@ -571,6 +553,15 @@ impl Mesh {
         object.into()
     }
 
+    /// Panics while holding one of the mesh's caches, so that tests can check
+    /// that the mesh then refuses further calls clearly. Not part of the API.
+    #[doc(hidden)]
+    #[wasm_bindgen(js_name = __panicForTesting)]
+    pub fn panic_for_testing(&self) -> Result<(), JsError> {
+        let _held = borrow(&self.field_solver)?;
+        panic!("deliberate test panic inside a mesh call");
+    }
+
     /// The mesh as OBJ text.
     #[wasm_bindgen(js_name = toObj)]
     pub fn to_obj(&self) -> String {
@@ -579,14 +570,14 @@ impl Mesh {
 }
 
 #[derive(Deserialize)]
-#[serde(rename_all = "camelCase")]
+#[serde(rename_all = "camelCase", deny_unknown_fields)]
 struct ConstraintInput {
     vertex: usize,
     direction: [f64; 3],
 }
 
 #[derive(Deserialize, Default)]
-#[serde(rename_all = "camelCase", default)]
+#[serde(rename_all = "camelCase", default, deny_unknown_fields)]
 struct DirectionFieldInput {
     degree: Option<u32>,
     lambda: Option<f64>,
@@ -597,11 +588,10 @@ struct DirectionFieldInput {
 
 impl DirectionFieldInput {
     fn parse(options: JsValue) -> Result<DirectionFieldOptions, JsError> {
-        let input: DirectionFieldInput = if options.is_undefined() || options.is_null() {
-            Self::default()
-        } else {
-            parse_options(options, &["degree", "lambda", "constraints", "alignmentWeight", "tolerance"], "direction field options")?
-        };
+        if let Ok(constraints) = js_sys::Reflect::get(&options, &JsValue::from_str("constraints")) {
+            super::convert::reject_unknown_element_keys::<ConstraintInput>(&constraints, "direction field constraint")?;
+        }
+        let input: DirectionFieldInput = parse_options(options, "direction field options")?;
         Ok(DirectionFieldOptions {
             degree: input.degree.unwrap_or(1),
             lambda: input.lambda.unwrap_or(DEFAULT_LAMBDA),
@@ -613,20 +603,20 @@ impl DirectionFieldInput {
 }
 
 #[derive(Deserialize, Default)]
-#[serde(rename_all = "camelCase", default)]
+#[serde(rename_all = "camelCase", default, deny_unknown_fields)]
 struct GeodesicInput {
     time_factor: Option<f64>,
     lambda: Option<f64>,
 }
 
 #[derive(Deserialize, Default)]
-#[serde(rename_all = "camelCase", default)]
+#[serde(rename_all = "camelCase", default, deny_unknown_fields)]
 struct GradientInput {
     complete: bool,
 }
 
 #[derive(Deserialize, Default)]
-#[serde(rename_all = "camelCase", default)]
+#[serde(rename_all = "camelCase", default, deny_unknown_fields)]
 struct EditingInput {
     fixed_vertices: Vec<u32>,
     fixed_positions: Vec<f64>,
@@ -642,6 +632,7 @@ fn parameterization_object(result: &parameterization::Parameterization) -> JsVal
     set(&object, "energies", &Float64Array::from(&result.energies[..]).into());
     set(&object, "gradientNorm", &JsValue::from(result.gradient_norm));
     set(&object, "linearIterations", &JsValue::from(result.linear_iterations as u32));
+    set(&object, "skippedFaces", &JsValue::from(result.skipped_faces as u32));
     object.into()
 }
 
@@ -652,7 +643,7 @@ fn uv_array(uv: &[nalgebra::Vector2<f64>]) -> Float64Array {
 }
 
 #[derive(Deserialize, Default)]
-#[serde(rename_all = "camelCase", default)]
+#[serde(rename_all = "camelCase", default, deny_unknown_fields)]
 struct SpectralInput {
     lambda: Option<f64>,
     area: Option<String>,
@@ -661,7 +652,7 @@ struct SpectralInput {
 }
 
 #[derive(Deserialize, Default)]
-#[serde(rename_all = "camelCase", default)]
+#[serde(rename_all = "camelCase", default, deny_unknown_fields)]
 struct NewtonInput {
     energy: Option<String>,
     lambda: Option<f64>,
@@ -671,7 +662,7 @@ struct NewtonInput {
 }
 
 #[derive(Deserialize, Default)]
-#[serde(rename_all = "camelCase", default)]
+#[serde(rename_all = "camelCase", default, deny_unknown_fields)]
 struct ArapInput {
     lambda: Option<f64>,
     gradient_tolerance: Option<f64>,

@@ -2,13 +2,13 @@
 //! conjugate gradient for any symmetric positive (semi-)definite CSR matrix,
 //! with timings, progress callbacks and reuse.
 
-use super::convert::{csr_from_js, js_error, now_ms, parse_options, set};
+use super::convert::{csr_from_js, index_array, js_error, now_ms, parse_options_with_keys, set};
 use crate::solve::{
     build_preconditioner, check_symmetric, check_system, pcg_with, AmgOptions, PcgControl, PcgOptions, PcgSolution, PreconditionerKind,
     PreparedSolve, PreparedSolver as Prepared, Progress,
 };
 use crate::SolveError;
-use js_sys::{Float64Array, Function, Object, Reflect, Uint32Array};
+use js_sys::{Float64Array, Function, Object, Reflect};
 use serde::Deserialize;
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
@@ -37,7 +37,7 @@ const RESOLVE_KEYS: &[&str] = &[
 ];
 
 #[derive(Deserialize, Default)]
-#[serde(rename_all = "camelCase", default)]
+#[serde(rename_all = "camelCase", default, deny_unknown_fields)]
 struct SolveOptions {
     tolerance: Option<f64>,
     absolute_tolerance: Option<f64>,
@@ -81,13 +81,13 @@ fn read_options(options: JsValue, known: &[&str], what: &str) -> Result<ObjectOp
             let (Some(indices), Some(values)) = (part("indices"), part("values")) else {
                 return Err(JsError::new(&format!("invalid {what}: fixed must be {{ indices, values }} (typed arrays or arrays)")));
             };
-            Some((Uint32Array::new(&indices).to_vec(), Float64Array::new(&values).to_vec()))
+            Some((index_array(&indices, "fixed.indices")?, Float64Array::new(&values).to_vec()))
         }
     };
     if !known.contains(&"onProgress") && on_progress.is_some() || !known.contains(&"fixed") && fixed.is_some() {
         return Err(JsError::new(&format!("invalid {what}: unknown option (known: {})", known.join(", "))));
     }
-    let parsed = parse_options(copy.into(), known, what)?;
+    let parsed = parse_options_with_keys(copy.into(), known, what)?;
     Ok(ObjectOptions { parsed, on_progress, fixed })
 }
 

@@ -289,7 +289,7 @@ test("three.js BufferGeometry arrays: display triangles, polygon edges, and back
   assert.equal(back.vertexCount, 4);
   assert.equal(back.faceCount, 2);
   assert.equal(meshFromBufferGeometryArrays(soup, null, { mergeVertices: false }).vertexCount, 6);
-  assert.throws(() => meshFromBufferGeometryArrays(soup, [0, 1, 9]), /refers to vertex 9/);
+  assert.throws(() => meshFromBufferGeometryArrays(soup, [0, 1, 9]), /index\[2\] = 9 is not a vertex/);
   assert.throws(() => meshFromBufferGeometryArrays([0, 0]), /not a multiple of 3/);
   mesh.free();
 });

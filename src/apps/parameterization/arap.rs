@@ -47,6 +47,9 @@ pub fn arap(mesh: &PolyMesh, options: &ArapOptions) -> Result<Parameterization> 
         // Σ_f a_f ‖F_f‖², subtracted from Uᵗ L U below to leave λ‖P D U‖².
         let mut in_plane = 0.0;
         for (f, face) in unit.faces().enumerate() {
+            if ops.degenerate[f] {
+                continue;
+            }
             let j = ops.jacobian(face, f, &uv);
             let r = closest_rotation(&j);
             energy += ops.areas[f] * (j - r).norm_squared();
@@ -96,5 +99,13 @@ pub fn arap(mesh: &PolyMesh, options: &ArapOptions) -> Result<Parameterization> 
         }
         iterations += 1;
     }
-    Ok(Parameterization { uv: uv.into_iter().map(|u| u / scale).collect(), iterations, energies, gradient_norm, linear_iterations })
+    let skipped_faces = ops.degenerate_count();
+    Ok(Parameterization {
+        uv: uv.into_iter().map(|u| u / scale).collect(),
+        iterations,
+        energies,
+        gradient_norm,
+        linear_iterations,
+        skipped_faces,
+    })
 }

@@ -85,12 +85,18 @@ pub struct Parameterization {
     pub gradient_norm: f64,
     /// CG iterations summed over every linear solve.
     pub linear_iterations: usize,
+    /// Faces left out of the distortion energy Ψ because their rest polygon
+    /// is degenerate (§4.4: no gradient, so no deformation gradient); their
+    /// stabilization term still holds them.
+    pub skipped_faces: usize,
 }
 
-/// Per-face data every flattening reuses: K_f = T_fᵗ G_f (2 × n_f) and a_f.
+/// Per-face data every flattening reuses: K_f = T_fᵗ G_f (2 × n_f), a_f,
+/// and whether the rest face is degenerate (G_f = 0, §4.4).
 pub(crate) struct FaceJacobians {
     pub(crate) tangent_gradients: Vec<OMatrix<f64, U2, Dyn>>,
     pub(crate) areas: Vec<f64>,
+    pub(crate) degenerate: Vec<bool>,
 }
 
 impl FaceJacobians {
@@ -98,12 +104,19 @@ impl FaceJacobians {
         let frames = TangentFrames::new(mesh)?;
         let mut tangent_gradients = Vec::with_capacity(mesh.face_count());
         let mut areas = Vec::with_capacity(mesh.face_count());
+        let mut degenerate = Vec::with_capacity(mesh.face_count());
         for (f, face) in mesh.faces().enumerate() {
             let rest = Face::new(face.iter().map(|&v| mesh.positions()[v as usize]).collect())?;
             tangent_gradients.push(frames.face_frames[f].transpose() * rest.gradient());
             areas.push(rest.area());
+            degenerate.push(rest.is_degenerate());
         }
-        Ok(Self { tangent_gradients, areas })
+        Ok(Self { tangent_gradients, areas, degenerate })
+    }
+
+    /// Number of degenerate rest faces.
+    pub(crate) fn degenerate_count(&self) -> usize {
+        self.degenerate.iter().filter(|&&d| d).count()
     }
 
     /// F_f = T_fᵗ G_f U_f.
@@ -142,16 +155,23 @@ pub(crate) fn closest_rotation(m: &Matrix2<f64>) -> Matrix2<f64> {
     Matrix2::new(c, -s, s, c)
 }
 
-/// Per-face distortion of `uv` on `mesh`.
+/// Per-face distortion of `uv` on `mesh`; NaN in both fields on faces whose
+/// rest polygon is degenerate (they have no deformation gradient, §4.4).
 pub fn distortion(mesh: &PolyMesh, uv: &[Vector2<f64>]) -> Result<Vec<Distortion>> {
     if uv.len() != mesh.vertex_count() {
         return Err(Error::InvalidArgument(format!("{} parameter points for {} vertices", uv.len(), mesh.vertex_count())));
+    }
+    if uv.iter().any(|u| !(u.x.is_finite() && u.y.is_finite())) {
+        return Err(Error::InvalidArgument("parameter points must be finite".into()));
     }
     let jacobians = FaceJacobians::new(mesh)?;
     Ok(mesh
         .faces()
         .enumerate()
         .map(|(f, face)| {
+            if jacobians.degenerate[f] {
+                return Distortion { conformal: f64::NAN, area: f64::NAN };
+            }
             let svd = SignedSvd::new(&jacobians.jacobian(face, f, uv));
             let (s1, s2) = (svd.sigma[0], svd.sigma[1].abs());
             Distortion { conformal: if s2 > 0.0 { s1 / s2 } else { f64::INFINITY }, area: s1 * s2 }
@@ -159,10 +179,36 @@ pub fn distortion(mesh: &PolyMesh, uv: &[Vector2<f64>]) -> Result<Vec<Distortion
         .collect())
 }
 
-/// Area-weighted mean of the per-face quasi-conformal distortion σ₁/σ₂ (the
-/// paper's Fig. 10 measure; 1 for a conformal map).
-pub fn mean_conformal_distortion(mesh: &PolyMesh, uv: &[Vector2<f64>]) -> Result<f64> {
+/// The area-weighted mean of σ₁/σ₂ over the faces where it is defined, and
+/// how many degenerate rest faces were left out.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MeanDistortion {
+    /// Area-weighted mean quasi-conformal distortion (1 for a conformal map).
+    pub mean: f64,
+    /// Degenerate rest faces left out of the mean.
+    pub skipped_faces: usize,
+}
+
+/// [`mean_conformal_distortion`] with the count of faces it left out.
+pub fn mean_distortion(mesh: &PolyMesh, uv: &[Vector2<f64>]) -> Result<MeanDistortion> {
     let d = distortion(mesh, uv)?;
     let areas = dec::face_areas(mesh);
-    Ok(d.iter().zip(&areas).map(|(d, a)| d.conformal * a).sum::<f64>() / areas.iter().sum::<f64>())
+    let (mut sum, mut weight, mut skipped) = (0.0, 0.0, 0);
+    for (d, a) in d.iter().zip(&areas) {
+        if d.conformal.is_nan() {
+            skipped += 1;
+        } else {
+            sum += d.conformal * a;
+            weight += a;
+        }
+    }
+    let mean = if weight > 0.0 { sum / weight } else { f64::NAN };
+    Ok(MeanDistortion { mean, skipped_faces: skipped })
+}
+
+/// Area-weighted mean of the per-face quasi-conformal distortion σ₁/σ₂ (the
+/// paper's Fig. 10 measure; 1 for a conformal map), over the faces whose
+/// rest polygon is not degenerate.
+pub fn mean_conformal_distortion(mesh: &PolyMesh, uv: &[Vector2<f64>]) -> Result<f64> {
+    Ok(mean_distortion(mesh, uv)?.mean)
 }

@@ -112,8 +112,11 @@ impl<'a> Problem<'a> {
         let mut total = 0.0;
         for (f, face) in self.mesh.faces().enumerate() {
             self.face_uv(face, uv, &mut local);
-            let j = self.jacobians.jacobian(face, f, uv);
-            total += self.jacobians.areas[f] * self.energy.energy(&j) + self.stabilization_energy(f, &local);
+            total += self.stabilization_energy(f, &local);
+            if !self.jacobians.degenerate[f] {
+                let j = self.jacobians.jacobian(face, f, uv);
+                total += self.jacobians.areas[f] * self.energy.energy(&j);
+            }
         }
         total
     }
@@ -128,9 +131,14 @@ impl<'a> Problem<'a> {
             let face = self.mesh.face(f);
             let n = face.len();
             let (k, a, s) = (&self.jacobians.tangent_gradients[f], self.jacobians.areas[f], &self.stabilization[f]);
-            let svd = SignedSvd::new(&self.jacobians.jacobian(face, f, uv));
-            let p = svd.compose(&self.energy.sigma_gradient(&svd.sigma));
-            let pairs = self.energy.hessian_eigensystem(&svd);
+            // A degenerate rest face (K_f = 0) contributes its stabilization
+            // only: Ψ at F = 0 is infinite for barrier energies.
+            let (p, pairs) = if self.jacobians.degenerate[f] {
+                (nalgebra::Matrix2::zeros(), [(0.0, nalgebra::Matrix2::zeros()); 4])
+            } else {
+                let svd = SignedSvd::new(&self.jacobians.jacobian(face, f, uv));
+                (svd.compose(&self.energy.sigma_gradient(&svd.sigma)), self.energy.hessian_eigensystem(&svd))
+            };
             // w_k = K_fᵗ Q_k (n_f × 2), stored per corner for the four k.
             w.clear();
             for i in 0..n {
@@ -173,6 +181,11 @@ impl<'a> Problem<'a> {
     fn max_step(&self, uv: &[Vector2<f64>], d: &[Vector2<f64>]) -> f64 {
         let mut t_max = f64::INFINITY;
         for (f, face) in self.mesh.faces().enumerate() {
+            // A degenerate rest face has neither a deformation gradient nor
+            // an orientation to keep.
+            if self.jacobians.degenerate[f] {
+                continue;
+            }
             let (j, dj) = (self.jacobians.jacobian(face, f, uv), self.jacobians.jacobian(face, f, d));
             // det(J + t dJ) = det J + t (J₀₀dJ₁₁ + dJ₀₀J₁₁ − J₀₁dJ₁₀ − dJ₀₁J₁₀) + t² det dJ.
             let linear = j[(0, 0)] * dj[(1, 1)] + dj[(0, 0)] * j[(1, 1)] - j[(0, 1)] * dj[(1, 0)] - dj[(0, 1)] * j[(1, 0)];
@@ -307,5 +320,13 @@ pub fn minimize_distortion(mesh: &PolyMesh, options: &NewtonOptions) -> Result<P
             None => break norm,
         }
     };
-    Ok(Parameterization { uv: uv.into_iter().map(|u| u / scale).collect(), iterations, energies, gradient_norm, linear_iterations })
+    let skipped_faces = problem.jacobians.degenerate_count();
+    Ok(Parameterization {
+        uv: uv.into_iter().map(|u| u / scale).collect(),
+        iterations,
+        energies,
+        gradient_norm,
+        linear_iterations,
+        skipped_faces,
+    })
 }
