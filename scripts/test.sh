@@ -14,12 +14,14 @@ step "cargo clippy --target wasm32-unknown-unknown -- -D warnings"
 cargo clippy --target wasm32-unknown-unknown --all-targets -- -D warnings
 step "cargo doc (warnings are errors)"
 RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --quiet
-step "cargo test"
+step "cargo test (the fuzz run, tests/fuzz.rs, writes target/fuzz/corpus.jsonl)"
 cargo test
 step "wasm-pack test --headless --chrome (tests/web.rs)"
 wasm-pack test --headless --chrome -- --test web
 step "npm run build"
 bash scripts/build-wasm.sh
+step "fuzz: the same corpus and wrong-typed options through the wasm build in Node"
+node tests/fuzz/run.mjs
 step "node tests of the packed package"
 node tests/node/run.mjs
 step "browser tests of the packed package (static page, module worker, Vite build) and tsc --strict"

@@ -156,6 +156,17 @@ pub enum SolveError {
     /// A preconditioner could not be built.
     #[error("preconditioner failed: {0}")]
     Preconditioner(String),
+    /// A row holds more entries than the solvers accept (a polygon with
+    /// that many vertices couples all of them densely).
+    #[error("row {row} of the matrix has {entries} entries, more than the {limit} the solvers accept; a polygon with that many vertices makes its rows dense: split such faces")]
+    DenseRow {
+        /// The row.
+        row: usize,
+        /// Its stored entries.
+        entries: usize,
+        /// The limit, [`crate::solve::MAX_ROW_ENTRIES`].
+        limit: usize,
+    },
     /// The matrix's structure is malformed (see [`crate::sparse::csr_from_raw`]).
     #[error("invalid CSR matrix: {0}")]
     InvalidMatrix(String),

@@ -173,6 +173,7 @@ pub struct DirectionFieldSolver {
 impl DirectionFieldSolver {
     /// Builds the connection, L^∇ and the hierarchy for degree n and stabilization λ.
     pub fn new(mesh: &PolyMesh, degree: u32, lambda: f64) -> Result<Self> {
+        mesh.require_solvable("the direction field", 2)?;
         if !(1..=12).contains(&degree) {
             return Err(Error::InvalidArgument(format!("degree must be between 1 and 12, got {degree}")));
         }

@@ -125,6 +125,7 @@ pub struct PoissonEditor {
 impl PoissonEditor {
     /// Prepares Eq. 21 on the rest shape `mesh` (the same mesh must be passed to [`PoissonEditor::solve`]).
     pub fn new(mesh: &PolyMesh, options: &EditingOptions) -> Result<Self> {
+        mesh.require_solvable("Poisson editing", 1)?;
         let lambda = options.lambda;
         let l = dec::laplacian(mesh, lambda)?;
         let mut rest_blocks = Vec::with_capacity(mesh.face_count());

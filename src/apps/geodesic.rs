@@ -47,6 +47,7 @@ pub fn longest_diagonal(mesh: &PolyMesh) -> f64 {
 
 /// Approximate geodesic distance from the `sources` to every vertex.
 pub fn geodesic_distance(mesh: &PolyMesh, sources: &[usize], options: &GeodesicOptions) -> Result<Vec<f64>> {
+    mesh.require_solvable("the geodesic distance", 1)?;
     let nv = mesh.vertex_count();
     if sources.is_empty() {
         return Err(Error::InvalidArgument("geodesic distance needs at least one source vertex".into()));

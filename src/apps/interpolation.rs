@@ -12,6 +12,7 @@ use nalgebra::{Vector2, Vector3};
 
 /// Harmonic interpolation of `(vertex, value)` pairs: L u = 0 elsewhere.
 pub fn interpolate_scalars(mesh: &PolyMesh, values: &[(usize, f64)], lambda: f64) -> Result<Vec<f64>> {
+    mesh.require_solvable("scalar interpolation", 1)?;
     if values.is_empty() {
         return Err(Error::InvalidArgument("interpolation needs at least one given value".into()));
     }
@@ -21,6 +22,7 @@ pub fn interpolate_scalars(mesh: &PolyMesh, values: &[(usize, f64)], lambda: f64
 /// Vector Poisson interpolation of tangent vectors `(vertex, world vector)`
 /// (projected to the tangent planes): L^∇ u = 0 elsewhere. Returns world vectors.
 pub fn interpolate_vectors(mesh: &PolyMesh, vectors: &[(usize, Vector3<f64>)], lambda: f64) -> Result<Vec<Vector3<f64>>> {
+    mesh.require_solvable("vector interpolation", 2)?;
     if vectors.is_empty() {
         return Err(Error::InvalidArgument("interpolation needs at least one given vector".into()));
     }

@@ -235,6 +235,24 @@ impl PolyMesh {
         Ok(())
     }
 
+    /// Fails before any assembly when an application's linear systems
+    /// (`unknowns_per_corner` unknowns per vertex) would have rows longer
+    /// than the solvers accept ([`crate::solve::MAX_ROW_ENTRIES`]): a face
+    /// with n_f vertices couples them all, so its rows have at least
+    /// k n_f entries. The operators themselves accept any polygon.
+    pub fn require_solvable(&self, operation: &str, unknowns_per_corner: usize) -> crate::Result<()> {
+        let (f, n) = self.largest_face();
+        let limit = crate::solve::MAX_ROW_ENTRIES;
+        if unknowns_per_corner * n > limit {
+            return Err(crate::Error::UnsupportedMesh(format!(
+                "{operation} solves systems whose rows would have at least {} entries: face {f} has {n} vertices, and the solvers accept {limit} entries per row (polygons of up to {} vertices here); split larger faces",
+                unknowns_per_corner * n,
+                limit / unknowns_per_corner
+            )));
+        }
+        Ok(())
+    }
+
     /// The face with the most vertices and its degree.
     fn largest_face(&self) -> (usize, usize) {
         (0..self.face_count()).map(|f| (f, self.face_degree(f))).max_by_key(|p| p.1).unwrap_or((0, 0))

@@ -54,7 +54,25 @@ fn remove_mean(v: &mut [f64]) -> f64 {
     mean
 }
 
-/// Checks that `a` is square, finite and sized like `b`.
+/// Most stored entries a row may have for the solvers: their setup and
+/// iterations cost O(entries) per row and more (multigrid aggregation walks
+/// neighbourhoods, IC(0) on dense rows is a dense factorization), so a
+/// nearly dense system (one polygon with thousands of vertices) would take
+/// minutes instead of failing.
+pub const MAX_ROW_ENTRIES: usize = 256;
+
+/// Fails with [`SolveError::DenseRow`] when a row of `a` has more than
+/// [`MAX_ROW_ENTRIES`] entries.
+pub fn check_row_lengths(a: &Csr) -> Result<(), SolveError> {
+    let indptr = a.proper_indptr();
+    match (0..a.rows()).map(|i| (i, (indptr[i + 1] - indptr[i]) as usize)).find(|&(_, k)| k > MAX_ROW_ENTRIES) {
+        Some((row, entries)) => Err(SolveError::DenseRow { row, entries, limit: MAX_ROW_ENTRIES }),
+        None => Ok(()),
+    }
+}
+
+/// Checks that `a` is square, finite, sparse enough ([`check_row_lengths`])
+/// and sized like `b`.
 pub fn check_system(a: &Csr, b: &[f64]) -> Result<(), SolveError> {
     if a.rows() != a.cols() {
         return Err(SolveError::DimensionMismatch(format!("the matrix is {}x{}, not square", a.rows(), a.cols())));
@@ -72,7 +90,7 @@ pub fn check_system(a: &Csr, b: &[f64]) -> Result<(), SolveError> {
     if b.iter().any(|v| !v.is_finite()) {
         return Err(SolveError::NonFinite("right-hand side"));
     }
-    Ok(())
+    check_row_lengths(a)
 }
 
 /// Relative tolerance of [`check_symmetric`]: |a_ij − a_ji| ≤ 1e-12 · max(|a_ij|, |a_ji|).

@@ -108,6 +108,7 @@ impl IncompleteCholesky {
         if a.cols() != n {
             return Err(SolveError::DimensionMismatch(format!("IC(0) needs a square matrix, got {}x{}", n, a.cols())));
         }
+        super::check_row_lengths(a)?;
         let mut indptr = Vec::with_capacity(n + 1);
         let mut indices = Vec::new();
         let mut original = Vec::new();

@@ -30,6 +30,7 @@ impl Default for ArapOptions {
 
 /// ARAP parameterization (local/global), started from the Tutte embedding.
 pub fn arap(mesh: &PolyMesh, options: &ArapOptions) -> Result<Parameterization> {
+    mesh.require_solvable("ARAP", 1)?;
     require_disk(mesh)?;
     let (unit, scale) = unit_area(mesh)?;
     let ops = FaceJacobians::new(&unit)?;

@@ -230,6 +230,7 @@ fn first_positive_root(c0: f64, c1: f64, c2: f64) -> f64 {
 /// Minimizes Eq. 22 with Ψ = `options.energy` by projected Newton from the
 /// Tutte embedding (or `options.initial`), on the mesh at unit area.
 pub fn minimize_distortion(mesh: &PolyMesh, options: &NewtonOptions) -> Result<Parameterization> {
+    mesh.require_solvable("distortion minimization", 2)?;
     require_disk(mesh)?;
     let (unit, scale) = unit_area(mesh)?;
     let problem = Problem::new(&unit, options.energy, options.lambda)?;

@@ -140,6 +140,7 @@ pub fn conformal_energy_matrix(mesh: &PolyMesh, lambda: f64, area: AreaTerm) -> 
 /// Spectral conformal parameterization of a disk-like mesh (Mullen et al.
 /// 2008) with the polygon Laplacian; the map is scaled to the mesh's area.
 pub fn spectral_conformal(mesh: &PolyMesh, options: &SpectralOptions) -> Result<SpectralConformal> {
+    mesh.require_solvable("the spectral conformal map", 2)?;
     require_disk(mesh)?;
     let (unit, scale) = unit_area(mesh)?;
     let n = unit.vertex_count();

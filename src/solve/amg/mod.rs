@@ -162,6 +162,7 @@ impl Amg {
         if a.rows() != a.cols() {
             return Err(SolveError::DimensionMismatch(format!("AMG needs a square matrix, got {}x{}", a.rows(), a.cols())));
         }
+        super::check_row_lengths(a)?;
         if !(options.block_size == 1 || options.block_size == 2 && a.rows() % 2 == 0) {
             return Err(SolveError::DimensionMismatch(format!(
                 "AMG block size must be 1, or 2 for a matrix of even size; got {} for {} rows",
