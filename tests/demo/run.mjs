@@ -99,15 +99,20 @@ try {
       for (let s = 0; s < 3; s++) {
         // Strokes across the middle of the view, where every mesh is.
         const before = await text("constraint-count");
+        const picturedBefore = await picture();
         await page.mouse.move(cx - 50, cy - 20 + 20 * s);
         await page.mouse.down();
         for (let i = 1; i <= 8; i++) await page.mouse.move(cx - 50 + 12 * i, cy - 20 + 20 * s + 2 * i);
         await page.mouse.up();
         await idle();
         assert.notEqual(await text("constraint-count"), before, `stroke ${s + 1} on ${file} adds constraints`);
+        // The stroke re-solved the field (the drawing changed) and the worker reported that re-solve.
+        assert.notEqual((await picture()).hash, picturedBefore.hash, `stroke ${s + 1} on ${file} changes the field`);
         const timing = await page.locator("#timing").innerText();
         const [, value, unit] = timing.match(/: ([\d.]+) (ms|s) \(in the worker\)/) ?? [];
-        times.push(Number(value) * (unit === "s" ? 1000 : 1));
+        const ms = Number(value) * (unit === "s" ? 1000 : 1);
+        assert.ok(Number.isFinite(ms) && ms > 0, `stroke ${s + 1} on ${file}: the worker reports its re-solve time (got "${timing}")`);
+        times.push(ms);
       }
       const vertices = (await text("mesh-stats")).match(/(\d+) vertices/)[1];
       console.log(`  ${file.split("/").pop()} (${vertices} vertices): field re-solve after a stroke ${times.map((t) => `${t} ms`).join(", ")} (worker time)`);
