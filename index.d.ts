@@ -76,7 +76,7 @@ export interface SolveOptions extends ProgressOptions {
 export interface SolveResult {
   x: Float64Array;
   iterations: number;
-  /** Final relative residual. */
+  /** The true relative residual ‖b − Ax‖ / ‖b‖, recomputed from x (over the free entries when some are fixed). */
   residual: number;
   /** Milliseconds building the preconditioner (for a prepared solver: rebuilding it for a new fixed set, usually 0). */
   setupMs: number;
@@ -117,9 +117,9 @@ export class PreparedSolver {
   shiftDiagonal(shift: Float64Array | number[]): void;
   /** Rebuilds the preconditioner for the current matrix. */
   rebuild(): void;
-  /** Solves A x = b; throws when it does not converge or is cancelled. */
+  /** Solves A x = b; a zero right-hand side returns zero at once. Throws when it does not converge, misses the tolerance by more than 10×, or is cancelled. */
   solve(rhs: Float64Array | number[], options?: PreparedSolveOptions): SolveResult;
-  /** Releases the WebAssembly memory of this solver. */
+  /** Releases the WebAssembly memory of this solver. Using it afterwards, or freeing it twice, throws an Error. */
   free(): void;
 }
 
@@ -214,7 +214,7 @@ export function meshFromBufferGeometryArrays(
   options?: { mergeVertices?: boolean },
 ): Mesh & { readonly droppedTriangles: number };
 
-/** Builds the preconditioner of a symmetric positive (semi-)definite matrix once, for many solves. */
+/** Builds the preconditioner of a symmetric positive (semi-)definite matrix once, for many solves. Throws for malformed or non-symmetric matrices, as `solveSymmetric` does. */
 export function prepareSolver(matrix: Csr, options?: PrepareOptions): PreparedSolver;
 
 /** A polygon mesh (faces of any degree, planar or not) and its operators. */
