@@ -283,6 +283,31 @@ fn adjoint_gradient_approximates_the_gradient() {
 }
 
 #[test]
+fn adjoint_gradient_on_a_sphere_is_tangent_and_converges() {
+    // φ = z at the face centres: the surface gradient is e_z − (e_z·n) n.
+    // Transported back by (Q_f^v)ᵗ, every vertex's value lies in its tangent
+    // plane exactly; without the transport it would not.
+    let mut errors = Vec::new();
+    for n in [6, 12, 24] {
+        let mesh = generate::cube_sphere(n);
+        let c = Connection::levi_civita(&mesh).unwrap();
+        let phi: Vec<f64> = c.faces.iter().map(|f| f.center.z).collect();
+        let g = adjoint_gradient(&mesh, &c, &phi).unwrap();
+        let mut error = 0.0;
+        for (v, gv) in g.iter().enumerate() {
+            let normal = c.vertex_normals[v];
+            assert!(gv.dot(&normal).abs() < 1e-12 * gv.norm().max(1.0), "vertex {v}: normal part {}", gv.dot(&normal));
+            let p = mesh.positions()[v].normalize();
+            error += (gv - (Vector3::z() - p * p.z)).norm() / mesh.vertex_count() as f64;
+        }
+        errors.push(error);
+    }
+    eprintln!("adjoint gradient of z on cube spheres: mean errors {errors:?}");
+    // Measured ratios 0.30 and 0.27 (second order).
+    assert!(errors.windows(2).all(|w| w[1] < 0.4 * w[0]), "{errors:?}");
+}
+
+#[test]
 fn vector_energies_dirichlet_matches_the_vector_laplacian_and_killing_vanishes_on_rotations() {
     use polyddg::vector::{vector_energy, VectorEnergy};
     let mesh = generate::grid_zigzag(6, 5, 0.3);
