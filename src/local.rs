@@ -342,6 +342,10 @@ fn stabilized_gram(
     out: &mut [f64],
 ) {
     let n = x.len();
+    if n <= DIRECT_DEGREE {
+        direct_stabilized_gram(x, area, lambda, columns, base_is_difference, out);
+        return;
+    }
     let edge = |i: usize| x[next(i, n)] - x[i];
     let mut s = Matrix3::zeros();
     for i in 0..n {
@@ -378,6 +382,37 @@ fn stabilized_gram(
                     out[k * n + j] = value;
                 }
             }
+        }
+    }
+}
+
+/// Faces up to this degree (triangles and quads, most of every mesh) form
+/// W = B − E_f C and multiply directly: at n ≤ 4 its n³ work costs less than
+/// the fixed part of the rank-3 update.
+const DIRECT_DEGREE: usize = 4;
+
+/// [`stabilized_gram`] by forming W = B − E_f C (n ≤ [`DIRECT_DEGREE`]).
+fn direct_stabilized_gram(x: &[Vector3<f64>], area: f64, lambda: f64, columns: &[Vector3<f64>], base_is_difference: bool, out: &mut [f64]) {
+    let n = x.len();
+    let mut w = [[0.0; DIRECT_DEGREE]; DIRECT_DEGREE];
+    for (i, row) in w.iter_mut().enumerate().take(n) {
+        let e = x[next(i, n)] - x[i];
+        for (r, c) in row.iter_mut().zip(columns) {
+            *r = -e.dot(c);
+        }
+        if base_is_difference {
+            row[i] -= 1.0;
+            row[next(i, n)] += 1.0;
+        } else {
+            row[i] += 1.0;
+        }
+    }
+    for j in 0..n {
+        for k in j..n {
+            let s: f64 = w[..n].iter().map(|row| row[j] * row[k]).sum();
+            let value = area * columns[j].dot(&columns[k]) + lambda * s;
+            out[j * n + k] = value;
+            out[k * n + j] = value;
         }
     }
 }
