@@ -100,13 +100,5 @@ pub fn arap(mesh: &PolyMesh, options: &ArapOptions) -> Result<Parameterization> 
         }
         iterations += 1;
     }
-    let skipped_faces = ops.degenerate_count();
-    Ok(Parameterization {
-        uv: uv.into_iter().map(|u| u / scale).collect(),
-        iterations,
-        energies,
-        gradient_norm,
-        linear_iterations,
-        skipped_faces,
-    })
+    Ok(Parameterization::scaled_back(uv, scale, iterations, energies, gradient_norm, linear_iterations, ops.degenerate_count()))
 }

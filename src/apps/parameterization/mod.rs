@@ -91,6 +91,22 @@ pub struct Parameterization {
     pub skipped_faces: usize,
 }
 
+impl Parameterization {
+    /// The result of an optimization run on the unit-area mesh, with `uv`
+    /// scaled back to mesh units (divided by the unit-area `scale`).
+    pub(crate) fn scaled_back(
+        uv: Vec<Vector2<f64>>,
+        scale: f64,
+        iterations: usize,
+        energies: Vec<f64>,
+        gradient_norm: f64,
+        linear_iterations: usize,
+        skipped_faces: usize,
+    ) -> Self {
+        Self { uv: uv.into_iter().map(|u| u / scale).collect(), iterations, energies, gradient_norm, linear_iterations, skipped_faces }
+    }
+}
+
 /// Per-face data every flattening reuses: K_f = T_fᵗ G_f (2 × n_f), a_f,
 /// and whether the rest face is degenerate (G_f = 0, §4.4).
 pub(crate) struct FaceJacobians {

@@ -321,13 +321,13 @@ pub fn minimize_distortion(mesh: &PolyMesh, options: &NewtonOptions) -> Result<P
             None => break norm,
         }
     };
-    let skipped_faces = problem.jacobians.degenerate_count();
-    Ok(Parameterization {
-        uv: uv.into_iter().map(|u| u / scale).collect(),
+    Ok(Parameterization::scaled_back(
+        uv,
+        scale,
         iterations,
         energies,
         gradient_norm,
         linear_iterations,
-        skipped_faces,
-    })
+        problem.jacobians.degenerate_count(),
+    ))
 }
