@@ -33,6 +33,12 @@ export interface Diagnostics {
   isolatedVertices: ElementIssue;
   degenerateFaces: ElementIssue;
   nonPlanarFaces: ElementIssue;
+  /** Vertices whose faces' vector areas cancel or vanish: they get a fallback normal (their largest face's, or the least-squares plane of their neighbours). */
+  verticesWithoutNormal: ElementIssue;
+  /** Vertices whose faces all have zero area: mean and principal curvatures are NaN there. */
+  verticesWithoutArea: ElementIssue;
+  /** Face-connected components (vertices in no face not counted); applications solve each by itself. */
+  faceComponents: number;
   /** Largest vertex height over a face's plane, relative to its mean edge length. */
   maxNonPlanarity: number;
   isManifold: boolean;
@@ -239,42 +245,42 @@ export class Mesh {
   vertexAreas(): Float64Array;
   /** a_f = |a_f| (Eq. 6), F. */
   faceAreas(): Float64Array;
-  /** Normalized sums of incident vector areas, 3V. */
+  /** Normalized sums of incident vector areas, 3V. Where they cancel or vanish, the normal of the largest face (or of the neighbours' least-squares plane); NaN at vertices in no face. */
   vertexNormals(): Float64Array;
   /** L = Σ_f D_fᵗ M_f D_f (Eq. 14), V×V, positive semi-definite. λ defaults to 1. */
   laplacian(lambda?: number): Csr;
   /** 3F×V; rows 3f..3f+2 are G_f (Eq. 7). */
   gradient(): Csr;
-  /** H_v = n_v·(L X)_v / (2 a_v), V. */
+  /** H_v = n_v·(L X)_v / (2 a_v), V. NaN at vertices in no face and at vertices all of whose faces have zero area. */
   meanCurvature(lambda?: number): Float64Array;
-  /** Face mean (trace/2) and Gaussian (determinant) curvature of S_f (Eq. 23), F each. */
+  /** Face mean (trace/2) and Gaussian (determinant) curvature of S_f (Eq. 23), F each. NaN on zero-area faces. */
   faceCurvatures(): { mean: Float64Array; gaussian: Float64Array };
-  /** Vertex curvatures of the adjoint shape operator (Eq. 26): V each; directions 3V. */
+  /** Vertex curvatures of the adjoint shape operator (Eq. 26): V each; directions 3V. NaN where meanCurvature is. */
   principalCurvatures(): { mean: Float64Array; gaussian: Float64Array; k1: Float64Array; k2: Float64Array; d1: Float64Array; d2: Float64Array };
-  /** Covariant derivative (Eq. 17) of a tangent vector field u (3V): per face the world 3×3 tensor T_f(G_f^∇u)T_fᵗ, row-major, row = derivative direction (9F). */
+  /** Covariant derivative (Eq. 17) of a tangent vector field u (3V): per face the world 3×3 tensor T_f(G_f^∇u)T_fᵗ, row-major, row = derivative direction (9F). NaN on zero-area faces. */
   covariantDerivative(u: Float64Array | number[]): Float64Array;
-  /** Smoothest n-direction field (Knöppel et al. 2013, vector Laplacian of Eq. 20): one unit tangent representative per vertex (3V). Constrained vertices take the given direction (projected to the tangent plane) exactly, unless alignmentWeight asks for soft alignment. The mesh keeps the solver of the last degree and λ: calling again with new constraints reuses its multigrid hierarchy, and a constrained solve warm-starts from the previous field of any call. Unknown option names throw. */
+  /** Smoothest n-direction field (Knöppel et al. 2013, vector Laplacian of Eq. 20): one unit tangent representative per vertex (3V). Constrained vertices take the given direction (projected to the tangent plane) exactly, unless alignmentWeight asks for soft alignment. The mesh keeps the solver of the last degree and λ: calling again with new constraints reuses its multigrid hierarchy, and a constrained solve warm-starts from the previous field of any call. Each face-connected component is solved by itself: through its constraints, or as its own smoothest field when it has none. NaN at vertices in no face; a constraint there throws. Unknown option names throw. */
   smoothestDirectionField(options?: DirectionFieldOptions): Float64Array;
   /** Faces around which an n-direction field (one representative per vertex, 3V) turns; indices are multiples of 1/n and add up to the Euler characteristic. */
   directionFieldSingularities(directions: Float64Array | number[], degree: number): { faces: Uint32Array; indices: Float64Array };
-  /** Heat-method geodesic distance from the sources (V), 0 at the sources. */
+  /** Heat-method geodesic distance from the sources (V), 0 at the sources; per face-connected component: Infinity on components without a source, NaN at vertices in no face (a source there throws). */
   geodesicDistance(sources: Uint32Array | number[], options?: GeodesicOptions): Float64Array;
-  /** Harmonic interpolation of values given at some vertices (V). */
+  /** Harmonic interpolation of values given at some vertices (V). NaN on components without a given value and at vertices in no face (unless given). */
   interpolateScalars(vertices: Uint32Array | number[], values: Float64Array | number[], lambda?: number): Float64Array;
-  /** Vector Poisson interpolation of tangent vectors (3 per given vertex) to all vertices (3V). */
+  /** Vector Poisson interpolation of tangent vectors (3 per given vertex) to all vertices (3V). NaN on components without a given vector and at vertices in no face. */
   interpolateVectors(vertices: Uint32Array | number[], vectors: Float64Array | number[], lambda?: number): Float64Array;
   /** Statistics and problems of the mesh. */
   diagnostics(): Diagnostics;
   /** Deformation gradients G_f Y_f (§6.1) from this mesh (rest) to a pose (3V): 9F, row-major, row r = ∂Y/∂x_r. `complete: true` adds the normal map n_f n_f(Y)ᵗ (then the identity pose gives I). */
   deformationGradients(pose: Float64Array | number[], options?: { complete?: boolean }): Float64Array;
-  /** Poisson editing (Eq. 21) towards per-face targets J_f (9F, row-major): new positions (3V). Without fixed vertices the centroid is kept. */
+  /** Poisson editing (Eq. 21) towards per-face targets J_f (9F, row-major): new positions (3V). A face-connected component without fixed vertices keeps its centroid; vertices in no face stay where they are. */
   poissonEditing(
     jacobians: Float64Array | number[],
     options?: { fixedVertices?: Uint32Array | number[]; fixedPositions?: Float64Array | number[]; lambda?: number; stabilization?: "rest" | "flatten" },
   ): Float64Array;
   /** Suggestive contours (zeros of the radial curvature from Eq. 26 with positive derivative above `threshold`, default 0) and silhouettes seen from `camera`, traced per polygon: segment end points, 6 per segment. */
   contours(camera: Float64Array | number[], threshold?: number): { suggestive: Float32Array; silhouette: Float32Array };
-  /** Tutte embedding of a disk-like mesh onto the unit disk: 2V. Throws for other topologies (naming boundary loops and genus). */
+  /** Tutte embedding of a disk-like mesh onto the unit disk: 2V. Throws for other topologies (naming components, boundary loops and genus; parameterize each of `components()` by itself). Vertices in no face get NaN, here and in every parameterization. */
   tutteEmbedding(): Float64Array;
   /** ARAP parameterization (Eq. 22, Liu et al. 2008) from the Tutte embedding, on the mesh rescaled to unit area. */
   arapParameterization(options?: { lambda?: number; gradientTolerance?: number; maxIterations?: number }): {
@@ -303,6 +309,18 @@ export class Mesh {
   }): { uv: Float64Array; iterations: number; energies: Float64Array; gradientNorm: number; linearIterations: number; skippedFaces: number };
   /** This mesh with a hole of `faces` faces around face `seed` (breadth first); `vertices[i]` and `faces[f]` are the indices here of the new mesh's vertex i and face f. */
   cutHole(seed: number, faces: number): { mesh: Mesh; vertices: Uint32Array; faces: Uint32Array };
+  /** A repaired copy, as a mesh editor would make it: `mergeVertices` (a distance, default 0: exact duplicates; `false` keeps them), `removeDegenerate`, `removeIsolated` and `orient` (consistent across manifold edges, closed components outward), each default true. `vertexMap[v]` is input vertex v's new index (0xFFFFFFFF if removed), `faceMap[f]` new face f's input face. */
+  cleaned(options?: { mergeVertices?: number | boolean; removeDegenerate?: boolean; removeIsolated?: boolean; orient?: boolean }): {
+    mesh: Mesh;
+    vertexMap: Uint32Array;
+    faceMap: Uint32Array;
+    mergedVertices: number;
+    removedFaces: number;
+    removedVertices: number;
+    flippedFaces: number;
+  };
+  /** The face-connected components as meshes of their own; `vertices[i]` and `faces[f]` are the indices here of a component's vertex i and face f. Vertices in no face are in none. */
+  components(): { mesh: Mesh; vertices: Uint32Array; faces: Uint32Array }[];
   /** Per-face distortion of a parameterization (2V): quasi-conformal σ₁/σ₂ and area σ₁σ₂, F each; NaN on faces whose rest polygon is degenerate. */
   parameterizationDistortion(uv: Float64Array | number[]): { conformal: Float64Array; area: Float64Array };
   /** Triangles for display only (ear clipping of each polygon in its plane; no operator uses them). */

@@ -66,25 +66,102 @@ pub fn vertex_areas(mesh: &PolyMesh) -> Vec<f64> {
     areas
 }
 
-/// Vertex normals n_v: the normalized sum of the incident faces' vector areas (§5).
-/// Zero for a vertex whose vector areas cancel or that has no face.
+/// Vertex normals n_v: the normalized sum of the incident faces' vector areas
+/// (§5), with the fallbacks of [`NormalSource`] where that sum says nothing:
+/// never zero, `NaN` only at vertices in no face.
 pub fn vertex_normals(mesh: &PolyMesh) -> Vec<Vector3<f64>> {
     vertex_normals_from_frames(mesh, &face_frames(mesh))
 }
 
 /// [`vertex_normals`] from already computed face frames.
 pub fn vertex_normals_from_frames(mesh: &PolyMesh, frames: &[FaceFrame]) -> Vec<Vector3<f64>> {
-    let mut normals = vec![Vector3::zeros(); mesh.vertex_count()];
-    for (face, frame) in mesh.faces().zip(frames) {
+    vertex_normals_with_sources(mesh, frames).0
+}
+
+/// Where a vertex normal comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum NormalSource {
+    /// The normalized sum of the incident faces' vector areas (§5).
+    VectorAreas,
+    /// The incident vector areas cancel (|Σ a_f| ≤ [`NORMAL_CANCELLATION`] ·
+    /// Σ a_f, e.g. a fold or faces of opposite orientation): the normal of the
+    /// largest non-degenerate incident face.
+    LargestFace,
+    /// Every incident face is degenerate (§4.4): the normal of the
+    /// least-squares plane through the vertex and its face neighbours,
+    /// oriented along the (tiny) vector-area sum when it has a direction.
+    NeighbourPlane,
+    /// The vertex belongs to no face: its normal is `NaN`.
+    Isolated,
+}
+
+impl NormalSource {
+    /// True when at least one incident face has an area (§4.4): the vertex
+    /// has a mass a_v and the quantities divided by it are defined.
+    pub fn has_area(self) -> bool {
+        matches!(self, NormalSource::VectorAreas | NormalSource::LargestFace)
+    }
+}
+
+/// Relative size below which the sum of a vertex's vector areas is taken to cancel.
+pub const NORMAL_CANCELLATION: f64 = 1e-10;
+
+/// [`vertex_normals`] and, per vertex, which rule gave its normal.
+pub fn vertex_normals_with_sources(mesh: &PolyMesh, frames: &[FaceFrame]) -> (Vec<Vector3<f64>>, Vec<NormalSource>) {
+    let nv = mesh.vertex_count();
+    let mut sums = vec![Vector3::zeros(); nv];
+    let mut totals = vec![0.0; nv];
+    let mut largest: Vec<Option<(f64, usize)>> = vec![None; nv];
+    for (f, (face, frame)) in mesh.faces().zip(frames).enumerate() {
         for &v in face {
-            normals[v as usize] += frame.vector_area;
+            let v = v as usize;
+            sums[v] += frame.vector_area;
+            totals[v] += frame.area;
+            if !frame.degenerate && largest[v].is_none_or(|(area, _)| frame.area > area) {
+                largest[v] = Some((frame.area, f));
+            }
         }
     }
-    for n in &mut normals {
-        let len = n.norm();
-        *n = if len > 0.0 { *n / len } else { Vector3::zeros() };
+    let mut normals = Vec::with_capacity(nv);
+    let mut sources = Vec::with_capacity(nv);
+    for v in 0..nv {
+        let (n, source) = if mesh.topology().vertex_corners(v).is_empty() {
+            (Vector3::repeat(f64::NAN), NormalSource::Isolated)
+        } else if let Some((_, f)) = largest[v] {
+            let length = sums[v].norm();
+            if length > NORMAL_CANCELLATION * totals[v] {
+                (sums[v] / length, NormalSource::VectorAreas)
+            } else {
+                (frames[f].normal, NormalSource::LargestFace)
+            }
+        } else {
+            (neighbour_plane_normal(mesh, v, &sums[v]), NormalSource::NeighbourPlane)
+        };
+        normals.push(n);
+        sources.push(source);
     }
-    normals
+    (normals, sources)
+}
+
+/// Unit normal of the least-squares plane through vertex `v` and the other
+/// vertices of its faces, oriented along `hint` (or, without one, so that its
+/// largest coordinate is positive).
+fn neighbour_plane_normal(mesh: &PolyMesh, v: usize, hint: &Vector3<f64>) -> Vector3<f64> {
+    let x = mesh.positions();
+    let mut points = vec![x[v]];
+    for f in mesh.topology().vertex_faces(v) {
+        points.extend(mesh.face(f).iter().map(|&w| x[w as usize]));
+    }
+    let center = points.iter().sum::<Vector3<f64>>() / points.len() as f64;
+    let covariance: nalgebra::Matrix3<f64> = points.iter().map(|p| (p - center) * (p - center).transpose()).sum();
+    let eigen = covariance.symmetric_eigen();
+    let smallest = eigen.eigenvalues.imin();
+    let mut n: Vector3<f64> = eigen.eigenvectors.column(smallest).into_owned();
+    let reference = if hint.norm() > 0.0 { n.dot(hint) } else { n[n.iamax()] };
+    if reference < 0.0 {
+        n = -n;
+    }
+    n
 }
 
 /// d0, E × V: (d0 φ)_e = φ_hi − φ_lo; restricted to a face it is D_f up to the

@@ -35,7 +35,7 @@ pub fn curvatures(s: &Matrix2<f64>, t: &Frame) -> Curvatures {
 
 /// S_f = ½ T_fᵗ (G_f N_f + N_fᵗ G_fᵗ) T_f per face (Eq. 23), with N_f the
 /// vertex normals of the face stacked row-wise. Positive on a sphere with
-/// outward normals.
+/// outward normals. `NaN` on degenerate faces, which have no gradient (§4.4).
 pub fn shape_operator(mesh: &PolyMesh, frames: &TangentFrames) -> Vec<Matrix2<f64>> {
     map_normal_gradients(mesh, frames, |gn, t| (t.transpose() * (gn + gn.transpose()) * t) * 0.5)
 }
@@ -45,6 +45,9 @@ fn map_normal_gradients<T>(mesh: &PolyMesh, frames: &TangentFrames, per_face: im
     let (mut x, mut g) = (Vec::new(), Vec::new());
     (0..mesh.face_count())
         .map(|f| {
+            if frames.faces[f].degenerate {
+                return per_face(Matrix3::repeat(f64::NAN), &frames.face_frames[f]);
+            }
             mesh.face_positions_into(f, &mut x);
             local::gradient_vectors(&x, &frames.faces[f], &mut g);
             let gn: Matrix3<f64> = mesh.face(f).iter().zip(&g).map(|(&v, gi)| gi * frames.vertex_normals[v as usize].transpose()).sum();
@@ -55,16 +58,21 @@ fn map_normal_gradients<T>(mesh: &PolyMesh, frames: &TangentFrames, per_face: im
 
 /// The skew part ½‖G_f N_f − (G_f N_f)ᵗ‖_F restricted to the tangent plane, per
 /// face: the asymmetry that Eq. 23 removes (Fig. 8 right; tends to 0).
+/// `NaN` on degenerate faces.
 pub fn shape_operator_asymmetry(mesh: &PolyMesh, frames: &TangentFrames) -> Vec<f64> {
     map_normal_gradients(mesh, frames, |gn, t| ((t.transpose() * (gn - gn.transpose()) * t) * 0.5).norm())
 }
 
-/// Face curvatures from [`shape_operator`]: mean = tr/2, Gaussian = det, principal values and directions.
+/// Face curvatures from [`shape_operator`]: mean = tr/2, Gaussian = det,
+/// principal values and directions; all `NaN` on degenerate faces.
 pub fn face_curvatures(mesh: &PolyMesh, connection: &TangentFrames) -> Vec<Curvatures> {
     shape_operator(mesh, connection).iter().zip(&connection.face_frames).map(|(s, t)| curvatures(s, t)).collect()
 }
 
-/// Per-vertex sums Σ_{f∋v} a_f (Q_f^v)ᵗ g_f^v ⊗ w_f / a_v, the common core of Eqs. 24–26.
+/// Per-vertex sums Σ_{f∋v} a_f (Q_f^v)ᵗ g_f^v ⊗ w_f / a_v, the common core of
+/// Eqs. 24–26; the returned a_v is `NaN` at vertices without a face of
+/// positive area (isolated, or only degenerate faces), where the adjoint
+/// operators are undefined.
 /// `accumulate(v, f, corner, a_f g_f^v, value_f)` is called for every corner.
 fn adjoint_sum<W: Copy>(
     mesh: &PolyMesh,
@@ -72,13 +80,24 @@ fn adjoint_sum<W: Copy>(
     values: &[W],
     mut accumulate: impl FnMut(usize, usize, usize, Vector3<f64>, W),
 ) -> Result<Vec<f64>> {
-    let areas = crate::dec::vertex_areas(mesh);
-    if let Some(v) = areas.iter().position(|&a| !(a > 0.0)) {
-        return Err(Error::UnsupportedMesh(format!("vertex {v} has zero area; adjoint operators are undefined there")));
+    // a_v where some incident face has an area, NaN elsewhere (§4.4: a
+    // degenerate face has no gradient), so the division leaves NaN there.
+    let mut areas = crate::dec::vertex_areas(mesh);
+    let mut supported = vec![false; mesh.vertex_count()];
+    for (face, frame) in mesh.faces().zip(&connection.faces) {
+        if !frame.degenerate {
+            face.iter().for_each(|&v| supported[v as usize] = true);
+        }
     }
+    areas.iter_mut().zip(&supported).filter(|(_, &s)| !s).for_each(|(a, _)| *a = f64::NAN);
     let (mut x, mut g) = (Vec::new(), Vec::new());
     let offsets = mesh.face_offsets();
     for f in 0..mesh.face_count() {
+        // g_f^v = 0 on a degenerate face: skipped, so that an undefined
+        // (NaN) value there cannot reach its vertices.
+        if connection.faces[f].degenerate {
+            continue;
+        }
         mesh.face_positions_into(f, &mut x);
         local::gradient_vectors(&x, &connection.faces[f], &mut g);
         for (i, &v) in mesh.face(f).iter().enumerate() {

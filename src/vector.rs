@@ -91,15 +91,13 @@ impl TangentFrames {
         }
     }
 
-    /// Builds the normals and frames. Fails on vertices without a normal
-    /// (isolated, or whose vector areas cancel).
+    /// Builds the normals (with the fallbacks of [`dec::NormalSource`]) and
+    /// frames. A vertex in no face gets `NaN` normal and frame; it is in no
+    /// operator's stencil. Never fails today; the `Result` is kept for
+    /// meshes a future check may refuse.
     pub fn new(mesh: &PolyMesh) -> Result<Self> {
-        mesh.require_no_isolated_vertices("tangent frames")?;
         let faces = dec::face_frames(mesh);
         let vertex_normals = dec::vertex_normals_from_frames(mesh, &faces);
-        if let Some(v) = vertex_normals.iter().position(|n| n.norm_squared() == 0.0) {
-            return Err(Error::UnsupportedMesh(format!("vertex {v} has no normal: the vector areas of its faces cancel")));
-        }
         let vertex_frames = vertex_normals.iter().map(tangent_frame).collect();
         let face_frames = faces.iter().map(|f| tangent_frame(&f.normal)).collect();
         Ok(Self { vertex_normals, vertex_frames, faces, face_frames })
@@ -128,8 +126,7 @@ pub struct Connection {
 }
 
 impl Connection {
-    /// Builds frames and R_f^v for every corner. Fails on vertices without a
-    /// normal (isolated, or whose vector areas cancel).
+    /// Builds frames and R_f^v for every corner.
     pub fn levi_civita(mesh: &PolyMesh) -> Result<Self> {
         Self::from_frames(mesh, TangentFrames::new(mesh)?)
     }
@@ -171,7 +168,8 @@ impl std::ops::Deref for Connection {
 
 /// G_f^∇ u_f = Σ_{v∈f} (T_fᵗ g_f^v)(R_f^v u_v)ᵗ (Eq. 17; = T_fᵗ G_f u_f^∇, Eq. 18):
 /// a 2×2 matrix per face, row = derivative direction, column = vector
-/// component, both in T_f.
+/// component, both in T_f. `NaN` on degenerate faces, which have no
+/// gradient (§4.4).
 pub fn covariant_derivative(mesh: &PolyMesh, connection: &Connection, u: &[Vector2<f64>]) -> Result<Vec<Matrix2<f64>>> {
     if u.len() != mesh.vertex_count() {
         return Err(Error::InvalidArgument(format!("expected one tangent vector per vertex ({}), got {}", mesh.vertex_count(), u.len())));
@@ -180,6 +178,9 @@ pub fn covariant_derivative(mesh: &PolyMesh, connection: &Connection, u: &[Vecto
     let offsets = mesh.face_offsets();
     Ok((0..mesh.face_count())
         .map(|f| {
+            if connection.faces[f].degenerate {
+                return Matrix2::repeat(f64::NAN);
+            }
             mesh.face_positions_into(f, &mut x);
             local::gradient_vectors(&x, &connection.faces[f], &mut g);
             let tf = connection.face_frames[f];

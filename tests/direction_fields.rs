@@ -216,7 +216,7 @@ fn every_path_warm_starts_the_next_constrained_solve() {
     let free = solver.solve(&mesh, &DirectionFieldOptions { degree: 4, ..Default::default() }).unwrap();
     let kept = solver.last_field().unwrap();
     let directions_of = |u: &[f64]| -> Vec<Vector2<f64>> { u.chunks_exact(2).map(|c| Vector2::new(c[0], c[1]).normalize()).collect() };
-    assert!(directions_of(kept).iter().zip(&free.power).all(|(k, p)| (k - p.normalize()).norm() < 1e-12));
+    assert!(directions_of(&kept).iter().zip(&free.power).all(|(k, p)| (k - p.normalize()).norm() < 1e-12));
     // After a soft solve with a stiff weight.
     let soft = DirectionFieldOptions { alignment_weight: Some(1e8), ..along(&free) };
     let soft_field = solver.solve(&mesh, &soft).unwrap();

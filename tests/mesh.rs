@@ -102,11 +102,15 @@ fn non_manifold_soups_load_and_diagnostics_report_them() {
     assert_eq!(d.isolated_vertices.examples, vec![5]);
     assert_eq!(d.degenerate_faces.examples, vec![4]);
     assert!(!d.is_manifold());
-    assert_eq!(d.problems().len(), 4, "{:?}", d.problems());
-    // Operators still run on the soup; those that need every vertex in a face say so.
+    assert_eq!(d.problems().len(), 6, "{:?}", d.problems());
+    assert_eq!((d.vertices_without_normal.examples.clone(), d.vertices_without_area.examples.clone()), (vec![6, 7, 8], vec![6, 7, 8]));
+    // Operators still run on the soup; values are NaN exactly where undefined:
+    // the unused vertex 5 and the vertices of the collinear face only.
     assert!(dec::laplacian(&mesh, 1.0).is_ok());
-    let err = polyddg::apps::curvature::mean_curvature(&mesh, 1.0).unwrap_err().to_string();
-    assert!(err.contains("isolated") && err.contains("vertex 5"), "{err}");
+    let h = polyddg::apps::curvature::mean_curvature(&mesh, 1.0).unwrap();
+    let undefined: Vec<usize> = (0..h.len()).filter(|&v| h[v].is_nan()).collect();
+    assert_eq!(undefined, vec![5, 6, 7, 8]);
+    assert!(h.iter().filter(|x| !x.is_nan()).all(|x| x.is_finite()));
 }
 
 #[test]

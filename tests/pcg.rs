@@ -111,5 +111,15 @@ fn poisson_input_errors_are_clear() {
         &[vec![0, 1, 2], vec![3, 4, 5]],
     )
     .unwrap();
-    assert!(solve_poisson(&two, &[0.0; 6], &[], 1.0, &PcgOptions::default()).unwrap_err().to_string().contains("2 components"));
+    // Two triangles: each is solved by itself, with zero mean, its
+    // right-hand side projected to zero sum (here 3 − 3 and 0 + 2 − 2).
+    let rhs = [3.0, -3.0, 0.0, 0.0, 2.0, -2.0];
+    let u = solve_poisson(&two, &rhs, &[], 1.0, &PcgOptions::default()).unwrap().x;
+    let l = polyddg::dec::laplacian(&two, 1.0).unwrap();
+    let lu = polyddg::sparse::mul_vec(&l, &u);
+    for part in [0..3, 3..6] {
+        assert!(u[part.clone()].iter().sum::<f64>().abs() < 1e-12, "{u:?}");
+        assert!(part.clone().all(|v| (lu[v] - rhs[v]).abs() < 1e-9), "{lu:?}");
+        assert!(u[part].iter().any(|x| x.abs() > 0.1));
+    }
 }

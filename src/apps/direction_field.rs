@@ -9,7 +9,7 @@
 
 use crate::dec;
 use crate::error::{Error, Result};
-use crate::mesh::PolyMesh;
+use crate::mesh::{Components, PolyMesh};
 use crate::solve::{
     pcg_with, smallest_eigenpairs_with, AmgOptions, EigenOptions, PcgControl, PcgOptions, PreconditionerKind, PreparedSolve, PreparedSolver,
 };
@@ -150,24 +150,23 @@ pub fn smoothest_direction_field(mesh: &PolyMesh, options: &DirectionFieldOption
 }
 
 /// Everything about a smoothest-field problem that does not depend on the
-/// constraints: the connection, the n-direction vector Laplacian L^∇ (Eq. 20
-/// with R^n), the lumped mass, and a 2×2-block multigrid hierarchy of
-/// L^∇ + s M that preconditions every solve (hard constraints by masking,
-/// soft ones with the penalty added, none by LOBPCG). The last solution
-/// warm-starts the next, so re-solving after a constraint edit costs a few
-/// V-cycles.
+/// constraints, per face-connected component: the connection, the
+/// n-direction vector Laplacian L^∇ (Eq. 20 with R^n), the lumped mass, and
+/// a 2×2-block multigrid hierarchy of L^∇ + s M that preconditions every
+/// solve (hard constraints by masking, soft ones with the penalty added,
+/// none by LOBPCG). The last solution warm-starts the next, so re-solving
+/// after a constraint edit costs a few V-cycles.
+///
+/// Each component is solved by itself: through its constraints when it has
+/// some, else as the smoothest field of that component (the smallest
+/// eigenvector). Vertices in no face get `NaN` directions and powers.
 #[derive(Debug)]
 pub struct DirectionFieldSolver {
     degree: u32,
     lambda: f64,
     vertex_count: usize,
-    connection: Connection,
-    laplacian: Csr,
-    areas: Vec<f64>,
-    mass: Vec<f64>,
-    shift: f64,
-    solver: PreparedSolver,
-    transport: EdgeTransport,
+    components: Components,
+    parts: Vec<ComponentSolver>,
 }
 
 impl DirectionFieldSolver {
@@ -177,18 +176,10 @@ impl DirectionFieldSolver {
         if !(1..=12).contains(&degree) {
             return Err(Error::InvalidArgument(format!("degree must be between 1 and 12, got {degree}")));
         }
-        let connection = Connection::levi_civita(mesh)?;
-        let laplacian = vector_laplacian(mesh, &connection, lambda, degree as i32)?;
-        let areas = dec::vertex_areas(mesh);
-        let mass: Vec<f64> = areas.iter().flat_map(|&a| [a, a]).collect();
-        let diag = crate::sparse::diagonal_of(&laplacian);
-        // The eigen-solver's default shift: regularizes the kernel (parallel
-        // fields on flat or toroidal meshes) without changing smooth modes.
-        let shift = 1e-6 * diag.iter().zip(&mass).map(|(d, m)| d / m).fold(0.0, f64::max);
-        let basis = &laplacian + &(&diagonal(&mass) * shift);
-        let solver = PreparedSolver::with_basis(laplacian.clone(), basis, PreconditionerKind::Amg, &AmgOptions::vector())?;
-        let transport = EdgeTransport::new(mesh, &connection);
-        Ok(Self { degree, lambda, vertex_count: mesh.vertex_count(), connection, laplacian, areas, mass, shift, solver, transport })
+        dec::check_lambda(lambda)?;
+        let components = mesh.components();
+        let parts = components.parts().iter().map(|c| ComponentSolver::new(c.mesh(mesh), degree, lambda)).collect::<Result<_>>()?;
+        Ok(Self { degree, lambda, vertex_count: mesh.vertex_count(), components, parts })
     }
 
     /// The degree n.
@@ -202,14 +193,12 @@ impl DirectionFieldSolver {
     }
 
     /// The unknowns the next constrained solve starts from (interleaved u_v
-    /// in the vertex frames): the last field of any path, `None` before the first.
-    pub fn last_field(&self) -> Option<&[f64]> {
-        self.solver.last_solution()
-    }
-
-    /// The connection (vertex and face frames, R_f^v).
-    pub fn connection(&self) -> &Connection {
-        &self.connection
+    /// in the vertex frames, `NaN` at vertices in no face): the last field
+    /// of any path, `None` before the first.
+    pub fn last_field(&self) -> Option<Vec<f64>> {
+        let per_part: Option<Vec<Vec<[f64; 2]>>> =
+            self.parts.iter().map(|p| p.solver.last_solution().map(|x| x.chunks_exact(2).map(|c| [c[0], c[1]]).collect())).collect();
+        Some(self.components.scatter_vertices(&per_part?, [f64::NAN; 2]).into_iter().flatten().collect())
     }
 
     /// Solves for the field through `options.constraints` (whose degree and λ
@@ -230,31 +219,86 @@ impl DirectionFieldSolver {
                 self.degree, self.lambda, options.degree, options.lambda
             )));
         }
-        let (n, nv) = (self.degree, self.vertex_count);
-        let mut constrained: Vec<Option<Vector2<f64>>> = vec![None; nv];
+        if let Some(weight) = options.alignment_weight.filter(|w| !(*w > 0.0 && w.is_finite())) {
+            return Err(Error::InvalidArgument(format!("alignment weight must be a positive number, got {weight}")));
+        }
+        if let Some(t) = options.tolerance.filter(|t| !(*t > 0.0 && *t < 1.0)) {
+            return Err(Error::InvalidArgument(format!("tolerance must be in (0, 1), got {t}")));
+        }
+        let nv = self.vertex_count;
+        let mut per_part: Vec<Vec<(usize, Vector3<f64>)>> = vec![Vec::new(); self.parts.len()];
         for &(v, d) in &options.constraints {
             if v >= nv {
                 return Err(Error::InvalidArgument(format!("constraint vertex {v} does not exist (the mesh has {nv} vertices)")));
             }
+            let (p, local) = self
+                .components
+                .slot(v)
+                .ok_or_else(|| Error::InvalidArgument(format!("constraint vertex {v} belongs to no face, so it has no tangent plane")))?;
+            per_part[p].push((local, d));
+        }
+        let mut fields = Vec::with_capacity(self.parts.len());
+        for ((part, component), constraints) in self.parts.iter_mut().zip(self.components.parts()).zip(per_part) {
+            let local = DirectionFieldOptions { constraints, ..options.clone() };
+            fields.push(part.solve(component.mesh(mesh), &local)?);
+        }
+        let directions =
+            self.components.scatter_vertices(&fields.iter().map(|f| f.directions.clone()).collect::<Vec<_>>(), Vector3::repeat(f64::NAN));
+        let power =
+            self.components.scatter_vertices(&fields.iter().map(|f| f.power.clone()).collect::<Vec<_>>(), Vector2::repeat(f64::NAN));
+        let mut singularities: Vec<Singularity> = fields
+            .iter()
+            .zip(self.components.parts())
+            .flat_map(|(field, c)| field.singularities.iter().map(|s| Singularity { face: c.faces[s.face] as usize, ..*s }))
+            .collect();
+        singularities.sort_by_key(|s| s.face);
+        let iterations = fields.iter().map(|f| f.iterations).sum();
+        Ok(DirectionField { degree: self.degree, directions, power, singularities, iterations })
+    }
+}
+
+/// [`DirectionFieldSolver`] on one connected mesh without isolated vertices.
+#[derive(Debug)]
+struct ComponentSolver {
+    degree: u32,
+    vertex_count: usize,
+    connection: Connection,
+    laplacian: Csr,
+    areas: Vec<f64>,
+    mass: Vec<f64>,
+    shift: f64,
+    solver: PreparedSolver,
+    transport: EdgeTransport,
+}
+
+impl ComponentSolver {
+    fn new(mesh: &PolyMesh, degree: u32, lambda: f64) -> Result<Self> {
+        let connection = Connection::levi_civita(mesh)?;
+        let laplacian = vector_laplacian(mesh, &connection, lambda, degree as i32)?;
+        let areas = dec::vertex_areas(mesh);
+        let mass: Vec<f64> = areas.iter().flat_map(|&a| [a, a]).collect();
+        let diag = crate::sparse::diagonal_of(&laplacian);
+        // The eigen-solver's default shift: regularizes the kernel (parallel
+        // fields on flat or toroidal meshes) without changing smooth modes.
+        // Vertices with (almost) no mass, whose faces are all degenerate, are
+        // left out of the maximum.
+        let mean_mass = mass.iter().sum::<f64>() / mass.len() as f64;
+        let shift = 1e-6 * diag.iter().zip(&mass).filter(|(_, &m)| m > 1e-8 * mean_mass).map(|(d, m)| d / m).fold(0.0, f64::max);
+        let basis = &laplacian + &(&diagonal(&mass) * shift);
+        let solver = PreparedSolver::with_basis(laplacian.clone(), basis, PreconditionerKind::Amg, &AmgOptions::vector())?;
+        let transport = EdgeTransport::new(mesh, &connection);
+        Ok(Self { degree, vertex_count: mesh.vertex_count(), connection, laplacian, areas, mass, shift, solver, transport })
+    }
+
+    fn solve(&mut self, mesh: &PolyMesh, options: &DirectionFieldOptions) -> Result<DirectionField> {
+        let (n, nv) = (self.degree, self.vertex_count);
+        let mut constrained: Vec<Option<Vector2<f64>>> = vec![None; nv];
+        for &(v, d) in &options.constraints {
             constrained[v] = Some(unit_tangent(&self.connection, v, &d)?);
         }
-        let soft = match options.alignment_weight {
-            Some(weight) if !(weight > 0.0 && weight.is_finite()) => {
-                return Err(Error::InvalidArgument(format!("alignment weight must be a positive number, got {weight}")))
-            }
-            other => other,
-        };
-        if let Some(t) = options.tolerance.filter(|t| !(*t > 0.0 && *t < 1.0)) {
-            return Err(Error::InvalidArgument(format!("tolerance must be in (0, 1), got {t}")));
-        }
+        let soft = options.alignment_weight;
         let pcg = PcgOptions { tolerance: options.tolerance.unwrap_or(LINEAR_TOLERANCE), ..PcgOptions::default() };
         let (solution, iterations): (Vec<f64>, usize) = if options.constraints.is_empty() {
-            if mesh.topology().component_count() != 1 {
-                return Err(Error::UnsupportedMesh(format!(
-                    "the globally smoothest field needs a connected mesh, but this one has {} components; add a constraint in each",
-                    mesh.topology().component_count()
-                )));
-            }
             let tolerance = options.tolerance.unwrap_or(EIGEN_TOLERANCE);
             let eigen = EigenOptions { tolerance, shift: Some(self.shift), ..EigenOptions::default() };
             self.solver.prepare_for(&vec![false; 2 * nv])?;

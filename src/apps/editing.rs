@@ -96,9 +96,10 @@ impl Default for EditingOptions {
 }
 
 /// Minimizes Eq. 21 for per-face targets J_f: L Y = Σ_f L_f X_f J_f, with the
-/// `fixed` vertices held at their positions. Without fixed vertices the mesh
-/// must be connected, and the translation is fixed by keeping the rest
-/// centroid (area-weighted). One-shot form of [`PoissonEditor`].
+/// `fixed` vertices held at their positions. A face-connected component
+/// without fixed vertices keeps its rest centroid (area-weighted), which
+/// fixes its translation; vertices in no face stay where they are. One-shot
+/// form of [`PoissonEditor`].
 pub fn poisson_editing(
     mesh: &PolyMesh,
     jacobians: &[Matrix3<f64>],
@@ -118,7 +119,12 @@ pub struct PoissonEditor {
     rest_blocks: Vec<DMatrix<f64>>,
     solver: PreparedSolver,
     vertex_areas: Vec<f64>,
-    connected: bool,
+    /// Face-connected component of each vertex (topology labels).
+    labels: Vec<u32>,
+    label_count: usize,
+    /// Vertices without stiffness (in no face, or only in faces collapsed to
+    /// a point), held at their rest positions.
+    held: Vec<bool>,
     previous: Option<[Vec<f64>; 3]>,
 }
 
@@ -127,7 +133,18 @@ impl PoissonEditor {
     pub fn new(mesh: &PolyMesh, options: &EditingOptions) -> Result<Self> {
         mesh.require_solvable("Poisson editing", 1)?;
         let lambda = options.lambda;
-        let l = dec::laplacian(mesh, lambda)?;
+        // Vertices without stiffness (in no face, or only in faces collapsed
+        // to a point) have empty rows: they are always held in place, and a
+        // unit diagonal keeps the hierarchy well defined.
+        let mut l = dec::laplacian(mesh, lambda)?;
+        let diagonal = crate::sparse::diagonal_of(&l);
+        let scale = diagonal.iter().fold(0.0f64, |a, &b| a.max(b));
+        let held: Vec<bool> = diagonal.iter().map(|&d| !(d > 1e-12 * scale)).collect();
+        if held.iter().any(|&h| h) {
+            l = &l + &crate::sparse::diagonal(&held.iter().map(|&h| if h { 1.0 } else { 0.0 }).collect::<Vec<_>>());
+        }
+        let preconditioner =
+            if mesh.topology().component_count() == 1 { PreconditionerKind::Amg } else { PreconditionerKind::IncompleteCholesky };
         let mut rest_blocks = Vec::with_capacity(mesh.face_count());
         let mut scratch = crate::local::Scratch::default();
         for face in mesh.faces() {
@@ -152,9 +169,13 @@ impl PoissonEditor {
         Ok(Self {
             options: options.clone(),
             rest_blocks,
-            solver: PreparedSolver::new(l, PreconditionerKind::Amg, &AmgOptions::default())?,
+            // Several components pinned one vertex each can leave a coarse
+            // aggregate without energy; incomplete Cholesky has no levels.
+            solver: PreparedSolver::new(l, preconditioner, &AmgOptions::default())?,
             vertex_areas: dec::vertex_areas(mesh),
-            connected: mesh.topology().component_count() == 1,
+            labels: mesh.topology().vertex_components().to_vec(),
+            label_count: mesh.topology().component_count(),
+            held,
             previous: None,
         })
     }
@@ -180,14 +201,31 @@ impl PoissonEditor {
             }
             fixed_slots[v] = Some(p);
         }
-        let closed = fixed.is_empty();
-        if closed && !self.connected {
-            return Err(Error::UnsupportedMesh(format!(
-                "editing without fixed vertices needs a connected mesh, but this one has {} components",
-                mesh.topology().component_count()
-            )));
+        // One connected mesh without fixed vertices: the translation is the
+        // constant kernel, projected out. Otherwise vertices in no face stay
+        // put, and every other component without a fixed vertex is pinned at
+        // one vertex and re-centred afterwards.
+        let closed = fixed.is_empty() && self.label_count == 1 && !self.held.iter().any(|&h| h);
+        let mut floating = Vec::new();
+        if !closed {
+            let mut anchored = vec![false; self.label_count];
+            for (v, slot) in fixed_slots.iter_mut().enumerate() {
+                if self.held[v] && slot.is_none() {
+                    *slot = Some(mesh.positions()[v]);
+                }
+                if slot.is_some() {
+                    anchored[self.labels[v] as usize] = true;
+                }
+            }
+            for (v, slot) in fixed_slots.iter_mut().enumerate() {
+                let label = self.labels[v] as usize;
+                if !anchored[label] {
+                    anchored[label] = true;
+                    *slot = Some(mesh.positions()[v]);
+                    floating.push(label as u32);
+                }
+            }
         }
-        // Right-hand side Σ_f (B_f X_f) J_f.
         let mut rhs = vec![[0.0; 3]; nv];
         for ((face, bx), j) in mesh.faces().zip(&self.rest_blocks).zip(jacobians) {
             for (i, &v) in face.iter().enumerate() {
@@ -212,12 +250,28 @@ impl PoissonEditor {
         }
         let mut out: Vec<Vector3<f64>> = (0..nv).map(|v| Vector3::new(columns[0][v], columns[1][v], columns[2][v])).collect();
         self.previous = Some(columns);
+        // The closed solve returns zero mean, a pinned one an arbitrary
+        // translation: put the area-weighted rest centroid back.
+        let centroid = |p: &[Vector3<f64>], keep: &dyn Fn(usize) -> bool| {
+            let (mut sum, mut total) = (Vector3::zeros(), 0.0);
+            for (_, (p, a)) in p.iter().zip(&self.vertex_areas).enumerate().filter(|(v, _)| keep(*v)) {
+                sum += p * *a;
+                total += a;
+            }
+            if total > 0.0 {
+                sum / total
+            } else {
+                Vector3::zeros()
+            }
+        };
         if closed {
-            // The solve returns zero mean; put the area-weighted centroid back.
-            let total: f64 = self.vertex_areas.iter().sum();
-            let centroid = |p: &[Vector3<f64>]| p.iter().zip(&self.vertex_areas).map(|(p, a)| p * *a).sum::<Vector3<f64>>() / total;
-            let shift = centroid(mesh.positions()) - centroid(&out);
+            let shift = centroid(mesh.positions(), &|_| true) - centroid(&out, &|_| true);
             out.iter_mut().for_each(|p| *p += shift);
+        }
+        for &label in &floating {
+            let inside = |v: usize| self.labels[v] == label;
+            let shift = centroid(mesh.positions(), &inside) - centroid(&out, &inside);
+            out.iter_mut().enumerate().filter(|(v, _)| inside(*v)).for_each(|(_, p)| *p += shift);
         }
         Ok(out)
     }

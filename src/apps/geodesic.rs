@@ -45,7 +45,9 @@ pub fn longest_diagonal(mesh: &PolyMesh) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// Approximate geodesic distance from the `sources` to every vertex.
+/// Approximate geodesic distance from the `sources` to every vertex. Each
+/// face-connected component is solved by itself (its own heat time): `+∞` on
+/// components without a source, `NaN` at vertices in no face.
 pub fn geodesic_distance(mesh: &PolyMesh, sources: &[usize], options: &GeodesicOptions) -> Result<Vec<f64>> {
     mesh.require_solvable("the geodesic distance", 1)?;
     let nv = mesh.vertex_count();
@@ -58,13 +60,34 @@ pub fn geodesic_distance(mesh: &PolyMesh, sources: &[usize], options: &GeodesicO
     if !(options.time_factor > 0.0 && options.time_factor.is_finite()) {
         return Err(Error::InvalidArgument(format!("time factor must be positive, got {}", options.time_factor)));
     }
-    if mesh.topology().component_count() != 1 {
-        return Err(Error::UnsupportedMesh(format!(
-            "geodesic distance needs a connected mesh, but this one has {} components",
-            mesh.topology().component_count()
-        )));
+    dec::check_lambda(options.lambda)?;
+    let components = mesh.components();
+    let mut per_part: Vec<Vec<usize>> = vec![Vec::new(); components.len()];
+    for &s in sources {
+        let (p, local) = components
+            .slot(s)
+            .ok_or_else(|| Error::InvalidArgument(format!("source vertex {s} belongs to no face, so no distance can start there")))?;
+        per_part[p].push(local);
     }
-    mesh.require_no_isolated_vertices("geodesic distance")?;
+    let distances = components
+        .parts()
+        .iter()
+        .zip(&per_part)
+        .map(|(c, local)| {
+            let part = c.mesh(mesh);
+            if local.is_empty() {
+                Ok(vec![f64::INFINITY; part.vertex_count()])
+            } else {
+                connected_distance(part, local, options)
+            }
+        })
+        .collect::<Result<Vec<_>>>()?;
+    Ok(components.scatter_vertices(&distances, f64::NAN))
+}
+
+/// The heat method on a connected mesh without isolated vertices.
+fn connected_distance(mesh: &PolyMesh, sources: &[usize], options: &GeodesicOptions) -> Result<Vec<f64>> {
+    let nv = mesh.vertex_count();
     let l = dec::laplacian(mesh, options.lambda)?;
     let areas = dec::vertex_areas(mesh);
     let h = longest_diagonal(mesh);

@@ -10,29 +10,77 @@ use crate::solve::{PcgOptions, PreconditionerKind};
 use crate::vector::{vector_laplacian, Connection};
 use nalgebra::{Vector2, Vector3};
 
-/// Harmonic interpolation of `(vertex, value)` pairs: L u = 0 elsewhere.
+/// Harmonic interpolation of `(vertex, value)` pairs: L u = 0 elsewhere, per
+/// face-connected component. `NaN` on components without a given value
+/// (nothing to interpolate there) and at vertices in no face (except where
+/// a value is given).
 pub fn interpolate_scalars(mesh: &PolyMesh, values: &[(usize, f64)], lambda: f64) -> Result<Vec<f64>> {
     mesh.require_solvable("scalar interpolation", 1)?;
     if values.is_empty() {
         return Err(Error::InvalidArgument("interpolation needs at least one given value".into()));
     }
-    Ok(solve_poisson(mesh, &vec![0.0; mesh.vertex_count()], values, lambda, &PcgOptions::default())?.x)
+    let mut u = solve_poisson(mesh, &vec![0.0; mesh.vertex_count()], values, lambda, &PcgOptions::default())?.x;
+    blank_components_without_data(mesh, values.iter().map(|&(v, _)| v), |v| u[v] = f64::NAN);
+    Ok(u)
+}
+
+/// Calls `blank(v)` for every vertex of a component that holds none of `given`.
+fn blank_components_without_data(mesh: &PolyMesh, given: impl Iterator<Item = usize>, mut blank: impl FnMut(usize)) {
+    let components = mesh.components();
+    let mut has_data = vec![false; components.len()];
+    for v in given {
+        if let Some((p, _)) = components.slot(v) {
+            has_data[p] = true;
+        }
+    }
+    for (c, _) in components.parts().iter().zip(&has_data).filter(|(_, &d)| !d) {
+        c.vertices.iter().for_each(|&v| blank(v as usize));
+    }
 }
 
 /// Vector Poisson interpolation of tangent vectors `(vertex, world vector)`
-/// (projected to the tangent planes): L^∇ u = 0 elsewhere. Returns world vectors.
+/// (projected to the tangent planes): L^∇ u = 0 elsewhere, per face-connected
+/// component. Returns world vectors; `NaN` on components without a given
+/// vector and at vertices in no face.
 pub fn interpolate_vectors(mesh: &PolyMesh, vectors: &[(usize, Vector3<f64>)], lambda: f64) -> Result<Vec<Vector3<f64>>> {
     mesh.require_solvable("vector interpolation", 2)?;
     if vectors.is_empty() {
         return Err(Error::InvalidArgument("interpolation needs at least one given vector".into()));
     }
-    let connection = Connection::levi_civita(mesh)?;
     let nv = mesh.vertex_count();
-    let mut fixed = vec![None; 2 * nv];
+    let components = mesh.components();
+    let mut per_part: Vec<Vec<(usize, Vector3<f64>)>> = vec![Vec::new(); components.len()];
     for &(v, d) in vectors {
         if v >= nv || !d.iter().all(|c| c.is_finite()) {
             return Err(Error::InvalidArgument(format!("vector at vertex {v} is out of range or not finite")));
         }
+        let (p, local) = components
+            .slot(v)
+            .ok_or_else(|| Error::InvalidArgument(format!("vector at vertex {v}: it belongs to no face, so it has no tangent plane")))?;
+        per_part[p].push((local, d));
+    }
+    let fields = components
+        .parts()
+        .iter()
+        .zip(&per_part)
+        .map(|(c, given)| {
+            let part = c.mesh(mesh);
+            if given.is_empty() {
+                Ok(vec![Vector3::repeat(f64::NAN); part.vertex_count()])
+            } else {
+                connected_vectors(part, given, lambda)
+            }
+        })
+        .collect::<Result<Vec<_>>>()?;
+    Ok(components.scatter_vertices(&fields, Vector3::repeat(f64::NAN)))
+}
+
+/// [`interpolate_vectors`] on a connected mesh without isolated vertices.
+fn connected_vectors(mesh: &PolyMesh, vectors: &[(usize, Vector3<f64>)], lambda: f64) -> Result<Vec<Vector3<f64>>> {
+    let connection = Connection::levi_civita(mesh)?;
+    let nv = mesh.vertex_count();
+    let mut fixed = vec![None; 2 * nv];
+    for &(v, d) in vectors {
         let local = connection.vertex_frames[v].transpose() * d;
         fixed[2 * v] = Some(local.x);
         fixed[2 * v + 1] = Some(local.y);

@@ -3,7 +3,8 @@
 //! A polygon whose vertex values change sign is crossed by the level set an
 //! even number of times along its edges; the crossings, in order around the
 //! polygon, are joined in pairs (first–second, third–fourth, …). Values that
-//! are exactly zero count as positive, so every crossing is counted once.
+//! are exactly zero count as positive, so every crossing is counted once. A
+//! face with a value that is not finite (undefined there) has no segment.
 
 use crate::mesh::PolyMesh;
 use nalgebra::Vector3;
@@ -15,7 +16,11 @@ pub fn zero_level_set(mesh: &PolyMesh, values: &[f64], keep: impl Fn(usize) -> b
     let mut crossings: Vec<Vector3<f64>> = Vec::new();
     for (f, face) in mesh.faces().enumerate() {
         let negative = |v: u32| values[v as usize] < 0.0;
-        if face.iter().all(|&v| negative(v)) || !face.iter().any(|&v| negative(v)) || !keep(f) {
+        if face.iter().all(|&v| negative(v))
+            || !face.iter().any(|&v| negative(v))
+            || face.iter().any(|&v| !values[v as usize].is_finite())
+            || !keep(f)
+        {
             continue;
         }
         crossings.clear();

@@ -11,26 +11,18 @@ use crate::sparse::{csr_from_parts, Csr};
 /// Solves L u = `rhs` (an integrated right-hand side, e.g. star0 times point
 /// values) with u fixed to the given `(vertex, value)` pairs.
 ///
-/// Without Dirichlet vertices the mesh must be connected; the right-hand side
-/// is then projected to zero sum (L is singular with constant kernel) and the
-/// solution returned has zero mean.
+/// Each face-connected component is solved by itself. On a component without
+/// Dirichlet vertices the solution is defined up to a constant: its
+/// right-hand side is projected to zero sum (L is singular with constant
+/// kernel there) and its solution returned with zero mean. Vertices in no
+/// face get `NaN`, or their Dirichlet value when they have one. The returned
+/// iterations are summed and the residual is the largest over components.
 pub fn solve_poisson(mesh: &PolyMesh, rhs: &[f64], dirichlet: &[(usize, f64)], lambda: f64, options: &PcgOptions) -> Result<PcgSolution> {
     let n = mesh.vertex_count();
     if rhs.len() != n {
         return Err(Error::InvalidArgument(format!("right-hand side has length {}, expected one value per vertex ({n})", rhs.len())));
     }
-    let l = dec::laplacian(mesh, lambda)?;
-    if dirichlet.is_empty() {
-        if mesh.topology().component_count() != 1 {
-            return Err(Error::UnsupportedMesh(format!(
-                "a Poisson problem without boundary values needs a connected mesh, but this one has {} components; fix a vertex in each",
-                mesh.topology().component_count()
-            )));
-        }
-        let options = PcgOptions { constant_nullspace: true, ..options.clone() };
-        return Ok(solve_symmetric(&l, rhs, None, PreconditionerKind::Amg, &options)?);
-    }
-    let mut fixed = vec![None; n];
+    dec::check_lambda(lambda)?;
     for &(v, value) in dirichlet {
         if v >= n {
             return Err(Error::InvalidArgument(format!("Dirichlet vertex {v} does not exist (the mesh has {n} vertices)")));
@@ -38,6 +30,43 @@ pub fn solve_poisson(mesh: &PolyMesh, rhs: &[f64], dirichlet: &[(usize, f64)], l
         if !value.is_finite() {
             return Err(Error::InvalidArgument(format!("Dirichlet value at vertex {v} is not finite")));
         }
+    }
+    let components = mesh.components();
+    let mut per_part: Vec<Vec<(usize, f64)>> = vec![Vec::new(); components.len()];
+    let mut isolated_values = Vec::new();
+    for &(v, value) in dirichlet {
+        match components.slot(v) {
+            Some((p, local)) => per_part[p].push((local, value)),
+            None => isolated_values.push((v, value)),
+        }
+    }
+    let (mut iterations, mut residual) = (0, 0.0f64);
+    let mut values = Vec::with_capacity(components.len());
+    for (c, fixed) in components.parts().iter().zip(&per_part) {
+        let part = c.mesh(mesh);
+        let local_rhs: Vec<f64> = c.vertices.iter().map(|&v| rhs[v as usize]).collect();
+        let solution = connected_poisson(part, &local_rhs, fixed, lambda, options)?;
+        iterations += solution.iterations;
+        residual = residual.max(solution.residual);
+        values.push(solution.x);
+    }
+    let mut x = components.scatter_vertices(&values, f64::NAN);
+    for (v, value) in isolated_values {
+        x[v] = value;
+    }
+    Ok(PcgSolution { x, iterations, residual })
+}
+
+/// [`solve_poisson`] on a connected mesh without isolated vertices.
+fn connected_poisson(mesh: &PolyMesh, rhs: &[f64], dirichlet: &[(usize, f64)], lambda: f64, options: &PcgOptions) -> Result<PcgSolution> {
+    let n = mesh.vertex_count();
+    let l = dec::laplacian(mesh, lambda)?;
+    if dirichlet.is_empty() {
+        let options = PcgOptions { constant_nullspace: true, ..options.clone() };
+        return Ok(solve_symmetric(&l, rhs, None, PreconditionerKind::Amg, &options)?);
+    }
+    let mut fixed = vec![None; n];
+    for &(v, value) in dirichlet {
         fixed[v] = Some(value);
     }
     solve_with_fixed(&l, rhs, &fixed, PreconditionerKind::Amg, options)

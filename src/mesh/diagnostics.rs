@@ -63,6 +63,15 @@ pub struct Diagnostics {
     pub non_manifold_vertices: ElementIssue,
     /// Faces with (near-)zero area, treated by the rule of §4.4.
     pub degenerate_faces: ElementIssue,
+    /// Vertices whose normal is a fallback ([`crate::dec::NormalSource`]):
+    /// their faces' vector areas cancel, or all their faces are degenerate.
+    pub vertices_without_normal: ElementIssue,
+    /// Vertices all of whose faces are degenerate: quantities divided by the
+    /// vertex area (mean curvature, the adjoint operators) are `NaN` there.
+    pub vertices_without_area: ElementIssue,
+    /// Number of face-connected components (isolated vertices not counted);
+    /// the applications solve each by itself.
+    pub face_components: usize,
     /// Faces whose largest height |h_f| exceeds 10⁻³ of their mean edge length.
     pub non_planar_faces: ElementIssue,
     /// Largest |h_f| over all faces, relative to the face's mean edge length.
@@ -145,7 +154,23 @@ impl Diagnostics {
                 non_manifold_vertices.add(v);
             }
         }
+        let (_, sources) = crate::dec::vertex_normals_with_sources(mesh, &crate::dec::face_frames(mesh));
+        let mut vertices_without_normal = ElementIssue::default();
+        let mut vertices_without_area = ElementIssue::default();
+        for (v, source) in sources.iter().enumerate() {
+            match source {
+                crate::dec::NormalSource::LargestFace => vertices_without_normal.add(v),
+                crate::dec::NormalSource::NeighbourPlane => {
+                    vertices_without_normal.add(v);
+                    vertices_without_area.add(v);
+                }
+                _ => {}
+            }
+        }
         Self {
+            vertices_without_normal,
+            vertices_without_area,
+            face_components: topo.component_count() - isolated_vertices.count,
             vertex_count: mesh.vertex_count(),
             face_count: mesh.face_count(),
             edge_count: mesh.edge_count(),
@@ -190,7 +215,11 @@ impl Diagnostics {
             self.inconsistently_oriented_edges.describe("edges join faces of inconsistent orientation"),
             self.non_manifold_vertices.describe("vertices join faces that form more than one fan"),
             self.isolated_vertices.describe("vertices belong to no face"),
-            self.degenerate_faces.describe("faces have zero area"),
+            self.degenerate_faces.describe("faces have zero area (no gradient there; per-face derivatives are NaN)"),
+            self.vertices_without_normal
+                .describe("vertices have no normal of their own (their faces' vector areas cancel or vanish; a fallback normal is used)"),
+            self.vertices_without_area
+                .describe("vertices touch only zero-area faces (mean curvature and other per-area values are NaN there)"),
         ]
         .into_iter()
         .flatten()

@@ -5,14 +5,18 @@
 //! indexes `face_vertices`. A *corner* is one entry of `face_vertices`; corner
 //! `c = face_offsets[f] + i` of face `f` owns the local edge `(v_i, v_{i+1})`.
 
+mod components;
 mod diagnostics;
 mod display;
 mod obj;
+mod repair;
 mod topology;
 
+pub use components::{Component, Components};
 pub use diagnostics::{Diagnostics, ElementIssue};
 pub use display::{display_triangles, DisplayTriangles};
 pub use obj::{read_obj, write_obj};
+pub use repair::{CleanOptions, Cleaned};
 pub(crate) use topology::bucket;
 pub use topology::Topology;
 

@@ -223,7 +223,13 @@ pub(crate) fn pcg_operator(
     let monitor_every = monitor_every.max(1);
     let mut b = b.to_vec();
     if options.constant_nullspace {
+        // A right-hand side that is constant up to round-off (e.g. x·a_v on
+        // a piece lying in a plane x = c) projects to noise: that is zero.
+        let before = dot(&b, &b).sqrt();
         remove_mean(&mut b);
+        if dot(&b, &b).sqrt() <= 8.0 * f64::EPSILON * (n as f64).sqrt() * before {
+            b.fill(0.0);
+        }
     }
     let mut x = match x0 {
         Some(x0) if x0.len() != n => {

@@ -322,6 +322,9 @@ impl Mesh {
         set(&object, "isolatedVertices", &issue(&d.isolated_vertices));
         set(&object, "degenerateFaces", &issue(&d.degenerate_faces));
         set(&object, "nonPlanarFaces", &issue(&d.non_planar_faces));
+        set(&object, "verticesWithoutNormal", &issue(&d.vertices_without_normal));
+        set(&object, "verticesWithoutArea", &issue(&d.vertices_without_area));
+        set(&object, "faceComponents", &JsValue::from(d.face_components as u32));
         set(&object, "maxNonPlanarity", &JsValue::from(d.max_non_planarity));
         set(&object, "isManifold", &JsValue::from(d.is_manifold()));
         set(&object, "problems", &d.problems().into_iter().map(JsValue::from).collect::<js_sys::Array>());
@@ -526,6 +529,56 @@ impl Mesh {
         Ok(object.into())
     }
 
+    /// A repaired copy (see `CleanOptions`): options `{ mergeVertices = 0
+    /// (a distance, or false), removeDegenerate = true, removeIsolated =
+    /// true, orient = true }`. Returns `{ mesh, vertexMap (per input vertex
+    /// its new index, 0xFFFFFFFF if removed), faceMap (per new face its input
+    /// face), mergedVertices, removedFaces, removedVertices, flippedFaces }`.
+    pub fn cleaned(&self, options: JsValue) -> Result<JsValue, JsError> {
+        let input: CleanInput = parse_options(options, "clean options")?;
+        let merge = match input.merge_vertices {
+            None => Some(0.0),
+            Some(MergeInput::Enabled(false)) => None,
+            Some(MergeInput::Enabled(true)) => Some(0.0),
+            Some(MergeInput::Tolerance(t)) => Some(t),
+        };
+        let options = crate::mesh::CleanOptions {
+            merge_vertices: merge,
+            remove_degenerate: input.remove_degenerate.unwrap_or(true),
+            remove_isolated: input.remove_isolated.unwrap_or(true),
+            orient: input.orient.unwrap_or(true),
+        };
+        let c = self.inner.cleaned(&options).map_err(js_error)?;
+        let object = Object::new();
+        set(&object, "mesh", &Mesh::wrap(c.mesh).into());
+        set(&object, "vertexMap", &Uint32Array::from(&c.vertex_map[..]).into());
+        set(&object, "faceMap", &Uint32Array::from(&c.face_map[..]).into());
+        set(&object, "mergedVertices", &JsValue::from(c.merged_vertices as u32));
+        set(&object, "removedFaces", &JsValue::from(c.removed_faces as u32));
+        set(&object, "removedVertices", &JsValue::from(c.removed_vertices as u32));
+        set(&object, "flippedFaces", &JsValue::from(c.flipped_faces as u32));
+        Ok(object.into())
+    }
+
+    /// The face-connected components as meshes of their own: an array of `{
+    /// mesh, vertices, faces }`, where `vertices[i]` and `faces[f]` are the
+    /// indices here of the component's vertex i and face f. Vertices in no
+    /// face are in no component.
+    pub fn components(&self) -> js_sys::Array {
+        let split = self.inner.components();
+        split
+            .parts()
+            .iter()
+            .map(|c| {
+                let object = Object::new();
+                set(&object, "mesh", &Mesh::wrap(c.mesh(&self.inner).clone()).into());
+                set(&object, "vertices", &Uint32Array::from(&c.vertices[..]).into());
+                set(&object, "faces", &Uint32Array::from(&c.faces[..]).into());
+                JsValue::from(object)
+            })
+            .collect()
+    }
+
     /// Per-face distortion of a parameterization (2V): `{ conformal, area }`,
     /// Float64Arrays of length F with σ₁/σ₂ and σ₁σ₂ of the 2D deformation gradient.
     #[wasm_bindgen(js_name = parameterizationDistortion)]
@@ -600,6 +653,22 @@ impl DirectionFieldInput {
             tolerance: input.tolerance,
         })
     }
+}
+
+#[derive(Deserialize, Default)]
+#[serde(rename_all = "camelCase", default, deny_unknown_fields)]
+struct CleanInput {
+    merge_vertices: Option<MergeInput>,
+    remove_degenerate: Option<bool>,
+    remove_isolated: Option<bool>,
+    orient: Option<bool>,
+}
+
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum MergeInput {
+    Enabled(bool),
+    Tolerance(f64),
 }
 
 #[derive(Deserialize, Default)]

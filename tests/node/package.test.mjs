@@ -91,7 +91,9 @@ test("diagnostics describe the mesh", () => {
   assert.equal(d.boundaryLoops, 1);
   assert.equal(d.isManifold, false);
   assert.match(d.problems[0], /belong to no face/);
-  assert.throws(() => mesh.meanCurvature(), /isolated/);
+  // The unused vertex has no curvature; the triangle's vertices have one.
+  const h = mesh.meanCurvature();
+  assert.ok(Number.isNaN(h[3]) && [0, 1, 2].every((v) => Number.isFinite(h[v])));
   mesh.free();
 });
 

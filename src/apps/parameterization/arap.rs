@@ -5,7 +5,7 @@
 //! whose matrix is the polygon Laplacian (Eq. 14), fixed, so one multigrid
 //! hierarchy serves every iteration (warm-started).
 
-use super::{closest_rotation, require_disk, unit_area, unit_tutte, FaceJacobians, Parameterization};
+use super::{closest_rotation, unit_area, unit_tutte, FaceJacobians, Parameterization};
 use crate::dec;
 use crate::error::Result;
 use crate::mesh::PolyMesh;
@@ -31,7 +31,10 @@ impl Default for ArapOptions {
 /// ARAP parameterization (local/global), started from the Tutte embedding.
 pub fn arap(mesh: &PolyMesh, options: &ArapOptions) -> Result<Parameterization> {
     mesh.require_solvable("ARAP", 1)?;
-    require_disk(mesh)?;
+    if let Some(parts) = super::disk_without_isolated(mesh)? {
+        let result = arap(super::disk_mesh(&parts, mesh), options)?;
+        return Ok(Parameterization { uv: super::scatter_uv(&parts, result.uv.clone()), ..result });
+    }
     let (unit, scale) = unit_area(mesh)?;
     let ops = FaceJacobians::new(&unit)?;
     let mut solver = PreparedSolver::new(dec::laplacian(&unit, options.lambda)?, PreconditionerKind::Amg, &AmgOptions::default())?;

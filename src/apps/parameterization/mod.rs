@@ -35,18 +35,42 @@ use crate::mesh::PolyMesh;
 use crate::vector::TangentFrames;
 use nalgebra::{Dyn, Matrix2, OMatrix, Vector2, U2};
 
-/// Checks that the mesh is a topological disk: connected, one boundary loop, genus 0.
+/// Checks that the mesh's faces form a topological disk: one face-connected
+/// component, one boundary loop, genus 0. Vertices in no face are not counted
+/// (the parameterizations give them `NaN`).
 pub fn require_disk(mesh: &PolyMesh) -> Result<()> {
-    let loops = mesh.topology().boundary_loops().len();
-    let components = mesh.topology().component_count();
-    let chi = mesh.vertex_count() as i64 - mesh.edge_count() as i64 + mesh.face_count() as i64;
+    let topo = mesh.topology();
+    let loops = topo.boundary_loops().len();
+    let isolated = (0..mesh.vertex_count()).filter(|&v| topo.vertex_corners(v).is_empty()).count();
+    let components = topo.component_count() - isolated;
+    let chi = (mesh.vertex_count() - isolated) as i64 - mesh.edge_count() as i64 + mesh.face_count() as i64;
     if components == 1 && loops == 1 && chi == 1 {
         return Ok(());
     }
-    let genus = (2 - chi - loops as i64) as f64 / 2.0;
+    let genus = (2 * components as i64 - chi - loops as i64) as f64 / 2.0;
+    let split = if components > 1 { "; parameterize each component (PolyMesh::components) by itself" } else { "" };
     Err(Error::UnsupportedMesh(format!(
-        "parameterization needs a disk (one component, one boundary loop, genus 0); this mesh has {components} component(s), {loops} boundary loop(s) and genus {genus}"
+        "parameterization needs a disk (one component, one boundary loop, genus 0); this mesh has {components} component(s), {loops} boundary loop(s) and genus {genus}{split}"
     )))
+}
+
+/// The disk's own mesh when a disk-like mesh also has vertices in no face
+/// (`None` when it has none): a parameterization runs on it and gives those
+/// vertices `NaN` with [`scatter_uv`].
+pub(crate) fn disk_without_isolated(mesh: &PolyMesh) -> Result<Option<crate::mesh::Components>> {
+    require_disk(mesh)?;
+    let components = mesh.components();
+    Ok((!components.is_whole()).then_some(components))
+}
+
+/// Per-vertex parameter points of the whole mesh from the disk's.
+pub(crate) fn scatter_uv(components: &crate::mesh::Components, uv: Vec<Vector2<f64>>) -> Vec<Vector2<f64>> {
+    components.scatter_vertices(&[uv], Vector2::repeat(f64::NAN))
+}
+
+/// The disk's mesh of `components` (a single component).
+pub(crate) fn disk_mesh<'a>(components: &'a crate::mesh::Components, whole: &'a PolyMesh) -> &'a PolyMesh {
+    components.parts()[0].mesh(whole)
 }
 
 /// Signed area of a 2D polygon (shoelace).

@@ -16,7 +16,7 @@
 //! step keeping every face positive is the smallest positive root over the
 //! faces; we start at 0.9 of it (or 1) and backtrack to Armijo's condition.
 
-use super::{require_disk, unit_area, unit_tutte, DistortionEnergy, FaceJacobians, Parameterization, SignedSvd};
+use super::{unit_area, unit_tutte, DistortionEnergy, FaceJacobians, Parameterization, SignedSvd};
 use crate::assembly::BlockPattern;
 use crate::error::{Error, Result};
 use crate::mesh::PolyMesh;
@@ -231,7 +231,22 @@ fn first_positive_root(c0: f64, c1: f64, c2: f64) -> f64 {
 /// Tutte embedding (or `options.initial`), on the mesh at unit area.
 pub fn minimize_distortion(mesh: &PolyMesh, options: &NewtonOptions) -> Result<Parameterization> {
     mesh.require_solvable("distortion minimization", 2)?;
-    require_disk(mesh)?;
+    if let Some(parts) = super::disk_without_isolated(mesh)? {
+        let disk = super::disk_mesh(&parts, mesh);
+        let initial = match &options.initial {
+            Some(initial) if initial.len() != mesh.vertex_count() => {
+                return Err(Error::InvalidArgument(format!(
+                    "{} initial parameter points for {} vertices",
+                    initial.len(),
+                    mesh.vertex_count()
+                )))
+            }
+            Some(initial) => Some(parts.parts()[0].vertices.iter().map(|&v| initial[v as usize]).collect()),
+            None => None,
+        };
+        let result = minimize_distortion(disk, &NewtonOptions { initial, ..options.clone() })?;
+        return Ok(Parameterization { uv: super::scatter_uv(&parts, result.uv.clone()), ..result });
+    }
     let (unit, scale) = unit_area(mesh)?;
     let problem = Problem::new(&unit, options.energy, options.lambda)?;
     let n = unit.vertex_count();

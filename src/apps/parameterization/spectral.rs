@@ -16,7 +16,7 @@
 //! vector) rather than LOBPCG. The start block is the Tutte map z and its
 //! rotation iz, already close to the answer: one or two block iterations.
 
-use super::{require_disk, unit_area, unit_tutte};
+use super::{unit_area, unit_tutte};
 use crate::dec;
 use crate::error::Result;
 use crate::mesh::PolyMesh;
@@ -141,7 +141,10 @@ pub fn conformal_energy_matrix(mesh: &PolyMesh, lambda: f64, area: AreaTerm) -> 
 /// 2008) with the polygon Laplacian; the map is scaled to the mesh's area.
 pub fn spectral_conformal(mesh: &PolyMesh, options: &SpectralOptions) -> Result<SpectralConformal> {
     mesh.require_solvable("the spectral conformal map", 2)?;
-    require_disk(mesh)?;
+    if let Some(parts) = super::disk_without_isolated(mesh)? {
+        let result = spectral_conformal(super::disk_mesh(&parts, mesh), options)?;
+        return Ok(SpectralConformal { uv: super::scatter_uv(&parts, result.uv.clone()), ..result });
+    }
     let (unit, scale) = unit_area(mesh)?;
     let n = unit.vertex_count();
     let lc = conformal_energy_matrix(&unit, options.lambda, options.area)?;

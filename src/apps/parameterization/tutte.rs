@@ -4,7 +4,7 @@
 //! embedding with convex faces for a convex boundary (Tutte 1963, Floater
 //! 2003), so it is a safe start for the non-linear energies.
 
-use super::{require_disk, signed_area};
+use super::signed_area;
 use crate::error::Result;
 use crate::mesh::PolyMesh;
 use crate::solve::{AmgOptions, PcgOptions, PreconditionerKind, PreparedSolve, PreparedSolver};
@@ -14,7 +14,9 @@ use nalgebra::Vector2;
 /// Tutte embedding: the boundary loop on the unit circle by arc length, each
 /// interior vertex at the average of its edge neighbours.
 pub fn tutte(mesh: &PolyMesh) -> Result<Vec<Vector2<f64>>> {
-    require_disk(mesh)?;
+    if let Some(parts) = super::disk_without_isolated(mesh)? {
+        return Ok(super::scatter_uv(&parts, tutte(super::disk_mesh(&parts, mesh))?));
+    }
     let n = mesh.vertex_count();
     let boundary = &mesh.topology().boundary_loops()[0];
     let p = mesh.positions();
