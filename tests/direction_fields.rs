@@ -225,3 +225,26 @@ fn every_path_warm_starts_the_next_constrained_solve() {
     // Measured 8 against 14.
     assert!(warm.iterations + 4 <= cold_run.iterations, "warm {}, cold {}", warm.iterations, cold_run.iterations);
 }
+
+#[test]
+fn fields_do_not_depend_on_the_mesh_scale() {
+    // The smoothest field is a property of the shape, not of its units: the
+    // same field at every scale, including ones whose areas leave double
+    // range (1e-300, whose edge lengths underflow, and 1e±150: areas near 1e±300). The vertex frames are a
+    // gauge (rounding picks other axes at other scales), so each solved field
+    // is carried to the unscaled mesh's frames through its world directions
+    // and magnitudes, and its energy there is compared.
+    let mesh = generate::cube_sphere(5);
+    let frames = Connection::levi_civita(&mesh).unwrap().vertex_frames.clone();
+    let reference = energy(&mesh, 4, &field(&mesh, 4).power);
+    for scale in [1e-300, 1e-150, 1e-8, 0.1, 10.0, 1e4, 1e150] {
+        let mut scaled = mesh.clone();
+        scaled.set_positions(mesh.positions().iter().map(|p| p * scale).collect()).unwrap();
+        let f = smoothest_direction_field(&scaled, &DirectionFieldOptions { degree: 4, ..Default::default() })
+            .unwrap_or_else(|e| panic!("scale {scale:e}: {e}"));
+        let power: Vec<Vector2<f64>> =
+            f.directions.iter().zip(&f.power).zip(&frames).map(|((d, u), t)| power_of(&(t.transpose() * d), 4) * u.norm()).collect();
+        let e = energy(&mesh, 4, &power);
+        assert!((e - reference).abs() < 1e-6 * reference, "scale {scale:e}: energy {e}, against {reference}");
+    }
+}

@@ -278,7 +278,10 @@ fn every_entry_point_answers_every_input() {
                 for op in ops {
                     calls += 1;
                     let op_start = Instant::now();
-                    if let Some(Err(_)) = guarded(&label, op.method, &mut failures, || call(&mesh, op)) {
+                    if let Some(Err(message)) = guarded(&label, op.method, &mut failures, || call(&mesh, op)) {
+                        if op.must_succeed {
+                            failures.push(format!("{label}: {} is defined on every mesh but failed: {message}", op.method));
+                        }
                         errors += 1;
                     }
                     if op_start.elapsed() > Duration::from_millis(500) {

@@ -269,10 +269,33 @@ struct ComponentSolver {
     shift: f64,
     solver: PreparedSolver,
     transport: EdgeTransport,
+    /// The component at unit mean edge length when its own scale is so
+    /// extreme that areas and their products would under- or overflow.
+    rescaled: Option<PolyMesh>,
+}
+
+/// Meshes whose largest coordinate is outside this range are solved on a
+/// rescaled copy: the field does not depend on the scale, but areas
+/// (length²) and the products of areas in the solvers leave double range
+/// near 1e±150. (The coordinates, not the edge lengths, set the scale: those
+/// underflow first.)
+const SAFE_COORDINATES: std::ops::RangeInclusive<f64> = 1e-60..=1e60;
+
+/// `mesh` scaled to a largest coordinate of 1 if its scale is outside [`SAFE_COORDINATES`].
+fn rescaled_if_extreme(mesh: &PolyMesh) -> Result<Option<PolyMesh>> {
+    let largest = mesh.positions().iter().map(|p| p.amax()).fold(0.0, f64::max);
+    if SAFE_COORDINATES.contains(&largest) || !(largest.is_finite() && largest > 0.0) {
+        return Ok(None);
+    }
+    let mut scaled = mesh.clone();
+    scaled.set_positions(mesh.positions().iter().map(|p| p / largest).collect())?;
+    Ok(Some(scaled))
 }
 
 impl ComponentSolver {
     fn new(mesh: &PolyMesh, degree: u32, lambda: f64) -> Result<Self> {
+        let rescaled = rescaled_if_extreme(mesh)?;
+        let mesh = rescaled.as_ref().unwrap_or(mesh);
         let connection = Connection::levi_civita(mesh)?;
         let laplacian = vector_laplacian(mesh, &connection, lambda, degree as i32)?;
         let areas = dec::vertex_areas(mesh);
@@ -287,10 +310,17 @@ impl ComponentSolver {
         let basis = &laplacian + &(&diagonal(&mass) * shift);
         let solver = PreparedSolver::with_basis(laplacian.clone(), basis, PreconditionerKind::Amg, &AmgOptions::vector())?;
         let transport = EdgeTransport::new(mesh, &connection);
-        Ok(Self { degree, vertex_count: mesh.vertex_count(), connection, laplacian, areas, mass, shift, solver, transport })
+        Ok(Self { degree, vertex_count: mesh.vertex_count(), connection, laplacian, areas, mass, shift, solver, transport, rescaled })
     }
 
     fn solve(&mut self, mesh: &PolyMesh, options: &DirectionFieldOptions) -> Result<DirectionField> {
+        let rescaled = self.rescaled.take();
+        let result = self.solve_on(rescaled.as_ref().unwrap_or(mesh), options);
+        self.rescaled = rescaled;
+        result
+    }
+
+    fn solve_on(&mut self, mesh: &PolyMesh, options: &DirectionFieldOptions) -> Result<DirectionField> {
         let (n, nv) = (self.degree, self.vertex_count);
         let mut constrained: Vec<Option<Vector2<f64>>> = vec![None; nv];
         for &(v, d) in &options.constraints {

@@ -24,7 +24,11 @@ pub struct EigenOptions {
     /// Shift s ≥ 0 of the preconditioner's matrix A + s M; `None` picks
     /// 10⁻⁶ · max_i A_ii / M_ii.
     pub shift: Option<f64>,
-    /// Stop when every wanted ‖A x − σ M x‖_{M⁻¹} ≤ tolerance · max(σ, 1) (‖x‖_M = 1). Default 1e-8.
+    /// Stop when every wanted ‖A x − σ M x‖_{M⁻¹} ≤ tolerance · max(σ, σ₀)
+    /// (‖x‖_M = 1), where σ₀ = mean_i A_ii / Σ_i M_ii is a unit of the
+    /// spectrum that scales with the problem (about 1/area for a Laplacian
+    /// with lumped mass), so that the test means the same in metres and in
+    /// millimetres. Default 1e-8.
     pub tolerance: f64,
     /// Iteration cap. Default 1000.
     pub max_iterations: usize,
@@ -106,6 +110,17 @@ fn rayleigh_ritz(a: &Csr, basis: &[Vec<f64>]) -> (SymmetricEigen<f64, nalgebra::
     (eig, order)
 }
 
+/// σ₀ = mean_i A_ii / Σ_i M_ii: the floor of the relative eigen-residual
+/// test, with the units of the eigenvalues (1 when that is not positive and finite).
+fn spectrum_unit(diag: &[f64], mass: &[f64]) -> f64 {
+    let unit = diag.iter().sum::<f64>() / diag.len().max(1) as f64 / mass.iter().sum::<f64>();
+    if unit > 0.0 && unit.is_finite() {
+        unit
+    } else {
+        1.0
+    }
+}
+
 /// Ritz vector `column` of [`rayleigh_ritz`], summed over the basis vectors from index `from` on.
 fn ritz_vector(basis: &[Vec<f64>], eig: &SymmetricEigen<f64, nalgebra::Dyn>, column: usize, from: usize) -> Vec<f64> {
     let mut out = vec![0.0; basis.first().map_or(0, Vec::len)];
@@ -157,6 +172,7 @@ pub fn smallest_eigenpairs_with(
     let fixed = m_orthonormal_basis(mass, &[], orthogonal_to.to_vec());
     let diag = diagonal_of(a);
     let shift = options.shift.unwrap_or_else(|| 1e-6 * diag.iter().zip(mass).map(|(d, m)| d / m).fold(0.0, f64::max));
+    let unit = spectrum_unit(&diag, mass);
     let built;
     let preconditioner: &dyn Preconditioner = match preconditioner {
         Some(p) => p,
@@ -206,7 +222,7 @@ pub fn smallest_eigenpairs_with(
         for k in 0..count.min(x.len()) {
             spmv(a, &x[k], &mut av);
             let r: f64 = av.iter().zip(&x[k]).zip(mass).map(|((ax, x), m)| (ax - values[k] * m * x).powi(2) / m).sum::<f64>().sqrt();
-            worst = worst.max(r / values[k].abs().max(1.0));
+            worst = worst.max(r / values[k].abs().max(unit));
         }
         if worst <= options.tolerance && x.len() >= count {
             x.truncate(count);

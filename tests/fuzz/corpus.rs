@@ -28,11 +28,33 @@ pub enum Input {
 pub struct Op {
     pub method: &'static str,
     pub args: Vec<Json>,
+    /// The call must return a value, not an error: set on the valid nasty
+    /// meshes for the operations that the messy-mesh policy defines everywhere.
+    pub must_succeed: bool,
 }
 
 fn op(method: &'static str, args: Vec<Json>) -> Op {
-    Op { method, args }
+    Op { method, args, must_succeed: false }
 }
+
+/// Operations that return values (NaN where undefined) on every mesh that
+/// loads, whatever its defects: degenerate, isolated, cancelling, non-manifold
+/// or flipped elements and several components.
+const DEFINED_ON_EVERY_MESH: &[&str] = &[
+    "diagnostics",
+    "vertexAreas",
+    "faceAreas",
+    "vertexNormals",
+    "laplacian",
+    "gradient",
+    "meanCurvature",
+    "faceCurvatures",
+    "principalCurvatures",
+    "covariantDerivative",
+    "contours",
+    "displayTriangles",
+    "toObj",
+];
 
 fn numbers(values: impl IntoIterator<Item = f64>) -> Json {
     Json::Arr(values.into_iter().map(Json::Num).collect())
@@ -41,6 +63,9 @@ fn numbers(values: impl IntoIterator<Item = f64>) -> Json {
 fn object(fields: Vec<(&str, Json)>) -> Json {
     Json::Obj(fields.into_iter().map(|(k, v)| (k.to_string(), v)).collect())
 }
+
+/// How many calls at the end of [`battery`] have invalid arguments.
+const INVALID_CALLS: usize = 4;
 
 /// Every mesh entry point, with arguments sized for a mesh of `v` vertices and `f` faces.
 pub fn battery(v: usize, f: usize, rng: &mut Rng) -> Vec<Op> {
@@ -396,7 +421,14 @@ pub fn corpus(seed: u64, count: usize) -> Vec<Case> {
             }
             _ => {
                 let (label, mesh) = nasty_mesh(&mut rng);
-                let ops = battery(mesh.vertex_count(), mesh.face_count(), &mut rng);
+                let mut ops = battery(mesh.vertex_count(), mesh.face_count(), &mut rng);
+                // The direction field's solvers take polygons of up to 128 vertices (a documented limit).
+                let field_defined = mesh.faces().all(|f| f.len() <= 128);
+                let valid = ops.len() - INVALID_CALLS;
+                for op in &mut ops[..valid] {
+                    op.must_succeed = DEFINED_ON_EVERY_MESH.contains(&op.method)
+                        || (field_defined && op.method == "smoothestDirectionField" && op.args[0].get("constraints").is_none());
+                }
                 Case { label, input: Input::Obj { text: write_obj(&mesh), ops } }
             }
         };
@@ -410,7 +442,15 @@ impl Case {
     pub fn to_json(&self) -> Json {
         let ops = |ops: &[Op]| {
             Json::Arr(
-                ops.iter().map(|o| object(vec![("method", Json::Str(o.method.into())), ("args", Json::Arr(o.args.clone()))])).collect(),
+                ops.iter()
+                    .map(|o| {
+                        object(vec![
+                            ("method", Json::Str(o.method.into())),
+                            ("args", Json::Arr(o.args.clone())),
+                            ("mustSucceed", Json::Bool(o.must_succeed)),
+                        ])
+                    })
+                    .collect(),
             )
         };
         let body = match &self.input {

@@ -26,8 +26,8 @@ let failures = [];
 let calls = 0;
 let errors = 0;
 
-/** Runs one call; records a failure for traps, non-Errors, empty messages and slow calls. */
-function attempt(label, what, f) {
+/** Runs one call; records a failure for traps, non-Errors, empty messages, slow calls and errors from a call that must succeed. */
+function attempt(label, what, f, mustSucceed = false) {
   calls++;
   const start = performance.now();
   let value;
@@ -36,6 +36,7 @@ function attempt(label, what, f) {
   } catch (error) {
     if (!(error instanceof Error) || !error.message) failures.push(`${label}: ${what} threw ${String(error)}`);
     else if (/internal error/.test(error.message)) failures.push(`${label}: ${what}: ${error.message}`);
+    else if (mustSucceed) failures.push(`${label}: ${what} is defined on every mesh but threw: ${error.message}`);
     else errors++;
     value = undefined;
   }
@@ -69,7 +70,7 @@ for (const [k, c] of cases.entries()) {
   } else {
     const mesh = attempt(label, "building the mesh", () => (c.kind === "obj" ? Mesh.fromObj(c.text) : Mesh.fromArrays(c.positions, c.sizes, c.vertices)));
     if (mesh) {
-      for (const { method, args } of c.ops) attempt(label, method, () => mesh[method](...args));
+      for (const { method, args, mustSucceed } of c.ops) attempt(label, method, () => mesh[method](...args), mustSucceed);
       mesh.free();
     }
   }
