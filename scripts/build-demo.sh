@@ -18,4 +18,7 @@ cp node_modules/three/build/three.module.js node_modules/three/build/three.core.
 cp node_modules/three/examples/jsm/controls/OrbitControls.js dist/demo/vendor/addons/controls/
 cp node_modules/three/LICENSE dist/demo/vendor/three-LICENSE.txt
 cp meshes/*.obj meshes/PROVENANCE.md dist/demo/meshes/
+# The messy samples (the 95k-line plane.obj stays out of the site).
+mkdir -p dist/demo/meshes/messy
+cp meshes/messy/torus3_in.obj meshes/messy/prout.obj dist/demo/meshes/messy/
 echo "demo written to dist/demo/ ($(du -sh dist/demo | cut -f1))"

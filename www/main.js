@@ -18,6 +18,8 @@ const ui = {
   error: $("error"), drop: $("drop"), stage: $("stage"),
   paramMethod: $("param-method"), paramColor: $("param-color"), checker: $("checker"), checkerValue: $("checker-value"),
   paramInfo: $("param-info"), uvBox: $("uv-box"), uvInset: $("uv-inset"), uvCaption: $("uv-caption"),
+  legendMissing: $("legend-missing"), legendMissingText: $("legend-missing-text"),
+  notice: $("notice"), noticeItems: $("notice-items"), repair: $("repair"), revert: $("revert"), dismiss: $("dismiss"),
 };
 
 const SAMPLES = [
@@ -32,6 +34,8 @@ const SAMPLES = [
   ["suzanne-half.obj", "Half Suzanne (quads, boundary)"],
   ["tetris.obj", "Tetris (non-convex polygons)"],
   ["cube_mcguire_negative_indices.obj", "Cube"],
+  ["messy/torus3_in.obj", "Torus pieces (3 components, mixed orientation)"],
+  ["messy/prout.obj", "Prout (non-manifold edges and vertices)"],
 ];
 
 const QUANTITIES = {
@@ -292,7 +296,24 @@ function paint() {
   ui.tickLo.textContent = formatNumber(lo, hi - lo);
   ui.tickMid.textContent = formatNumber((lo + hi) / 2, hi - lo);
   ui.tickHi.textContent = formatNumber(hi, hi - lo);
+  showMissing();
   requestRender();
+}
+
+/** The legend's count of elements drawn in the "no value" grey. */
+function showMissing() {
+  let undefinedCount = 0;
+  let unreachable = 0;
+  for (const v of state.values) {
+    if (Number.isNaN(v)) undefinedCount++;
+    else if (!Number.isFinite(v)) unreachable++;
+  }
+  const noun = (n) => `${n} ${state.at === "face" ? "face" : "vertex"}${n === 1 ? "" : state.at === "face" ? "s" : "es"}`.replace("vertexes", "vertices");
+  const parts = [];
+  if (undefinedCount) parts.push(`${noun(undefinedCount)} without a value (NaN)`);
+  if (unreachable) parts.push(`${noun(unreachable)} not reached (another component)`);
+  ui.legendMissing.hidden = parts.length === 0;
+  ui.legendMissingText.textContent = parts.join("; ");
 }
 
 // -------------------------------------------------------------- overlays ---
@@ -322,6 +343,8 @@ function fieldGlyphs(directions, degree, length) {
     p.fromArray(g.position, 3 * v);
     n.fromArray(g.normal, 3 * v);
     d.fromArray(directions, 3 * v);
+    // No direction at vertices in no face (NaN): no glyph.
+    if (!Number.isFinite(d.x + d.y + d.z + n.x + n.y + n.z)) continue;
     b.crossVectors(n, d);
     p.addScaledVector(n, 0.02 * length);
     for (let j = 0; j < rays; j++) {
@@ -437,7 +460,7 @@ async function computeGeodesic() {
   // Isoline spacing from the farthest distance seen so far (or the mesh size).
   const spacing = count > 0 ? (state.geodesicMax ?? 2 * state.radius) / count : 0;
   const result = await call("geodesic", { source: state.source, lambda: 1, spacing });
-  state.geodesicMax = Math.max(...result.values.filter(Number.isFinite));
+  state.geodesicMax = result.values.reduce((m, x) => (Number.isFinite(x) && x > m ? x : m), 0);
   if (count > 0 && Math.abs(state.geodesicMax / count - spacing) > 0.05 * spacing) {
     return computeGeodesic(); // first click: redo with the right spacing
   }
@@ -467,7 +490,8 @@ async function computeParameterization() {
     state.param = { ...result, method, box };
     const label = ui.paramMethod.selectedOptions[0].textContent;
     ui.paramInfo.textContent = `${label}: ${result.detail}. Area-weighted mean σ₁/σ₂ = ${result.meanConformal.toFixed(4)}` +
-      (result.removed ? `; opened by a hole of ${result.removed} faces (grey).` : ".");
+      (result.removed ? `; opened by a hole of ${result.removed} faces (grey)` : "") +
+      (result.skipped.length ? `; ${result.skipped.length} component${result.skipped.length === 1 ? "" : "s"} skipped (grey): ${result.skipped.join("; ")}` : "") + ".";
     ui.uvCaption.textContent = `parameter domain — ${label}`;
     showTiming(`${label} (${result.detail})`, result.ms);
   }
@@ -591,6 +615,13 @@ async function refreshMode() {
 async function loadText(text, name) {
   clearError();
   const result = await call("load", { text });
+  state.original = { text, name };
+  state.repaired = null;
+  await show(result, name);
+}
+
+/** Shows a mesh the worker has made current (loaded or repaired): resets every view of the previous one. */
+async function show(result, name) {
   state.geometry = result.geometry;
   state.stats = result.stats;
   state.name = name;
@@ -607,6 +638,7 @@ async function loadText(text, name) {
   surface = null;
   updateConstraintCount();
   showStats(result.stats, name);
+  showNotice(result.stats);
   frame();
   buildWire();
   showTiming(`loaded ${name}`, result.ms);
@@ -621,6 +653,64 @@ function showStats(s, name) {
   ui.degrees.replaceChildren(...s.faceDegrees.map(([d, c]) => Object.assign(document.createElement("span"), { textContent: `${d}-gons ${c}` })));
   const problems = s.problems.length ? s.problems : ["No problems: a manifold, consistently oriented polygon mesh."];
   ui.diagnostics.replaceChildren(...problems.map((p) => Object.assign(document.createElement("li"), { textContent: p })));
+}
+
+/**
+ * The banner under the view's top edge: what the mesh's defects mean for the
+ * values shown, and the one-button repair (`Mesh.cleaned()`) when it would
+ * change something, or the way back once it did.
+ */
+function showNotice(s) {
+  const plural = (n, one, many) => `${n} ${n === 1 ? one : many}`;
+  const items = [];
+  if (state.repaired) {
+    const r = state.repaired;
+    const done = [
+      r.mergedVertices && `merged ${plural(r.mergedVertices, "duplicate vertex", "duplicate vertices")}`,
+      r.removedFaces && `removed ${plural(r.removedFaces, "zero-area face", "zero-area faces")}`,
+      r.removedVertices && `removed ${plural(r.removedVertices, "unused vertex", "unused vertices")}`,
+      r.flippedFaces && `flipped ${plural(r.flippedFaces, "face", "faces")} to a consistent orientation`,
+    ].filter(Boolean);
+    items.push(`Repaired: ${done.join(", ")}.`);
+  }
+  if (s.degenerateFaces) items.push(`${plural(s.degenerateFaces, "face has", "faces have")} zero area: per-face values there are undefined (grey).`);
+  if (s.verticesWithoutArea) items.push(`${plural(s.verticesWithoutArea, "vertex touches", "vertices touch")} only zero-area faces: no curvature there (grey).`);
+  if (s.isolatedVertices) items.push(`${plural(s.isolatedVertices, "vertex is", "vertices are")} in no face: left out of every solve.`);
+  if (s.verticesWithoutNormal) items.push(`${plural(s.verticesWithoutNormal, "vertex uses", "vertices use")} a fallback normal (the vector areas of its faces cancel).`);
+  if (s.nonManifoldEdges || s.nonManifoldVertices) {
+    items.push(`${plural(s.nonManifoldEdges, "non-manifold edge", "non-manifold edges")} and ${plural(s.nonManifoldVertices, "non-manifold vertex", "non-manifold vertices")}: operators work there; parameterization skips those components.`);
+  }
+  if (s.inconsistentlyOrientedEdges) items.push(`${plural(s.inconsistentlyOrientedEdges, "edge joins", "edges join")} faces of opposite orientation: signs of curvature flip across them.`);
+  if (s.faceComponents > 1 && items.length) items.push(`${s.faceComponents} separate components: each is solved by itself.`);
+  const r = s.repair;
+  const fixes = [
+    r.mergedVertices && `merge ${plural(r.mergedVertices, "duplicate vertex", "duplicate vertices")}`,
+    r.removedFaces && `remove ${plural(r.removedFaces, "zero-area face", "zero-area faces")}`,
+    r.removedVertices && `remove ${plural(r.removedVertices, "unused vertex", "unused vertices")}`,
+    r.flippedFaces && `flip ${plural(r.flippedFaces, "face", "faces")}`,
+  ].filter(Boolean);
+  if (fixes.length && !items.length) items.push("The mesh has duplicate vertices.");
+  ui.repair.hidden = fixes.length === 0;
+  ui.repair.textContent = fixes.length ? `Repair: ${fixes.join(", ")}` : "";
+  ui.revert.hidden = !state.repaired;
+  ui.noticeItems.replaceChildren(...items.map((t) => Object.assign(document.createElement("li"), { textContent: t })));
+  ui.notice.hidden = items.length === 0;
+}
+
+async function repairMesh() {
+  clearError();
+  const result = await call("repair");
+  state.repaired = result.repaired;
+  await show(result, state.name);
+  showTiming(`repaired ${state.name}`, result.ms);
+}
+
+async function revertMesh() {
+  const { text, name } = state.original;
+  clearError();
+  const result = await call("load", { text });
+  state.repaired = null;
+  await show(result, name);
 }
 
 async function loadUrl(url, name) {
@@ -672,6 +762,9 @@ ui.checker.oninput = () => {
   ui.checkerValue.textContent = ui.checker.value;
   if (ui.mode.value === "param" && state.param) buildSurface();
 };
+ui.repair.onclick = () => guarded(repairMesh);
+ui.revert.onclick = () => guarded(revertMesh);
+ui.dismiss.onclick = () => (ui.notice.hidden = true);
 ui.wire.onchange = () => wire && ((wire.visible = ui.wire.checked), requestRender());
 for (const input of [ui.clip, ui.rangeMin, ui.rangeMax]) input.oninput = paint;
 

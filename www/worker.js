@@ -24,6 +24,10 @@ function timed(f) {
   return [value, performance.now() - start];
 }
 
+function count(issue) {
+  return issue.count;
+}
+
 function describe(m) {
   const d = m.diagnostics();
   return {
@@ -33,12 +37,165 @@ function describe(m) {
     faceDegrees: d.faceDegrees,
     boundaryLoops: d.boundaryLoops,
     components: d.components,
+    faceComponents: d.faceComponents,
     eulerCharacteristic: d.eulerCharacteristic,
     maxNonPlanarity: d.maxNonPlanarity,
-    nonPlanarFaces: d.nonPlanarFaces.count,
+    nonPlanarFaces: count(d.nonPlanarFaces),
     isManifold: d.isManifold,
+    degenerateFaces: count(d.degenerateFaces),
+    isolatedVertices: count(d.isolatedVertices),
+    verticesWithoutArea: count(d.verticesWithoutArea),
+    verticesWithoutNormal: count(d.verticesWithoutNormal),
+    nonManifoldEdges: count(d.nonManifoldEdges),
+    nonManifoldVertices: count(d.nonManifoldVertices),
+    inconsistentlyOrientedEdges: count(d.inconsistentlyOrientedEdges),
     problems: d.problems,
   };
+}
+
+/** What `cleaned()` with its defaults would change, without keeping the result. */
+function repairPreview(m) {
+  const c = m.cleaned();
+  c.mesh.free();
+  const { mergedVertices, removedFaces, removedVertices, flippedFaces } = c;
+  return { mergedVertices, removedFaces, removedVertices, flippedFaces };
+}
+
+/** Makes `next` the current mesh and returns what the page needs to draw it. */
+function adopt(next) {
+  const indexed = bufferGeometryArrays(next);
+  const flat = bufferGeometryArrays(next, { flat: true });
+  const stats = describe(next);
+  stats.repair = repairPreview(next);
+  const sizes = next.faceSizes();
+  const offsets = new Uint32Array(sizes.length + 1);
+  for (let f = 0; f < sizes.length; f++) offsets[f + 1] = offsets[f] + sizes[f];
+  if (mesh !== next) mesh?.free();
+  mesh = next;
+  faceOffsets = offsets;
+  faceVertices = next.faceVertices();
+  const geometry = {
+    position: indexed.position,
+    normal: indexed.normal,
+    index: indexed.index,
+    edgePositions: indexed.edgePositions,
+    flatPosition: flat.position,
+    flatNormal: flat.normal,
+    flatVertexOf: flat.vertexOf,
+    flatFaceOf: flat.faceOf,
+    triangleFaces: indexed.triangleFaces,
+    faceOffsets: offsets.slice(),
+    faceVertices: faceVertices.slice(),
+  };
+  return { stats, geometry, transfer: Object.values(geometry).map((a) => a.buffer) };
+}
+
+/** `adopt`, freeing `next` (and keeping the current mesh) if it fails. */
+function adoptOrFree(next) {
+  try {
+    return adopt(next);
+  } catch (e) {
+    if (next !== mesh) next.free();
+    throw e;
+  }
+}
+
+const METHODS = {
+  spectral: "spectral conformal map (eigen-solver)",
+  arap: "ARAP local/global",
+  dirichlet: "symmetric Dirichlet (projected Newton)",
+  tutte: "Tutte embedding",
+};
+
+/**
+ * One chart of a face-connected `part`: the part itself when it is a disk,
+ * else opened by a hole of F/25 faces around face 0 when it is a closed genus-0
+ * surface. Throws, naming the topology, for anything else. The chart is scaled
+ * to the part's surface area, so that the charts of several components share
+ * one checkerboard.
+ */
+function flatten(part, method) {
+  const d = part.diagnostics();
+  const disk = d.isManifold && d.boundaryLoops === 1 && d.eulerCharacteristic === 1;
+  const sphere = d.isManifold && d.boundaryLoops === 0 && d.eulerCharacteristic === 2;
+  if (!disk && !sphere) {
+    throw new Error(
+      `not a disk or a closed genus-0 surface (${d.boundaryLoops} boundary loop(s), Euler characteristic ${d.eulerCharacteristic}${d.isManifold ? "" : ", non-manifold"})`,
+    );
+  }
+  let target = part;
+  let vertices = null;
+  let faces = null;
+  if (sphere) ({ mesh: target, vertices, faces } = part.cutHole(0, Math.max(4, Math.round(part.faceCount / 25))));
+  try {
+    let uv;
+    let detail;
+    switch (method) {
+      case "spectral": {
+        const r = target.spectralConformal();
+        [uv, detail] = [r.uv, `${r.iterations} eigen iterations, ${r.linearIterations} CG iterations`];
+        break;
+      }
+      case "arap": {
+        const r = target.arapParameterization();
+        [uv, detail] = [r.uv, `${r.iterations} local/global iterations`];
+        break;
+      }
+      case "dirichlet": {
+        const r = target.minimizeDistortion({ energy: "symmetric-dirichlet" });
+        [uv, detail] = [r.uv, `${r.iterations} Newton iterations, |∇E|∞ ${r.gradientNorm.toExponential(1)}`];
+        break;
+      }
+      case "tutte":
+        [uv, detail] = [target.tutteEmbedding(), "uniform weights, boundary on the unit circle"];
+        break;
+      default:
+        throw new Error(`unknown parameterization '${method}'`);
+    }
+    const areas = target.faceAreas();
+    let surfaceArea = 0;
+    for (const a of areas) surfaceArea += a;
+    const chartArea = polygonAreas(uv, target.faceSizes(), target.faceVertices());
+    const scale = chartArea > 0 && surfaceArea > 0 ? Math.sqrt(surfaceArea / chartArea) : 1;
+    for (let i = 0; i < uv.length; i++) uv[i] *= scale;
+    const distortion = target.parameterizationDistortion(uv);
+    return { uv, detail, areas, distortion, vertices, faces, hole: faces ? part.faceCount - faces.length : 0 };
+  } finally {
+    if (target !== part) target.free();
+  }
+}
+
+/** Total |area| of the polygons in the plane (shoelace), for chart scaling. */
+function polygonAreas(uv, sizes, corners) {
+  let total = 0;
+  let k = 0;
+  for (const n of sizes) {
+    let twice = 0;
+    for (let i = 0; i < n; i++) {
+      const a = corners[k + i];
+      const b = corners[k + ((i + 1) % n)];
+      twice += uv[2 * a] * uv[2 * b + 1] - uv[2 * b] * uv[2 * a + 1];
+    }
+    if (Number.isFinite(twice)) total += Math.abs(twice) / 2;
+    k += n;
+  }
+  return total;
+}
+
+/** Shelf packing of chart boxes [w, h] (largest first) into rows about as wide as the square of their total area. */
+function packCharts(boxes, gap) {
+  const order = boxes.map((_, i) => i).sort((a, b) => boxes[b][1] - boxes[a][1]);
+  const rowWidth = Math.max(Math.sqrt(boxes.reduce((s, [w, h]) => s + (w + gap) * (h + gap), 0)) * 1.2, ...boxes.map(([w]) => w));
+  const offsets = new Array(boxes.length);
+  let [x, y, rowHeight] = [0, 0, 0];
+  for (const i of order) {
+    const [w, h] = boxes[i];
+    if (x > 0 && x + w > rowWidth) [x, y, rowHeight] = [0, y + rowHeight + gap, 0];
+    offsets[i] = [x, y];
+    x += w + gap;
+    rowHeight = Math.max(rowHeight, h);
+  }
+  return offsets;
 }
 
 const handlers = {
@@ -46,31 +203,19 @@ const handlers = {
     progress(id, "parsing OBJ");
     const [next, parseMs] = timed(() => Mesh.fromObj(text));
     progress(id, "building display geometry");
-    const indexed = bufferGeometryArrays(next);
-    const flat = bufferGeometryArrays(next, { flat: true });
-    const stats = describe(next);
-    const sizes = next.faceSizes();
-    const offsets = new Uint32Array(sizes.length + 1);
-    for (let f = 0; f < sizes.length; f++) offsets[f + 1] = offsets[f] + sizes[f];
-    mesh?.free();
-    mesh = next;
-    faceOffsets = offsets;
-    faceVertices = next.faceVertices();
-    const geometry = {
-      position: indexed.position,
-      normal: indexed.normal,
-      index: indexed.index,
-      edgePositions: indexed.edgePositions,
-      flatPosition: flat.position,
-      flatNormal: flat.normal,
-      flatVertexOf: flat.vertexOf,
-      flatFaceOf: flat.faceOf,
-      triangleFaces: indexed.triangleFaces,
-      faceOffsets: offsets.slice(),
-      faceVertices: faceVertices.slice(),
-    };
-    const transfer = Object.values(geometry).map((a) => a.buffer);
+    const { stats, geometry, transfer } = adoptOrFree(next);
     reply(id, { stats, geometry, ms: parseMs }, transfer);
+  },
+
+  // The mesh as `cleaned()` makes it: duplicates merged, degenerate faces and
+  // isolated vertices removed, orientation made consistent.
+  repair(_, id) {
+    requireMesh();
+    progress(id, "repairing the mesh");
+    const [cleaned, ms] = timed(() => mesh.cleaned());
+    const { mergedVertices, removedFaces, removedVertices, flippedFaces } = cleaned;
+    const { stats, geometry, transfer } = adoptOrFree(cleaned.mesh);
+    reply(id, { stats, geometry, ms, repaired: { mergedVertices, removedFaces, removedVertices, flippedFaces } }, transfer);
   },
 
   quantity({ quantity, lambda }, id) {
@@ -117,73 +262,78 @@ const handlers = {
     reply(id, { suggestive: lines.suggestive, silhouette: lines.silhouette, ms }, [lines.suggestive.buffer, lines.silhouette.buffer]);
   },
 
-  // Flattening: the mesh itself when it is a disk, else opened by a hole of
-  // F/25 faces around face 0. Values come back on the original vertices and
-  // faces (NaN where the hole is).
+  // Flattening, one chart per face-connected component that is a disk or a
+  // closed genus-0 surface (opened by a small hole); the charts are packed side
+  // by side. Values come back on this mesh's vertices and faces, NaN where no
+  // chart covers them (holes, skipped components, vertices in no face).
   parameterize({ method }, id) {
     requireMesh();
-    const stats = mesh.diagnostics();
-    const disk = stats.boundaryLoops === 1 && stats.components === 1 && stats.eulerCharacteristic === 1;
-    const closedSphere = stats.boundaryLoops === 0 && stats.components === 1 && stats.eulerCharacteristic === 2;
-    if (!disk && !closedSphere) {
-      throw new Error(
-        `parameterization needs a disk or a closed genus-0 mesh to open; this one has ${stats.components} component(s), ${stats.boundaryLoops} boundary loop(s) and Euler characteristic ${stats.eulerCharacteristic}`,
-      );
-    }
-    let target = mesh;
-    let vertices = null;
-    let faces = null;
-    if (closedSphere) {
-      progress(id, "opening the closed mesh with a hole");
-      const hole = Math.max(4, Math.round(mesh.faceCount / 25));
-      ({ mesh: target, vertices, faces } = mesh.cutHole(0, hole));
-    }
+    const d = mesh.diagnostics();
+    const whole = d.faceComponents === 1 && d.isolatedVertices.count === 0;
+    const parts = whole ? [{ mesh, vertices: null, faces: null }] : mesh.components();
+    const uv = new Float64Array(2 * mesh.vertexCount).fill(NaN);
+    const conformal = new Float64Array(mesh.faceCount).fill(NaN);
+    const area = new Float64Array(mesh.faceCount).fill(NaN);
+    const charts = [];
+    const skipped = [];
+    const start = performance.now();
     try {
-      progress(id, { spectral: "spectral conformal map (eigen-solver)", arap: "ARAP local/global", dirichlet: "symmetric Dirichlet (projected Newton)", tutte: "Tutte embedding" }[method] ?? method);
-      const [result, ms] = timed(() => {
-        switch (method) {
-          case "spectral": {
-            const r = target.spectralConformal();
-            return { uv: r.uv, detail: `${r.iterations} eigen iterations, ${r.linearIterations} CG iterations` };
-          }
-          case "arap": {
-            const r = target.arapParameterization();
-            return { uv: r.uv, detail: `${r.iterations} local/global iterations` };
-          }
-          case "dirichlet": {
-            const r = target.minimizeDistortion({ energy: "symmetric-dirichlet" });
-            return { uv: r.uv, detail: `${r.iterations} Newton iterations, |∇E|∞ ${r.gradientNorm.toExponential(1)}` };
-          }
-          case "tutte":
-            return { uv: target.tutteEmbedding(), detail: "uniform weights, boundary on the unit circle" };
-          default:
-            throw new Error(`unknown parameterization '${method}'`);
+      parts.forEach((part, k) => {
+        progress(id, parts.length > 1 ? `${METHODS[method] ?? method}: component ${k + 1} of ${parts.length}` : METHODS[method] ?? method);
+        try {
+          charts.push({ part, ...flatten(part.mesh, method) });
+        } catch (e) {
+          skipped.push(`component ${k + 1} (${part.mesh.faceCount} faces): ${e instanceof Error ? e.message : e}`);
         }
       });
-      const d = target.parameterizationDistortion(result.uv);
-      const uv = new Float64Array(2 * mesh.vertexCount).fill(NaN);
-      const conformal = new Float64Array(mesh.faceCount).fill(NaN);
-      const area = new Float64Array(mesh.faceCount).fill(NaN);
-      for (let i = 0; i < target.vertexCount; i++) {
-        const v = vertices ? vertices[i] : i;
-        uv[2 * v] = result.uv[2 * i];
-        uv[2 * v + 1] = result.uv[2 * i + 1];
-      }
-      const areas = target.faceAreas();
-      let weighted = 0;
-      let total = 0;
-      for (let f = 0; f < target.faceCount; f++) {
-        const g = faces ? faces[f] : f;
-        conformal[g] = d.conformal[f];
-        area[g] = d.area[f];
-        weighted += d.conformal[f] * areas[f];
-        total += areas[f];
-      }
-      const removed = faces ? mesh.faceCount - faces.length : 0;
-      reply(id, { uv, conformal, area, meanConformal: weighted / total, removed, detail: result.detail, ms }, [uv.buffer, conformal.buffer, area.buffer]);
     } finally {
-      if (target !== mesh) target.free();
+      for (const part of parts) if (part.mesh !== mesh) part.mesh.free();
     }
+    if (charts.length === 0) throw new Error(`no component can be parameterized: ${skipped.join("; ")}`);
+    // Each chart's box, then its place in the packing.
+    const boxes = charts.map(({ uv: c }) => {
+      const box = [Infinity, Infinity, -Infinity, -Infinity];
+      for (let i = 0; i < c.length; i += 2) {
+        if (!Number.isFinite(c[i]) || !Number.isFinite(c[i + 1])) continue;
+        box[0] = Math.min(box[0], c[i]);
+        box[1] = Math.min(box[1], c[i + 1]);
+        box[2] = Math.max(box[2], c[i]);
+        box[3] = Math.max(box[3], c[i + 1]);
+      }
+      return box;
+    });
+    const gap = 0.05 * Math.max(...boxes.map((b) => Math.max(b[2] - b[0], b[3] - b[1])));
+    const places = packCharts(boxes.map((b) => [b[2] - b[0], b[3] - b[1]]), gap);
+    let weighted = 0;
+    let total = 0;
+    let hole = 0;
+    charts.forEach((chart, k) => {
+      const [dx, dy] = [places[k][0] - boxes[k][0], places[k][1] - boxes[k][1]];
+      // chart vertex i → part vertex → this mesh's vertex
+      for (let i = 0; i < chart.uv.length / 2; i++) {
+        const local = chart.vertices ? chart.vertices[i] : i;
+        const v = chart.part.vertices ? chart.part.vertices[local] : local;
+        uv[2 * v] = chart.uv[2 * i] + dx;
+        uv[2 * v + 1] = chart.uv[2 * i + 1] + dy;
+      }
+      for (let f = 0; f < chart.areas.length; f++) {
+        const local = chart.faces ? chart.faces[f] : f;
+        const g = chart.part.faces ? chart.part.faces[local] : local;
+        conformal[g] = chart.distortion.conformal[f];
+        area[g] = chart.distortion.area[f];
+        if (Number.isFinite(chart.distortion.conformal[f])) {
+          weighted += chart.distortion.conformal[f] * chart.areas[f];
+          total += chart.areas[f];
+        }
+      }
+      hole += chart.hole;
+    });
+    const detail = charts.length === 1 ? charts[0].detail : `${charts.length} charts`;
+    reply(
+      id,
+      { uv, conformal, area, meanConformal: weighted / total, removed: hole, charts: charts.length, skipped, detail, ms: performance.now() - start },
+      [uv.buffer, conformal.buffer, area.buffer],
+    );
   },
 
   geodesic({ source, lambda, spacing }, id) {

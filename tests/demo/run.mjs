@@ -7,7 +7,7 @@ import { fileURLToPath } from "node:url";
 import assert from "node:assert/strict";
 import { serve } from "../../scripts/serve.mjs";
 import { checker, launchChromium } from "../support/harness.mjs";
-import { cubeSphere, toObj } from "../support/generated.mjs";
+import { cubeSphere, messyScan, toObj } from "../support/generated.mjs";
 
 const here = dirname(fileURLToPath(import.meta.url));
 const root = join(here, "..", "..");
@@ -180,6 +180,91 @@ try {
     console.log(`  ${arap}`);
     // Leave the spectral map on screen for the screenshot.
     await page.locator("#param-method").selectOption("spectral");
+    await idle();
+  });
+
+  const messy = messyScan(4);
+  const messyFile = join(root, "target", "messy-scan.obj");
+  writeFileSync(messyFile, messy.text);
+  const loadAndWait = async (file) => {
+    await page.locator('[data-testid="mesh-file"]').setInputFiles(file);
+    const name = file.split("/").pop();
+    await page.waitForFunction((n) => document.querySelector('[data-testid="mesh-stats"]').textContent.startsWith(n), name, { timeout: 60_000 });
+    await idle();
+  };
+
+  /** Field mode, then a click on vertex 0 in geodesic mode: the picture must change. */
+  const fieldThenGeodesic = async (what) => {
+    await page.locator('[data-testid="mode"]').selectOption("field");
+    await idle();
+    assert.match(await page.locator("#timing").innerText(), /4-direction field, 0 constraints, \d+ singularities/, `${what}: a field`);
+    await page.locator('[data-testid="mode"]').selectOption("geodesic");
+    await idle();
+    const before = await picture();
+    const spot = await page.evaluate(() => window.__polyddgDemo.screenOf(0));
+    await page.mouse.click(spot.x, spot.y);
+    await idle();
+    assert.notEqual((await picture()).hash, before.hash, `${what}: a geodesic`);
+    assert.match(await text("legend"), /Geodesic/);
+  };
+
+  await check("a messy scan shows its surface, counts the faces without a value and says what was skipped", async () => {
+    await page.locator('[data-testid="mode"]').selectOption("view");
+    await page.locator('[data-testid="quantity"]').selectOption("mean");
+    await loadAndWait(messyFile);
+    assert.equal(await page.locator('[data-testid="error"]').isVisible(), false, "no error for a mesh that loads");
+    assert.ok((await picture()).covered > 0.05, "the surface is drawn");
+    assert.equal(await text("legend-missing"), `${messy.degenerateFaces} faces without a value (NaN)`);
+    const notice = await text("notice");
+    assert.match(notice, new RegExp(`${messy.degenerateFaces} faces have zero area`));
+    assert.match(notice, /1 vertex is in no face/);
+    assert.match(notice, /2 separate components/);
+    assert.match(await text("repair"), /^Repair: merge \d+ duplicate vertices, remove \d+ zero-area faces?, remove 1 unused vertex/);
+    // Vertex mean curvature: NaN only at the vertex in no face.
+    await page.locator('[data-testid="quantity"]').selectOption("mean-vertex");
+    await idle();
+    assert.equal(await text("legend-missing"), "1 vertex without a value (NaN)");
+  });
+
+  await check("on the messy scan a field, a geodesic and a two-chart parameterization work", async () => {
+    await fieldThenGeodesic("messy scan");
+    // The patch is another component (not reached); the vertex in no face has no value.
+    assert.equal(await text("legend-missing"), `1 vertex without a value (NaN); ${messy.patchVertices} vertices not reached (another component)`);
+    await page.locator('[data-testid="mode"]').selectOption("param");
+    await idle();
+    const info = await page.locator("#param-info").innerText();
+    assert.match(info, /2 charts/);
+    assert.match(info, /hole of \d+ faces/);
+    assert.doesNotMatch(info, /skipped/);
+    console.log(`  messy scan: ${info}`);
+  });
+
+  await check("the repair button cleans the messy scan, and revert brings the file back", async () => {
+    const stats = await text("mesh-stats");
+    await page.locator('[data-testid="mode"]').selectOption("view");
+    await page.locator('[data-testid="quantity"]').selectOption("mean");
+    await idle();
+    await page.locator('[data-testid="repair"]').click();
+    await page.waitForFunction((s) => document.querySelector('[data-testid="mesh-stats"]').textContent !== s, stats);
+    await idle();
+    assert.match(await text("notice"), /^Repaired: merged \d+ duplicate vertices, removed \d+ zero-area faces?, removed 1 unused vertex/);
+    assert.equal(await page.locator('[data-testid="legend-missing"]').isVisible(), false, "every face has a value after the repair");
+    assert.equal(await page.locator('[data-testid="repair"]').isVisible(), false);
+    await page.locator('[data-testid="revert"]').click();
+    await page.waitForFunction((s) => document.querySelector('[data-testid="mesh-stats"]').textContent === s, stats);
+    await idle();
+    assert.equal(await text("legend-missing"), `${messy.degenerateFaces} faces without a value (NaN)`);
+  });
+
+  await check("a real file with three components and mixed orientation shows curvature, a field and a geodesic", async () => {
+    await loadAndWait(join(root, "meshes", "messy", "torus3_in.obj"));
+    assert.ok((await picture()).covered > 0.02, "the surface is drawn");
+    assert.equal(await page.locator('[data-testid="legend-missing"]').isVisible(), false, "every face has a value");
+    assert.match(await text("notice"), /edges join faces of opposite orientation/);
+    assert.match(await text("repair"), /flip \d+ faces/);
+    await fieldThenGeodesic("torus3_in.obj");
+    assert.match(await text("legend-missing"), /vertices not reached \(another component\)/);
+    await page.locator('[data-testid="mode"]').selectOption("view");
     await idle();
   });
 

@@ -46,3 +46,42 @@ export function cubeSphere(n) {
     }
   return { positions: Float64Array.from(positions), sizes: new Uint32Array(faces.length / 4).fill(4), faces: Uint32Array.from(faces) };
 }
+
+/**
+ * A mesh with the defects of real scans, as OBJ text: a cube sphere (n = 12)
+ * with `collapsed` quads shrunk to their centroid (zero area, their corners
+ * coincident), one vertex in no face, and a separate 6 × 6 quad patch beside
+ * the sphere as a second component (a disk). Returns the text with the counts
+ * the demo should report.
+ */
+export function messyScan(collapsed = 4) {
+  const sphere = cubeSphere(12);
+  const positions = Array.from(sphere.positions);
+  const faces = Array.from(sphere.faces);
+  const sizes = Array.from(sphere.sizes);
+  // Quads far apart from each other (no shared vertex), each collapsed to its centroid.
+  for (let k = 0; k < collapsed; k++) {
+    const f = 37 + 131 * k;
+    const corners = faces.slice(4 * f, 4 * f + 4);
+    const c = [0, 1, 2].map((i) => corners.reduce((s, v) => s + positions[3 * v + i], 0) / 4);
+    for (const v of corners) positions.splice(3 * v, 3, ...c);
+  }
+  const sphereVertices = positions.length / 3;
+  positions.push(0.1, 0.2, 0.3); // in no face
+  const base = positions.length / 3;
+  const n = 6;
+  for (let j = 0; j <= n; j++) for (let i = 0; i <= n; i++) positions.push(1.6 + (0.8 * i) / n, -0.4 + (0.8 * j) / n, 0.05 * Math.sin(i + j));
+  for (let j = 0; j < n; j++)
+    for (let i = 0; i < n; i++) {
+      const v = base + j * (n + 1) + i;
+      faces.push(v, v + 1, v + n + 2, v + n + 1);
+      sizes.push(4);
+    }
+  return {
+    text: toObj({ positions: Float64Array.from(positions), sizes: Uint32Array.from(sizes), faces: Uint32Array.from(faces) }),
+    degenerateFaces: collapsed,
+    isolatedVertex: sphereVertices,
+    patchVertices: (n + 1) * (n + 1),
+    patchFaces: n * n,
+  };
+}
