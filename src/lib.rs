@@ -42,6 +42,34 @@
 //! Faces are counter-clockwise seen from outside; global edges run from the
 //! lower to the higher vertex id; λ defaults to 1; the Laplacian is positive
 //! semi-definite; the vertex area is a_v = Σ_{f∋v} a_f / n_f.
+//!
+//! ## Messy meshes
+//!
+//! Every mesh that loads works with every operation; one bad element never
+//! refuses the whole mesh. Per-vertex and per-face outputs are `NaN` exactly
+//! where a value is undefined, as each function documents:
+//!
+//! - **Zero-area faces** stay in the operators with G_f = 0 and P_f = I
+//!   (§4.4, [`local::DEGENERATE_AREA_RATIO`]); per-face derivatives (face
+//!   curvatures, the covariant derivative) are `NaN` there, and
+//!   parameterization energies and distortion means skip them.
+//! - **Vertices whose faces all have zero area** get `NaN` mean and principal
+//!   curvatures and a normal from the least-squares plane of their neighbours
+//!   ([`dec::NormalSource::NeighbourPlane`]).
+//! - **Vertices whose vector areas cancel** take their largest face's normal
+//!   ([`dec::NormalSource::LargestFace`]); every value is defined there.
+//! - **Vertices in no face** are `NaN` in every per-vertex output and left out
+//!   of every solve.
+//! - **Several components** ([`mesh::Components`]) are solved each by itself;
+//!   a component without boundary values or constraints gets its constant (or
+//!   its own smoothest field) fixed as a closed mesh does, and distances are
+//!   `Infinity` on components without a source.
+//! - **Non-manifold and inconsistently oriented elements** are accepted: the
+//!   operators are sums over faces.
+//!
+//! [`mesh::Diagnostics`] counts each defect with examples, and
+//! [`PolyMesh::cleaned`] repairs a mesh explicitly (merging, removing and
+//! orienting, with index maps).
 
 #![warn(missing_docs)]
 // `!(x > y)` is used on purpose: it is true for NaN, which must fail the test.
