@@ -49,9 +49,7 @@ fn main() {
     let sizes: Vec<(&str, usize)> = vec![("10k", 10_000), ("100k", 100_000), ("1M", 1_000_000)];
     let wanted = std::env::var("POLYDDG_BENCH_SIZES").unwrap_or_else(|_| "10k,100k,1M".into());
     let bandwidth = triad_bandwidth();
-    println!("triad bandwidth: {bandwidth:.2} GB/s\n");
-    println!("| mesh | V | F | OBJ load | Laplacian (first, with pattern) | Laplacian (again) | SpMV | SpMV vs bandwidth bound | PCG IC(0) Poisson 1e-8 (setup + solve) |");
-    println!("|---|---|---|---|---|---|---|---|---|");
+    println!("triad bandwidth: {bandwidth:.2} GB/s");
     let only = std::env::var("POLYDDG_BENCH_ONLY").unwrap_or_default();
     if only.is_empty() || only == "solvers" {
         solver_benchmarks(&wanted);
@@ -65,10 +63,11 @@ fn main() {
     if only.is_empty() || only == "polygons" {
         large_polygon_benchmarks();
     }
-    println!();
     if !only.is_empty() {
         return;
     }
+    println!("\n| mesh | V | F | OBJ load | Laplacian (first, with pattern) | Laplacian (again) | SpMV | SpMV vs bandwidth bound | PCG IC(0) Poisson 1e-8 (setup + solve) |");
+    println!("|---|---|---|---|---|---|---|---|---|");
     for (label, faces) in sizes.into_iter().filter(|(l, _)| wanted.split(',').any(|w| w == *l)) {
         let side = (faces as f64).sqrt().round() as usize;
         let hex_n = ((faces as f64) / 1.155).sqrt().round() as usize;

@@ -33,9 +33,16 @@
 //! | §5.3, Eq. 20 | vector Laplacian (n-direction fields) | [`vector::vector_laplacian`] |
 //! | §6.2, Eq. 23 | shape operator, face curvatures | [`shape::shape_operator`], [`shape::face_curvatures`] |
 //! | §6.3, Eqs. 24–26 | adjoint gradient, covariant derivative, shape operator | [`shape::adjoint_gradient`], [`shape::adjoint_covariant_derivative`], [`shape::adjoint_shape_operator`] |
+//! | §5.4, Fig. 5 | smoothest n-direction fields, constraints, singularities | [`apps::direction_field::smoothest_direction_field`], [`apps::direction_field::DirectionFieldSolver`], [`apps::direction_field::singularities`] |
+//! | §6.1 | deformation gradients G_f Y_f | [`apps::editing::deformation_gradients`] |
+//! | §7.1, Figs. 2–4, 8, 10 | the paper's numerical experiments | [`experiments`] |
 //! | §7.1, Fig. 2 | vertex mean curvature | [`apps::curvature::mean_curvature`] |
 //! | §7.1, Fig. 4 | Poisson problems | [`apps::poisson::solve_poisson`] |
-//! | §7.2 (Chen et al. 2008 in the paper) | linear solves | [`solve`]: our PCG with Jacobi and IC(0) |
+//! | §7.2, Fig. 1 | scalar and vector interpolation | [`apps::interpolation::interpolate_scalars`], [`apps::interpolation::interpolate_vectors`] |
+//! | §7.2, Eq. 21, Figs. 6 and 9 | Poisson editing | [`apps::editing::poisson_editing`], [`apps::editing::PoissonEditor`] |
+//! | §7.2, Eq. 22, Figs. 7 and 10 | Tutte, ARAP, spectral conformal and projected Newton parameterizations | [`apps::parameterization::tutte`], [`apps::parameterization::arap`], [`apps::parameterization::spectral_conformal`], [`apps::parameterization::minimize_distortion`] |
+//! | §7.2 | heat geodesics, suggestive contours (Fig. 11) | [`apps::geodesic::geodesic_distance`], [`apps::contours::contours`] |
+//! | §7.2 (Chen et al. 2008 in the paper) | linear and eigen solves | [`solve`]: our PCG with smoothed-aggregation multigrid, IC(0) and Jacobi; LOBPCG; prepared solvers |
 //!
 //! ## Conventions
 //!
@@ -79,6 +86,7 @@ pub mod apps;
 mod assembly;
 pub mod dec;
 pub mod error;
+pub mod experiments;
 pub mod generate;
 pub mod local;
 pub mod mesh;

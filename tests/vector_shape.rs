@@ -3,7 +3,6 @@
 
 mod common;
 
-use common::log_log_slope;
 use nalgebra::{DMatrix, Matrix2, Matrix3, Vector3};
 use polyddg::generate::{self, TorusTiling};
 use polyddg::shape::{adjoint_gradient, face_curvatures, shape_operator_asymmetry, vertex_curvatures};
@@ -120,56 +119,15 @@ fn covariant_derivative_is_linear_precise_on_planar_meshes() {
     }
 }
 
-fn sphere_field(p: &Vector3<f64>) -> Vector3<f64> {
-    (1.0 - p.z * p.z).sqrt() * Vector3::new(-p.y, p.x, 0.0)
-}
-
-/// Analytic covariant derivative of u = √(1−z²)[−y, x, 0] on the unit sphere,
-/// as a world tensor (row = direction): P ∇u P with the extrinsic part removed.
-fn sphere_field_derivative(p: &Vector3<f64>) -> Matrix3<f64> {
-    let n = p.normalize();
-    let s = (1.0 - p.z * p.z).sqrt();
-    let w = Vector3::new(-p.y, p.x, 0.0);
-    // Euclidean Jacobian J_ij = ∂_i u_j of the extension u(x) = √(1−z²) (−y, x, 0).
-    let mut j = Matrix3::zeros();
-    j[(0, 1)] = s;
-    j[(1, 0)] = -s;
-    let dz = if s > 1e-12 { -p.z / s } else { 0.0 };
-    for k in 0..3 {
-        j[(2, k)] = dz * w[k];
-    }
-    let proj = Matrix3::identity() - n * n.transpose();
-    proj * j * proj
-}
-
 #[test]
 fn fig3_covariant_derivative_converges_on_spheres() {
     // Measured slopes 1.80, 1.89, 1.03.
-    let families: Vec<(&str, Vec<PolyMesh>, f64)> = vec![
-        ("quad sphere", [4, 8, 16, 32].map(generate::cube_sphere).to_vec(), 1.65),
-        ("hex sphere", (1..=4).map(generate::hexagon_sphere).collect(), 1.75),
-        ("triangle sphere", (1..=4).map(generate::icosphere).collect(), 0.95),
-    ];
-    for (name, meshes, bound) in families {
-        let resolution: Vec<f64> = meshes.iter().map(|m| 1.0 / m.mean_edge_length()).collect();
-        let errors: Vec<f64> = meshes
-            .iter()
-            .map(|m| {
-                let c = Connection::levi_civita(m).unwrap();
-                let field: Vec<Vector3<f64>> = m.positions().iter().map(sphere_field).collect();
-                let u = c.to_vertex_coordinates(&field);
-                let grad = covariant_derivative(m, &c, &u).unwrap();
-                let mut sum = 0.0;
-                for (f, g) in grad.iter().enumerate() {
-                    let center = c.faces[f].center.normalize();
-                    sum += c.faces[f].area * (face_tensor_to_world(&c, f, g) - sphere_field_derivative(&center)).norm_squared();
-                }
-                sum.sqrt()
-            })
-            .collect();
-        let slope = log_log_slope(&resolution, &errors);
-        eprintln!("{name}: covariant derivative errors {errors:?}, slope {slope:.3}");
-        assert!(slope >= bound, "{name}: slope {slope}");
+    let bounds = [1.65, 1.75, 0.95];
+    let series = polyddg::experiments::fig3_covariant_derivative(&[4, 8, 16, 32], &[1, 2, 3, 4]).unwrap();
+    for (s, bound) in series.iter().zip(bounds) {
+        let slope = s.slope();
+        eprintln!("{}: covariant derivative errors {:?}, slope {slope:.3}", s.family, s.error);
+        assert!(slope >= bound, "{}: slope {slope}", s.family);
     }
 }
 
@@ -213,40 +171,26 @@ fn vector_laplacian_of_degree_n_uses_nth_powers() {
     assert!((rotation_angle(&r4) - 1.2).abs() < 1e-12);
 }
 
-fn torus_curvatures(p: &Vector3<f64>) -> (f64, f64) {
-    let (major, minor) = (1.0, 0.4);
-    let rho = (p.x * p.x + p.y * p.y).sqrt();
-    let cos_v = ((rho - major) / minor).clamp(-1.0, 1.0);
-    let (k1, k2) = (1.0 / minor, cos_v / (major + minor * cos_v));
-    ((k1 + k2) / 2.0, k1 * k2)
-}
-
 #[test]
 fn fig8_shape_operator_converges_on_tori() {
     let tilings =
         [(TorusTiling::Triangles, 0.9), (TorusTiling::Hexagons, 1.8), (TorusTiling::Quads, 1.8), (TorusTiling::ShearedQuads, 1.8)];
+    let refinements = [1, 2, 4, 8];
     for (tiling, required) in tilings {
-        let meshes: Vec<PolyMesh> = [1, 2, 4, 8].iter().map(|&k| generate::torus(1.0, 0.4, 12 * k, 6 * k, tiling)).collect();
-        let resolution: Vec<f64> = meshes.iter().map(|m| 1.0 / m.mean_edge_length()).collect();
-        let (mut mean_errors, mut gauss_errors, mut skew) = (Vec::new(), Vec::new(), Vec::new());
-        for m in &meshes {
-            let c = Connection::levi_civita(m).unwrap();
-            let curv = face_curvatures(m, &c);
-            let (mut em, mut eg, mut area) = (0.0, 0.0, 0.0);
-            for (f, k) in curv.iter().enumerate() {
-                // Exact values at the face center projected to the torus.
-                let (h, g) = torus_curvatures(&c.faces[f].center);
-                em += c.faces[f].area * (k.mean - h).powi(2);
-                eg += c.faces[f].area * (k.gaussian - g).powi(2);
-                area += c.faces[f].area;
-            }
-            mean_errors.push(em.sqrt());
-            gauss_errors.push(eg.sqrt());
-            let asym = shape_operator_asymmetry(m, &c);
-            skew.push((asym.iter().zip(&c.faces).map(|(s, f)| f.area * s * s).sum::<f64>() / area).sqrt());
-        }
-        let (sm, sg) = (log_log_slope(&resolution, &mean_errors), log_log_slope(&resolution, &gauss_errors));
-        eprintln!("{tiling:?}: mean {mean_errors:?} slope {sm:.2}; gaussian {gauss_errors:?} slope {sg:.2}; skew {skew:?}");
+        let (mean, gaussian) = polyddg::experiments::fig8_shape_operator(tiling, &refinements).unwrap();
+        // The skew part of the unsymmetrized shape operator vanishes under refinement.
+        let skew: Vec<f64> = refinements
+            .iter()
+            .map(|&k| {
+                let m = generate::torus(1.0, 0.4, 12 * k, 6 * k, tiling);
+                let c = Connection::levi_civita(&m).unwrap();
+                let asym = shape_operator_asymmetry(&m, &c);
+                let area: f64 = c.faces.iter().map(|f| f.area).sum();
+                (asym.iter().zip(&c.faces).map(|(s, f)| f.area * s * s).sum::<f64>() / area).sqrt()
+            })
+            .collect();
+        let (sm, sg) = (mean.slope(), gaussian.slope());
+        eprintln!("{tiling:?}: mean {:?} slope {sm:.2}; gaussian {:?} slope {sg:.2}; skew {skew:?}", mean.error, gaussian.error);
         assert!(sm >= required && sg >= required, "{tiling:?}: slopes {sm:.2}, {sg:.2} < {required}");
         assert!(skew.last().unwrap() < &(skew[0] * 0.5 + 1e-12), "{tiling:?}: skew part does not decrease");
     }

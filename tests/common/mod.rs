@@ -66,17 +66,6 @@ pub fn max_abs(m: &DMatrix<f64>) -> f64 {
     m.iter().fold(0.0f64, |a, v| a.max(v.abs()))
 }
 
-/// Least-squares slope of log(error) against log(resolution).
-pub fn log_log_slope(resolution: &[f64], error: &[f64]) -> f64 {
-    let xs: Vec<f64> = resolution.iter().map(|r| r.ln()).collect();
-    let ys: Vec<f64> = error.iter().map(|e| e.ln()).collect();
-    let n = xs.len() as f64;
-    let (mx, my) = (xs.iter().sum::<f64>() / n, ys.iter().sum::<f64>() / n);
-    let cov: f64 = xs.iter().zip(&ys).map(|(x, y)| (x - mx) * (y - my)).sum();
-    let var: f64 = xs.iter().map(|x| (x - mx).powi(2)).sum();
-    -cov / var
-}
-
 /// Numerical rank by singular values above `tolerance` × the largest.
 pub fn rank(m: &DMatrix<f64>, tolerance: f64) -> usize {
     let sv = m.clone().svd(false, false).singular_values;
