@@ -96,8 +96,8 @@ pub fn power_of(u: &Vector2<f64>, n: u32) -> Vector2<f64> {
 
 /// The unit direction of angle arg(u) / n in the frame (the first of the n
 /// directions whose n-th power is u), or (1, 0) for u = 0. For n a power of
-/// two it takes principal square roots instead of atan2, cos and sin: a
-/// third of the re-solve's time outside CG went to that trigonometry.
+/// two it takes principal square roots instead of atan2, cos and sin, which
+/// dominate an interactive re-solve's time outside CG.
 fn root_of(u: &Vector2<f64>, n: u32) -> Vector2<f64> {
     // hypot only when |u|² under- or overflows.
     let squared = u.norm_squared();

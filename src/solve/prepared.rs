@@ -8,9 +8,8 @@
 //! The masked preconditioner P_F M⁻¹ P_F is symmetric and positive definite
 //! on the free entries whenever M⁻¹ is, so CG stays valid. A hierarchy built
 //! without the constraints, only masked, costs CG a few iterations for a few
-//! scattered fixed entries (22 against 18 for four direction constraints on
-//! a 100k sphere) and many for a whole fixed boundary (68 against 18 on a
-//! grid). So small changes of the fixed set refit the multigrid
+//! scattered fixed entries and several times as many for a whole fixed
+//! boundary. So small changes of the fixed set refit the multigrid
 //! ([`Preconditioner::fit_fixed`]: smoothing without the fixed unknowns and
 //! Galerkin coarse operators of the pinned matrix, a sparse update), and a
 //! large change rebuilds it for the pinned matrix.

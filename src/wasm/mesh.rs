@@ -19,9 +19,8 @@ pub struct Mesh {
     /// The Levi-Civita connection, built on first use (a mesh never changes).
     connection: std::cell::OnceCell<Connection>,
     /// Normals and frames alone, for what needs no transport (face
-    /// curvatures), until the connection is built and takes them over. The
-    /// first `faceCurvatures` of a 1M-face cube sphere then grows wasm memory
-    /// to 481 MiB instead of 878 MiB and takes 0.41 s instead of 0.73 s.
+    /// curvatures), until the connection is built and takes them over:
+    /// building the whole connection there would almost double the memory.
     frames: std::cell::RefCell<Option<TangentFrames>>,
     /// The last direction-field solver (its degree and λ), kept so that
     /// re-solving with new constraints reuses the multigrid hierarchy.

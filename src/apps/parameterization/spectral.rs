@@ -29,11 +29,8 @@ use nalgebra::Vector2;
 pub struct SpectralOptions {
     /// λ of the Laplacian (Eq. 14). Default 0.01: the stabilization counts
     /// in the Dirichlet energy but measures no area, so on non-planar faces it
-    /// pulls the map away from conformal. Area-weighted mean σ₁/σ₂ measured
-    /// at λ = 1 / 0.1 / 0.01: Blub with a hole 1.0357 / 1.0052 / 1.0052
-    /// (fan triangulation 1.036), Spot 1.048 / 1.0068 / 1.0016 (1.030), the
-    /// coarse Spot control cage 3.19 / 1.35 / 1.037 (1.77); no flipped
-    /// faces, about twice the CG iterations per halving of log λ.
+    /// pulls the map away from conformal (the accuracy report measures the
+    /// mean σ₁/σ₂ at several λ); smaller λ costs more CG iterations.
     pub lambda: f64,
     /// The area term of the conformal energy. Default [`AreaTerm::DeformationGradient`].
     pub area: AreaTerm,

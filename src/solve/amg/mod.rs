@@ -33,8 +33,8 @@
 //! block instead of four reals and four indices, and point Gauss–Seidel on
 //! the complex matrix is block Gauss–Seidel on the real one. The tentative
 //! prolongator's rotations are then unit complex numbers and every coarse
-//! operator stays complex Hermitian. Measured on the 100k-vertex 4-direction
-//! Laplacian: the same iterations, in about half the time per V-cycle.
+//! operator stays complex Hermitian. The iterations are those of the real
+//! block hierarchy, at about half the memory traffic per V-cycle.
 
 mod aggregation;
 mod cycle;
@@ -68,9 +68,9 @@ impl Default for AmgOptions {
 impl AmgOptions {
     /// The options for the 2V×2V vector Laplacian (block size 2). Its
     /// strength threshold is higher, 0.25: at 0.08 the quad stabilization's
-    /// diagonal couplings count as strong and aggregates straddle them (67
-    /// against 19 iterations on Blub); a level that then coarsens by less than
-    /// half is aggregated again at θ/4.
+    /// diagonal couplings count as strong and aggregates straddle them, which
+    /// triples the iterations; a level that then coarsens by less than half is
+    /// aggregated again at θ/4.
     pub fn vector() -> Self {
         Self { block_size: 2, strength_threshold: 0.25, ..Self::default() }
     }
@@ -237,9 +237,8 @@ impl Preconditioner for Amg {
     /// correction kept off the fixed entries. The masked V-cycle of
     /// [`Preconditioner::apply_fixed`]'s default smooths with the couplings to
     /// fixed entries still in, and CG then pays a few iterations to undo the
-    /// low-rank difference (measured on a 100k sphere with four fixed
-    /// vertices: 22 against 18 iterations to 1e-9, the latter also what a
-    /// hierarchy rebuilt for A_FF takes).
+    /// low-rank difference; smoothing A_FF converges as a hierarchy rebuilt
+    /// for A_FF does.
     fn apply_fixed(&self, r: &[f64], z: &mut [f64], fixed: &[bool]) {
         match &self.cycle {
             Cycle::Real(h) => h.apply(r, z, Some(cycle::Fixed { mask: fixed, stride: 1 })),
@@ -272,8 +271,7 @@ impl Preconditioner for Amg {
     /// Makes the coarse operators the Galerkin products of the pinned
     /// finest level (see the `cycle` notes): a low-rank update per fixed
     /// vertex instead of a rebuild. With it the re-solve after a constraint
-    /// edit converges as with a hierarchy built for the constrained matrix
-    /// (measured: 11 instead of 13 iterations to 1e-6 on the 100k sphere).
+    /// edit converges as with a hierarchy built for the constrained matrix.
     fn fit_fixed(&mut self, fixed: &[bool]) -> Result<(), SolveError> {
         match &mut self.cycle {
             Cycle::Real(h) => h.pin(fixed),
