@@ -1,37 +1,74 @@
-// Type declarations of the polyddg package (hand-written: the generated ones are vaguer).
+// Type declarations of the polyddg package, hand-written (the generated ones are vaguer). Their doc
+// comments are the API reference: the documentation site is generated from this file.
 
-/** A sparse matrix in compressed sparse row form. */
+/**
+ * Discrete differential operators on polygonal meshes, after de Goes, Butts and Desbrun,
+ * *Discrete Differential Operators on Polygonal Meshes* (ACM TOG 39(4), 2020), in WebAssembly.
+ *
+ * `await init()` once, then build a {@link Mesh} and call its operators. Every typed array going
+ * in is copied into WebAssembly memory once and every array coming out is a fresh JavaScript copy
+ * that survives `free()`. Errors are thrown as `Error` with a message that names the problem;
+ * after an error everything keeps working.
+ *
+ * Meshes as they come: every operation works on every mesh that loads. Per-vertex and per-face
+ * outputs are `NaN` exactly where a value is undefined (each method says where), and
+ * {@link Mesh.diagnostics} counts what was skipped.
+ *
+ * @packageDocumentation
+ * @module polyddg
+ */
+
+/** A sparse matrix in compressed sparse row form (row pointers, sorted column indices, values). */
 export interface Csr {
+  /** Number of rows. */
   rows: number;
+  /** Number of columns. */
   cols: number;
-  /** Row pointers, length rows + 1. */
+  /** Row pointers, length rows + 1, starting at 0 and non-decreasing. */
   indptr: Uint32Array;
-  /** Column index of each stored entry, sorted within each row. */
+  /** Column index of each stored entry, strictly increasing within each row. */
   indices: Uint32Array;
+  /** The stored entries, finite. */
   values: Float64Array;
 }
 
+/** How many elements have one kind of problem, with a few of them. */
 export interface ElementIssue {
+  /** Number of elements with the problem. */
   count: number;
   /** Up to 8 element indices. */
   examples: Uint32Array;
 }
 
+/** Counts, topology and problems of a mesh, from {@link Mesh.diagnostics}. */
 export interface Diagnostics {
+  /** Number of vertices V. */
   vertexCount: number;
+  /** Number of faces F. */
   faceCount: number;
+  /** Number of edges E. */
   edgeCount: number;
-  /** [degree, number of faces] pairs. */
+  /** [degree, number of faces] pairs, by degree. */
   faceDegrees: [number, number][];
+  /** Edges with one incident face. */
   boundaryEdges: number;
+  /** Closed loops of boundary edges. */
   boundaryLoops: number;
+  /** Connected components, a vertex in no face counting as one. */
   components: number;
+  /** V − E + F. */
   eulerCharacteristic: number;
+  /** Edges shared by more than two faces. */
   nonManifoldEdges: ElementIssue;
+  /** Edges whose two faces traverse them in the same direction. */
   inconsistentlyOrientedEdges: ElementIssue;
+  /** Vertices whose faces form more than one fan. */
   nonManifoldVertices: ElementIssue;
+  /** Vertices in no face. */
   isolatedVertices: ElementIssue;
+  /** Faces with a_f ≤ 10⁻¹² · (mean edge length)² (§4.4). */
   degenerateFaces: ElementIssue;
+  /** Faces whose vertices leave their best-fit plane. */
   nonPlanarFaces: ElementIssue;
   /** Vertices whose faces' vector areas cancel or vanish: they get a fallback normal (their largest face's, or the least-squares plane of their neighbours). */
   verticesWithoutNormal: ElementIssue;
@@ -41,8 +78,9 @@ export interface Diagnostics {
   faceComponents: number;
   /** Largest vertex height over a face's plane, relative to its mean edge length. */
   maxNonPlanarity: number;
+  /** True when no edge or vertex is non-manifold. */
   isManifold: boolean;
-  /** One sentence per problem found. */
+  /** One sentence per problem found (empty for a clean, consistently oriented manifold). */
   problems: string[];
 }
 
@@ -62,10 +100,12 @@ export interface ProgressOptions {
   progressEvery?: number;
 }
 
+/** The preconditioners of conjugate gradient: smoothed-aggregation multigrid, incomplete Cholesky IC(0), Jacobi, or none. */
 export type PreconditionerName = "amg" | "ic0" | "jacobi" | "none";
 
+/** Options of {@link solveSymmetric}. */
 export interface SolveOptions extends ProgressOptions {
-  /** Relative residual |b − Ax| / |b| to reach. Default 1e-10. */
+  /** Relative residual ‖b − Ax‖ / ‖b‖ to reach. Default 1e-10. */
   tolerance?: number;
   /** Absolute residual that also counts as converged. Default 0. */
   absoluteTolerance?: number;
@@ -73,14 +113,17 @@ export interface SolveOptions extends ProgressOptions {
   maxIterations?: number;
   /** Default "amg" (smoothed-aggregation multigrid; iteration counts that barely grow with n). */
   preconditioner?: PreconditionerName;
-  /** Treat constants as the kernel (Laplacian of a closed connected mesh). */
+  /** Treat constants as the kernel (the Laplacian of a closed connected mesh): the mean of the right-hand side is removed. Default false. */
   constantNullspace?: boolean;
-  /** Warm start. */
+  /** Start from this vector (n values). */
   initialGuess?: Float64Array | number[];
 }
 
+/** The solution of a linear solve and how it went. */
 export interface SolveResult {
+  /** The solution, n values. */
   x: Float64Array;
+  /** Conjugate-gradient iterations. */
   iterations: number;
   /** The true relative residual ‖b − Ax‖ / ‖b‖, recomputed from x (over the free entries when some are fixed). */
   residual: number;
@@ -90,6 +133,7 @@ export interface SolveResult {
   solveMs: number;
 }
 
+/** Options of {@link prepareSolver}. */
 export interface PrepareOptions {
   /** Default "amg". */
   preconditioner?: PreconditionerName;
@@ -97,48 +141,76 @@ export interface PrepareOptions {
   blockSize?: 1 | 2;
 }
 
+/** Options of {@link PreparedSolver.solve}. */
 export interface PreparedSolveOptions extends ProgressOptions {
+  /** Relative residual to reach. Default 1e-10. */
   tolerance?: number;
+  /** Absolute residual that also counts as converged. Default 0. */
   absoluteTolerance?: number;
+  /** Iteration cap. Default max(1000, 10 n). */
   maxIterations?: number;
+  /** Treat constants as the kernel. Default false. */
   constantNullspace?: boolean;
   /** Start from this vector instead of the previous solution. */
   initialGuess?: Float64Array | number[];
   /** Start from the previous solution. Default true. */
   warmStart?: boolean;
   /** Entries held at given values (constraints); may change from solve to solve. */
-  fixed?: { indices: Uint32Array | number[]; values: Float64Array | number[] };
+  fixed?: FixedEntries;
 }
 
-/** A matrix with its preconditioner built once, for many solves (warm starts, changing constraints). */
+/** Unknowns held at given values in a prepared solve. */
+export interface FixedEntries {
+  /** The fixed unknowns. */
+  indices: Uint32Array | number[];
+  /** Their values, one per index. */
+  values: Float64Array | number[];
+}
+
+/**
+ * A matrix with its preconditioner built once, for many solves (warm starts, changing
+ * constraints, time steps). Made by {@link prepareSolver}.
+ */
 export class PreparedSolver {
   private constructor();
   /** Milliseconds spent building the preconditioner. */
   readonly setupMs: number;
   /** Number of unknowns. */
   readonly rows: number;
-  /** Times the preconditioner was built (it is rebuilt when the fixed set changes by more than n/50 entries, and refitted by a sparse update for smaller changes). */
+  /** Times the preconditioner was built (it is rebuilt when the fixed set changes by more than n/50 entries, and refitted by a sparse Galerkin update of its coarse levels for smaller changes). */
   readonly builds: number;
-  /** Adds `shift` (n values) to the diagonal of A, keeping the preconditioner (e.g. a new time step or penalty weights). */
+  /**
+   * Adds `shift` to the diagonal of A, keeping the preconditioner (e.g. a new time step or penalty weights).
+   * @param shift n values.
+   */
   shiftDiagonal(shift: Float64Array | number[]): void;
   /** Rebuilds the preconditioner for the current matrix. */
   rebuild(): void;
-  /** Solves A x = b; a zero right-hand side returns zero at once. Throws when it does not converge, misses the tolerance by more than 10×, or is cancelled. */
+  /**
+   * Solves A x = b, warm-started from the previous solution; a zero right-hand side returns zero at once.
+   * @param rhs b, n values.
+   * @throws Error when it does not converge, misses the tolerance by more than 10×, or is cancelled by `onProgress`.
+   */
   solve(rhs: Float64Array | number[], options?: PreparedSolveOptions): SolveResult;
   /** Releases the WebAssembly memory of this solver. Using it afterwards, or freeing it twice, throws an Error. */
   free(): void;
 }
 
+/** A direction a field must follow at a vertex. */
 export interface DirectionConstraint {
+  /** The vertex (0-based). */
   vertex: number;
+  /** A 3D direction, projected onto the vertex's tangent plane. */
   direction: [number, number, number];
 }
 
+/** Options of {@link Mesh.smoothestDirectionField}. */
 export interface DirectionFieldOptions {
   /** n: 1 vector field, 2 line field, 4 cross field, 6 … (1 to 12). Default 1. */
   degree?: number;
+  /** Directions the field must take at some vertices. Default none: the globally smoothest field. */
   constraints?: DirectionConstraint[];
-  /** Stabilization λ of the vector Laplacian. Default 1. */
+  /** Stabilization λ of the vector Laplacian (Eq. 13). Default 1. */
   lambda?: number;
   /** Soft alignment weight (a positive number): the field then minimizes its energy plus weight · Σ a_v |u_v − ĉ_v|², and is returned as solved (at a constrained vertex, its direction nearest the constraint). Omitted: constraints are met exactly. */
   alignmentWeight?: number;
@@ -146,17 +218,191 @@ export interface DirectionFieldOptions {
   tolerance?: number;
 }
 
+/** Options of {@link Mesh.geodesicDistance}. */
 export interface GeodesicOptions {
   /** Heat time t = timeFactor · h², h the longest polygon diagonal. Default 1. */
   timeFactor?: number;
+  /** Stabilization λ (Eq. 13). Default 1. */
+  lambda?: number;
+}
+
+/** Options of {@link Mesh.poissonEditing}. */
+export interface EditingOptions {
+  /** Vertices held at `fixedPositions` (handles and anchors). */
+  fixedVertices?: Uint32Array | number[];
+  /** 3 coordinates per fixed vertex. */
+  fixedPositions?: Float64Array | number[];
+  /** Stabilization λ (Eq. 13). Default 1. */
+  lambda?: number;
+  /** `"rest"` (default) keeps the rest points in the stabilization; `"flatten"` drops them (Fig. 6, centre). */
+  stabilization?: "rest" | "flatten";
+}
+
+/** Options of {@link Mesh.arapParameterization}. */
+export interface ArapOptions {
+  /** Stabilization λ of the polygon Laplacian. Default 1. */
+  lambda?: number;
+  /** Stop when ‖∇E‖∞ falls below this. Default 1e-4. */
+  gradientTolerance?: number;
+  /** Local/global iteration cap. Default 200. */
+  maxIterations?: number;
+}
+
+/** Options of {@link Mesh.spectralConformal}. */
+export interface SpectralOptions {
+  /** Stabilization λ; small values keep the map conformal on non-planar faces. Default 0.01. */
+  lambda?: number;
+  /** The area term: Σ_f a_f det F_f as the deformation gradient sees it (default, positive semi-definite for every λ), or the polygons' 2D vector areas as in the paper. */
+  area?: "deformation-gradient" | "polygon-areas";
+  /** Relative eigen-residual to reach. Default 1e-8. */
+  tolerance?: number;
+  /** Iteration cap of the inverse subspace iteration. Default 200. */
+  maxIterations?: number;
+}
+
+/** Options of {@link Mesh.minimizeDistortion}. */
+export interface DistortionOptions {
+  /** The isotropic energy minimized. Default "symmetric-dirichlet". */
+  energy?: "symmetric-dirichlet" | "arap" | "conformal";
   /** Stabilization λ. Default 1. */
   lambda?: number;
+  /** Stop when ‖∇E‖∞ falls below this. Default 1e-4. */
+  gradientTolerance?: number;
+  /** Newton iteration cap. Default 100. */
+  maxIterations?: number;
+  /** Start from this map (2V) instead of the Tutte embedding; it must not invert any face. */
+  initial?: Float64Array | number[];
+}
+
+/** An iterative parameterization: the map and how it converged. */
+export interface ParameterizationResult {
+  /** Texture coordinates, 2 per vertex; NaN at vertices in no face. */
+  uv: Float64Array;
+  /** Iterations done. */
+  iterations: number;
+  /** The energy after each iteration. */
+  energies: Float64Array;
+  /** ‖∇E‖∞ at the end. */
+  gradientNorm: number;
+  /** Conjugate-gradient iterations over all linear solves. */
+  linearIterations: number;
+  /** Faces whose rest polygon is degenerate, left out of the energy. */
+  skippedFaces: number;
+}
+
+/** The spectral conformal map and its eigenpair. */
+export interface SpectralResult {
+  /** Texture coordinates, 2 per vertex, scaled to the mesh's area. */
+  uv: Float64Array;
+  /** The Fiedler eigenvalue σ of L_C U = σ B U. */
+  eigenvalue: number;
+  /** Inverse subspace iterations. */
+  iterations: number;
+  /** Conjugate-gradient iterations over all inner solves. */
+  linearIterations: number;
+}
+
+/** Per-face face-based curvatures of the shape operator. */
+export interface FaceCurvatures {
+  /** Mean curvature trace(S_f)/2, F values; NaN on zero-area faces. */
+  mean: Float64Array;
+  /** Gaussian curvature det(S_f), F values; NaN on zero-area faces. */
+  gaussian: Float64Array;
+}
+
+/** Per-vertex curvatures of the adjoint shape operator S̃_v (Eq. 26); NaN where {@link Mesh.meanCurvature} is. */
+export interface PrincipalCurvatures {
+  /** (k₁ + k₂)/2, V values. */
+  mean: Float64Array;
+  /** k₁ k₂, V values. */
+  gaussian: Float64Array;
+  /** The larger principal curvature, V values. */
+  k1: Float64Array;
+  /** The smaller principal curvature, V values. */
+  k2: Float64Array;
+  /** Unit direction of k₁, 3 per vertex. */
+  d1: Float64Array;
+  /** Unit direction of k₂, 3 per vertex. */
+  d2: Float64Array;
+}
+
+/** Singular faces of an n-direction field. */
+export interface Singularities {
+  /** The faces around which the field turns. */
+  faces: Uint32Array;
+  /** Their indices, multiples of 1/n; they add up to the Euler characteristic. */
+  indices: Float64Array;
+}
+
+/** Line segments of suggestive contours and silhouettes. */
+export interface Contours {
+  /** Suggestive contours: segment end points, 6 per segment. */
+  suggestive: Float32Array;
+  /** Silhouettes: segment end points, 6 per segment. */
+  silhouette: Float32Array;
+}
+
+/** A new mesh made from part of another, with the way back to the other's indices. */
+export interface Submesh {
+  /** The new mesh (free it when done). */
+  mesh: Mesh;
+  /** `vertices[i]`: the original index of the new mesh's vertex i. */
+  vertices: Uint32Array;
+  /** `faces[f]`: the original index of the new mesh's face f. */
+  faces: Uint32Array;
+}
+
+/** Options of {@link Mesh.cleaned}; each repair is on unless turned off. */
+export interface CleanOptions {
+  /** Merge vertices closer than this distance (0, the default: exact duplicates); `false` keeps them. */
+  mergeVertices?: number | boolean;
+  /** Remove zero-area faces (and faces that repeat a vertex after merging). Default true. */
+  removeDegenerate?: boolean;
+  /** Remove vertices in no face. Default true. */
+  removeIsolated?: boolean;
+  /** Orient faces consistently across manifold edges, closed components outward. Default true. */
+  orient?: boolean;
+}
+
+/** A repaired mesh and what the repair changed. */
+export interface CleanedMesh {
+  /** The repaired mesh (free it when done). */
+  mesh: Mesh;
+  /** `vertexMap[v]`: input vertex v's new index, 0xFFFFFFFF if removed. */
+  vertexMap: Uint32Array;
+  /** `faceMap[f]`: the input face of new face f. */
+  faceMap: Uint32Array;
+  /** Vertices merged into another. */
+  mergedVertices: number;
+  /** Faces removed. */
+  removedFaces: number;
+  /** Vertices removed (unused after the repair). */
+  removedVertices: number;
+  /** Faces whose orientation was reversed. */
+  flippedFaces: number;
+}
+
+/** Distortion of a parameterization, per face. */
+export interface Distortion {
+  /** Quasi-conformal distortion σ₁/σ₂ ≥ 1 of the face's deformation gradient; NaN on faces whose rest polygon is degenerate. */
+  conformal: Float64Array;
+  /** Area distortion σ₁σ₂; NaN on faces whose rest polygon is degenerate. */
+  area: Float64Array;
+}
+
+/** Display triangles of the polygons. */
+export interface DisplayTriangles {
+  /** Vertex indices, 3 per triangle. */
+  indices: Uint32Array;
+  /** The polygon of each triangle. */
+  triangleFaces: Uint32Array;
 }
 
 /**
  * Loads the WebAssembly module once; later calls return the same promise. In Node a path or a file
- * URL is read from disk. A later call with a different input rejects with an Error (the module
- * loads once per page, worker or process).
+ * URL is read from disk; in browsers the module is fetched beside `index.js` unless a URL,
+ * `Response`, bytes or `WebAssembly.Module` is given. Calls made before it resolves throw.
+ * @throws (rejects) Error when called again with a different input: the module loads once per page, worker or process.
  */
 export function init(input?: string | URL | Response | BufferSource | WebAssembly.Module): Promise<void>;
 
@@ -164,12 +410,15 @@ export function init(input?: string | URL | Response | BufferSource | WebAssembl
 export function wasmMemoryBytes(): number;
 
 /**
- * Preconditioned conjugate gradient on a symmetric positive (semi-)definite matrix. Throws an Error
- * when the matrix is malformed (the message names the row or entry), not symmetric (relative 1e-12;
- * for rows replaced by identity rows it says how to eliminate fixed unknowns instead), when the
- * solve does not converge, or when the true residual misses the tolerance by more than 10×. The
- * returned `residual` is the true relative residual ‖b − Ax‖ / ‖b‖; a zero right-hand side returns
- * x = 0 at once.
+ * Preconditioned conjugate gradient on a symmetric positive (semi-)definite matrix. The returned
+ * `residual` is the true relative residual ‖b − Ax‖ / ‖b‖; a zero right-hand side returns x = 0 at
+ * once.
+ * @param matrix A, square, symmetric.
+ * @param rhs b, n values.
+ * @throws Error when the matrix is malformed (the message names the row or entry), not symmetric
+ * (relative 1e-12; for rows replaced by identity rows it says how to eliminate fixed unknowns
+ * instead), not positive definite, when the solve does not converge, misses the tolerance by more
+ * than 10×, or is cancelled.
  */
 export function solveSymmetric(matrix: Csr, rhs: Float64Array | number[], options?: SolveOptions): SolveResult;
 
@@ -195,137 +444,206 @@ export interface FlatBufferGeometryArrays {
   position: Float32Array;
   /** Face normals, 9 per triangle. */
   normal: Float32Array;
+  /** Always null: the triangles are unshared. */
   index: null;
+  /** The polygon of each triangle. */
   triangleFaces: Uint32Array;
   /** Mesh vertex of each emitted vertex. */
   vertexOf: Uint32Array;
   /** Mesh face of each emitted vertex. */
   faceOf: Uint32Array;
+  /** Polygon edges as vertex pairs (2E). */
   edges: Uint32Array;
+  /** The same edges as positions (6E), for a `LineSegments`. */
   edgePositions: Float32Array;
 }
 
-/** Arrays for a three.js BufferGeometry (no three.js dependency); copies. */
+/**
+ * Arrays for a three.js BufferGeometry, without depending on three.js; copies. Display triangles
+ * come from ear clipping each polygon in its own plane; no operator uses them.
+ */
 export function bufferGeometryArrays(mesh: Mesh, options?: { flat?: false }): BufferGeometryArrays;
+/** Flat shading: unshared triangles with face normals and maps back to the mesh's vertices and faces. */
 export function bufferGeometryArrays(mesh: Mesh, options: { flat: true }): FlatBufferGeometryArrays;
 
 /**
  * A triangle Mesh from BufferGeometry arrays (position 3N, optional index 3T); merges identical
- * positions by default. Triangles that collapse in the merge are dropped and counted in
- * `droppedTriangles`; an index that is not an integer in range throws.
+ * positions by default (`mergeVertices`). Triangles that collapse in the merge are dropped and
+ * counted in `droppedTriangles`.
+ * @throws Error for an index that is not an integer in range.
  */
 export function meshFromBufferGeometryArrays(
   position: ArrayLike<number>,
   index?: ArrayLike<number> | null,
   options?: { mergeVertices?: boolean },
-): Mesh & { readonly droppedTriangles: number };
+): Mesh & DroppedTriangles;
 
-/** Builds the preconditioner of a symmetric positive (semi-)definite matrix once, for many solves. Throws for malformed or non-symmetric matrices, as `solveSymmetric` does. */
+/** What {@link meshFromBufferGeometryArrays} adds to the mesh it returns. */
+export interface DroppedTriangles {
+  /** Triangles that collapsed when vertices were merged, left out of the mesh. */
+  readonly droppedTriangles: number;
+}
+
+/**
+ * Builds the preconditioner of a symmetric positive (semi-)definite matrix once, for many solves.
+ * @throws Error for malformed or non-symmetric matrices, as {@link solveSymmetric} does.
+ */
 export function prepareSolver(matrix: Csr, options?: PrepareOptions): PreparedSolver;
 
-/** A polygon mesh (faces of any degree, planar or not) and its operators. */
+/**
+ * A polygon mesh (faces of any degree, planar or not, convex or not) and its operators. Nothing is
+ * ever triangulated. Owns WebAssembly memory: call `free()` when done (a `FinalizationRegistry`
+ * frees forgotten meshes eventually).
+ */
 export class Mesh {
   private constructor();
-  /** Parses OBJ text, keeping polygons. Throws an Error naming the line and the problem. */
+  /**
+   * Parses OBJ text, keeping polygons (`v` and `f` records; `vt`, `vn`, groups and materials are skipped; negative indices count from the end).
+   * @throws Error naming the line and the problem, e.g. "line 12: face refers to vertex 40, but only 38 vertices are defined".
+   */
   static fromObj(text: string): Mesh;
-  /** positions: 3V coordinates; faceSizes: F sizes; faceVertices: Σ sizes vertex ids (0-based). */
+  /**
+   * A mesh from flat arrays.
+   * @param positions 3V coordinates.
+   * @param faceSizes F face sizes (≥ 3).
+   * @param faceVertices Σ sizes vertex ids, 0-based, no vertex twice in a face.
+   * @throws Error naming the face or vertex for bad lengths, indices, repeated vertices or NaN.
+   */
   static fromArrays(positions: Float64Array | number[], faceSizes: Uint32Array | number[], faceVertices: Uint32Array | number[]): Mesh;
+  /** Number of vertices V. */
   readonly vertexCount: number;
+  /** Number of faces F. */
   readonly faceCount: number;
+  /** Number of edges E. */
   readonly edgeCount: number;
   /** Vertex positions, 3V (copy). */
   positions(): Float64Array;
   /** Face sizes n_f, F. */
   faceSizes(): Uint32Array;
-  /** Faces' vertex ids, concatenated. */
+  /** Faces' vertex ids, concatenated (Σ n_f). */
   faceVertices(): Uint32Array;
-  /** Edges as (low, high) vertex pairs, 2E. */
+  /** Edges as (low, high) vertex pairs, 2E; edge e runs from the lower to the higher vertex id. */
   edges(): Uint32Array;
-  /** a_v = Σ_{f∋v} a_f / n_f, V. */
+  /** a_v = Σ_{f∋v} a_f / n_f (§6.3), V. */
   vertexAreas(): Float64Array;
-  /** a_f = |a_f| (Eq. 6), F. */
+  /** a_f = |½ Σ x_i × x_{i+1}| (Eq. 6), F. */
   faceAreas(): Float64Array;
-  /** Normalized sums of incident vector areas, 3V. Where they cancel or vanish, the normal of the largest face (or of the neighbours' least-squares plane); NaN at vertices in no face. */
+  /** Normalized sums of incident vector areas (§5), 3V. Where they cancel or vanish, the normal of the largest face (or of the neighbours' least-squares plane); NaN at vertices in no face. */
   vertexNormals(): Float64Array;
-  /** L = Σ_f D_fᵗ M_f D_f (Eq. 14), V×V, positive semi-definite. λ defaults to 1. */
+  /**
+   * The polygon Laplacian L = Σ_f D_fᵗ M_f D_f with M_f = a_f U_fᵗU_f + λ P_fᵗP_f (Eqs. 13–14), V×V,
+   * symmetric positive semi-definite (the Dirichlet energy, Eq. 15); on triangles the cotan Laplacian for every λ.
+   * @param lambda Stabilization λ ≥ 0. Default 1.
+   */
   laplacian(lambda?: number): Csr;
-  /** 3F×V; rows 3f..3f+2 are G_f (Eq. 7). */
+  /** The gradient G_f = −(1/a_f) [n_f] E_fᵗ A_f (Eq. 7) as a 3F×V matrix; rows 3f..3f+2 are face f's; zero on zero-area faces (§4.4). */
   gradient(): Csr;
-  /** H_v = n_v·(L X)_v / (2 a_v), V. NaN at vertices in no face and at vertices all of whose faces have zero area. */
+  /**
+   * Vertex mean curvature H_v = n_v·(L X)_v / (2 a_v) (§7.1, Fig. 2), V; positive on a sphere with outward normals.
+   * NaN at vertices in no face and at vertices all of whose faces have zero area.
+   * @param lambda Stabilization λ. Default 1.
+   */
   meanCurvature(lambda?: number): Float64Array;
-  /** Face mean (trace/2) and Gaussian (determinant) curvature of S_f (Eq. 23), F each. NaN on zero-area faces. */
-  faceCurvatures(): { mean: Float64Array; gaussian: Float64Array };
-  /** Vertex curvatures of the adjoint shape operator (Eq. 26): V each; directions 3V. NaN where meanCurvature is. */
-  principalCurvatures(): { mean: Float64Array; gaussian: Float64Array; k1: Float64Array; k2: Float64Array; d1: Float64Array; d2: Float64Array };
-  /** Covariant derivative (Eq. 17) of a tangent vector field u (3V): per face the world 3×3 tensor T_f(G_f^∇u)T_fᵗ, row-major, row = derivative direction (9F). NaN on zero-area faces. */
+  /** Face mean (trace/2) and Gaussian (determinant) curvature of the shape operator S_f = ½ T_fᵗ(G_f N_f + N_fᵗG_fᵗ)T_f (Eq. 23). */
+  faceCurvatures(): FaceCurvatures;
+  /** Vertex curvatures and principal directions of the adjoint shape operator (Eq. 26). */
+  principalCurvatures(): PrincipalCurvatures;
+  /**
+   * Covariant derivative (Eqs. 16–18) of a tangent vector field: per face the world 3×3 tensor T_f(G_f^∇u)T_fᵗ,
+   * row-major, row = derivative direction (9F). NaN on zero-area faces.
+   * @param u World vectors, 3 per vertex.
+   */
   covariantDerivative(u: Float64Array | number[]): Float64Array;
-  /** Smoothest n-direction field (Knöppel et al. 2013, vector Laplacian of Eq. 20): one unit tangent representative per vertex (3V). Constrained vertices take the given direction (projected to the tangent plane) exactly, unless alignmentWeight asks for soft alignment. The mesh keeps the solver of the last degree and λ: calling again with new constraints reuses its multigrid hierarchy, and a constrained solve warm-starts from the previous field of any call. Each face-connected component is solved by itself: through its constraints, or as its own smoothest field when it has none. NaN at vertices in no face; a constraint there throws. Unknown option names throw. */
+  /**
+   * The smoothest n-direction field (§5.3–5.4, Knöppel et al. 2013, vector Laplacian of Eq. 20 with the n-th power
+   * connection): one unit tangent representative per vertex (3V). Without constraints, the smallest eigenvector
+   * by LOBPCG; with them, a linear solve in which constrained vertices take the projected direction exactly
+   * (or, with `alignmentWeight`, are pulled towards it). The mesh keeps the solver of the last degree and λ:
+   * calling again with new constraints reuses its multigrid hierarchy, and a constrained solve warm-starts from
+   * the previous field of any call. Each face-connected component is solved by itself: through its constraints,
+   * or as its own smoothest field when it has none. NaN at vertices in no face.
+   * @throws Error for a constraint at a vertex in no face, unknown option names, polygons of more than 128 vertices, or non-convergence.
+   */
   smoothestDirectionField(options?: DirectionFieldOptions): Float64Array;
-  /** Faces around which an n-direction field (one representative per vertex, 3V) turns; indices are multiples of 1/n and add up to the Euler characteristic. */
-  directionFieldSingularities(directions: Float64Array | number[], degree: number): { faces: Uint32Array; indices: Float64Array };
-  /** Heat-method geodesic distance from the sources (V), 0 at the sources; per face-connected component: Infinity on components without a source, NaN at vertices in no face (a source there throws). */
+  /**
+   * Faces around which an n-direction field turns (§5.4).
+   * @param directions One representative per vertex, 3V (as {@link Mesh.smoothestDirectionField} returns).
+   * @param degree n.
+   */
+  directionFieldSingularities(directions: Float64Array | number[], degree: number): Singularities;
+  /**
+   * Heat-method geodesic distance (§7.2, Crane et al. 2013) from the sources, V, 0 at the sources. Per
+   * face-connected component: Infinity on components without a source; NaN at vertices in no face.
+   * @param sources Vertex ids.
+   * @throws Error for a source that does not exist or is in no face.
+   */
   geodesicDistance(sources: Uint32Array | number[], options?: GeodesicOptions): Float64Array;
-  /** Harmonic interpolation of values given at some vertices (V). NaN on components without a given value and at vertices in no face (unless given). */
+  /**
+   * Harmonic interpolation (L u = 0, Eq. 15, Fig. 1) of values given at some vertices, V. NaN on components
+   * without a given value and at vertices in no face (unless given).
+   * @param lambda Stabilization λ. Default 1.
+   */
   interpolateScalars(vertices: Uint32Array | number[], values: Float64Array | number[], lambda?: number): Float64Array;
-  /** Vector Poisson interpolation of tangent vectors (3 per given vertex) to all vertices (3V). NaN on components without a given vector and at vertices in no face. */
+  /**
+   * Vector Poisson interpolation (L^∇ u = 0, Eq. 20, Fig. 1) of tangent vectors given at some vertices, 3V.
+   * NaN on components without a given vector and at vertices in no face.
+   * @param vectors 3 per given vertex.
+   * @param lambda Stabilization λ. Default 1.
+   */
   interpolateVectors(vertices: Uint32Array | number[], vectors: Float64Array | number[], lambda?: number): Float64Array;
-  /** Statistics and problems of the mesh. */
+  /** Counts, topology and problems of the mesh, with examples. */
   diagnostics(): Diagnostics;
-  /** Deformation gradients G_f Y_f (§6.1) from this mesh (rest) to a pose (3V): 9F, row-major, row r = ∂Y/∂x_r. `complete: true` adds the normal map n_f n_f(Y)ᵗ (then the identity pose gives I). */
+  /**
+   * Deformation gradients G_f Y_f (§6.1) from this mesh (rest) to a pose: 9F, row-major, row r = ∂Y/∂x_r.
+   * @param pose 3V positions.
+   * @param options `complete: true` adds the normal map n_f n_f(Y)ᵗ, so the identity pose gives I. Default false.
+   */
   deformationGradients(pose: Float64Array | number[], options?: { complete?: boolean }): Float64Array;
-  /** Poisson editing (Eq. 21) towards per-face targets J_f (9F, row-major): new positions (3V). A face-connected component without fixed vertices keeps its centroid; vertices in no face stay where they are. */
-  poissonEditing(
-    jacobians: Float64Array | number[],
-    options?: { fixedVertices?: Uint32Array | number[]; fixedPositions?: Float64Array | number[]; lambda?: number; stabilization?: "rest" | "flatten" },
-  ): Float64Array;
-  /** Suggestive contours (zeros of the radial curvature from Eq. 26 with positive derivative above `threshold`, default 0) and silhouettes seen from `camera`, traced per polygon: segment end points, 6 per segment. */
-  contours(camera: Float64Array | number[], threshold?: number): { suggestive: Float32Array; silhouette: Float32Array };
-  /** Tutte embedding of a disk-like mesh onto the unit disk: 2V. Throws for other topologies (naming components, boundary loops and genus; parameterize each of `components()` by itself). Vertices in no face get NaN, here and in every parameterization. */
+  /**
+   * Poisson editing (Eq. 21, Figs. 6 and 9): new positions (3V) minimizing Σ_f a_f ‖G_f(Y − X J_f)‖² + λ‖P_f D_f(Y − X J_f)‖².
+   * A face-connected component without fixed vertices keeps its centroid; vertices in no face stay where they are.
+   * The mesh keeps the editor for the next call with the same λ and stabilization, which warm-starts from this
+   * result, so a drag re-solves only.
+   * @param jacobians Per-face targets J_f, 9F, row-major.
+   */
+  poissonEditing(jacobians: Float64Array | number[], options?: EditingOptions): Float64Array;
+  /**
+   * Suggestive contours (zeros of the radial curvature u_vᵗ S̃_v u_v of the adjoint shape operator, Eq. 26, where
+   * its derivative u_fᵗ G_f κ exceeds `threshold`) and silhouettes (zeros of n_vᵗ(x_v − o)) seen from `camera`,
+   * traced per polygon (§7.2, Fig. 11).
+   * @param camera The eye point o, 3 values.
+   * @param threshold Default 0.
+   */
+  contours(camera: Float64Array | number[], threshold?: number): Contours;
+  /**
+   * Tutte embedding of a disk: the boundary loop on the unit circle by arc length, uniform weights inside; 2V.
+   * Vertices in no face get NaN, here and in every parameterization.
+   * @throws Error for other topologies, naming components, boundary loops and genus (parameterize each of `components()` by itself).
+   */
   tutteEmbedding(): Float64Array;
-  /** ARAP parameterization (Eq. 22, Liu et al. 2008) from the Tutte embedding, on the mesh rescaled to unit area. */
-  arapParameterization(options?: { lambda?: number; gradientTolerance?: number; maxIterations?: number }): {
-    uv: Float64Array;
-    iterations: number;
-    energies: Float64Array;
-    gradientNorm: number;
-    linearIterations: number;
-    /** Faces whose rest polygon is degenerate, left out of the distortion energy. */
-    skippedFaces: number;
-  };
-  /** Spectral conformal parameterization (Mullen et al. 2008) with the polygon Laplacian; `uv` is scaled to the mesh's area. */
-  spectralConformal(options?: {
-    lambda?: number;
-    area?: "deformation-gradient" | "polygon-areas";
-    tolerance?: number;
-    maxIterations?: number;
-  }): { uv: Float64Array; eigenvalue: number; iterations: number; linearIterations: number };
-  /** Projected Newton on Eq. 22 with an isotropic energy (analytic eigensystems) and the flip-avoiding line search, from the Tutte embedding or `initial`. */
-  minimizeDistortion(options?: {
-    energy?: "symmetric-dirichlet" | "arap" | "conformal";
-    lambda?: number;
-    gradientTolerance?: number;
-    maxIterations?: number;
-    initial?: Float64Array | number[];
-  }): { uv: Float64Array; iterations: number; energies: Float64Array; gradientNorm: number; linearIterations: number; skippedFaces: number };
-  /** This mesh with a hole of `faces` faces around face `seed` (breadth first); `vertices[i]` and `faces[f]` are the indices here of the new mesh's vertex i and face f. */
-  cutHole(seed: number, faces: number): { mesh: Mesh; vertices: Uint32Array; faces: Uint32Array };
-  /** A repaired copy, as a mesh editor would make it: `mergeVertices` (a distance, default 0: exact duplicates; `false` keeps them), `removeDegenerate`, `removeIsolated` and `orient` (consistent across manifold edges, closed components outward), each default true. `vertexMap[v]` is input vertex v's new index (0xFFFFFFFF if removed), `faceMap[f]` new face f's input face. */
-  cleaned(options?: { mergeVertices?: number | boolean; removeDegenerate?: boolean; removeIsolated?: boolean; orient?: boolean }): {
-    mesh: Mesh;
-    vertexMap: Uint32Array;
-    faceMap: Uint32Array;
-    mergedVertices: number;
-    removedFaces: number;
-    removedVertices: number;
-    flippedFaces: number;
-  };
-  /** The face-connected components as meshes of their own; `vertices[i]` and `faces[f]` are the indices here of a component's vertex i and face f. Vertices in no face are in none. */
-  components(): { mesh: Mesh; vertices: Uint32Array; faces: Uint32Array }[];
-  /** Per-face distortion of a parameterization (2V): quasi-conformal σ₁/σ₂ and area σ₁σ₂, F each; NaN on faces whose rest polygon is degenerate. */
-  parameterizationDistortion(uv: Float64Array | number[]): { conformal: Float64Array; area: Float64Array };
+  /** Local/global ARAP (Eq. 22, Liu et al. 2008) with F_f = T_fᵗ G_f U_f and the polygon Laplacian as the global matrix, from the Tutte embedding, on the mesh rescaled to unit area. */
+  arapParameterization(options?: ArapOptions): ParameterizationResult;
+  /** Spectral conformal parameterization (§7.2, Figs. 7 and 10, Mullen et al. 2008): the Fiedler pair of L_C U = σ B U with L_C = L ⊗ I₂ − M_𝒜 and B the boundary coordinates, by inverse subspace iteration with block multigrid. */
+  spectralConformal(options?: SpectralOptions): SpectralResult;
+  /** Projected Newton on Eq. 22 with analytic eigensystems (Smith et al. 2019) and the flip-avoiding line search (Smith & Schaefer 2015), from the Tutte embedding or `initial`. */
+  minimizeDistortion(options?: DistortionOptions): ParameterizationResult;
+  /**
+   * This mesh without the `faces` faces nearest face `seed` (breadth first): opens a closed genus-0 mesh into a disk.
+   * @throws Error for a seed that does not exist, or a hole of every face.
+   */
+  cutHole(seed: number, faces: number): Submesh;
+  /** A repaired copy, as a mesh editor would make it, with the index maps. */
+  cleaned(options?: CleanOptions): CleanedMesh;
+  /** The face-connected components as meshes of their own. Vertices in no face are in none. */
+  components(): Submesh[];
+  /**
+   * Per-face distortion of a parameterization (§7.2, Fig. 10).
+   * @param uv 2 per vertex.
+   */
+  parameterizationDistortion(uv: Float64Array | number[]): Distortion;
   /** Triangles for display only (ear clipping of each polygon in its plane; no operator uses them). */
-  displayTriangles(): { indices: Uint32Array; triangleFaces: Uint32Array };
-  /** The mesh as OBJ text. */
+  displayTriangles(): DisplayTriangles;
+  /** The mesh as OBJ text (polygons kept). */
   toObj(): string;
   /** Releases the WebAssembly memory of this mesh. Using the mesh afterwards, or freeing it twice, throws an Error. */
   free(): void;

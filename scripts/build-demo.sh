@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Writes a self-contained static site (relative URLs only) to dist/demo/: the
 # page (www/), the package (index.js + pkg/), three.js from node_modules, and
-# the sample meshes with their provenance.
+# the sample meshes with their provenance, and the documentation site (docs/).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build-wasm.sh
@@ -21,4 +21,6 @@ cp meshes/*.obj meshes/PROVENANCE.md dist/demo/meshes/
 # The messy samples (the 95k-line plane.obj stays out of the site).
 mkdir -p dist/demo/meshes/messy
 cp meshes/messy/torus3_in.obj meshes/messy/prout.obj dist/demo/meshes/messy/
+# The documentation site beside the demo (checked: every export documented, no broken links).
+bash scripts/build-docs.sh dist/demo/docs
 echo "demo written to dist/demo/ ($(du -sh dist/demo | cut -f1))"

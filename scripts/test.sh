@@ -26,6 +26,6 @@ step "node tests of the packed package"
 node tests/node/run.mjs
 step "browser tests of the packed package (static page, module worker, Vite build) and tsc --strict"
 node tests/browser/run.mjs
-step "demo: build dist/demo and run the end-to-end tests (screenshots in target/demo-screenshots/)"
+step "demo and docs: build dist/demo with its documentation site (every export documented, no broken link), then the end-to-end tests (screenshots in target/demo-screenshots/)"
 bash scripts/build-demo.sh
 node tests/demo/run.mjs

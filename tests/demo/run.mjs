@@ -283,6 +283,17 @@ try {
     assert.ok((await picture()).covered > 0.05, "the current mesh still renders");
   });
 
+  await check("the documentation link opens the reference site", async () => {
+    const href = await page.locator('[data-testid="docs-link"]').getAttribute("href");
+    const docs = await browser.newPage();
+    await docs.goto(new URL(href, base).href);
+    assert.match(await docs.title(), /polyddg documentation/);
+    await docs.locator('a[href="api/index.html"]').click();
+    await docs.waitForLoadState();
+    assert.match(await docs.locator("body").innerText(), /solveSymmetric/);
+    await docs.close();
+  });
+
   await check("no uncaught page errors", async () => {
     assert.deepEqual(pageErrors, []);
   });
