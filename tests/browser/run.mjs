@@ -1,8 +1,10 @@
-// The four ways the package is consumed, from the packed tarball installed
-// into a temporary app: a plain static page (import map, no bundler), a
-// module Web Worker (typed arrays transferred), a Vite production build, all
-// in headless Chromium (playwright-core with the system's /usr/bin/chromium);
-// and `tsc --noEmit --strict` on an example TypeScript consumer.
+// The ways the package is consumed, from the packed tarball installed into a
+// temporary app: a plain static page (import map, no bundler), a module Web
+// Worker (typed arrays transferred), a Vite production build, all in headless
+// Chromium (playwright-core with the system's /usr/bin/chromium);
+// `tsc --noEmit --strict` on an example TypeScript consumer; and every
+// example of examples/ (Node script, three.js static page, worker, Vite app),
+// run as a user would and checked on what it shows.
 import { execFileSync } from "node:child_process";
 import { cpSync, mkdtempSync, rmSync, writeFileSync, readdirSync } from "node:fs";
 import { tmpdir } from "node:os";
@@ -27,6 +29,12 @@ try {
   run("npm", ["install", "--no-audit", "--no-fund", "--offline", join(app, packed[0].filename)], app);
   cpSync(join(here, "app"), app, { recursive: true });
   cpSync(join(root, "meshes", "spot_quadrangulated.obj"), join(app, "spot_quadrangulated.obj"));
+  // The examples, laid out as in the repository: examples/ with the package and three.js in examples/node_modules.
+  const examples = join(app, "examples");
+  cpSync(join(root, "examples"), examples, { recursive: true, filter: (src) => !src.endsWith(".rs") });
+  writeFileSync(join(examples, "package.json"), JSON.stringify({ name: "polyddg-examples", private: true, type: "module" }));
+  run("npm", ["install", "--no-audit", "--no-fund", "--offline", join(app, packed[0].filename)], examples);
+  cpSync(join(root, "node_modules", "three"), join(examples, "node_modules", "three"), { recursive: true });
 
   await check("types: tsc --noEmit --strict on the example consumer", async () => {
     run(bin("tsc"), ["-p", join(app, "tsconfig.json")], app);
@@ -35,6 +43,20 @@ try {
     run(bin("vite"), ["build", join(app, "vite"), "--base", "./", "--outDir", join(app, "vite-dist"), "--emptyOutDir", "--logLevel", "warn"], app);
     const assets = readdirSync(join(app, "vite-dist", "assets"));
     assert.ok(assets.some((f) => f.endsWith(".wasm")), `the wasm is emitted as an asset: ${assets}`);
+  });
+
+  await check("example: the Node script writes the curvature CSV", async () => {
+    const csv = run("node", [join("node-curvature", "curvature-to-csv.mjs"), "spot_control_mesh.obj"], examples);
+    const rows = csv.trim().split("\n");
+    assert.equal(rows[0], "vertex,x,y,z,mean_curvature");
+    assert.equal(rows.length, 1 + 188);
+    const h = rows.slice(1).map((r) => Number(r.split(",")[4]));
+    assert.ok(h.every(Number.isFinite), "a value at every vertex");
+    assert.ok(h.reduce((a, b) => a + b, 0) / h.length > 0.5, "positive on average on a closed, outward mesh");
+  });
+  await check("example: the Vite app builds with the wasm as an asset", async () => {
+    run(bin("vite"), ["build", join(examples, "vite-app"), "--base", "./", "--outDir", join(examples, "vite-app-dist"), "--emptyOutDir", "--logLevel", "warn"], examples);
+    assert.ok(readdirSync(join(examples, "vite-app-dist", "assets")).some((f) => f.endsWith(".wasm")));
   });
 
   server = await serve(app, 0);
@@ -73,6 +95,36 @@ try {
     assert.ok(Math.abs(r.quadArea - Math.sqrt(1.02)) < 1e-12, `quad area ${r.quadArea}`);
   });
   await check("Vite production build, served from a subfolder", async () => common(await visit("vite-dist/index.html")));
+
+  /** Opens an example page and waits until its status line changes from its initial text; returns it. */
+  const example = async (path, initial) => {
+    const page = await browser.newPage();
+    const errors = [];
+    page.on("pageerror", (e) => errors.push(e.message));
+    page.on("console", (m) => m.type() === "error" && errors.push(m.text()));
+    await page.goto(`${base}/examples/${path}`);
+    await page.waitForFunction((t) => document.getElementById("status")?.textContent !== t, initial, { timeout: 60_000 });
+    const status = await page.locator("#status").innerText();
+    const extra = await page.evaluate(() => ({ canvas: !!document.querySelector("canvas"), ticks: document.getElementById("ticks")?.textContent ?? "" }));
+    await page.close();
+    assert.deepEqual(errors, [], `page errors: ${errors}`);
+    return { status, ...extra };
+  };
+  await check("example: the three.js static page colours the mesh", async () => {
+    const { status, canvas } = await example("static-three/index.html", "loading…");
+    assert.match(status, /^188 vertices, 180 faces; mean curvature ±[\d.]+/);
+    assert.ok(canvas, "a WebGL canvas is drawn");
+  });
+  await check("example: the worker computes while the page keeps drawing", async () => {
+    const { status, ticks } = await example("worker/index.html", "computing in the worker…");
+    assert.match(status, /^188 vertices: mean curvature from -?[\d.]+ to [\d.]+; a 4-direction field \(188 directions\) with \d+ singularities/);
+    assert.match(ticks, /[1-9]\d* frames drawn/);
+  });
+  await check("example: the Vite app flattens its disk", async () => {
+    const { status } = await example("vite-app-dist/index.html", "loading…");
+    const worst = Number(/σ₁\/σ₂ = ([\d.]+)/.exec(status)?.[1]);
+    assert.ok(worst >= 1 && worst < 1.5, status);
+  });
 } finally {
   await browser?.close();
   server?.close();

@@ -14,6 +14,15 @@ try {
   const packed = JSON.parse(run("npm", ["pack", "--json", "--pack-destination", app], root));
   const tarball = join(app, packed[0].filename);
   console.log(`packed ${packed[0].filename}: ${packed[0].files.length} files, ${(packed[0].size / 1024).toFixed(0)} KiB`);
+  // Exactly the files users need: no tests, sources, meshes or build output.
+  const files = packed[0].files.map((f) => f.path).sort();
+  const expected = ["CHANGELOG.md", "LICENSE", "README.md", "index.d.ts", "index.js", "package.json", "pkg/polyddg.d.ts", "pkg/polyddg.js", "pkg/polyddg_bg.wasm", "pkg/polyddg_bg.wasm.d.ts"];
+  if (JSON.stringify(files) !== JSON.stringify(expected)) throw new Error(`the package holds ${files.join(", ")}; expected ${expected.join(", ")}`);
+  for (const f of packed[0].files) console.log(`  ${f.path}: ${(f.size / 1024).toFixed(1)} KiB`);
+  // The README states these bounds.
+  const wasm = packed[0].files.find((f) => f.path === "pkg/polyddg_bg.wasm").size;
+  if (wasm > 800 * 1024) throw new Error(`the wasm module is ${(wasm / 1024).toFixed(0)} KiB, above the 800 KiB the README promises`);
+  if (packed[0].size > 400 * 1024) throw new Error(`the tarball is ${(packed[0].size / 1024).toFixed(0)} KiB, above the 400 KiB the README promises`);
   writeFileSync(join(app, "package.json"), JSON.stringify({ name: "polyddg-consumer", private: true, type: "module" }));
   run("npm", ["install", "--no-audit", "--no-fund", "--offline", tarball], app);
   const tests = readdirSync(here).filter((f) => f.endsWith(".test.mjs"));
