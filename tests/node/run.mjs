@@ -1,7 +1,8 @@
 // Packs the npm package, installs the tarball into a fresh temporary app and
 // runs the node:test suites there, so the tests see exactly what users get.
 import { execFileSync } from "node:child_process";
-import { cpSync, mkdtempSync, readdirSync, rmSync, writeFileSync } from "node:fs";
+import { cpSync, mkdtempSync, readdirSync, readFileSync, rmSync, writeFileSync } from "node:fs";
+import { gzipSync } from "node:zlib";
 import { tmpdir } from "node:os";
 import { join, dirname } from "node:path";
 import { fileURLToPath } from "node:url";
@@ -21,6 +22,9 @@ try {
   for (const f of packed[0].files) console.log(`  ${f.path}: ${(f.size / 1024).toFixed(1)} KiB`);
   // The README states these bounds.
   const wasm = packed[0].files.find((f) => f.path === "pkg/polyddg_bg.wasm").size;
+  const gzipped = gzipSync(readFileSync(join(root, "pkg", "polyddg_bg.wasm")), { level: 9 }).length;
+  console.log(`  pkg/polyddg_bg.wasm gzipped: ${(gzipped / 1024).toFixed(1)} KiB`);
+  if (gzipped > 300 * 1024) throw new Error(`the wasm module is ${(gzipped / 1024).toFixed(0)} KiB gzipped, above the 300 KiB the README promises`);
   if (wasm > 800 * 1024) throw new Error(`the wasm module is ${(wasm / 1024).toFixed(0)} KiB, above the 800 KiB the README promises`);
   if (packed[0].size > 400 * 1024) throw new Error(`the tarball is ${(packed[0].size / 1024).toFixed(0)} KiB, above the 400 KiB the README promises`);
   writeFileSync(join(app, "package.json"), JSON.stringify({ name: "polyddg-consumer", private: true, type: "module" }));
