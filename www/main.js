@@ -4,6 +4,7 @@
 import * as THREE from "three";
 import { OrbitControls } from "three/addons/controls/OrbitControls.js";
 import { colorMap, drawColorBar, drawHistogram, formatNumber, robustRange } from "./colormap.js";
+import { Cancelled, ComputeWorker } from "./compute.js";
 
 const $ = (id) => document.getElementById(id);
 const ui = {
@@ -20,6 +21,7 @@ const ui = {
   paramInfo: $("param-info"), uvBox: $("uv-box"), uvInset: $("uv-inset"), uvCaption: $("uv-caption"),
   legendMissing: $("legend-missing"), legendMissingText: $("legend-missing-text"),
   notice: $("notice"), noticeItems: $("notice-items"), repair: $("repair"), revert: $("revert"), dismiss: $("dismiss"),
+  cancel: $("cancel"), exportObj: $("export-obj"), exportUvObj: $("export-uv-obj"), exportField: $("export-field"), exportFieldLines: $("export-field-lines"),
 };
 
 const SAMPLES = [
@@ -51,38 +53,26 @@ const QUANTITIES = {
 };
 
 // ---------------------------------------------------------------- worker ---
-const worker = new Worker(new URL("./worker.js", import.meta.url), { type: "module" });
-const pending = new Map();
-let nextId = 1;
-let busy = 0;
-worker.onmessage = ({ data }) => {
-  const request = pending.get(data.id);
-  if (!request) return;
-  if (data.progress) {
-    ui.statusText.textContent = `${data.progress}…`;
-    return;
-  }
-  pending.delete(data.id);
-  setBusy(-1);
-  if (data.error) request.reject(new Error(data.error));
-  else request.resolve(data);
-};
-worker.onerror = (e) => showError(`The compute worker failed: ${e.message}`);
-
-function call(type, args = {}, transfer = []) {
-  const id = nextId++;
-  setBusy(+1);
-  return new Promise((resolve, reject) => {
-    pending.set(id, { resolve, reject });
-    worker.postMessage({ id, type, ...args }, transfer);
-  });
-}
-
-function setBusy(delta) {
-  busy += delta;
-  ui.status.dataset.busy = String(busy > 0);
-  if (busy === 0) ui.statusText.textContent = "ready";
-}
+const compute = new ComputeWorker(new URL("./worker.js", import.meta.url), {
+  onBusy(busy) {
+    ui.status.dataset.busy = String(busy);
+    ui.cancel.disabled = !busy;
+    if (!busy) ui.statusText.textContent = "ready";
+  },
+  onProgress(text) {
+    ui.statusText.textContent = `${text}…`;
+  },
+  onCrash(message) {
+    showError(`The compute worker failed (${message}); it was restarted and the mesh reloaded.`);
+  },
+  // A fresh worker holds no mesh: load the one the page shows (repaired again if it was).
+  async restore() {
+    if (!state.original) return;
+    await compute.call("load", { text: state.original.text });
+    if (state.repaired) await compute.call("repair");
+  },
+});
+const call = (type, args, transfer) => compute.call(type, args, transfer);
 
 function showError(message) {
   ui.error.textContent = message;
@@ -414,6 +404,7 @@ function drawOverlays() {
     overlays.add(segments(state.contours.suggestive, 0x2a3550, 0.9));
   }
   wireMaterial.opacity = mode === "field" || mode === "contours" ? 0.12 : 0.28;
+  updateExports();
   requestRender();
 }
 
@@ -723,7 +714,8 @@ async function guarded(action) {
   try {
     await action();
   } catch (e) {
-    showError(e instanceof Error ? e.message : String(e));
+    if (e instanceof Cancelled) ui.timing.textContent = "cancelled: the last result stays on screen";
+    else showError(e instanceof Error ? e.message : String(e));
   }
 }
 
@@ -774,11 +766,64 @@ ui.png.onclick = () => {
 };
 ui.csv.onclick = () => {
   if (!state.values) return;
-  const rows = [state.at === "vertex" ? "vertex,x,y,z,value" : "face,value"];
+  const rows = [state.at === "vertex" ? `vertex,x,y,z,${state.quantity}` : `face,${state.quantity}`];
   const p = state.geometry.position;
   state.values.forEach((v, i) => rows.push(state.at === "vertex" ? `${i},${p[3 * i]},${p[3 * i + 1]},${p[3 * i + 2]},${v}` : `${i},${v}`));
-  download(new Blob([rows.join("\n") + "\n"], { type: "text/csv" }), `${baseName()}-${state.quantity}.csv`);
+  const what = state.quantity === "geodesic" ? `geodesic-from-vertex-${state.source}` : `${state.quantity}-per-${state.at}`;
+  download(new Blob([rows.join("\n") + "\n"], { type: "text/csv" }), `${baseName()}-${what}.csv`);
 };
+ui.exportObj.onclick = () =>
+  guarded(async () => {
+    const { text } = await call("export-obj");
+    download(new Blob([text], { type: "text/plain" }), `${baseName()}${state.repaired ? "-repaired" : ""}.obj`);
+  });
+ui.exportUvObj.onclick = () => {
+  if (!state.param) return;
+  download(new Blob([uvObj()], { type: "text/plain" }), `${baseName()}-${state.param.method}-uv.obj`);
+};
+ui.exportField.onclick = () => {
+  if (!state.field) return;
+  const { directions, degree } = state.field;
+  const p = state.geometry.position;
+  const rows = ["vertex,x,y,z,dx,dy,dz"];
+  for (let v = 0; v < p.length / 3; v++) rows.push([v, ...p.subarray(3 * v, 3 * v + 3), ...directions.subarray(3 * v, 3 * v + 3)].join(","));
+  download(new Blob([rows.join("\n") + "\n"], { type: "text/csv" }), `${baseName()}-${degree}-direction-field.csv`);
+};
+ui.exportFieldLines.onclick = () => {
+  if (!state.field) return;
+  const segments = fieldGlyphs(state.field.directions, state.field.degree, 0.8 * state.meanEdge);
+  const lines = [`# ${state.field.degree}-direction field of ${state.name}: one segment per glyph ray`];
+  for (let i = 0; i < segments.length; i += 3) lines.push(`v ${segments[i]} ${segments[i + 1]} ${segments[i + 2]}`);
+  for (let k = 1; k <= segments.length / 3; k += 2) lines.push(`l ${k} ${k + 1}`);
+  download(new Blob([lines.join("\n") + "\n"], { type: "text/plain" }), `${baseName()}-${state.field.degree}-direction-field-lines.obj`);
+};
+
+/** The mesh as OBJ with the parameterization as texture coordinates; faces with a corner outside the map (a hole, a skipped component) keep no vt. */
+function uvObj() {
+  const { position, faceOffsets, faceVertices } = state.geometry;
+  const { uv, box } = state.param;
+  const size = Math.max(box[2] - box[0], box[3] - box[1]) || 1;
+  const lines = [`# ${state.name}, ${state.param.method} parameterization (vt in [0, 1])`];
+  for (let v = 0; v < position.length / 3; v++) lines.push(`v ${position[3 * v]} ${position[3 * v + 1]} ${position[3 * v + 2]}`);
+  for (let v = 0; v < position.length / 3; v++) {
+    const [u, w] = [uv[2 * v], uv[2 * v + 1]];
+    lines.push(Number.isFinite(u) && Number.isFinite(w) ? `vt ${(u - box[0]) / size} ${(w - box[1]) / size}` : "vt 0 0");
+  }
+  for (let f = 0; f + 1 < faceOffsets.length; f++) {
+    const corners = Array.from(faceVertices.subarray(faceOffsets[f], faceOffsets[f + 1]));
+    const mapped = corners.every((v) => Number.isFinite(uv[2 * v]));
+    lines.push("f " + corners.map((v) => (mapped ? `${v + 1}/${v + 1}` : `${v + 1}`)).join(" "));
+  }
+  return lines.join("\n") + "\n";
+}
+
+/** Shows the export buttons that have something to export in this mode. */
+function updateExports() {
+  const mode = ui.mode.value;
+  ui.exportUvObj.hidden = !(mode === "param" && state.param);
+  ui.exportField.hidden = ui.exportFieldLines.hidden = !(mode === "field" && state.field);
+}
+ui.cancel.onclick = () => guarded(() => compute.cancel());
 function baseName() {
   return (state.name || "mesh").replace(/\.obj$/i, "").replace(/[^\w.-]+/g, "_");
 }
@@ -868,7 +913,11 @@ window.__polyddgDemo = {
     return state.renders;
   },
   get ready() {
-    return busy === 0 && surface !== null;
+    return !compute.busy && surface !== null;
+  },
+  /** Makes the worker fail outside any request, as a trap would. */
+  crashWorker() {
+    compute.worker.postMessage({ type: "test-crash" });
   },
   /** A hash and the share of non-background pixels of the current picture. */
   picture() {

@@ -336,6 +336,20 @@ const handlers = {
     );
   },
 
+  // The current mesh as OBJ text (polygons kept).
+  "export-obj"(_, id) {
+    requireMesh();
+    reply(id, { text: mesh.toObj() });
+  },
+
+  // A failure outside any handler, as a trap or an abort would be: the page
+  // must notice, restart the worker and reload the mesh (end-to-end tests).
+  "test-crash"() {
+    setTimeout(() => {
+      throw new Error("deliberate worker crash (test hook)");
+    });
+  },
+
   geodesic({ source, lambda, spacing }, id) {
     requireMesh();
     progress(id, "heat-method geodesic distance");

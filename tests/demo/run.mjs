@@ -1,13 +1,16 @@
 // End-to-end tests of the demo site (dist/demo/, built by scripts/build-demo.sh)
 // in headless Chromium through playwright-core, with WebGL on SwiftShader.
 // Screenshots of every step go to target/demo-screenshots/ for a human look.
-import { mkdirSync, writeFileSync } from "node:fs";
+import { mkdirSync, readFileSync, writeFileSync } from "node:fs";
 import { dirname, join } from "node:path";
 import { fileURLToPath } from "node:url";
 import assert from "node:assert/strict";
 import { serve } from "../../scripts/serve.mjs";
 import { checker, launchChromium } from "../support/harness.mjs";
 import { cubeSphere, messyScan, toObj } from "../support/generated.mjs";
+import { init, Mesh } from "../../index.js";
+
+await init();
 
 const here = dirname(fileURLToPath(import.meta.url));
 const root = join(here, "..", "..");
@@ -181,6 +184,75 @@ try {
     // Leave the spectral map on screen for the screenshot.
     await page.locator("#param-method").selectOption("spectral");
     await idle();
+  });
+
+  /** Clicks an export button and returns the downloaded file's name and text. */
+  const exported = async (testid) => {
+    const [download] = await Promise.all([page.waitForEvent("download"), page.locator(`[data-testid="${testid}"]`).click()]);
+    return { name: download.suggestedFilename(), text: readFileSync(await download.path(), "utf8") };
+  };
+
+  await check("exports: the mesh, the UV-mapped mesh and the field parse back", async () => {
+    // Parameterization mode on Spot (the previous step): the map as vt records.
+    const uv = await exported("export-uv-obj");
+    assert.match(uv.name, /^Spot.*-spectral-uv\.obj$/);
+    const withUv = Mesh.fromObj(uv.text);
+    assert.equal(withUv.vertexCount, 2930);
+    assert.equal(withUv.faceCount, 2928);
+    withUv.free();
+    assert.equal(uv.text.match(/^vt /gm).length, 2930, "one texture coordinate per vertex");
+    const mapped = uv.text.match(/^f \d+\/\d+/gm).length;
+    assert.ok(mapped > 2700 && mapped < 2928, `faces with texture coordinates: ${mapped} (all but the hole)`);
+    const obj = await exported("export-obj");
+    const again = Mesh.fromObj(obj.text);
+    assert.deepEqual([again.vertexCount, again.faceCount], [2930, 2928]);
+    again.free();
+    await page.locator('[data-testid="mode"]').selectOption("field");
+    await idle();
+    const field = await exported("export-field");
+    assert.match(field.name, /-4-direction-field\.csv$/);
+    const rows = field.text.trim().split("\n");
+    assert.equal(rows.length, 1 + 2930);
+    const unit = rows.slice(1).map((r) => r.split(",").slice(4).map(Number)).every(([x, y, z]) => Math.abs(Math.hypot(x, y, z) - 1) < 1e-6);
+    assert.ok(unit, "unit directions");
+    const lines = await exported("export-field-lines");
+    const segments = lines.text.match(/^l \d+ \d+$/gm).length;
+    assert.equal(lines.text.match(/^v /gm).length, 2 * segments);
+    assert.equal(segments, 2 * 2930, "two segments (a cross) per vertex");
+  });
+
+  await check("cancel stops a long computation and the page stays usable", async () => {
+    await page.locator('[data-testid="mode"]').selectOption("param");
+    await idle();
+    await page.locator("#param-method").selectOption("dirichlet"); // projected Newton: seconds
+    await page.waitForFunction(() => document.querySelector('[data-testid="status"]').dataset.busy === "true");
+    assert.equal(await page.locator('[data-testid="cancel"]').isEnabled(), true);
+    await page.waitForTimeout(300);
+    await page.locator('[data-testid="cancel"]').click();
+    await page.waitForFunction(() => /cancelled/.test(document.querySelector("#timing").textContent), null, { timeout: 30_000 });
+    await idle();
+    assert.equal(await page.locator('[data-testid="error"]').isVisible(), false);
+    assert.equal(await page.locator('[data-testid="cancel"]').isEnabled(), false);
+    // The fresh worker has the mesh: another map works.
+    await page.locator("#param-method").selectOption("tutte");
+    await idle();
+    assert.match(await page.locator("#param-info").innerText(), /Tutte/);
+  });
+
+  await check("a crashed worker shows the error, restarts and keeps the mesh", async () => {
+    await page.locator('[data-testid="mode"]').selectOption("view");
+    await idle();
+    await page.evaluate(() => window.__polyddgDemo.crashWorker());
+    await page.locator('[data-testid="error"]').waitFor({ state: "visible" });
+    assert.match(await text("error"), /worker failed \(.*deliberate worker crash.*\); it was restarted and the mesh reloaded/);
+    await idle();
+    const before = await text("legend");
+    const other = (await page.locator('[data-testid="quantity"]').inputValue()) === "mean" ? "gaussian" : "mean";
+    await page.locator('[data-testid="quantity"]').selectOption(other);
+    await idle();
+    assert.notEqual(await text("legend"), before, "a computation after the crash");
+    // The deliberate crash is reported on the console; nothing else may be.
+    pageErrors.splice(0, pageErrors.length, ...pageErrors.filter((e) => !/deliberate worker crash/.test(e)));
   });
 
   const messy = messyScan(4);
