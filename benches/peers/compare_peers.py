@@ -1,9 +1,12 @@
-"""polyddg against Adobe Lagrange's independent implementation of the same
-paper (lagrange.polyddg), on every sample mesh: the Laplacian (λ = 1) and the
-gradient, as relative Frobenius differences. Outside CI; needs a venv with
-`pip install adobe-lagrange numpy scipy` and the built package (npm run build).
+"""polyddg against its peers, as relative Frobenius differences:
+- Adobe Lagrange's independent implementation of the same paper
+  (lagrange.polyddg) on every sample mesh: the Laplacian (λ = 1) and the gradient;
+- on the triangle meshes, libigl's cotmatrix (negative semi-definite, so
+  compared with −L) and geometry-central's cotan Laplacian (via potpourri3d).
+Outside CI; needs a venv with `pip install adobe-lagrange libigl potpourri3d
+numpy scipy` and the built package (npm run build).
 
-    python benches/peers/compare_lagrange.py [meshes/*.obj]
+    python benches/peers/compare_peers.py [meshes/*.obj]
 """
 import glob
 import json
@@ -42,7 +45,21 @@ def main(paths):
         dl, dg = relative(laplacian, theirs_l), relative(gradient, theirs_g)
         worst = max(worst, dl, dg)
         print(f"| {Path(path).name} | {mesh.num_vertices} | {mesh.num_facets} | {dl:.1e} | {dg:.1e} |")
-    print(f"\nlargest relative difference: {worst:.1e}")
+    print(f"\nlargest relative difference: {worst:.1e}\n")
+    import igl
+    import potpourri3d as pp3d
+
+    print("| triangle mesh | ‖L + igl.cotmatrix‖ / ‖L‖ | ‖L − geometry-central cotan Laplacian‖ / ‖L‖ |")
+    print("|---|---|---|")
+    for path in paths:
+        faces = [line.split()[1:] for line in Path(path).read_text().splitlines() if line.startswith("f ")]
+        if any(len(f) != 3 for f in faces):
+            continue
+        V, F = pp3d.read_mesh(str(path))
+        laplacian, _ = ours(path)
+        libigl = sp.csr_matrix(igl.cotmatrix(V, F))
+        gc = sp.csr_matrix(pp3d.cotan_laplacian(V, F, denom_eps=0.0))
+        print(f"| {Path(path).name} | {relative(-libigl, laplacian):.1e} | {relative(gc, laplacian):.1e} |")
 
 
 if __name__ == "__main__":
