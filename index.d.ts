@@ -406,6 +406,59 @@ export interface DisplayTriangles {
  */
 export function init(input?: string | URL | Response | BufferSource | WebAssembly.Module): Promise<void>;
 
+/** The experiments {@link paperExperiment} runs. */
+export type PaperExperimentName = "fig2-mean-curvature" | "fig3-gradient" | "fig3-covariant-derivative" | "fig4-poisson" | "fig8-shape-operator";
+
+/** One mesh family's errors over its refinements. */
+export interface ExperimentSeries {
+  /** The family, e.g. "quads". */
+  family: string;
+  /** 1 / mean edge length of each refinement. */
+  resolution: number[];
+  /** The error at each refinement. */
+  error: number[];
+  /** Faces of each refinement. */
+  faces: number[];
+  /** The rate of convergence: the least-squares slope of −log error against log resolution. */
+  slope: number;
+}
+
+/** One row of Fig. 2: a hexagonal torus and its fan triangulation. */
+export interface TriangulationComparison {
+  /** Hexagons of the torus. */
+  faces: number;
+  /** L∞ error of the vertex mean curvature on the polygons. */
+  polygons: number;
+  /** The same on the fan triangulation. */
+  fanTriangles: number;
+}
+
+/** What {@link paperExperiment} measured, beside what the paper reports. */
+export interface PaperExperiment {
+  /** The experiment's name. */
+  name: PaperExperimentName;
+  /** Its title, e.g. "Fig. 4: Poisson on the sphere". */
+  title: string;
+  /** What the error measures. */
+  measure: string;
+  /** What the paper reports. */
+  paper: string;
+  /** The smallest rate each series must reach, as the acceptance tests assert (empty for Fig. 2). */
+  requiredSlopes: number[];
+  /** The convergence series (empty for Fig. 2). */
+  series: ExperimentSeries[];
+  /** Fig. 2's polygon against triangulation rows (empty otherwise). */
+  comparisons: TriangulationComparison[];
+}
+
+/**
+ * Runs one of the paper's §7.1 experiments at the refinements of the acceptance tests (a second or
+ * two each) and returns the measured errors and rates, so a reader can verify the library in their
+ * own browser.
+ * @throws Error for an unknown name.
+ */
+export function paperExperiment(name: PaperExperimentName): PaperExperiment;
+
 /** Bytes of WebAssembly linear memory in use by the module (grows, never shrinks; freed memory is reused). */
 export function wasmMemoryBytes(): number;
 

@@ -9,6 +9,7 @@ import initWasm, {
   takePanicMessage,
   wasmMemoryBytes as wasmMemoryBytesWasm,
   __panicForTesting as panicForTestingWasm,
+  paperExperiment as paperExperimentWasm,
 } from "./pkg/polyddg.js";
 
 let ready = null;
@@ -235,6 +236,12 @@ export const solveSymmetric = guardFunction("solveSymmetric", solveSymmetricWasm
  * once, for many solves (warm starts, changing fixed values).
  */
 export const prepareSolver = guardFunction("prepareSolver", prepareSolverWasm);
+
+/**
+ * Runs one of the paper's §7.1 experiments (the acceptance tests' refinements) and returns its
+ * measured errors and rates beside what the paper reports.
+ */
+export const paperExperiment = guardFunction("paperExperiment", paperExperimentWasm);
 
 /** Bytes of WebAssembly linear memory (grows, never shrinks; freed memory is reused). */
 export const wasmMemoryBytes = guardFunction("wasmMemoryBytes", wasmMemoryBytesWasm);

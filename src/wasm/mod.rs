@@ -10,9 +10,11 @@
 //! unusable, so later calls on it throw instead of trapping again.
 
 mod convert;
+mod experiments;
 mod mesh;
 mod solver;
 
+pub use experiments::paper_experiment;
 pub use mesh::Mesh;
 pub use solver::{prepare_solver, solve_symmetric, PreparedSolver};
 use wasm_bindgen::prelude::*;

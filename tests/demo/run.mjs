@@ -366,6 +366,29 @@ try {
     await docs.close();
   });
 
+  await check("the figures page reruns the paper's experiments with rates within the paper's bounds", async () => {
+    const href = await page.locator('[data-testid="figures-link"]').getAttribute("href");
+    const figures = await browser.newPage({ viewport: { width: 1100, height: 900 } });
+    const errors = [];
+    figures.on("pageerror", (e) => errors.push(e.message));
+    await figures.goto(new URL(href, base).href);
+    await figures.waitForFunction(() => document.querySelector('[data-testid="status"]').dataset.busy === "false", null, { timeout: 120_000 });
+    const names = await figures.locator('[data-testid="figure"]').evaluateAll((els) => els.map((e) => e.dataset.name));
+    assert.deepEqual(names, ["fig2-mean-curvature", "fig3-gradient", "fig3-covariant-derivative", "fig4-poisson", "fig8-shape-operator"]);
+    const slopes = (await figures.locator('[data-testid="slope"]').allInnerTexts()).map(Number);
+    assert.equal(slopes.length, 4 + 3 + 2 + 8);
+    assert.equal(await figures.locator("td.fail").count(), 0, "every rate reaches its bound");
+    // Fig. 4's rates are second order; Fig. 2's polygon errors are below the paper's 0.2.
+    const poisson = (await figures.locator('[data-name="fig4-poisson"] [data-testid="slope"]').allInnerTexts()).map(Number);
+    assert.ok(poisson.every((s) => s > 1.85 && s < 2.2), `Poisson rates ${poisson}`);
+    const fig2 = (await figures.locator('[data-name="fig2-mean-curvature"] [data-testid="error"]').allInnerTexts()).map(Number);
+    assert.ok(fig2.length === 2 && fig2.every((e) => e < 0.2), `Fig. 2 errors ${fig2}`);
+    assert.ok((await figures.locator('[data-name="fig8-shape-operator"] svg polyline').count()) === 8, "one line per series in the plot");
+    await figures.screenshot({ path: join(shots, "figures-page.png"), fullPage: false });
+    assert.deepEqual(errors, []);
+    await figures.close();
+  });
+
   await check("no uncaught page errors", async () => {
     assert.deepEqual(pageErrors, []);
   });
