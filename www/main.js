@@ -5,6 +5,7 @@ import * as THREE from "three";
 import { OrbitControls } from "three/addons/controls/OrbitControls.js";
 import { colorMap, drawColorBar, drawHistogram, formatNumber, robustRange } from "./colormap.js";
 import { Cancelled, ComputeWorker } from "./compute.js";
+import { EditMode } from "./edit.js";
 
 const $ = (id) => document.getElementById(id);
 const ui = {
@@ -21,6 +22,8 @@ const ui = {
   paramInfo: $("param-info"), uvBox: $("uv-box"), uvInset: $("uv-inset"), uvCaption: $("uv-caption"),
   legendMissing: $("legend-missing"), legendMissingText: $("legend-missing-text"),
   notice: $("notice"), noticeItems: $("notice-items"), repair: $("repair"), revert: $("revert"), dismiss: $("dismiss"),
+  handleRadius: $("handle-radius"), handleRadiusValue: $("handle-radius-value"), anchorDistance: $("anchor-distance"),
+  anchorDistanceValue: $("anchor-distance-value"), editUndo: $("edit-undo"), editReset: $("edit-reset"), editInfo: $("edit-info"),
   cancel: $("cancel"), exportObj: $("export-obj"), exportUvObj: $("export-uv-obj"), exportField: $("export-field"), exportFieldLines: $("export-field-lines"),
 };
 
@@ -133,6 +136,15 @@ const state = {
   values: null, at: "vertex", quantity: "mean", d1: null, d2: null,
   strokes: [], field: null, source: null, lines: null, renders: 0, contours: null,
 };
+const edit = new EditMode({
+  state, ui, camera, canvas: ui.canvas,
+  call: (type, args, transfer) => call(type, args, transfer),
+  guarded: (action) => guarded(action),
+  showTiming: (what, ms) => showTiming(what, ms),
+  updateShape: (positions) => updateShape(positions),
+  drawMarkers: () => drawOverlays(),
+});
+
 
 function resize() {
   const { clientWidth: w, clientHeight: h } = ui.stage;
@@ -165,10 +177,11 @@ function buildSurface() {
   const flat = ui.flat.checked || state.at === "face";
   const geometry = new THREE.BufferGeometry();
   if (flat) {
-    geometry.setAttribute("position", new THREE.BufferAttribute(g.flatPosition, 3));
+    // Copies: edit mode moves the drawn vertices, and the rest shape must survive it.
+    geometry.setAttribute("position", new THREE.BufferAttribute(g.flatPosition.slice(), 3));
     geometry.setAttribute("normal", new THREE.BufferAttribute(ui.flat.checked ? g.flatNormal : smoothNormalsForFlat(g), 3));
   } else {
-    geometry.setAttribute("position", new THREE.BufferAttribute(g.position, 3));
+    geometry.setAttribute("position", new THREE.BufferAttribute(g.position.slice(), 3));
     geometry.setAttribute("normal", new THREE.BufferAttribute(g.normal, 3));
     geometry.setIndex(new THREE.BufferAttribute(g.index, 1));
   }
@@ -182,6 +195,7 @@ function buildSurface() {
   surface = new THREE.Mesh(geometry, param ? checkerMaterial : material);
   surface.userData.flat = flat;
   group.add(surface);
+  if (ui.mode.value === "edit" && edit.positions) updateShape(edit.positions);
   paint();
   requestRender();
 }
@@ -214,7 +228,7 @@ function buildWire() {
     wire.geometry.dispose();
   }
   const geometry = new THREE.BufferGeometry();
-  geometry.setAttribute("position", new THREE.BufferAttribute(state.geometry.edgePositions, 3));
+  geometry.setAttribute("position", new THREE.BufferAttribute(state.geometry.edgePositions.slice(), 3));
   wire = new THREE.LineSegments(geometry, wireMaterial);
   wire.visible = ui.wire.checked;
   group.add(wire);
@@ -260,7 +274,7 @@ function paint() {
   const map = colorMap(kind);
   const colors = surface.geometry.attributes.color;
   const g = state.geometry;
-  if (ui.mode.value === "field" || ui.mode.value === "contours") {
+  if (ui.mode.value === "field" || ui.mode.value === "contours" || ui.mode.value === "edit") {
     // Glyphs and lines read best on a plain surface.
     for (let i = 0; i < colors.count; i++) colors.setXYZ(i, 0.86, 0.87, 0.9);
     colors.needsUpdate = true;
@@ -398,6 +412,14 @@ function drawOverlays() {
   if (mode === "geodesic") {
     if (state.lines?.length) overlays.add(segments(state.lines, 0x1c2330, 0.8));
     if (state.source !== null) overlays.add(markers([new THREE.Vector3().fromArray(state.geometry.position, 3 * state.source)], [0xf08c00], 0.6 * state.meanEdge));
+  }
+  if (mode === "edit" && edit.handle) {
+    const p = edit.currentPositions();
+    const sample = (list) => list.filter((_, i) => i % Math.max(1, Math.ceil(list.length / 1500)) === 0);
+    const handle = sample(edit.handle.inHandle).map((v) => new THREE.Vector3().fromArray(p, 3 * v));
+    const anchors = sample(edit.handle.anchored).map((v) => new THREE.Vector3().fromArray(p, 3 * v));
+    if (handle.length) overlays.add(markers(handle, handle.map(() => 0xf08c00), 0.25 * state.meanEdge));
+    if (anchors.length) overlays.add(markers(anchors, anchors.map(() => 0x5d6778), 0.18 * state.meanEdge));
   }
   if (mode === "contours" && state.contours) {
     overlays.add(segments(state.contours.silhouette, 0x000000, 1));
@@ -573,12 +595,15 @@ async function refreshMode() {
     geodesic: "Click a point on the surface: colour and isolines show the distance from it.",
     contours: "Orbit the camera: suggestive contours and silhouettes are recomputed for every view.",
     param: "The checkerboard follows the parameterization; the inset shows the flattened mesh, coloured by distortion.",
+    edit: "Click the surface to pick a handle, then drag it (Shift-drag turns it); the far side stays anchored. Right-drag to orbit.",
   }[mode];
   ui.uvBox.hidden = mode !== "param";
-  controls.mouseButtons = mode === "field"
+  controls.mouseButtons = mode === "field" || mode === "edit"
     ? { LEFT: null, MIDDLE: THREE.MOUSE.DOLLY, RIGHT: THREE.MOUSE.ROTATE }
     : { LEFT: THREE.MOUSE.ROTATE, MIDDLE: THREE.MOUSE.DOLLY, RIGHT: THREE.MOUSE.PAN };
   if (!state.geometry) return;
+  // Other modes compute on the rest shape, so they show it; edit mode shows its deformation.
+  updateShape(mode === "edit" && edit.positions ? edit.positions : state.geometry.position);
   if (mode !== "param" && surface?.material === checkerMaterial) {
     // Leaving the parameterization view: plain material, values recomputed.
     state.values = null;
@@ -600,6 +625,7 @@ async function refreshMode() {
     await computeContours();
   }
   if (mode === "param") await computeParameterization();
+  if (mode === "edit") drawOverlays();
 }
 
 // --------------------------------------------------------------- loading ---
@@ -625,6 +651,7 @@ async function show(result, name) {
   state.values = null;
   state.geodesicMax = undefined;
   state.param = null;
+  edit.reset();
   surface && group.remove(surface);
   surface = null;
   updateConstraintCount();
@@ -774,6 +801,10 @@ ui.csv.onclick = () => {
 };
 ui.exportObj.onclick = () =>
   guarded(async () => {
+    if (ui.mode.value === "edit" && edit.positions) {
+      download(new Blob([editedObj(edit.positions)], { type: "text/plain" }), `${baseName()}-edited.obj`);
+      return;
+    }
     const { text } = await call("export-obj");
     download(new Blob([text], { type: "text/plain" }), `${baseName()}${state.repaired ? "-repaired" : ""}.obj`);
   });
@@ -817,6 +848,51 @@ function uvObj() {
   return lines.join("\n") + "\n";
 }
 
+/** The mesh's polygons at the edited positions, as OBJ. */
+function editedObj(positions) {
+  const { faceOffsets, faceVertices } = state.geometry;
+  const lines = [`# ${state.name}, edited by Poisson editing (Eq. 21)`];
+  for (let v = 0; v < positions.length / 3; v++) lines.push(`v ${positions[3 * v]} ${positions[3 * v + 1]} ${positions[3 * v + 2]}`);
+  for (let f = 0; f + 1 < faceOffsets.length; f++) lines.push("f " + Array.from(faceVertices.subarray(faceOffsets[f], faceOffsets[f + 1]), (v) => v + 1).join(" "));
+  return lines.join("\n") + "\n";
+}
+
+/** The vertex positions the surface shows (3V). */
+function displayedPositions() {
+  return ui.mode.value === "edit" && edit.positions ? edit.positions : state.geometry.position;
+}
+
+/** Moves the drawn surface and wireframe to `positions` (3V): the rest shape or an edit. */
+function updateShape(positions) {
+  if (!surface) return;
+  const g = state.geometry;
+  const attribute = surface.geometry.attributes.position;
+  if (surface.userData.flat) {
+    for (let i = 0; i < g.flatVertexOf.length; i++) attribute.setXYZ(i, positions[3 * g.flatVertexOf[i]], positions[3 * g.flatVertexOf[i] + 1], positions[3 * g.flatVertexOf[i] + 2]);
+  } else {
+    for (let v = 0; v < positions.length / 3; v++) attribute.setXYZ(v, positions[3 * v], positions[3 * v + 1], positions[3 * v + 2]);
+  }
+  attribute.needsUpdate = true;
+  if (positions === g.position) {
+    surface.geometry.setAttribute("normal", new THREE.BufferAttribute(surface.userData.flat ? (ui.flat.checked ? g.flatNormal : smoothNormalsForFlat(g)) : g.normal, 3));
+  } else {
+    // A fresh attribute: the shared one holds the rest normals.
+    surface.geometry.deleteAttribute("normal");
+    surface.geometry.computeVertexNormals();
+  }
+  surface.geometry.computeBoundingSphere();
+  const edges = wire?.geometry.attributes.position;
+  if (edges && g.edges) {
+    for (let e = 0; e < g.edges.length / 2; e++) {
+      const [a, b] = [g.edges[2 * e], g.edges[2 * e + 1]];
+      edges.setXYZ(2 * e, positions[3 * a], positions[3 * a + 1], positions[3 * a + 2]);
+      edges.setXYZ(2 * e + 1, positions[3 * b], positions[3 * b + 1], positions[3 * b + 2]);
+    }
+    edges.needsUpdate = true;
+  }
+  requestRender();
+}
+
 /** Shows the export buttons that have something to export in this mode. */
 function updateExports() {
   const mode = ui.mode.value;
@@ -824,6 +900,15 @@ function updateExports() {
   ui.exportField.hidden = ui.exportFieldLines.hidden = !(mode === "field" && state.field);
 }
 ui.cancel.onclick = () => guarded(() => compute.cancel());
+ui.handleRadius.oninput = () => (ui.handleRadiusValue.textContent = ui.handleRadius.value);
+ui.anchorDistance.oninput = () => (ui.anchorDistanceValue.textContent = `${ui.anchorDistance.value}×`);
+ui.editUndo.onclick = () => guarded(() => edit.undo());
+ui.editReset.onclick = () => {
+  edit.reset();
+  ui.editInfo.textContent = "Click the surface to pick a handle.";
+  updateShape(state.geometry.position);
+  drawOverlays();
+};
 function baseName() {
   return (state.name || "mesh").replace(/\.obj$/i, "").replace(/[^\w.-]+/g, "_");
 }
@@ -857,7 +942,7 @@ function pick(event) {
   let bestDistance = Infinity;
   for (let i = g.faceOffsets[f]; i < g.faceOffsets[f + 1]; i++) {
     const v = g.faceVertices[i];
-    const d = hit.point.distanceToSquared(new THREE.Vector3().fromArray(g.position, 3 * v));
+    const d = hit.point.distanceToSquared(new THREE.Vector3().fromArray(displayedPositions(), 3 * v));
     if (d < bestDistance) [best, bestDistance] = [v, d];
   }
   return { point: hit.point.clone(), vertex: best };
@@ -868,6 +953,13 @@ ui.canvas.addEventListener("pointerdown", (event) => {
   if (event.button !== 0 || !state.geometry) return;
   const mode = ui.mode.value;
   const hit = pick(event);
+  if (mode === "edit") {
+    if (!hit) return;
+    ui.canvas.setPointerCapture(event.pointerId);
+    if (edit.handle && edit.handle.inHandle.includes(hit.vertex)) edit.startDrag(event);
+    else guarded(() => edit.choose(hit.vertex));
+    return;
+  }
   if (mode === "geodesic") {
     if (!hit) return;
     state.source = hit.vertex;
@@ -879,6 +971,7 @@ ui.canvas.addEventListener("pointerdown", (event) => {
   }
 });
 ui.canvas.addEventListener("pointermove", (event) => {
+  if (ui.mode.value === "edit") edit.moveDrag(event);
   if (!stroke) return;
   const hit = pick(event);
   if (hit && hit.point.distanceTo(stroke.points.at(-1)) > 0.25 * state.meanEdge) {
@@ -889,6 +982,7 @@ ui.canvas.addEventListener("pointermove", (event) => {
   }
 });
 ui.canvas.addEventListener("pointerup", () => {
+  edit.endDrag();
   if (!stroke) return;
   const { points, hits } = stroke;
   stroke = null;
@@ -913,7 +1007,19 @@ window.__polyddgDemo = {
     return state.renders;
   },
   get ready() {
-    return !compute.busy && surface !== null;
+    return !compute.busy && surface !== null && !edit.solving;
+  },
+  /** Largest distance of a drawn vertex from its rest position (0 unless edit mode shows a deformation). */
+  displacement() {
+    const a = surface.geometry.attributes.position.array;
+    const g = state.geometry;
+    const vertexOf = surface.userData.flat ? (i) => g.flatVertexOf[i] : (i) => i;
+    let largest = 0;
+    for (let i = 0; i < a.length / 3; i++) {
+      const v = vertexOf(i);
+      largest = Math.max(largest, Math.hypot(a[3 * i] - g.position[3 * v], a[3 * i + 1] - g.position[3 * v + 1], a[3 * i + 2] - g.position[3 * v + 2]));
+    }
+    return largest;
   },
   /** Makes the worker fail outside any request, as a trap would. */
   crashWorker() {

@@ -5,6 +5,9 @@ import { init, Mesh, bufferGeometryArrays } from "./polyddg/index.js";
 import { isolines } from "./isolines.js";
 
 let mesh = null;
+// Edit mode's rest shape (the mesh's faces at the positions the current handle started from) and its version.
+let editMesh = null;
+let editVersion = -1;
 let faceOffsets = null;
 let faceVertices = null;
 
@@ -72,6 +75,8 @@ function adopt(next) {
   for (let f = 0; f < sizes.length; f++) offsets[f + 1] = offsets[f] + sizes[f];
   if (mesh !== next) mesh?.free();
   mesh = next;
+  editMesh?.free();
+  editMesh = null;
   faceOffsets = offsets;
   faceVertices = next.faceVertices();
   const geometry = {
@@ -79,6 +84,9 @@ function adopt(next) {
     normal: indexed.normal,
     index: indexed.index,
     edgePositions: indexed.edgePositions,
+    edges: indexed.edges,
+    // Double precision, for editing and exports (the display arrays are single precision).
+    restPositions: next.positions(),
     flatPosition: flat.position,
     flatNormal: flat.normal,
     flatVertexOf: flat.vertexOf,
@@ -334,6 +342,21 @@ const handlers = {
       { uv, conformal, area, meanConformal: weighted / total, removed: hole, charts: charts.length, skipped, detail, ms: performance.now() - start },
       [uv.buffer, conformal.buffer, area.buffer],
     );
+  },
+
+  // Poisson editing (Eq. 21) of the rest shape `rest` towards per-face targets, handles and anchors
+  // fixed; the rest mesh (and with it the library's editor and its multigrid) is kept while its
+  // version stays, so each drag step re-solves warm-started.
+  edit({ jacobians, fixedVertices, fixedPositions, rest, restVersion }, id) {
+    requireMesh();
+    if (editMesh === null || editVersion !== restVersion) {
+      editMesh?.free();
+      editMesh = null;
+      editMesh = Mesh.fromArrays(rest, mesh.faceSizes(), mesh.faceVertices());
+      editVersion = restVersion;
+    }
+    const [positions, ms] = timed(() => editMesh.poissonEditing(jacobians, { fixedVertices, fixedPositions }));
+    reply(id, { positions, ms }, [positions.buffer]);
   },
 
   // The current mesh as OBJ text (polygons kept).

@@ -221,6 +221,53 @@ try {
     assert.equal(segments, 2 * 2930, "two segments (a cross) per vertex");
   });
 
+  await check("edit mode: pick a handle, drag it, the surface follows; the edited mesh exports", async () => {
+    await page.locator('[data-testid="mode"]').selectOption("edit");
+    await idle();
+    const rest = await picture();
+    const box = await canvasBox();
+    const [cx, cy] = [box.x + box.width / 2, box.y + box.height / 2];
+    await page.mouse.click(cx, cy);
+    await idle();
+    assert.match(await text("edit-info"), /^Handle: \d+ vertices around vertex \d+; \d+ anchored/);
+    const picked = await picture();
+    assert.notEqual(picked.hash, rest.hash, "the handle and anchors are marked");
+    await page.mouse.move(cx, cy);
+    await page.mouse.down();
+    for (let i = 1; i <= 6; i++) await page.mouse.move(cx + 12 * i, cy - 6 * i);
+    await page.mouse.up();
+    await idle();
+    assert.notEqual((await picture()).hash, picked.hash, "the surface follows the drag");
+    const shown = await page.evaluate(() => window.__polyddgDemo.displacement());
+    assert.ok(shown > 0.05, `the drawn surface moved by ${shown}`);
+    await page.screenshot({ path: join(shots, "edit-mode-dragged.png") });
+    const timing = await page.locator("#timing").innerText();
+    const [, value, unit] = timing.match(/Poisson editing re-solve \(\d+ fixed vertices\): ([\d.]+) (ms|s)/) ?? [];
+    assert.ok(value, `the worker reports the re-solve (${timing})`);
+    console.log(`  Spot (2930 vertices): Poisson editing re-solve during a drag: ${value} ${unit} (worker time)`);
+    const edited = await exported("export-obj");
+    assert.match(edited.name, /-edited\.obj$/);
+    const moved = Mesh.fromObj(edited.text);
+    const before = Mesh.fromObj(readFileSync(join(root, "meshes", "spot_quadrangulated.obj"), "utf8"));
+    const [p, q] = [moved.positions(), before.positions()];
+    let largest = 0;
+    let unchanged = 0;
+    for (let v = 0; v < p.length / 3; v++) {
+      const d = Math.hypot(p[3 * v] - q[3 * v], p[3 * v + 1] - q[3 * v + 1], p[3 * v + 2] - q[3 * v + 2]);
+      largest = Math.max(largest, d);
+      if (d < 1e-9) unchanged++;
+    }
+    assert.equal(moved.faceCount, 2928);
+    assert.ok(largest > 0.05, `the handle moved (largest displacement ${largest})`);
+    assert.ok(unchanged > 500, `the anchored side stays (${unchanged} vertices unchanged)`);
+    moved.free();
+    before.free();
+    // Reset brings the rest shape back (compared vertex by vertex: the picture also depends on the camera).
+    await page.locator("#edit-reset").click();
+    await idle();
+    assert.equal(await page.evaluate(() => window.__polyddgDemo.displacement()), 0, "the rest shape after Reset");
+  });
+
   await check("cancel stops a long computation and the page stays usable", async () => {
     await page.locator('[data-testid="mode"]').selectOption("param");
     await idle();
