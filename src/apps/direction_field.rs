@@ -226,16 +226,12 @@ impl DirectionFieldSolver {
             return Err(Error::InvalidArgument(format!("tolerance must be in (0, 1), got {t}")));
         }
         let nv = self.vertex_count;
-        let mut per_part: Vec<Vec<(usize, Vector3<f64>)>> = vec![Vec::new(); self.parts.len()];
-        for &(v, d) in &options.constraints {
-            if v >= nv {
-                return Err(Error::InvalidArgument(format!("constraint vertex {v} does not exist (the mesh has {nv} vertices)")));
-            }
-            let (p, local) = self
-                .components
-                .slot(v)
-                .ok_or_else(|| Error::InvalidArgument(format!("constraint vertex {v} belongs to no face, so it has no tangent plane")))?;
-            per_part[p].push((local, d));
+        if let Some(&(v, _)) = options.constraints.iter().find(|(v, _)| *v >= nv) {
+            return Err(Error::InvalidArgument(format!("constraint vertex {v} does not exist (the mesh has {nv} vertices)")));
+        }
+        let (per_part, outside) = self.components.distribute(options.constraints.iter().copied());
+        if let Some(&(v, _)) = outside.first() {
+            return Err(Error::InvalidArgument(format!("constraint vertex {v} belongs to no face, so it has no tangent plane")));
         }
         let mut fields = Vec::with_capacity(self.parts.len());
         for ((part, component), constraints) in self.parts.iter_mut().zip(self.components.parts()).zip(per_part) {

@@ -62,27 +62,13 @@ pub fn geodesic_distance(mesh: &PolyMesh, sources: &[usize], options: &GeodesicO
     }
     dec::check_lambda(options.lambda)?;
     let components = mesh.components();
-    let mut per_part: Vec<Vec<usize>> = vec![Vec::new(); components.len()];
-    for &s in sources {
-        let (p, local) = components
-            .slot(s)
-            .ok_or_else(|| Error::InvalidArgument(format!("source vertex {s} belongs to no face, so no distance can start there")))?;
-        per_part[p].push(local);
+    let (per_part, outside) = components.distribute(sources.iter().map(|&s| (s, ())));
+    if let Some(&(s, ())) = outside.first() {
+        return Err(Error::InvalidArgument(format!("source vertex {s} belongs to no face, so no distance can start there")));
     }
-    let distances = components
-        .parts()
-        .iter()
-        .zip(&per_part)
-        .map(|(c, local)| {
-            let part = c.mesh(mesh);
-            if local.is_empty() {
-                Ok(vec![f64::INFINITY; part.vertex_count()])
-            } else {
-                connected_distance(part, local, options)
-            }
-        })
-        .collect::<Result<Vec<_>>>()?;
-    Ok(components.scatter_vertices(&distances, f64::NAN))
+    components.solve_each(mesh, &per_part, f64::INFINITY, f64::NAN, |part, local| {
+        connected_distance(part, &local.iter().map(|&(s, ())| s).collect::<Vec<_>>(), options)
+    })
 }
 
 /// The heat method on a connected mesh without isolated vertices.

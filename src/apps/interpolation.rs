@@ -27,13 +27,8 @@ pub fn interpolate_scalars(mesh: &PolyMesh, values: &[(usize, f64)], lambda: f64
 /// Calls `blank(v)` for every vertex of a component that holds none of `given`.
 fn blank_components_without_data(mesh: &PolyMesh, given: impl Iterator<Item = usize>, mut blank: impl FnMut(usize)) {
     let components = mesh.components();
-    let mut has_data = vec![false; components.len()];
-    for v in given {
-        if let Some((p, _)) = components.slot(v) {
-            has_data[p] = true;
-        }
-    }
-    for (c, _) in components.parts().iter().zip(&has_data).filter(|(_, &d)| !d) {
+    let (per_part, _) = components.distribute(given.map(|v| (v, ())));
+    for (c, _) in components.parts().iter().zip(&per_part).filter(|(_, given)| given.is_empty()) {
         c.vertices.iter().for_each(|&v| blank(v as usize));
     }
 }
@@ -48,31 +43,16 @@ pub fn interpolate_vectors(mesh: &PolyMesh, vectors: &[(usize, Vector3<f64>)], l
         return Err(Error::InvalidArgument("interpolation needs at least one given vector".into()));
     }
     let nv = mesh.vertex_count();
-    let components = mesh.components();
-    let mut per_part: Vec<Vec<(usize, Vector3<f64>)>> = vec![Vec::new(); components.len()];
-    for &(v, d) in vectors {
-        if v >= nv || !d.iter().all(|c| c.is_finite()) {
-            return Err(Error::InvalidArgument(format!("vector at vertex {v} is out of range or not finite")));
-        }
-        let (p, local) = components
-            .slot(v)
-            .ok_or_else(|| Error::InvalidArgument(format!("vector at vertex {v}: it belongs to no face, so it has no tangent plane")))?;
-        per_part[p].push((local, d));
+    if let Some(&(v, _)) = vectors.iter().find(|(v, d)| *v >= nv || !d.iter().all(|c| c.is_finite())) {
+        return Err(Error::InvalidArgument(format!("vector at vertex {v} is out of range or not finite")));
     }
-    let fields = components
-        .parts()
-        .iter()
-        .zip(&per_part)
-        .map(|(c, given)| {
-            let part = c.mesh(mesh);
-            if given.is_empty() {
-                Ok(vec![Vector3::repeat(f64::NAN); part.vertex_count()])
-            } else {
-                connected_vectors(part, given, lambda)
-            }
-        })
-        .collect::<Result<Vec<_>>>()?;
-    Ok(components.scatter_vertices(&fields, Vector3::repeat(f64::NAN)))
+    let components = mesh.components();
+    let (per_part, outside) = components.distribute(vectors.iter().copied());
+    if let Some(&(v, _)) = outside.first() {
+        return Err(Error::InvalidArgument(format!("vector at vertex {v}: it belongs to no face, so it has no tangent plane")));
+    }
+    let nan = Vector3::repeat(f64::NAN);
+    components.solve_each(mesh, &per_part, nan, nan, |part, given| connected_vectors(part, given, lambda))
 }
 
 /// [`interpolate_vectors`] on a connected mesh without isolated vertices.

@@ -32,14 +32,7 @@ pub fn solve_poisson(mesh: &PolyMesh, rhs: &[f64], dirichlet: &[(usize, f64)], l
         }
     }
     let components = mesh.components();
-    let mut per_part: Vec<Vec<(usize, f64)>> = vec![Vec::new(); components.len()];
-    let mut isolated_values = Vec::new();
-    for &(v, value) in dirichlet {
-        match components.slot(v) {
-            Some((p, local)) => per_part[p].push((local, value)),
-            None => isolated_values.push((v, value)),
-        }
-    }
+    let (per_part, isolated_values) = components.distribute(dirichlet.iter().copied());
     let (mut iterations, mut residual) = (0, 0.0f64);
     let mut values = Vec::with_capacity(components.len());
     for (c, fixed) in components.parts().iter().zip(&per_part) {

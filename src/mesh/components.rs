@@ -5,6 +5,9 @@
 
 use super::PolyMesh;
 
+/// `(vertex, datum)` pairs: constraints, sources, boundary values.
+pub type VertexData<T> = Vec<(usize, T)>;
+
 /// One face-connected component: its mesh and where its elements sit in the
 /// whole mesh.
 #[derive(Debug, Clone)]
@@ -105,6 +108,50 @@ impl Components {
     /// The component and local index of vertex `v`, `None` for an isolated vertex.
     pub fn slot(&self, v: usize) -> Option<(usize, usize)> {
         self.slots.get(v).copied().flatten().map(|(p, i)| (p as usize, i as usize))
+    }
+
+    /// Sorts `(vertex, datum)` pairs of the whole mesh by component, with
+    /// each vertex given by its local index: `per_part[p]` holds component
+    /// p's pairs, and the pairs at vertices in no face (or out of range) come
+    /// back separately, in their order.
+    pub fn distribute<T>(&self, items: impl IntoIterator<Item = (usize, T)>) -> (Vec<VertexData<T>>, VertexData<T>) {
+        let mut per_part: Vec<Vec<(usize, T)>> = (0..self.parts.len()).map(|_| Vec::new()).collect();
+        let mut outside = Vec::new();
+        for (v, datum) in items {
+            match self.slot(v) {
+                Some((p, local)) => per_part[p].push((local, datum)),
+                None => outside.push((v, datum)),
+            }
+        }
+        (per_part, outside)
+    }
+
+    /// Per-vertex values of the whole mesh from one problem per component:
+    /// `solve(component mesh, its share of per_part)` where the share is not
+    /// empty, `unreached` on every vertex of a component whose share is
+    /// empty, and `isolated` at vertices in no face.
+    pub fn solve_each<G, T: Clone>(
+        &self,
+        whole: &PolyMesh,
+        per_part: &[Vec<(usize, G)>],
+        unreached: T,
+        isolated: T,
+        mut solve: impl FnMut(&PolyMesh, &[(usize, G)]) -> crate::Result<Vec<T>>,
+    ) -> crate::Result<Vec<T>> {
+        let values = self
+            .parts
+            .iter()
+            .zip(per_part)
+            .map(|(c, given)| {
+                let part = c.mesh(whole);
+                if given.is_empty() {
+                    Ok(vec![unreached.clone(); part.vertex_count()])
+                } else {
+                    solve(part, given)
+                }
+            })
+            .collect::<crate::Result<Vec<_>>>()?;
+        Ok(self.scatter_vertices(&values, isolated))
     }
 
     /// Per-vertex values of the whole mesh from per-component values

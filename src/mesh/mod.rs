@@ -12,7 +12,7 @@ mod obj;
 mod repair;
 mod topology;
 
-pub use components::{Component, Components};
+pub use components::{Component, Components, VertexData};
 pub use diagnostics::{Diagnostics, ElementIssue};
 pub use display::{display_triangles, DisplayTriangles};
 pub use obj::{read_obj, write_obj};
