@@ -18,6 +18,37 @@ use crate::{dec, sparse, PolyMesh, Result};
 use nalgebra::{Matrix3, Vector3};
 use std::f64::consts::PI;
 
+/// The refinements and smallest rates of the acceptance tests, which the
+/// accuracy report and `paperExperiment` use too, so that all three measure
+/// the same meshes against the same bounds.
+pub mod standard {
+    use crate::generate::TorusTiling;
+
+    /// Fig. 3 (top): cells per side of the unit-square grids.
+    pub const GRADIENT_LEVELS: [usize; 5] = [8, 16, 32, 64, 128];
+    /// Fig. 3 (top): smallest rates for triangles, quads, hexagons and concave zigzags.
+    pub const GRADIENT_RATES: [f64; 4] = [0.95, 1.85, 1.85, 1.1];
+    /// Fig. 3 (bottom): cube-sphere cells per edge.
+    pub const COVARIANT_QUADS: [usize; 4] = [4, 8, 16, 32];
+    /// Fig. 3 (bottom): subdivision levels of the hexagon and triangle spheres.
+    pub const COVARIANT_LEVELS: [usize; 4] = [1, 2, 3, 4];
+    /// Fig. 3 (bottom): smallest rates for quad, hexagon and triangle spheres.
+    pub const COVARIANT_RATES: [f64; 3] = [1.65, 1.75, 0.95];
+    /// Fig. 4: cube-sphere cells per edge.
+    pub const POISSON_QUADS: [usize; 5] = [4, 8, 16, 32, 48];
+    /// Fig. 4: hexagon/pentagon sphere levels.
+    pub const POISSON_HEXAGONS: [usize; 5] = [1, 2, 3, 4, 5];
+    /// Fig. 4: smallest rate of both sphere families.
+    pub const POISSON_RATE: f64 = 1.85;
+    /// Fig. 8: torus refinements k (12k × 6k cells).
+    pub const SHAPE_REFINEMENTS: [usize; 4] = [1, 2, 4, 8];
+    /// Fig. 8: the tilings and the smallest rate of their mean and Gaussian curvature.
+    pub const SHAPE_RATES: [(TorusTiling, f64); 4] =
+        [(TorusTiling::Triangles, 0.9), (TorusTiling::Hexagons, 1.8), (TorusTiling::Quads, 1.8), (TorusTiling::ShearedQuads, 1.8)];
+    /// Fig. 2: the coarse hexagonal tori (cells around and across).
+    pub const HEXAGONAL_TORI: [(usize, usize); 2] = [(24, 12), (36, 18)];
+}
+
 /// Errors of one mesh family over its refinements.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Series {

@@ -4,7 +4,7 @@
 //! themselves live in `polyddg::experiments`, which the accuracy report
 //! prints from too.
 
-use polyddg::experiments::{self, Series};
+use polyddg::experiments::{self, standard, Series};
 use polyddg::generate;
 
 fn report(series: &Series) -> f64 {
@@ -22,10 +22,10 @@ fn report(series: &Series) -> f64 {
 fn fig3_gradient_converges_linearly_on_every_tessellation() {
     // Measured slopes 1.04, 1.96, 1.97, 1.24: first order on triangles and
     // the concave zigzag, second (superconvergent) on regular quads and hexagons.
-    let bounds = [("triangles", 0.95), ("quads", 1.85), ("hexagons", 1.85), ("concave zigzag", 1.1)];
-    let series = experiments::fig3_gradient(&[8, 16, 32, 64, 128]);
-    assert_eq!(series.len(), bounds.len());
-    for (s, (name, bound)) in series.iter().zip(bounds) {
+    let names = ["triangles", "quads", "hexagons", "concave zigzag"];
+    let series = experiments::fig3_gradient(&standard::GRADIENT_LEVELS);
+    assert_eq!(series.len(), names.len());
+    for ((s, name), bound) in series.iter().zip(names).zip(standard::GRADIENT_RATES) {
         assert_eq!(s.family, name);
         let slope = report(s);
         assert!(slope >= bound, "{name}: gradient convergence slope {slope:.3} < {bound}");
@@ -34,12 +34,12 @@ fn fig3_gradient_converges_linearly_on_every_tessellation() {
 
 #[test]
 fn fig4_poisson_on_the_sphere_converges_quadratically_and_lambda_one_is_best() {
-    let families = experiments::sphere_families(&[4, 8, 16, 32, 48], &[1, 2, 3, 4, 5]);
+    let families = experiments::sphere_families(&standard::POISSON_QUADS, &standard::POISSON_HEXAGONS);
     let by_lambda: Vec<Vec<Series>> = [0.5, 1.0, 2.0].iter().map(|&l| experiments::fig4_poisson(&families, l).unwrap()).collect();
     for (k, one) in by_lambda[1].iter().enumerate() {
         let slope = report(one);
         // Measured 1.96 on both.
-        assert!(slope >= 1.85, "{}: Poisson convergence slope {slope:.3} < 1.85", one.family);
+        assert!(slope >= standard::POISSON_RATE, "{}: Poisson convergence slope {slope:.3} < {}", one.family, standard::POISSON_RATE);
         for level in 1..one.error.len() {
             let errors = [by_lambda[0][k].error[level], one.error[level], by_lambda[2][k].error[level]];
             eprintln!("{} F={}: λ = 0.5, 1, 2 → {:?}", one.family, one.faces[level], errors.map(|e| format!("{e:.4e}")));
@@ -50,7 +50,7 @@ fn fig4_poisson_on_the_sphere_converges_quadratically_and_lambda_one_is_best() {
 
 #[test]
 fn fig2_triangulating_a_hexagonal_torus_hurts_mean_curvature() {
-    for row in experiments::fig2_mean_curvature(&[(24, 12), (36, 18)]).unwrap() {
+    for row in experiments::fig2_mean_curvature(&standard::HEXAGONAL_TORI).unwrap() {
         eprintln!(
             "hexagonal torus {} faces: L∞ error {:.3} (polygons) vs {:.3} (fan triangles)",
             row.faces, row.polygons, row.fan_triangles

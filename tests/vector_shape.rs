@@ -122,9 +122,10 @@ fn covariant_derivative_is_linear_precise_on_planar_meshes() {
 #[test]
 fn fig3_covariant_derivative_converges_on_spheres() {
     // Measured slopes 1.80, 1.89, 1.03.
-    let bounds = [1.65, 1.75, 0.95];
-    let series = polyddg::experiments::fig3_covariant_derivative(&[4, 8, 16, 32], &[1, 2, 3, 4]).unwrap();
-    for (s, bound) in series.iter().zip(bounds) {
+    use polyddg::experiments::standard;
+    let series = polyddg::experiments::fig3_covariant_derivative(&standard::COVARIANT_QUADS, &standard::COVARIANT_LEVELS).unwrap();
+    assert_eq!(series.len(), standard::COVARIANT_RATES.len());
+    for (s, bound) in series.iter().zip(standard::COVARIANT_RATES) {
         let slope = s.slope();
         eprintln!("{}: covariant derivative errors {:?}, slope {slope:.3}", s.family, s.error);
         assert!(slope >= bound, "{}: slope {slope}", s.family);
@@ -173,10 +174,9 @@ fn vector_laplacian_of_degree_n_uses_nth_powers() {
 
 #[test]
 fn fig8_shape_operator_converges_on_tori() {
-    let tilings =
-        [(TorusTiling::Triangles, 0.9), (TorusTiling::Hexagons, 1.8), (TorusTiling::Quads, 1.8), (TorusTiling::ShearedQuads, 1.8)];
-    let refinements = [1, 2, 4, 8];
-    for (tiling, required) in tilings {
+    use polyddg::experiments::standard;
+    let refinements = standard::SHAPE_REFINEMENTS;
+    for (tiling, required) in standard::SHAPE_RATES {
         let (mean, gaussian) = polyddg::experiments::fig8_shape_operator(tiling, &refinements).unwrap();
         // The skew part of the unsymmetrized shape operator vanishes under refinement.
         let skew: Vec<f64> = refinements

@@ -2,8 +2,7 @@
 //! reader can rerun them in a browser: `paperExperiment(name)`.
 
 use super::convert::{js_error, set};
-use crate::experiments::{self, Series, TriangulationComparison};
-use crate::generate::TorusTiling;
+use crate::experiments::{self, standard, Series, TriangulationComparison};
 use js_sys::{Array, Object};
 use wasm_bindgen::prelude::*;
 
@@ -69,15 +68,15 @@ pub fn paper_experiment(name: &str) -> Result<JsValue, JsError> {
             paper: "0.2 on polygons against 2.3 and 6.1 on two triangulations",
             required_slopes: vec![],
             series: vec![],
-            comparisons: experiments::fig2_mean_curvature(&[(24, 12), (36, 18)]).map_err(js_error)?,
+            comparisons: experiments::fig2_mean_curvature(&standard::HEXAGONAL_TORI).map_err(js_error)?,
         },
         "fig3-gradient" => ExperimentOut {
             name: "fig3-gradient",
             title: "Fig. 3 (top): gradient",
             measure: "area-weighted L2 error of the gradient of sin(4πx) cos(4πy) on unit-square grids",
             paper: "at least first order on every tessellation",
-            required_slopes: vec![0.95, 1.85, 1.85, 1.1],
-            series: experiments::fig3_gradient(&[8, 16, 32, 64, 128]),
+            required_slopes: standard::GRADIENT_RATES.to_vec(),
+            series: experiments::fig3_gradient(&standard::GRADIENT_LEVELS),
             comparisons: vec![],
         },
         "fig3-covariant-derivative" => ExperimentOut {
@@ -85,8 +84,8 @@ pub fn paper_experiment(name: &str) -> Result<JsValue, JsError> {
             title: "Fig. 3 (bottom): covariant derivative",
             measure: "area-weighted L2 error of the covariant derivative of √(1−z²)[−y, x, 0] on unit spheres",
             paper: "at least first order",
-            required_slopes: vec![1.65, 1.75, 0.95],
-            series: experiments::fig3_covariant_derivative(&[4, 8, 16, 32], &[1, 2, 3, 4]).map_err(js_error)?,
+            required_slopes: standard::COVARIANT_RATES.to_vec(),
+            series: experiments::fig3_covariant_derivative(&standard::COVARIANT_QUADS, &standard::COVARIANT_LEVELS).map_err(js_error)?,
             comparisons: vec![],
         },
         "fig4-poisson" => ExperimentOut {
@@ -94,18 +93,16 @@ pub fn paper_experiment(name: &str) -> Result<JsValue, JsError> {
             title: "Fig. 4: Poisson on the sphere",
             measure: "L2 error of L u = a ⊙ Y against Y/20, Y = (x²−y²)(7z²−1), λ = 1",
             paper: "second order",
-            required_slopes: vec![1.85, 1.85],
-            series: experiments::fig4_poisson(&experiments::sphere_families(&[4, 8, 16, 32, 48], &[1, 2, 3, 4, 5]), 1.0)
+            required_slopes: vec![standard::POISSON_RATE; 2],
+            series: experiments::fig4_poisson(&experiments::sphere_families(&standard::POISSON_QUADS, &standard::POISSON_HEXAGONS), 1.0)
                 .map_err(js_error)?,
             comparisons: vec![],
         },
         "fig8-shape-operator" => {
             let mut all = Vec::new();
             let mut required = Vec::new();
-            for (tiling, bound) in
-                [(TorusTiling::Triangles, 0.9), (TorusTiling::Hexagons, 1.8), (TorusTiling::Quads, 1.8), (TorusTiling::ShearedQuads, 1.8)]
-            {
-                let (mean, gaussian) = experiments::fig8_shape_operator(tiling, &[1, 2, 4, 8]).map_err(js_error)?;
+            for (tiling, bound) in standard::SHAPE_RATES {
+                let (mean, gaussian) = experiments::fig8_shape_operator(tiling, &standard::SHAPE_REFINEMENTS).map_err(js_error)?;
                 all.push(mean);
                 all.push(gaussian);
                 required.extend([bound, bound]);
