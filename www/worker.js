@@ -160,34 +160,22 @@ function flatten(part, method) {
       default:
         throw new Error(`unknown parameterization '${method}'`);
     }
+    // The chart's area as the deformation gradients see it, Σ_f σ₁σ₂ a_f; scaling
+    // uv by s multiplies each σ₁σ₂ by s² and leaves σ₁/σ₂ as it is.
     const areas = target.faceAreas();
-    let surfaceArea = 0;
-    for (const a of areas) surfaceArea += a;
-    const chartArea = polygonAreas(uv, target.faceSizes(), target.faceVertices());
+    const distortion = target.parameterizationDistortion(uv);
+    let [surfaceArea, chartArea] = [0, 0];
+    areas.forEach((a, f) => {
+      surfaceArea += a;
+      if (Number.isFinite(distortion.area[f])) chartArea += distortion.area[f] * a;
+    });
     const scale = chartArea > 0 && surfaceArea > 0 ? Math.sqrt(surfaceArea / chartArea) : 1;
     for (let i = 0; i < uv.length; i++) uv[i] *= scale;
-    const distortion = target.parameterizationDistortion(uv);
+    for (let f = 0; f < areas.length; f++) distortion.area[f] *= scale * scale;
     return { uv, detail, areas, distortion, vertices, faces, hole: faces ? part.faceCount - faces.length : 0 };
   } finally {
     if (target !== part) target.free();
   }
-}
-
-/** Total |area| of the polygons in the plane (shoelace), for chart scaling. */
-function polygonAreas(uv, sizes, corners) {
-  let total = 0;
-  let k = 0;
-  for (const n of sizes) {
-    let twice = 0;
-    for (let i = 0; i < n; i++) {
-      const a = corners[k + i];
-      const b = corners[k + ((i + 1) % n)];
-      twice += uv[2 * a] * uv[2 * b + 1] - uv[2 * b] * uv[2 * a + 1];
-    }
-    if (Number.isFinite(twice)) total += Math.abs(twice) / 2;
-    k += n;
-  }
-  return total;
 }
 
 /** Shelf packing of chart boxes [w, h] (largest first) into rows about as wide as the square of their total area. */
