@@ -679,16 +679,9 @@ function showStats(s, name) {
  * change something, or the way back once it did.
  */
 function showNotice(s) {
-  const plural = (n, one, many) => `${n} ${n === 1 ? one : many}`;
   const items = [];
   if (state.repaired) {
-    const r = state.repaired;
-    const done = [
-      r.mergedVertices && `merged ${plural(r.mergedVertices, "duplicate vertex", "duplicate vertices")}`,
-      r.removedFaces && `removed ${plural(r.removedFaces, "zero-area face", "zero-area faces")}`,
-      r.removedVertices && `removed ${plural(r.removedVertices, "unused vertex", "unused vertices")}`,
-      r.flippedFaces && `flipped ${plural(r.flippedFaces, "face", "faces")} to a consistent orientation`,
-    ].filter(Boolean);
+    const done = repairChanges(state.repaired, { merge: "merged", remove: "removed", flip: "flipped", orientation: " to a consistent orientation" });
     items.push(`Repaired: ${done.join(", ")}.`);
   }
   if (s.degenerateFaces) items.push(`${plural(s.degenerateFaces, "face has", "faces have")} zero area: per-face values there are undefined (grey).`);
@@ -700,19 +693,25 @@ function showNotice(s) {
   }
   if (s.inconsistentlyOrientedEdges) items.push(`${plural(s.inconsistentlyOrientedEdges, "edge joins", "edges join")} faces of opposite orientation: signs of curvature flip across them.`);
   if (s.faceComponents > 1 && items.length) items.push(`${s.faceComponents} separate components: each is solved by itself.`);
-  const r = s.repair;
-  const fixes = [
-    r.mergedVertices && `merge ${plural(r.mergedVertices, "duplicate vertex", "duplicate vertices")}`,
-    r.removedFaces && `remove ${plural(r.removedFaces, "zero-area face", "zero-area faces")}`,
-    r.removedVertices && `remove ${plural(r.removedVertices, "unused vertex", "unused vertices")}`,
-    r.flippedFaces && `flip ${plural(r.flippedFaces, "face", "faces")}`,
-  ].filter(Boolean);
+  const fixes = repairChanges(s.repair, { merge: "merge", remove: "remove", flip: "flip", orientation: "" });
   if (fixes.length && !items.length) items.push("The mesh has duplicate vertices.");
   ui.repair.hidden = fixes.length === 0;
   ui.repair.textContent = fixes.length ? `Repair: ${fixes.join(", ")}` : "";
   ui.revert.hidden = !state.repaired;
   ui.noticeItems.replaceChildren(...items.map((t) => Object.assign(document.createElement("li"), { textContent: t })));
   ui.notice.hidden = items.length === 0;
+}
+
+const plural = (n, one, many) => `${n} ${n === 1 ? one : many}`;
+
+/** What a repair changes (`cleaned()`'s counts), in the given verbs. */
+function repairChanges(r, { merge, remove, flip, orientation }) {
+  return [
+    r.mergedVertices && `${merge} ${plural(r.mergedVertices, "duplicate vertex", "duplicate vertices")}`,
+    r.removedFaces && `${remove} ${plural(r.removedFaces, "zero-area face", "zero-area faces")}`,
+    r.removedVertices && `${remove} ${plural(r.removedVertices, "unused vertex", "unused vertices")}`,
+    r.flippedFaces && `${flip} ${plural(r.flippedFaces, "face", "faces")}${orientation}`,
+  ].filter(Boolean);
 }
 
 async function repairMesh() {
