@@ -58,6 +58,10 @@ export interface Diagnostics {
   components: number;
   /** V − E + F. */
   eulerCharacteristic: number;
+  /** A connected manifold with one boundary loop and genus 0: what the parameterizations accept. */
+  isDisk: boolean;
+  /** A closed connected manifold of genus 0; a disk once a hole is cut ({@link Mesh.cutHole}). */
+  isSphere: boolean;
   /** Edges shared by more than two faces. */
   nonManifoldEdges: ElementIssue;
   /** Edges whose two faces traverse them in the same direction. */
@@ -332,6 +336,25 @@ export interface Singularities {
   faces: Uint32Array;
   /** Their indices, multiples of 1/n; they add up to the Euler characteristic. */
   indices: Float64Array;
+}
+
+/** Options of {@link Mesh.fieldStreamlines}. */
+export interface StreamlineOptions {
+  /** Distance between neighbouring parallel lines, in mesh units. Required. */
+  spacing: number;
+  /**
+   * Upper bound on the work: the samples, a quarter spacing apart, taken along all lines. Tracing stops there,
+   * so a spacing far below the mesh's size returns partial lines instead of running on. Default 2,000,000.
+   */
+  maxSamples?: number;
+}
+
+/** Polylines on the surface: line k is `points[3·offsets[k] .. 3·offsets[k + 1])`. */
+export interface Streamlines {
+  /** Points of all lines, one after the other, 3 values each; each lies on a mesh edge except a line's ends. */
+  points: Float32Array;
+  /** Start of each line (in points), plus the total at the end; `offsets.length − 1` lines. */
+  offsets: Uint32Array;
 }
 
 /** Line segments of suggestive contours and silhouettes. */
@@ -625,8 +648,30 @@ export class Mesh {
    */
   directionFieldSingularities(directions: Float64Array | number[], degree: number): Singularities;
   /**
+   * Evenly spaced streamlines of an n-direction field, traced polygon by polygon as Figs. 5 and 12 draw fields
+   * (Jobard & Lefer 1997 spacing). Each polygon takes one n-direction, its vertices' directions averaged as n-th
+   * powers in its plane; a line crosses the polygon straight along the branch closest to the one it arrived with.
+   * Lines end at boundary and non-manifold edges, at polygons whose vertices disagree (around singularities)
+   * and half a spacing from a parallel line; lines of different branches cross, so a 4-field reads as hatching.
+   * @param directions One representative per vertex, 3V (as {@link Mesh.smoothestDirectionField} returns); non-finite entries are ignored.
+   * @param degree n, 1 to 12.
+   * @throws Error for a wrong length, a degree out of range, or a spacing that is not positive and finite.
+   */
+  fieldStreamlines(directions: Float64Array | number[], degree: number, options: StreamlineOptions): Streamlines;
+  /**
+   * Isolines {u = k · spacing}, k any integer, of a per-vertex scalar, traced per polygon (non-convex and
+   * non-planar ones included): segment end points, 6 per segment. Faces with a non-finite value have none.
+   * @param values One value per vertex, V.
+   * @param spacing The distance between levels, positive.
+   * @param maxSegments At most this many segments (default 2,000,000).
+   * @throws Error for a wrong length or a spacing that is not positive and finite.
+   */
+  isolines(values: Float64Array | number[], spacing: number, maxSegments?: number): Float32Array;
+  /**
    * Heat-method geodesic distance (§7.2, Crane et al. 2013) from the sources, V, 0 at the sources. Per
-   * face-connected component: Infinity on components without a source; NaN at vertices in no face.
+   * face-connected component: Infinity on components without a source; NaN at vertices in no face. The mesh
+   * keeps the operators, incomplete Cholesky factor and multigrid hierarchy of its last options, so later
+   * queries with the same options cost two preconditioned solves and a divergence.
    * @param sources Vertex ids.
    * @throws Error for a source that does not exist or is in no face.
    */

@@ -2,7 +2,7 @@
 
 use nalgebra::Vector3;
 use polyddg::apps::direction_field::{smoothest_direction_field, DirectionFieldOptions};
-use polyddg::apps::geodesic::{geodesic_distance, GeodesicOptions};
+use polyddg::apps::geodesic::{geodesic_distance, GeodesicOptions, GeodesicSolver};
 use polyddg::apps::interpolation::{interpolate_scalars, interpolate_vectors};
 use polyddg::generate::{self, TorusTiling};
 use polyddg::solve::{smallest_eigenpairs, EigenOptions};
@@ -143,6 +143,33 @@ fn heat_geodesics_with_several_sources() {
     assert!(mean < 0.05, "mean error {mean}");
     assert!(geodesic_distance(&mesh, &[], &GeodesicOptions::default()).is_err());
     assert!(geodesic_distance(&mesh, &[99_999], &GeodesicOptions::default()).unwrap_err().to_string().contains("99999"));
+}
+
+/// Several queries on one kept solver: each is the great-circle distance from
+/// its own source (nothing of the previous query leaks into the next), and the
+/// solver refuses another mesh.
+#[test]
+fn a_kept_geodesic_solver_answers_each_query_for_its_own_source() {
+    let mesh = generate::cube_sphere(16);
+    let x = mesh.positions();
+    let mut solver = GeodesicSolver::new(&mesh, &GeodesicOptions::default()).unwrap();
+    for sources in [vec![0], vec![700], vec![0, 1300], vec![0]] {
+        let d = solver.distance(&mesh, &sources).unwrap();
+        let mut mean = 0.0;
+        for (v, p) in x.iter().enumerate() {
+            let exact = sources.iter().map(|&s| great_circle(&x[s], p)).fold(f64::MAX, f64::min);
+            mean += (d[v] - exact).abs() / x.len() as f64;
+        }
+        // The same mean errors as the one-off solve of that query (0.020 measured for one source).
+        let fresh = geodesic_distance(&mesh, &sources, &GeodesicOptions::default()).unwrap();
+        let gap = d.iter().zip(&fresh).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        eprintln!("sources {sources:?}: mean error {mean:.4}, kept vs fresh {gap:.1e}");
+        assert!(sources.iter().all(|&s| d[s] == 0.0));
+        assert!(mean < 0.06, "sources {sources:?}: mean error {mean}");
+        assert!(gap < 1e-7, "sources {sources:?}: kept and fresh solvers differ by {gap}");
+    }
+    let other = generate::cube_sphere(8);
+    assert!(solver.distance(&other, &[0]).unwrap_err().to_string().contains("another mesh"));
 }
 
 #[test]

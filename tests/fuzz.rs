@@ -20,7 +20,7 @@ use corpus::{Case, Input, Op};
 use json::Json;
 use nalgebra::{Matrix3, Vector3};
 use polyddg::apps::direction_field::{smoothest_direction_field, DirectionFieldOptions};
-use polyddg::apps::{contours, curvature, editing, geodesic, interpolation, parameterization};
+use polyddg::apps::{contours, curvature, editing, geodesic, interpolation, level_set, parameterization, streamlines};
 use polyddg::solve::{solve_symmetric, AmgOptions, PcgOptions, PreconditionerKind, PreparedSolver};
 use polyddg::sparse::csr_from_raw;
 use polyddg::vector::{self, Connection, TangentFrames};
@@ -163,6 +163,23 @@ fn call(mesh: &PolyMesh, op: &Op) -> Outcome {
         "contours" => {
             let camera = vectors(&numbers(a, 0)?, 1)?[0];
             contours::contours(mesh, &camera, 0.0).map(|_| ()).map_err(err)
+        }
+        "fieldStreamlines" => {
+            let d = vectors(&numbers(a, 0)?, nv)?;
+            let degree = a.get(1).and_then(Json::as_f64).unwrap_or(f64::NAN);
+            let spacing = a.get(2).and_then(|o| o.get("spacing")).and_then(Json::as_f64).unwrap_or(f64::NAN);
+            streamlines::streamlines(mesh, &d, degree as u32, &streamlines::StreamlineOptions::with_spacing(spacing))
+                .map(|_| ())
+                .map_err(err)
+        }
+        "isolines" => {
+            let values = numbers(a, 0)?;
+            let spacing = a.get(1).and_then(Json::as_f64).unwrap_or(f64::NAN);
+            if values.len() != nv || !(spacing > 0.0 && spacing.is_finite()) {
+                return Err("bad isoline arguments".into());
+            }
+            level_set::level_sets(mesh, &values, spacing, 2_000_000);
+            Ok(())
         }
         "displayTriangles" => {
             sized(polyddg::mesh::display_triangles(mesh).faces.len() * 3, polyddg::mesh::display_triangles(mesh).indices.len())

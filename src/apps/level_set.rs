@@ -5,34 +5,72 @@
 //! polygon, are joined in pairs (first–second, third–fourth, …). Values that
 //! are exactly zero count as positive, so every crossing is counted once. A
 //! face with a value that is not finite (undefined there) has no segment.
+//! [`level_sets`] traces every multiple of a spacing at once (isolines).
 
 use crate::mesh::PolyMesh;
 use nalgebra::Vector3;
 
 /// Segments of {φ = 0} on the faces where `keep(face)` holds.
 pub fn zero_level_set(mesh: &PolyMesh, values: &[f64], keep: impl Fn(usize) -> bool) -> Vec<[Vector3<f64>; 2]> {
-    let positions = mesh.positions();
     let mut segments = Vec::new();
-    let mut crossings: Vec<Vector3<f64>> = Vec::new();
+    let mut crossings = Vec::new();
     for (f, face) in mesh.faces().enumerate() {
-        let negative = |v: u32| values[v as usize] < 0.0;
-        if face.iter().all(|&v| negative(v))
-            || !face.iter().any(|&v| negative(v))
-            || face.iter().any(|&v| !values[v as usize].is_finite())
-            || !keep(f)
-        {
-            continue;
+        if keep(f) {
+            face_level(mesh, face, values, 0.0, &mut crossings, &mut segments);
         }
-        crossings.clear();
-        for i in 0..face.len() {
-            let (a, b) = (face[i], face[(i + 1) % face.len()]);
-            if negative(a) != negative(b) {
-                let (fa, fb) = (values[a as usize], values[b as usize]);
-                let t = fa / (fa - fb);
-                crossings.push(positions[a as usize] + (positions[b as usize] - positions[a as usize]) * t);
-            }
-        }
-        segments.extend(crossings.chunks_exact(2).map(|c| [c[0], c[1]]));
     }
     segments
+}
+
+/// Segments of {φ = k · spacing} for every integer k, traced per polygon
+/// (isolines of a distance, say); none for a spacing that is not positive and
+/// finite, and at most `max_segments` in all.
+pub fn level_sets(mesh: &PolyMesh, values: &[f64], spacing: f64, max_segments: usize) -> Vec<[Vector3<f64>; 2]> {
+    let mut segments = Vec::new();
+    if !(spacing.is_finite() && spacing > 0.0) {
+        return segments;
+    }
+    let mut crossings = Vec::new();
+    for face in mesh.faces() {
+        let (lo, hi) = face.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
+            let x = values[v as usize];
+            (lo.min(x), hi.max(x))
+        });
+        if !(lo.is_finite() && hi.is_finite()) {
+            continue;
+        }
+        let mut k = (lo / spacing).ceil();
+        while k * spacing <= hi && segments.len() < max_segments {
+            face_level(mesh, face, values, k * spacing, &mut crossings, &mut segments);
+            k += 1.0;
+        }
+    }
+    segments
+}
+
+/// The segments of {φ = level} in one polygon, appended to `segments`.
+fn face_level(
+    mesh: &PolyMesh,
+    face: &[u32],
+    values: &[f64],
+    level: f64,
+    crossings: &mut Vec<Vector3<f64>>,
+    segments: &mut Vec<[Vector3<f64>; 2]>,
+) {
+    let positions = mesh.positions();
+    let value = |v: u32| values[v as usize] - level;
+    let negative = |v: u32| value(v) < 0.0;
+    if face.iter().all(|&v| negative(v)) || !face.iter().any(|&v| negative(v)) || face.iter().any(|&v| !values[v as usize].is_finite()) {
+        return;
+    }
+    crossings.clear();
+    for i in 0..face.len() {
+        let (a, b) = (face[i], face[(i + 1) % face.len()]);
+        if negative(a) != negative(b) {
+            let (fa, fb) = (value(a), value(b));
+            let t = fa / (fa - fb);
+            crossings.push(positions[a as usize] + (positions[b as usize] - positions[a as usize]) * t);
+        }
+    }
+    segments.extend(crossings.chunks_exact(2).map(|c| [c[0], c[1]]));
 }

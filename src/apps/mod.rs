@@ -1,7 +1,7 @@
 //! Applications of §7 built on the operators: curvature, Poisson problems,
 //! interpolation, direction fields, geodesic distance, and shape editing
 //! with the deformation gradient (§6.1), suggestive contours and
-//! silhouettes, and per-polygon level sets.
+//! silhouettes, per-polygon level sets, and streamlines of direction fields.
 
 pub mod contours;
 pub mod curvature;
@@ -12,3 +12,4 @@ pub mod interpolation;
 pub mod level_set;
 pub mod parameterization;
 pub mod poisson;
+pub mod streamlines;

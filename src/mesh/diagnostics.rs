@@ -203,6 +203,18 @@ impl Diagnostics {
         self.is_manifold() && self.boundary_edges == 0
     }
 
+    /// True for a topological disk: a connected manifold with one boundary
+    /// loop and genus 0, what the parameterizations of §7.2 accept.
+    pub fn is_disk(&self) -> bool {
+        self.genus() == Some(0) && self.boundary_loops == 1
+    }
+
+    /// True for a closed connected manifold of genus 0 (a topological sphere),
+    /// which becomes a disk once a hole is cut.
+    pub fn is_sphere(&self) -> bool {
+        self.genus() == Some(0) && self.boundary_loops == 0
+    }
+
     /// Genus of a connected orientable manifold: (2 − χ − b) / 2.
     pub fn genus(&self) -> Option<i64> {
         (self.is_manifold() && self.components == 1).then(|| (2 - self.euler_characteristic - self.boundary_loops as i64) / 2)

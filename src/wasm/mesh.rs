@@ -3,7 +3,7 @@
 use super::convert::{csr_to_js, flatten, js_error, parse_options, set, vectors_from};
 use crate::apps::direction_field::{self, DirectionFieldOptions, DirectionFieldSolver};
 use crate::apps::geodesic::{self, GeodesicOptions};
-use crate::apps::{contours, curvature, editing, interpolation, parameterization};
+use crate::apps::{contours, curvature, editing, interpolation, level_set, parameterization, streamlines};
 use crate::vector::{self, Connection, TangentFrames};
 use crate::{dec, shape, PolyMesh, DEFAULT_LAMBDA};
 use js_sys::{Float64Array, Object, Uint32Array};
@@ -30,6 +30,9 @@ pub struct Mesh {
     /// The last Poisson editor (its options), kept so that editing again
     /// reuses the multigrid hierarchy and warm-starts.
     editor: std::cell::RefCell<Option<editing::PoissonEditor>>,
+    /// The last geodesic solver (its time factor and λ), kept so that later
+    /// queries reuse its operators, factor and multigrid hierarchy.
+    geodesic: std::cell::RefCell<Option<geodesic::GeodesicSolver>>,
 }
 
 /// A mutable borrow of one of the mesh's caches, or an `Error` (never a
@@ -47,6 +50,7 @@ impl Mesh {
             field_solver: Default::default(),
             contours: Default::default(),
             editor: Default::default(),
+            geodesic: Default::default(),
         }
     }
 
@@ -258,9 +262,52 @@ impl Mesh {
         Ok(object.into())
     }
 
+    /// Evenly spaced streamlines of the n-direction field given by one
+    /// representative per vertex (3V), traced polygon by polygon (Figs. 5, 12):
+    /// options `{ spacing (mesh units, required), maxSamples = 2e6 }`; returns
+    /// `{ points: Float32Array (3 per point), offsets: Uint32Array }`, line k
+    /// being points offsets[k] to offsets[k + 1] − 1. Lines stop at boundaries,
+    /// near singularities and half a spacing from a parallel line.
+    #[wasm_bindgen(js_name = fieldStreamlines)]
+    pub fn field_streamlines(&self, directions: &[f64], degree: u32, options: JsValue) -> Result<JsValue, JsError> {
+        let input: StreamlineInput = parse_options(options, "streamline options")?;
+        let world = vectors_from(directions, self.inner.vertex_count(), "directions")?;
+        let spacing = input.spacing.ok_or_else(|| JsError::new("streamline options need a spacing (mesh units)"))?;
+        let mut options = streamlines::StreamlineOptions::with_spacing(spacing);
+        if let Some(m) = input.max_samples {
+            if !(m.is_finite() && m >= 1.0) {
+                return Err(JsError::new(&format!("maxSamples must be a positive number, got {m}")));
+            }
+            options.max_samples = m as usize;
+        }
+        let lines = streamlines::streamlines(&self.inner, &world, degree, &options).map_err(js_error)?;
+        let points: Vec<f32> = lines.points.iter().flat_map(|p| [p.x as f32, p.y as f32, p.z as f32]).collect();
+        let object = Object::new();
+        set(&object, "points", &js_sys::Float32Array::from(&points[..]).into());
+        set(&object, "offsets", &Uint32Array::from(&lines.offsets[..]).into());
+        Ok(object.into())
+    }
+
+    /// Isolines {u = k · spacing} of a per-vertex scalar (V), traced per
+    /// polygon: a Float32Array of segment end points (6 per segment), at most
+    /// `maxSegments` (default 2e6) segments. Faces with a non-finite value have none.
+    pub fn isolines(&self, values: &[f64], spacing: f64, max_segments: Option<u32>) -> Result<js_sys::Float32Array, JsError> {
+        if values.len() != self.inner.vertex_count() {
+            return Err(JsError::new(&format!("expected one value per vertex ({}), got {}", self.inner.vertex_count(), values.len())));
+        }
+        if !(spacing.is_finite() && spacing > 0.0) {
+            return Err(JsError::new(&format!("the isoline spacing must be positive and finite, got {spacing}")));
+        }
+        let segments = level_set::level_sets(&self.inner, values, spacing, max_segments.map_or(2_000_000, |m| m as usize));
+        let flat: Vec<f32> = segments.iter().flatten().flat_map(|p| [p.x as f32, p.y as f32, p.z as f32]).collect();
+        Ok(js_sys::Float32Array::from(&flat[..]))
+    }
+
     /// Heat-method geodesic distance (Crane et al. 2013) from the source
     /// vertices; options `{ timeFactor = 1, lambda = 1 }` (t = timeFactor · h²,
-    /// h the longest polygon diagonal). Distance 0 at the sources.
+    /// h the longest polygon diagonal). Distance 0 at the sources. The mesh
+    /// keeps the prepared operators of its last options, so later queries
+    /// cost two preconditioned solves.
     #[wasm_bindgen(js_name = geodesicDistance)]
     pub fn geodesic_distance(&self, sources: &[u32], options: JsValue) -> Result<Vec<f64>, JsError> {
         let input: GeodesicInput = parse_options(options, "geodesic options")?;
@@ -271,7 +318,13 @@ impl Mesh {
             ..defaults
         };
         let sources: Vec<usize> = sources.iter().map(|&s| s as usize).collect();
-        geodesic::geodesic_distance(&self.inner, &sources, &options).map_err(js_error)
+        let mut cache = borrow(&self.geodesic)?;
+        if cache.as_ref().is_none_or(|s| s.options() != &options) {
+            *cache = None;
+            *cache = Some(geodesic::GeodesicSolver::new(&self.inner, &options).map_err(js_error)?);
+        }
+        let solver = cache.as_mut().ok_or_else(|| JsError::new("internal: no geodesic solver"))?;
+        solver.distance(&self.inner, &sources).map_err(js_error)
     }
 
     /// Harmonic interpolation (L u = 0) of values given at some vertices.
@@ -315,6 +368,8 @@ impl Mesh {
         set(&object, "boundaryLoops", &JsValue::from(d.boundary_loops as u32));
         set(&object, "components", &JsValue::from(d.components as u32));
         set(&object, "eulerCharacteristic", &JsValue::from(d.euler_characteristic as f64));
+        set(&object, "isDisk", &JsValue::from(d.is_disk()));
+        set(&object, "isSphere", &JsValue::from(d.is_sphere()));
         set(&object, "nonManifoldEdges", &issue(&d.non_manifold_edges));
         set(&object, "inconsistentlyOrientedEdges", &issue(&d.inconsistently_oriented_edges));
         set(&object, "nonManifoldVertices", &issue(&d.non_manifold_vertices));
@@ -626,6 +681,13 @@ impl Mesh {
 struct ConstraintInput {
     vertex: usize,
     direction: [f64; 3],
+}
+
+#[derive(Deserialize, Default)]
+#[serde(rename_all = "camelCase", default, deny_unknown_fields)]
+struct StreamlineInput {
+    spacing: Option<f64>,
+    max_samples: Option<f64>,
 }
 
 #[derive(Deserialize, Default)]

@@ -52,6 +52,8 @@ const DEFINED_ON_EVERY_MESH: &[&str] = &[
     "principalCurvatures",
     "covariantDerivative",
     "contours",
+    "fieldStreamlines",
+    "isolines",
     "displayTriangles",
     "toObj",
 ];
@@ -65,7 +67,7 @@ fn object(fields: Vec<(&str, Json)>) -> Json {
 }
 
 /// How many calls at the end of [`battery`] have invalid arguments.
-const INVALID_CALLS: usize = 4;
+const INVALID_CALLS: usize = 5;
 
 /// Every mesh entry point, with arguments sized for a mesh of `v` vertices and `f` faces.
 pub fn battery(v: usize, f: usize, rng: &mut Rng) -> Vec<Op> {
@@ -97,6 +99,11 @@ pub fn battery(v: usize, f: usize, rng: &mut Rng) -> Vec<Op> {
         op("minimizeDistortion", vec![object(vec![("maxIterations", Json::Num(3.0))])]),
         op("poissonEditing", vec![numbers((0..f).flat_map(|_| [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]))]),
         op("contours", vec![numbers([3.0, 2.0, 1.0])]),
+        op(
+            "fieldStreamlines",
+            vec![numbers((0..3 * v).map(|i| ((i * 5) % 7) as f64 - 3.0)), Json::Num(4.0), object(vec![("spacing", Json::Num(0.2))])],
+        ),
+        op("isolines", vec![numbers((0..v).map(|i| ((i * 3) % 11) as f64 * 0.1)), Json::Num(0.25)]),
         op("displayTriangles", vec![]),
         op("toObj", vec![]),
     ];
@@ -105,6 +112,7 @@ pub fn battery(v: usize, f: usize, rng: &mut Rng) -> Vec<Op> {
     ops.push(op("interpolateScalars", vec![numbers([0.0]), numbers([f64::NAN])]));
     ops.push(op("laplacian", vec![Json::Num(-1.0)]));
     ops.push(op("smoothestDirectionField", vec![object(vec![("degree", Json::Num(13.0))])]));
+    ops.push(op("isolines", vec![numbers((0..v).map(|_| 1.0)), Json::Num(-1.0)]));
     ops
 }
 

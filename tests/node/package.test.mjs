@@ -320,6 +320,53 @@ test("deformation gradients and Poisson editing (Eq. 21)", () => {
   mesh.free();
 });
 
+test("streamlines of a cross field cover the sphere and stay on it", () => {
+  const mesh = Mesh.fromObj(readFileSync(new URL("./meshes/hexaSphere.obj", import.meta.url), "utf8"));
+  const field = mesh.smoothestDirectionField({ degree: 4 });
+  const { points, offsets } = mesh.fieldStreamlines(field, 4, { spacing: 0.08 });
+  assert.ok(points instanceof Float32Array && offsets instanceof Uint32Array);
+  assert.equal(offsets[0], 0);
+  assert.equal(offsets.at(-1), points.length / 3);
+  let total = 0;
+  for (let k = 0; k + 1 < offsets.length; k++) {
+    assert.ok(offsets[k + 1] - offsets[k] >= 2, `line ${k} has fewer than 2 points`);
+    for (let i = offsets[k]; i + 1 < offsets[k + 1]; i++) {
+      total += Math.hypot(points[3 * i + 3] - points[3 * i], points[3 * i + 4] - points[3 * i + 1], points[3 * i + 5] - points[3 * i + 2]);
+    }
+  }
+  // Two families over the unit sphere at spacing 0.08: about 2 · 4π / 0.08 = 314 of line.
+  const radius = Math.hypot(points[0], points[1], points[2]);
+  assert.ok(total > 0.6 * 314 * radius ** 2 && total < 1.4 * 314 * radius ** 2, `total length ${total}`);
+  assert.throws(() => mesh.fieldStreamlines(field, 4, {}), /spacing/);
+  assert.throws(() => mesh.fieldStreamlines(field.subarray(3), 4, { spacing: 0.1 }), /per vertex/);
+  assert.throws(() => mesh.fieldStreamlines(field, 4, { spacing: 0.1, density: 2 }), /unknown option 'density'/);
+  assert.throws(() => mesh.fieldStreamlines(field, 4, { spacing: 0.1, maxSamples: NaN }), /maxSamples/);
+  mesh.free();
+});
+
+test("isolines of the height cross each polygon at its levels", () => {
+  const mesh = Mesh.fromObj(spot);
+  const p = mesh.positions();
+  const height = Float64Array.from({ length: mesh.vertexCount }, (_, v) => p[3 * v + 1]);
+  const lines = mesh.isolines(height, 0.1);
+  assert.ok(lines instanceof Float32Array && lines.length % 6 === 0 && lines.length > 60);
+  for (let i = 1; i < lines.length; i += 3) {
+    const level = Math.round(lines[i] / 0.1) * 0.1;
+    assert.ok(Math.abs(lines[i] - level) < 1e-6, `point at height ${lines[i]} is on no level`);
+  }
+  assert.ok(mesh.isolines(height, 0.05).length > 1.8 * lines.length, "half the spacing, about twice the lines");
+  assert.equal(mesh.isolines(height, 0.1, 3).length, 18);
+  assert.throws(() => mesh.isolines(height.subarray(1), 0.1), /one value per vertex/);
+  assert.throws(() => mesh.isolines(height, 0), /spacing/);
+  const d = mesh.diagnostics();
+  assert.equal(d.isSphere, true);
+  assert.equal(d.isDisk, false);
+  const { mesh: disk } = mesh.cutHole(0, 3);
+  assert.equal(disk.diagnostics().isDisk, true);
+  disk.free();
+  mesh.free();
+});
+
 test("suggestive contours and silhouettes follow the camera", () => {
   const mesh = Mesh.fromObj(readFileSync(new URL("./meshes/spot_quadrangulated.obj", import.meta.url), "utf8"));
   const front = mesh.contours([0, 0.2, 3]);

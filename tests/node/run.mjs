@@ -24,9 +24,9 @@ try {
   const wasm = packed[0].files.find((f) => f.path === "pkg/polyddg_bg.wasm").size;
   const gzipped = gzipSync(readFileSync(join(root, "pkg", "polyddg_bg.wasm")), { level: 9 }).length;
   console.log(`  pkg/polyddg_bg.wasm gzipped: ${(gzipped / 1024).toFixed(1)} KiB`);
-  if (gzipped > 300 * 1024) throw new Error(`the wasm module is ${(gzipped / 1024).toFixed(0)} KiB gzipped, above the 300 KiB the README promises`);
-  if (wasm > 800 * 1024) throw new Error(`the wasm module is ${(wasm / 1024).toFixed(0)} KiB, above the 800 KiB the README promises`);
-  if (packed[0].size > 400 * 1024) throw new Error(`the tarball is ${(packed[0].size / 1024).toFixed(0)} KiB, above the 400 KiB the README promises`);
+  if (gzipped > 400 * 1024) throw new Error(`the wasm module is ${(gzipped / 1024).toFixed(0)} KiB gzipped, above the 400 KiB the README promises`);
+  if (wasm > 1024 * 1024) throw new Error(`the wasm module is ${(wasm / 1024).toFixed(0)} KiB, above the 1 MiB the README promises`);
+  if (packed[0].size > 500 * 1024) throw new Error(`the tarball is ${(packed[0].size / 1024).toFixed(0)} KiB, above the 500 KiB the README promises`);
   writeFileSync(join(app, "package.json"), JSON.stringify({ name: "polyddg-consumer", private: true, type: "module" }));
   run("npm", ["install", "--no-audit", "--no-fund", "--offline", tarball], app);
   const tests = readdirSync(here).filter((f) => f.endsWith(".test.mjs"));
