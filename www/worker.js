@@ -2,14 +2,11 @@
 // page. Every reply carries the request id; typed arrays are transferred.
 // A failed request leaves the current mesh untouched.
 import { init, Mesh, bufferGeometryArrays } from "./polyddg/index.js";
-import { isolines } from "./isolines.js";
 
 let mesh = null;
 // Edit mode's rest shape (the mesh's faces at the positions the current handle started from) and its version.
 let editMesh = null;
 let editVersion = -1;
-let faceOffsets = null;
-let faceVertices = null;
 
 const ready = init();
 
@@ -65,10 +62,12 @@ function repairPreview(m) {
 }
 
 /** Makes `next` the current mesh and returns what the page needs to draw it. */
-function adopt(next) {
+function adopt(next, id) {
+  progress(id, `building display geometry (${next.faceCount.toLocaleString("en")} faces)`);
   const indexed = bufferGeometryArrays(next);
   const flat = bufferGeometryArrays(next, { flat: true });
   const stats = describe(next);
+  progress(id, "checking what a repair would change");
   stats.repair = repairPreview(next);
   const sizes = next.faceSizes();
   const offsets = new Uint32Array(sizes.length + 1);
@@ -77,8 +76,6 @@ function adopt(next) {
   mesh = next;
   editMesh?.free();
   editMesh = null;
-  faceOffsets = offsets;
-  faceVertices = next.faceVertices();
   const geometry = {
     position: indexed.position,
     normal: indexed.normal,
@@ -92,16 +89,16 @@ function adopt(next) {
     flatVertexOf: flat.vertexOf,
     flatFaceOf: flat.faceOf,
     triangleFaces: indexed.triangleFaces,
-    faceOffsets: offsets.slice(),
-    faceVertices: faceVertices.slice(),
+    faceOffsets: offsets,
+    faceVertices: next.faceVertices(),
   };
   return { stats, geometry, transfer: Object.values(geometry).map((a) => a.buffer) };
 }
 
 /** `adopt`, freeing `next` (and keeping the current mesh) if it fails. */
-function adoptOrFree(next) {
+function adoptOrFree(next, id) {
   try {
-    return adopt(next);
+    return adopt(next, id);
   } catch (e) {
     if (next !== mesh) next.free();
     throw e;
@@ -124,9 +121,8 @@ const METHODS = {
  */
 function flatten(part, method) {
   const d = part.diagnostics();
-  const disk = d.isManifold && d.boundaryLoops === 1 && d.eulerCharacteristic === 1;
-  const sphere = d.isManifold && d.boundaryLoops === 0 && d.eulerCharacteristic === 2;
-  if (!disk && !sphere) {
+  const sphere = d.isSphere;
+  if (!d.isDisk && !sphere) {
     throw new Error(
       `not a disk or a closed genus-0 surface (${d.boundaryLoops} boundary loop(s), Euler characteristic ${d.eulerCharacteristic}${d.isManifold ? "" : ", non-manifold"})`,
     );
@@ -195,11 +191,10 @@ function packCharts(boxes, gap) {
 }
 
 const handlers = {
-  load({ text }, id) {
-    progress(id, "parsing OBJ");
+  load({ text, name }, id) {
+    progress(id, `parsing ${name ?? "the OBJ"} (${(text.length / 1e6).toFixed(1)} MB)`);
     const [next, parseMs] = timed(() => Mesh.fromObj(text));
-    progress(id, "building display geometry");
-    const { stats, geometry, transfer } = adoptOrFree(next);
+    const { stats, geometry, transfer } = adoptOrFree(next, id);
     reply(id, { stats, geometry, ms: parseMs }, transfer);
   },
 
@@ -210,7 +205,7 @@ const handlers = {
     progress(id, "repairing the mesh");
     const [cleaned, ms] = timed(() => mesh.cleaned());
     const { mergedVertices, removedFaces, removedVertices, flippedFaces } = cleaned;
-    const { stats, geometry, transfer } = adoptOrFree(cleaned.mesh);
+    const { stats, geometry, transfer } = adoptOrFree(cleaned.mesh, id);
     reply(id, { stats, geometry, ms, repaired: { mergedVertices, removedFaces, removedVertices, flippedFaces } }, transfer);
   },
 
@@ -250,6 +245,14 @@ const handlers = {
       singular.faces.buffer,
       singular.indices.buffer,
     ]);
+  },
+
+  // Evenly spaced streamlines of a field the page holds, `spacing` apart (mesh units).
+  streamlines({ directions, degree, spacing }, id) {
+    requireMesh();
+    progress(id, "tracing streamlines");
+    const [lines, ms] = timed(() => mesh.fieldStreamlines(directions, degree, { spacing, maxSamples: 1_500_000 }));
+    reply(id, { points: lines.points, offsets: lines.offsets, ms }, [lines.points.buffer, lines.offsets.buffer]);
   },
 
   contours({ camera, threshold }, id) {
@@ -365,8 +368,7 @@ const handlers = {
     requireMesh();
     progress(id, "heat-method geodesic distance");
     const [values, ms] = timed(() => mesh.geodesicDistance([source], { lambda }));
-    const positions = mesh.positions();
-    const lines = isolines(values, positions, faceOffsets, faceVertices, spacing);
+    const lines = spacing > 0 ? mesh.isolines(values, spacing) : new Float32Array(0);
     reply(id, { values, lines, ms }, [values.buffer, lines.buffer]);
   },
 };

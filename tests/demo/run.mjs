@@ -215,10 +215,64 @@ try {
     assert.equal(rows.length, 1 + 2930);
     const unit = rows.slice(1).map((r) => r.split(",").slice(4).map(Number)).every(([x, y, z]) => Math.abs(Math.hypot(x, y, z) - 1) < 1e-6);
     assert.ok(unit, "unit directions");
+    // The field's lines: one OBJ polyline per streamline drawn, as the library reads it back.
+    const drawn = await page.evaluate(() => window.__polyddgDemo.streamlines());
     const lines = await exported("export-field-lines");
-    const segments = lines.text.match(/^l \d+ \d+$/gm).length;
-    assert.equal(lines.text.match(/^v /gm).length, 2 * segments);
-    assert.equal(segments, 2 * 2930, "two segments (a cross) per vertex");
+    assert.match(lines.name, /-4-direction-field-streamlines\.obj$/);
+    const polylines = lines.text.match(/^l( \d+)+$/gm);
+    assert.equal(polylines.length, drawn.lines);
+    assert.ok(polylines.every((l) => l.split(" ").length >= 3), "every polyline has at least two points");
+    assert.equal(lines.text.match(/^v /gm).length, drawn.points);
+    await page.locator('[data-testid="field-style"]').selectOption("glyphs");
+    await idle();
+    const glyphs = await exported("export-field-lines");
+    assert.match(glyphs.name, /-4-direction-field-glyphs\.obj$/);
+    assert.equal(glyphs.text.match(/^l \d+ \d+$/gm).length, 2 * 2930, "two segments (a cross) per vertex");
+    await page.locator('[data-testid="field-style"]').selectOption("streamlines");
+    await idle();
+  });
+
+  await check("a coarse cage shows its field as streamlines with small singularity markers, denser when zoomed in", async () => {
+    await page.locator("#sample").selectOption("spot_control_mesh.obj");
+    await page.waitForFunction(() => /188 vertices/.test(document.querySelector('[data-testid="mesh-stats"]').textContent));
+    await page.locator('[data-testid="mode"]').selectOption("field");
+    await idle();
+    const far = await page.evaluate(() => window.__polyddgDemo.streamlines());
+    assert.ok(far && far.lines >= 20, `streamlines on the cage: ${JSON.stringify(far)}`);
+    // Markers scale with the face they sit in (0.18 of its mean edge), not with the mesh.
+    const { radii, faceEdges, meanEdge, singularities } = await page.evaluate(() => window.__polyddgDemo.singularityMarkers());
+    assert.ok(singularities > 0 && radii.length === singularities, `${radii.length} markers for ${singularities} singularities`);
+    const relative = radii.map((r, i) => r / faceEdges[i]);
+    assert.ok(relative.every((x) => x > 0.15 && x < 0.21), `marker radius / face edge: ${relative.map((x) => x.toFixed(2))}`);
+    assert.ok(Math.max(...radii) < 0.75 * meanEdge, `the largest marker's radius is ${(Math.max(...radii) / meanEdge).toFixed(2)} mean edges`);
+    assert.match(await text("singularity-legend"), /index \+1\/4: \d+/);
+    const before = await picture();
+    const box = await canvasBox();
+    await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+    for (let i = 0; i < 4; i++) await page.mouse.wheel(0, -300);
+    await page.waitForFunction((s) => (window.__polyddgDemo.streamlines()?.spacing ?? s) < 0.8 * s, far.spacing, { timeout: 20_000 });
+    await idle();
+    const near = await page.evaluate(() => window.__polyddgDemo.streamlines());
+    console.log(`  Spot cage: ${far.lines} streamlines ${far.spacing.toFixed(4)} apart; zoomed in: ${near.lines}, ${near.spacing.toFixed(4)} apart`);
+    assert.ok(near.lines > far.lines, `more lines when zoomed in (${far.lines} → ${near.lines})`);
+    assert.notEqual((await picture()).hash, before.hash);
+  });
+
+  await check("the URL keeps the mesh, the mode and the quantity, and a shared URL opens that view", async () => {
+    const url = new URL(page.url());
+    assert.equal(url.searchParams.get("mesh"), "spot_control_mesh.obj");
+    assert.equal(url.searchParams.get("mode"), "field");
+    const shared = await browser.newPage({ viewport: { width: 1000, height: 700 } });
+    shared.on("pageerror", (e) => pageErrors.push(e.message));
+    await shared.goto(`${base}?mesh=hexaSphere.obj&mode=view&quantity=gaussian`);
+    await shared.waitForFunction(() => window.__polyddgDemo?.ready && /1760 vertices/.test(document.querySelector('[data-testid="mesh-stats"]').textContent), null, { timeout: 60_000 });
+    assert.equal(await shared.locator('[data-testid="mode"]').inputValue(), "view");
+    assert.equal(await shared.locator('[data-testid="quantity"]').inputValue(), "gaussian");
+    assert.match(await shared.locator('[data-testid="legend"]').innerText(), /Gaussian/);
+    await shared.close();
+    await page.locator("#sample").selectOption("spot_quadrangulated.obj");
+    await page.waitForFunction(() => /2930 vertices/.test(document.querySelector('[data-testid="mesh-stats"]').textContent));
+    await idle();
   });
 
   await check("edit mode: pick a handle, drag it, the surface follows; the edited mesh exports", async () => {
@@ -400,6 +454,34 @@ try {
     await page.locator('[data-testid="mode"]').selectOption("view");
     await idle();
     assert.ok((await picture()).covered > 0.05, "the current mesh still renders");
+  });
+
+  await check("a 200k-face OBJ loads with its steps shown while the page stays responsive", async () => {
+    await page.locator('[data-testid="mode"]').selectOption("view");
+    await idle();
+    const big = join(root, "target", "cube-sphere-200k.obj");
+    writeFileSync(big, toObj(cubeSphere(183)));
+    await page.evaluate(() => window.__polyddgDemo.longestFrameGap());
+    const steps = new Set();
+    let gapWhileWorking = 0;
+    await page.locator('[data-testid="mesh-file"]').setInputFiles(big);
+    const started = Date.now();
+    while (Date.now() - started < 120_000) {
+      const [status, busy] = await page.evaluate(() => [document.getElementById("status-text").textContent, document.querySelector('[data-testid="status"]').dataset.busy]);
+      if (busy === "true" && status !== "ready") steps.add(status.replace(/….*$/, ""));
+      // While the worker parses and builds, the page's own frames keep coming.
+      if (/parsing|building|repair would change/.test(status)) gapWhileWorking = Math.max(gapWhileWorking, await page.evaluate(() => window.__polyddgDemo.longestFrameGap()));
+      if (/200934 faces/.test(await text("mesh-stats")) && (await page.evaluate(() => window.__polyddgDemo.ready))) break;
+      await page.waitForTimeout(50);
+    }
+    await idle();
+    const seen = [...steps];
+    console.log(`  200,934 faces: steps shown ${seen.map((s) => `"${s}"`).join(", ")}; longest frame gap while the worker parsed and built: ${gapWhileWorking.toFixed(0)} ms`);
+    assert.match(await text("mesh-stats"), /200934 faces/);
+    assert.ok(seen.some((s) => /^parsing cube-sphere-200k\.obj \(\d+\.\d MB\)/.test(s)), `a parsing step with the file's size: ${seen}`);
+    assert.ok(seen.some((s) => /^building display geometry \(200,934 faces\)/.test(s)), `a geometry step: ${seen}`);
+    assert.ok(gapWhileWorking < 500, `the page froze for ${gapWhileWorking} ms while the worker parsed`);
+    assert.ok((await picture()).covered > 0.05, "the big mesh is drawn");
   });
 
   await check("the documentation link opens the reference site", async () => {

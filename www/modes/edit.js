@@ -13,10 +13,65 @@ function rotationPower(q, w) {
 }
 
 export class EditMode {
-  constructor(view) {
-    this.view = view; // { state, call, camera, canvas, ui, guarded, showTiming, updateShape, drawMarkers }
+  constructor(app) {
+    this.app = app;
+    this.hint = "Click the surface to pick a handle, then drag it (Shift-drag turns it); the far side stays anchored. Right-drag to orbit.";
+    this.orbitWithRight = true;
     this.solving = false;
     this.reset();
+    const { ui, guarded } = app;
+    ui.handleRadius.oninput = () => (ui.handleRadiusValue.textContent = ui.handleRadius.value);
+    ui.anchorDistance.oninput = () => (ui.anchorDistanceValue.textContent = `${ui.anchorDistance.value}×`);
+    ui.editUndo.onclick = () => guarded(() => this.undo());
+    ui.editReset.onclick = () => {
+      this.reset();
+      ui.editInfo.textContent = "Click the surface to pick a handle.";
+      app.view.updateShape(app.state.geometry.position);
+      app.overlays.draw();
+    };
+  }
+
+  async enter() {
+    this.app.overlays.draw();
+  }
+
+  pointerdown(event, hit) {
+    if (!hit) return;
+    this.app.ui.canvas.setPointerCapture(event.pointerId);
+    if (this.handle && this.handle.inHandle.includes(hit.vertex)) this.startDrag(event);
+    else this.app.guarded(() => this.choose(hit.vertex));
+  }
+
+  pointermove(event) {
+    this.moveDrag(event);
+  }
+
+  pointerup() {
+    this.endDrag();
+  }
+
+  /** The handle (orange) and the anchors (grey), at most about 1,500 markers each. */
+  overlay(o) {
+    if (!this.handle) return;
+    const p = this.currentPositions();
+    const sample = (list) => list.filter((_, i) => i % Math.max(1, Math.ceil(list.length / 1500)) === 0);
+    const at = (v) => new THREE.Vector3().fromArray(p, 3 * v);
+    const handle = sample(this.handle.inHandle).map(at);
+    const anchors = sample(this.handle.anchored).map(at);
+    const edge = this.app.state.meanEdge;
+    if (handle.length) o.markers(handle, handle.map(() => 0xf08c00), 0.25 * edge);
+    if (anchors.length) o.markers(anchors, anchors.map(() => 0x5d6778), 0.18 * edge);
+  }
+
+  /** The mesh's polygons at the edited positions, as OBJ. */
+  editedObj() {
+    const { state } = this.app;
+    const positions = this.positions;
+    const { faceOffsets, faceVertices } = state.geometry;
+    const lines = [`# ${state.name}, edited by Poisson editing (Eq. 21)`];
+    for (let v = 0; v < positions.length / 3; v++) lines.push(`v ${positions[3 * v]} ${positions[3 * v + 1]} ${positions[3 * v + 2]}`);
+    for (let f = 0; f + 1 < faceOffsets.length; f++) lines.push("f " + Array.from(faceVertices.subarray(faceOffsets[f], faceOffsets[f + 1]), (v) => v + 1).join(" "));
+    return lines.join("\n") + "\n";
   }
 
   /** Forgets the handle and the deformation (a new mesh, or Reset). */
@@ -34,13 +89,13 @@ export class EditMode {
 
   /** The shape on screen: deformed or rest. */
   currentPositions() {
-    return this.positions ?? this.view.state.geometry.restPositions.slice();
+    return this.positions ?? this.app.state.geometry.restPositions.slice();
   }
 
   /** Picks the handle around `vertex`: geodesic distances from it set the handle, the falloff and the anchors. */
   async choose(vertex) {
-    const { ui, call } = this.view;
-    const radius = Number(ui.handleRadius.value) * this.view.state.radius;
+    const { ui, call } = this.app;
+    const radius = Number(ui.handleRadius.value) * this.app.state.radius;
     const anchor = radius * Number(ui.anchorDistance.value);
     const { values: distance } = await call("geodesic", { source: vertex, lambda: 1, spacing: 0 });
     const n = distance.length;
@@ -64,8 +119,8 @@ export class EditMode {
     this.handle = { vertex, weights, inHandle, anchored };
     this.rotation = new THREE.Quaternion();
     this.translation = new THREE.Vector3();
-    this.view.drawMarkers();
-    this.view.ui.editInfo.textContent = `Handle: ${inHandle.length} vertices around vertex ${vertex}; ${anchored.length} anchored. Drag it (Shift-drag turns it).`;
+    this.app.overlays.draw();
+    this.app.ui.editInfo.textContent = `Handle: ${inHandle.length} vertices around vertex ${vertex}; ${anchored.length} anchored. Drag it (Shift-drag turns it).`;
   }
 
   /** The handle's centroid in the current (base) shape. */
@@ -83,7 +138,8 @@ export class EditMode {
 
   moveDrag(event) {
     if (!this.drag) return;
-    const { camera, canvas } = this.view;
+    const { camera } = this.app.view;
+    const canvas = this.app.ui.canvas;
     const rect = canvas.getBoundingClientRect();
     const [dx, dy] = [event.clientX - this.drag.x, event.clientY - this.drag.y];
     const viewAxis = new THREE.Vector3();
@@ -111,7 +167,7 @@ export class EditMode {
   /** One solve at a time; the latest drag state wins. */
   requestSolve() {
     this.pending = true;
-    if (!this.solving) this.view.guarded(() => this.solveLoop());
+    if (!this.solving) this.app.guarded(() => this.solveLoop());
   }
 
   async solveLoop() {
@@ -128,7 +184,7 @@ export class EditMode {
 
   /** The targets J_f and the fixed vertices for the current handle transform, then Eq. 21. */
   async solve() {
-    const { state, call } = this.view;
+    const { state, call } = this.app;
     const generation = this.generation;
     if (!this.handle) return;
     const { faceOffsets, faceVertices } = state.geometry;
@@ -156,8 +212,8 @@ export class EditMode {
     const result = await call("edit", { jacobians, fixedVertices: Uint32Array.from(fixed), fixedPositions: positions, rest: this.base, restVersion: this.restVersion }, [jacobians.buffer]);
     if (generation !== this.generation) return;
     this.positions = result.positions;
-    this.view.updateShape(this.positions);
-    this.view.showTiming(`Poisson editing re-solve (${fixed.length} fixed vertices)`, result.ms);
+    this.app.view.updateShape(this.positions);
+    this.app.showTiming(`Poisson editing re-solve (${fixed.length} fixed vertices)`, result.ms);
   }
 
   /** Back to the shape before the last handle (or before the last drag of it). */
@@ -166,9 +222,9 @@ export class EditMode {
     if (!last) return;
     this.generation++;
     Object.assign(this, { handle: last.handle, rotation: last.rotation, translation: last.translation, positions: last.positions });
-    this.base = last.positions ?? this.view.state.geometry.restPositions.slice();
+    this.base = last.positions ?? this.app.state.geometry.restPositions.slice();
     this.restVersion = (this.restVersion ?? 0) + 1;
-    this.view.updateShape(this.currentPositions());
-    this.view.drawMarkers();
+    this.app.view.updateShape(this.currentPositions());
+    this.app.overlays.draw();
   }
 }
