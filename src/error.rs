@@ -147,6 +147,14 @@ pub enum SolveError {
         /// The value of pᵗAp.
         curvature: f64,
     },
+    /// A sparse Cholesky factorization met a pivot that is not positive.
+    #[error("the matrix is not positive definite: the Cholesky factorization met the pivot {pivot:.3e} at row {column}; a singular Laplacian needs a fixed value or a shift")]
+    Factorization {
+        /// The row (of the matrix as given) whose pivot failed.
+        column: usize,
+        /// The pivot's value.
+        pivot: f64,
+    },
     /// The matrix is not square, or sizes of matrix and vectors disagree.
     #[error("dimension mismatch: {0}")]
     DimensionMismatch(String),

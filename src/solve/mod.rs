@@ -1,16 +1,20 @@
 //! Our own iterative solvers: preconditioned conjugate gradient with Jacobi
 //! and IC(0) preconditioners, the convenience [`solve_symmetric`], and the
 //! generalized eigen-solver [`smallest_eigenpairs`], smoothed-aggregation
-//! multigrid ([`Amg`], scalar and 2×2-block), and [`PreparedSolver`] for
-//! repeated solves with one matrix.
+//! multigrid ([`Amg`], scalar and 2×2-block), [`PreparedSolver`] for
+//! repeated solves with one matrix, and the sparse direct [`SparseCholesky`]
+//! (nested-dissection ordering) for matrices solved many times.
 
 mod amg;
+mod cholesky;
 mod eigen;
+pub mod ordering;
 mod pcg;
 mod precond;
 mod prepared;
 
 pub use amg::{Amg, AmgOptions};
+pub use cholesky::SparseCholesky;
 pub use eigen::{inverse_subspace_iteration, smallest_eigenpairs, smallest_eigenpairs_with, EigenOptions, Eigenpairs, InverseIteration};
 pub use pcg::{
     check_row_lengths, check_symmetric, check_system, pcg, pcg_with, PcgControl, PcgOptions, PcgSolution, Progress, MAX_ROW_ENTRIES,

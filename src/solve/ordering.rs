@@ -1,0 +1,228 @@
+//! Fill-reducing orderings for sparse Cholesky: nested dissection by
+//! breadth-first level structures (George 1973; George & Liu 1981).
+//!
+//! The graph of a mesh matrix is split at a small level of a breadth-first
+//! search from a pseudo-peripheral vertex (the level nearest the middle, in
+//! vertex count, among the smallest ones), the two sides are ordered
+//! recursively and the separator last; pieces of at most [`LEAF_SIZE`]
+//! vertices are ordered by reverse Cuthill–McKee. On the graphs of surface
+//! meshes (planar-like, separators of size O(√n)) this keeps the factor's fill
+//! near O(n log n).
+
+use crate::sparse::Csr;
+
+/// Pieces this small are not split further.
+pub const LEAF_SIZE: usize = 96;
+
+/// The adjacency of a symmetric pattern, without the diagonal.
+struct Graph {
+    offsets: Vec<usize>,
+    neighbours: Vec<u32>,
+}
+
+impl Graph {
+    fn of(a: &Csr) -> Self {
+        let n = a.rows();
+        let mut offsets = Vec::with_capacity(n + 1);
+        let mut neighbours = Vec::with_capacity(a.nnz());
+        offsets.push(0);
+        for (i, row) in a.outer_iterator().enumerate() {
+            neighbours.extend(row.indices().iter().copied().filter(|&j| j as usize != i));
+            offsets.push(neighbours.len());
+        }
+        Self { offsets, neighbours }
+    }
+
+    fn neighbours(&self, v: usize) -> &[u32] {
+        &self.neighbours[self.offsets[v]..self.offsets[v + 1]]
+    }
+}
+
+/// Scratch space shared by the recursion: which piece each vertex is in
+/// (`piece[v] == id` while the piece `id` is processed), BFS levels and a queue.
+struct Work<'g> {
+    graph: &'g Graph,
+    piece: Vec<u32>,
+    level: Vec<u32>,
+    next_piece: u32,
+    order: Vec<u32>,
+}
+
+/// A permutation `perm` (new index → old index) that reduces the fill of the
+/// Cholesky factor of the symmetric matrix `a` (only its pattern is read).
+pub fn nested_dissection(a: &Csr) -> Vec<u32> {
+    let graph = Graph::of(a);
+    let n = a.rows();
+    let mut work = Work { graph: &graph, piece: vec![0; n], level: vec![u32::MAX; n], next_piece: 1, order: Vec::with_capacity(n) };
+    let all: Vec<u32> = (0..n as u32).collect();
+    work.dissect(all, 0);
+    work.order
+}
+
+impl Work<'_> {
+    /// Appends an order of `vertices` (all carrying piece id `id`) to `self.order`.
+    fn dissect(&mut self, vertices: Vec<u32>, id: u32) {
+        // An explicit stack of pieces: (vertices, id, separator to append after both halves).
+        enum Task {
+            Piece(Vec<u32>, u32),
+            Emit(Vec<u32>),
+        }
+        let mut stack = vec![Task::Piece(vertices, id)];
+        while let Some(task) = stack.pop() {
+            let (vertices, id) = match task {
+                Task::Emit(separator) => {
+                    self.order.extend(separator);
+                    continue;
+                }
+                Task::Piece(v, id) => (v, id),
+            };
+            if vertices.len() <= LEAF_SIZE {
+                self.reverse_cuthill_mckee(&vertices, id);
+                continue;
+            }
+            let components = self.components(&vertices, id);
+            if components.len() > 1 {
+                // Independent pieces: each ordered by itself (pushed in reverse, so processed in order).
+                for component in components.into_iter().rev() {
+                    let cid = self.fresh(&component);
+                    stack.push(Task::Piece(component, cid));
+                }
+                continue;
+            }
+            match self.split(&vertices, id) {
+                Some((left, right, separator)) => {
+                    let (lid, rid) = (self.fresh(&left), self.fresh(&right));
+                    // Separator last: left, right, then separator.
+                    stack.push(Task::Emit(separator));
+                    stack.push(Task::Piece(right, rid));
+                    stack.push(Task::Piece(left, lid));
+                }
+                None => self.reverse_cuthill_mckee(&vertices, id),
+            }
+        }
+    }
+
+    /// Gives `vertices` a new piece id.
+    fn fresh(&mut self, vertices: &[u32]) -> u32 {
+        let id = self.next_piece;
+        self.next_piece += 1;
+        for &v in vertices {
+            self.piece[v as usize] = id;
+        }
+        id
+    }
+
+    /// Breadth-first levels from `start` inside piece `id`: the vertices in visit order and the level starts.
+    fn levels(&mut self, start: u32, id: u32) -> (Vec<u32>, Vec<usize>) {
+        let mut visited = vec![start];
+        let mut starts = vec![0];
+        self.level[start as usize] = 0;
+        let mut head = 0;
+        while head < visited.len() {
+            let v = visited[head];
+            let l = self.level[v as usize];
+            head += 1;
+            for &w in self.graph.neighbours(v as usize) {
+                if self.piece[w as usize] == id && self.level[w as usize] == u32::MAX {
+                    self.level[w as usize] = l + 1;
+                    if starts.len() as u32 == l + 1 {
+                        starts.push(visited.len());
+                    }
+                    visited.push(w);
+                }
+            }
+        }
+        starts.push(visited.len());
+        (visited, starts)
+    }
+
+    fn clear_levels(&mut self, visited: &[u32]) {
+        for &v in visited {
+            self.level[v as usize] = u32::MAX;
+        }
+    }
+
+    /// The connected components of piece `id`.
+    fn components(&mut self, vertices: &[u32], id: u32) -> Vec<Vec<u32>> {
+        let mut out = Vec::new();
+        let mut seen = 0;
+        for &v in vertices {
+            if self.level[v as usize] != u32::MAX {
+                continue;
+            }
+            let (visited, _) = self.levels(v, id);
+            seen += visited.len();
+            out.push(visited);
+            if seen == vertices.len() {
+                break;
+            }
+        }
+        for c in &out {
+            self.clear_levels(c);
+        }
+        out
+    }
+
+    /// Levels from a vertex of nearly maximal eccentricity: restarts from the
+    /// last level's vertex of least degree while the structure gets deeper.
+    /// The levels are left marked; the caller clears them.
+    fn pseudo_peripheral(&mut self, start: u32, id: u32) -> (Vec<u32>, Vec<usize>) {
+        let (mut visited, mut starts) = self.levels(start, id);
+        for _ in 0..8 {
+            let last = &visited[starts[starts.len() - 2]..];
+            let degree = |v: u32| self.graph.neighbours(v as usize).iter().filter(|&&w| self.piece[w as usize] == id).count();
+            let Some(&candidate) = last.iter().min_by_key(|&&v| degree(v)) else { break };
+            self.clear_levels(&visited);
+            let (deeper, deeper_starts) = self.levels(candidate, id);
+            let grew = deeper_starts.len() > starts.len();
+            (visited, starts) = (deeper, deeper_starts);
+            if !grew {
+                break;
+            }
+        }
+        (visited, starts)
+    }
+
+    /// A level separator of a connected piece: (left, right, separator), or
+    /// None when the level structure is too shallow to split.
+    fn split(&mut self, vertices: &[u32], id: u32) -> Option<(Vec<u32>, Vec<u32>, Vec<u32>)> {
+        let (visited, starts) = self.pseudo_peripheral(vertices[0], id);
+        self.clear_levels(&visited);
+        let depth = starts.len() - 1;
+        if depth < 3 {
+            return None;
+        }
+        // Among levels whose start lies in the middle 40% of the vertices, the smallest.
+        let n = visited.len();
+        let (lo, hi) = ((3 * n) / 10, (7 * n) / 10);
+        let best = (1..depth - 1)
+            .filter(|&k| starts[k] >= lo && starts[k] <= hi)
+            .min_by_key(|&k| (starts[k + 1] - starts[k], (starts[k] as i64 - (n / 2) as i64).unsigned_abs()))
+            .or_else(|| (1..depth - 1).min_by_key(|&k| (starts[k] as i64 - (n / 2) as i64).unsigned_abs()))?;
+        let left = visited[..starts[best]].to_vec();
+        let separator = visited[starts[best]..starts[best + 1]].to_vec();
+        let right = visited[starts[best + 1]..].to_vec();
+        Some((left, right, separator))
+    }
+
+    /// Reverse Cuthill–McKee order of a small piece (each component from a pseudo-peripheral vertex).
+    fn reverse_cuthill_mckee(&mut self, vertices: &[u32], id: u32) {
+        let mut piece_order = Vec::with_capacity(vertices.len());
+        for &v in vertices {
+            if self.level[v as usize] != u32::MAX {
+                continue;
+            }
+            let (visited, _) = self.pseudo_peripheral(v, id);
+            piece_order.extend_from_slice(&visited);
+            if piece_order.len() == vertices.len() {
+                break;
+            }
+        }
+        self.clear_levels(&piece_order);
+        // Retire the piece so that later pieces' searches never enter it.
+        for &v in vertices {
+            self.piece[v as usize] = u32::MAX;
+        }
+        self.order.extend(piece_order.into_iter().rev());
+    }
+}

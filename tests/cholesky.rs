@@ -1,0 +1,131 @@
+//! The sparse Cholesky factorization: exact solves on mesh matrices (with a
+//! fill far below the natural order's), refactorization on one pattern, and
+//! clear errors for what it cannot factor.
+
+use polyddg::error::SolveError;
+use polyddg::solve::{ordering::nested_dissection, SparseCholesky};
+use polyddg::sparse::{diagonal, mul_vec, Csr};
+use polyddg::{dec, generate, PolyMesh};
+
+/// M + t L of a mesh: symmetric positive definite, the heat method's matrix.
+fn heat(mesh: &PolyMesh, t: f64) -> Csr {
+    &diagonal(&dec::vertex_areas(mesh)) + &(&dec::laplacian(mesh, 1.0).unwrap() * t)
+}
+
+fn relative_residual(a: &Csr, x: &[f64], b: &[f64]) -> f64 {
+    let r = mul_vec(a, x);
+    let num: f64 = r.iter().zip(b).map(|(r, b)| (r - b) * (r - b)).sum();
+    let den: f64 = b.iter().map(|b| b * b).sum();
+    (num / den).sqrt()
+}
+
+fn rhs(n: usize) -> Vec<f64> {
+    (0..n).map(|i| ((i * 37) % 101) as f64 / 50.0 - 1.0).collect()
+}
+
+#[test]
+fn solves_mesh_systems_to_rounding() {
+    for (name, mesh) in [
+        ("quad sphere", generate::cube_sphere(24)),
+        ("hexagon torus", generate::torus(1.0, 0.4, 40, 20, generate::TorusTiling::Hexagons)),
+        ("concave zigzag grid", generate::grid_zigzag(30, 30, 0.25)),
+    ] {
+        let a = heat(&mesh, 0.01);
+        let factor = SparseCholesky::new(&a).unwrap();
+        let b = rhs(a.rows());
+        let x = factor.solve(&b).unwrap();
+        let residual = relative_residual(&a, &x, &b);
+        println!("{name}: n = {}, nnz(L) = {}, residual {residual:.1e}", a.rows(), factor.factor_nnz());
+        assert!(residual < 1e-13, "{name}: residual {residual}");
+    }
+}
+
+/// Fill of L for the natural order (the pattern's own), by the row-pattern count.
+fn natural_fill(a: &Csr) -> usize {
+    // Symbolic Cholesky in the natural order via the elimination tree.
+    let n = a.rows();
+    let mut parent = vec![usize::MAX; n];
+    let mut ancestor = vec![usize::MAX; n];
+    let mut count = n;
+    let mut flag = vec![usize::MAX; n];
+    for k in 0..n {
+        for (j, _) in a.outer_view(k).unwrap().iter() {
+            let mut i = j;
+            while i != usize::MAX && i < k {
+                let next = ancestor[i];
+                ancestor[i] = k;
+                if next == usize::MAX {
+                    parent[i] = k;
+                }
+                i = next;
+            }
+        }
+        flag[k] = k;
+        for (j, _) in a.outer_view(k).unwrap().iter() {
+            let mut i = j;
+            while i < k && flag[i] != k {
+                flag[i] = k;
+                count += 1;
+                i = parent[i];
+            }
+        }
+    }
+    count
+}
+
+#[test]
+fn nested_dissection_keeps_the_fill_low() {
+    // Per-row fill: natural (banded) order grows like √n, nested dissection like log n.
+    let mut per_row = Vec::new();
+    for k in [40, 80] {
+        let a = heat(&generate::grid_quads(k, k), 0.01);
+        let n = a.rows();
+        let ours = SparseCholesky::new(&a).unwrap().factor_nnz();
+        let natural = natural_fill(&a);
+        println!(
+            "{k}×{k} grid (n = {n}): nnz(L) per row: nested dissection {:.1}, natural order {:.1}",
+            ours as f64 / n as f64,
+            natural as f64 / n as f64
+        );
+        per_row.push((ours as f64 / n as f64, natural as f64 / n as f64));
+        // The ordering is a permutation.
+        let mut perm = nested_dissection(&a);
+        perm.sort_unstable();
+        assert!(perm.iter().enumerate().all(|(i, &p)| p as usize == i));
+    }
+    let (small, large) = (per_row[0], per_row[1]);
+    assert!(large.0 < 0.6 * large.1, "80×80: nested dissection {} vs natural {} per row", large.0, large.1);
+    assert!(large.0 / small.0 < 1.4, "nested dissection's fill per row grew {}× from 40×40 to 80×80", large.0 / small.0);
+}
+
+#[test]
+fn refactoring_new_values_on_one_pattern() {
+    let mesh = generate::cube_sphere(12);
+    let mut factor = SparseCholesky::new(&heat(&mesh, 0.01)).unwrap();
+    for t in [0.1, 1.0, 10.0] {
+        let a = heat(&mesh, t);
+        factor.refactor(&a).unwrap();
+        let b = rhs(a.rows());
+        let residual = relative_residual(&a, &factor.solve(&b).unwrap(), &b);
+        assert!(residual < 1e-12, "t = {t}: residual {residual}");
+    }
+    let other = heat(&generate::cube_sphere(8), 0.01);
+    assert!(matches!(factor.refactor(&other), Err(SolveError::DimensionMismatch(_))));
+}
+
+#[test]
+fn what_cannot_be_factored_is_named() {
+    // The Laplacian of a closed mesh is singular: the last pivot vanishes.
+    let l = dec::laplacian(&generate::cube_sphere(6), 1.0).unwrap();
+    let e = SparseCholesky::new(&l).unwrap_err();
+    assert!(matches!(e, SolveError::Factorization { .. }), "{e}");
+    assert!(e.to_string().contains("not positive definite"), "{e}");
+    // Indefinite: −(M + L).
+    let a = heat(&generate::cube_sphere(6), 0.1);
+    assert!(matches!(SparseCholesky::new(&(&a * -1.0)), Err(SolveError::Factorization { .. })));
+    let factor = SparseCholesky::new(&a).unwrap();
+    assert!(matches!(factor.solve(&[1.0; 3]), Err(SolveError::DimensionMismatch(_))));
+    let mut b = vec![0.0; a.rows()];
+    b[2] = f64::NAN;
+    assert!(matches!(factor.solve(&b), Err(SolveError::NonFinite(_))));
+}
