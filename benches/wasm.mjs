@@ -3,7 +3,7 @@
 // JavaScript API. Run `npm run build` first, then `npm run bench`
 // (POLYDDG_BENCH_SIZES=10k,100k restricts the sizes; POLYDDG_BENCH_ONLY=directional
 // runs only the curvature / direction field / geodesic table, =solvers the solver
-// tables). Prints Markdown tables.
+// tables, =real the table of the shared real meshes). Prints Markdown tables.
 import { readFileSync } from "node:fs";
 import { init, Mesh, prepareSolver, solveSymmetric, wasmMemoryBytes } from "../index.js";
 import { cubeSphere, toObj } from "../tests/support/generated.mjs";
@@ -216,8 +216,46 @@ if (only === "" || only === "applications") {
   console.log();
 }
 if (only === "applications") process.exit(0);
+if (only === "" || only === "real") {
+  // The shared real meshes (meshes/PROVENANCE.md): what an interactive session does on each.
+  console.log("| real mesh (wasm) | V | F | faceCurvatures | smoothest 4-field (unconstrained, first) | re-solve after a stroke, tol 1e-6 | streamlines, 1% of the size apart | geodesic, first query | geodesic, later query |");
+  console.log("|---|---|---|---|---|---|---|---|---|");
+  for (const file of ["spot_quadrangulated.obj", "blub_quadrangulated.obj", "quadknot.obj", "wingnut.obj", "mountain.obj"]) {
+    const text = readFileSync(new URL(`../meshes/${file}`, import.meta.url), "utf8");
+    const timeOn = (call) => {
+      const m = Mesh.fromObj(text);
+      const t = performance.now();
+      call(m);
+      const s = (performance.now() - t) / 1e3;
+      m.free();
+      return s;
+    };
+    const first = (call) => [0, 1, 2].map(() => timeOn(call)).sort((a, b) => a - b)[1];
+    const mesh = Mesh.fromObj(text);
+    const V = mesh.vertexCount;
+    const face = first((m) => m.faceCurvatures());
+    const field = first((m) => m.smoothestDirectionField({ degree: 4 }));
+    const directions = mesh.smoothestDirectionField({ degree: 4 });
+    const resolve = median(5, (j = Math.random()) => {
+      mesh.smoothestDirectionField({ degree: 4, constraints: [{ vertex: Math.floor(j * V), direction: [1, 0.3, 0.2] }], tolerance: 1e-6 });
+    });
+    const p = mesh.positions();
+    let [lo, hi] = [[Infinity, Infinity, Infinity], [-Infinity, -Infinity, -Infinity]];
+    for (let i = 0; i < p.length; i++) [lo[i % 3], hi[i % 3]] = [Math.min(lo[i % 3], p[i]), Math.max(hi[i % 3], p[i])];
+    const size = Math.hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]);
+    const streamlines = median(3, () => mesh.fieldStreamlines(directions, 4, { spacing: 0.01 * size }));
+    const geodesicFirst = first((m) => m.geodesicDistance([0]));
+    mesh.geodesicDistance([0]);
+    let q = 1;
+    const geodesicLater = median(5, () => mesh.geodesicDistance([(q++ * 7919) % V]));
+    console.log(`| ${file} | ${V} | ${mesh.faceCount} | ${fmt(face)} | ${fmt(field)} | ${fmt(resolve)} | ${fmt(streamlines)} | ${fmt(geodesicFirst)} | ${fmt(geodesicLater)} |`);
+    mesh.free();
+  }
+  console.log();
+}
+if (only === "real") process.exit(0);
 if (only === "" || only === "directional") {
-console.log("| cube sphere (wasm) | V | F | faceCurvatures | principalCurvatures | 4-direction field, 3 constraints | geodesicDistance, 1 source |");
+console.log("| cube sphere (wasm) | V | F | faceCurvatures | principalCurvatures | 4-direction field, 3 constraints | geodesicDistance, 1 source (first query) |");
 console.log("|---|---|---|---|---|---|---|");
 for (const [label, n] of [["10k", 41], ["100k", 129], ["1M", 408]].filter(([l]) => wanted.includes(l))) {
   const data = cubeSphere(n);
@@ -246,7 +284,7 @@ for (const [label, n] of [["10k", 41], ["100k", 129], ["1M", 408]].filter(([l]) 
     { vertex: Math.floor(V / 2), direction: [0, 0, 1] },
   ];
   const field = n > 200 ? NaN : fresh((m) => m.smoothestDirectionField({ degree: 4, constraints }));
-  const geodesic = n > 200 ? NaN : median(runs, () => mesh.geodesicDistance([0]));
+  const geodesic = n > 200 ? NaN : fresh((m) => m.geodesicDistance([0]));
   const show = (t) => (Number.isNaN(t) ? "—" : fmt(t));
   console.log(`| ${label} | ${V} | ${mesh.faceCount} | ${fmt(face)} | ${fmt(vertex)} | ${show(field)} | ${show(geodesic)} |`);
   mesh.free();

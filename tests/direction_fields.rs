@@ -9,6 +9,7 @@ use common::Rng;
 use nalgebra::{Vector2, Vector3};
 use polyddg::apps::direction_field::{power_of, smoothest_direction_field, DirectionField, DirectionFieldOptions, DirectionFieldSolver};
 use polyddg::generate::{self, TorusTiling};
+use polyddg::solve::{smallest_eigenpairs, EigenOptions};
 use polyddg::sparse::mul_vec;
 use polyddg::vector::{vector_laplacian, Connection};
 use polyddg::{dec, PolyMesh};
@@ -247,4 +248,25 @@ fn fields_do_not_depend_on_the_mesh_scale() {
         let e = energy(&mesh, 4, &power);
         assert!((e - reference).abs() < 1e-6 * reference, "scale {scale:e}: energy {e}, against {reference}");
     }
+}
+
+/// On a symmetric mesh the bottom of the spectrum clusters and the
+/// eigenvector residual stalls long after the energy has converged: the
+/// unconstrained solve stops on the energy, which must match a fully
+/// converged reference, in far fewer iterations.
+#[test]
+fn the_unconstrained_field_stops_once_its_energy_has_settled() {
+    let mesh = generate::cube_sphere(16);
+    let field = smoothest_direction_field(&mesh, &DirectionFieldOptions { degree: 4, ..Default::default() }).unwrap();
+    let e = energy(&mesh, 4, &field.power);
+    let connection = Connection::levi_civita(&mesh).unwrap();
+    let l = vector_laplacian(&mesh, &connection, 1.0, 4).unwrap();
+    let mass: Vec<f64> = dec::vertex_areas(&mesh).iter().flat_map(|&a| [a, a]).collect();
+    let strict = EigenOptions { tolerance: 1e-9, max_iterations: 5000, ..EigenOptions::default() };
+    let reference = smallest_eigenpairs(&l, &mass, 1, &[], &strict).unwrap();
+    let r = reference.values[0];
+    eprintln!("energy {e:.12} in {} iterations; reference {r:.12} in {} iterations", field.iterations, reference.iterations);
+    assert!((e - r).abs() <= 1e-6 * r, "energy {e} against the converged {r}");
+    // Measured: 44 iterations; 88 when stopping on the residual (1e-5) alone; 569 for the reference.
+    assert!(field.iterations < 60, "{} iterations", field.iterations);
 }

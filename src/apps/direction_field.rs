@@ -33,12 +33,18 @@ pub struct DirectionFieldOptions {
     /// Convergence tolerance: the relative residual of the linear solve
     /// with constraints (default [`LINEAR_TOLERANCE`]), the relative
     /// eigen-residual of the smallest eigenvector without (default
-    /// [`EIGEN_TOLERANCE`]). `None` takes the default of the path.
+    /// [`EIGEN_TOLERANCE`]; that solve also stops once the energy changed by
+    /// at most min(1e-8, tolerance) relative over two iterations). `None`
+    /// takes the default of the path.
     pub tolerance: Option<f64>,
 }
 
 /// Default relative residual of the constrained (linear) solve.
 pub const LINEAR_TOLERANCE: f64 = 1e-9;
+
+/// Relative change of the smoothest field's energy over two eigen-solver
+/// iterations at which the unconstrained solve stops (at most its tolerance).
+const ENERGY_TOLERANCE: f64 = 1e-8;
 
 /// Default relative eigen-residual of the unconstrained solve: the field's
 /// energy is then within ~1e-10 of the minimum, and clustered spectra
@@ -326,7 +332,9 @@ impl ComponentSolver {
         let pcg = PcgOptions { tolerance: options.tolerance.unwrap_or(LINEAR_TOLERANCE), ..PcgOptions::default() };
         let (solution, iterations): (Vec<f64>, usize) = if options.constraints.is_empty() {
             let tolerance = options.tolerance.unwrap_or(EIGEN_TOLERANCE);
-            let eigen = EigenOptions { tolerance, shift: Some(self.shift), ..EigenOptions::default() };
+            // Any field of (nearly) the bottom eigenspace is as smooth: stop once the energy has settled.
+            let energy_tolerance = Some(ENERGY_TOLERANCE.min(tolerance));
+            let eigen = EigenOptions { tolerance, shift: Some(self.shift), energy_tolerance, ..EigenOptions::default() };
             self.solver.prepare_for(&vec![false; 2 * nv])?;
             let eig = smallest_eigenpairs_with(&self.laplacian, &self.mass, 1, &[], &eigen, Some(self.solver.preconditioner()))?;
             let iterations = eig.iterations;

@@ -22,6 +22,7 @@ use crate::mesh::PolyMesh;
 use crate::{Error, Result};
 use nalgebra::{Vector2, Vector3};
 use std::collections::{HashMap, VecDeque};
+use std::hash::{BuildHasherDefault, Hasher};
 
 /// Options of [`streamlines`].
 #[derive(Debug, Clone)]
@@ -119,16 +120,19 @@ impl FaceField {
             .map(|face| {
                 let points: Vec<Vector3<f64>> = face.iter().map(|&v| positions[v as usize]).collect();
                 let center = points.iter().sum::<Vector3<f64>>() / points.len() as f64;
-                let area: Vector3<f64> = (0..points.len()).map(|i| points[i].cross(&points[(i + 1) % points.len()])).sum();
+                // The frame from offsets scaled to unit size, so that no coordinate scale overflows.
+                let size = points.iter().map(|p| (p - center).amax()).fold(0.0, f64::max);
+                let offsets: Vec<Vector3<f64>> = points.iter().map(|p| (p - center) / size).collect();
+                let area: Vector3<f64> = (0..offsets.len()).map(|i| offsets[i].cross(&offsets[(i + 1) % offsets.len()])).sum();
                 let normal = area.try_normalize(0.0).filter(|n| n.iter().all(|x| x.is_finite()));
                 let Some(normal) = normal else {
                     corners.extend(std::iter::repeat_n(Vector2::zeros(), points.len()));
                     return FaceFrame { center, e1: Vector3::zeros(), e2: Vector3::zeros(), theta: None };
                 };
                 // e1 along the longest projected corner offset, for a well-conditioned frame.
-                let e1 = points
+                let e1 = offsets
                     .iter()
-                    .map(|p| (p - center) - normal * normal.dot(&(p - center)))
+                    .map(|d| d - normal * normal.dot(d))
                     .max_by(|a, b| a.norm_squared().total_cmp(&b.norm_squared()))
                     .and_then(|d| d.try_normalize(0.0))
                     .unwrap_or_else(|| normal.cross(&Vector3::x()).normalize());
@@ -188,6 +192,33 @@ fn cross2(a: &Vector2<f64>, b: &Vector2<f64>) -> f64 {
     a.x * b.y - a.y * b.x
 }
 
+/// Hashes grid cells (three i64) by multiply-and-rotate: the default SipHash
+/// costs more than the distance tests it guards.
+#[derive(Default)]
+struct CellHasher(u64);
+
+impl Hasher for CellHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.write_u64(b as u64);
+        }
+    }
+
+    fn write_i64(&mut self, x: i64) {
+        self.write_u64(x as u64);
+    }
+
+    fn write_u64(&mut self, x: u64) {
+        self.0 = (self.0.rotate_left(5) ^ x).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+}
+
+type CellMap = HashMap<[i64; 3], Vec<u32>, BuildHasherDefault<CellHasher>>;
+
 /// A sample of an accepted or growing line, for the spacing test.
 struct Sample {
     point: Vector3<f64>,
@@ -209,7 +240,7 @@ struct Tracer<'a> {
     spacing: f64,
     max_samples: usize,
     samples: Vec<Sample>,
-    grid: HashMap<[i64; 3], Vec<u32>>,
+    grid: CellMap,
     lines: Streamlines,
     candidates: VecDeque<Candidate>,
     /// |cos| above which two tangents count as the same line family.
@@ -224,7 +255,7 @@ impl<'a> Tracer<'a> {
             spacing: options.spacing,
             max_samples: options.max_samples,
             samples: Vec::new(),
-            grid: HashMap::new(),
+            grid: CellMap::default(),
             lines: Streamlines { points: Vec::new(), offsets: vec![0] },
             candidates: VecDeque::new(),
             parallel: (0.5 * field.step).cos() - 1e-9,
@@ -420,7 +451,9 @@ impl<'a> Tracer<'a> {
     }
 
     fn cell(&self, p: &Vector3<f64>) -> [i64; 3] {
-        [0, 1, 2].map(|i| (p[i] / self.spacing).floor() as i64)
+        // Clamped, so that neighbour cells exist for any coordinate-to-spacing
+        // ratio (cells then merge, and the distance test still decides).
+        [0, 1, 2].map(|i| (p[i] / (0.5 * self.spacing)).floor().clamp(-1e15, 1e15) as i64)
     }
 
     fn insert(&mut self, sample: Sample) {
@@ -434,9 +467,11 @@ impl<'a> Tracer<'a> {
     fn blocked(&self, point: &Vector3<f64>, tangent: &Vector3<f64>, line: u32, arc: f64, radius: f64) -> bool {
         let [x, y, z] = self.cell(point);
         let t = tangent.normalize();
-        for dx in -1..=1 {
-            for dy in -1..=1 {
-                for dz in -1..=1 {
+        // Cells are half a spacing wide: the radius reaches this many of them.
+        let reach = (radius / (0.5 * self.spacing)).ceil() as i64;
+        for dx in -reach..=reach {
+            for dy in -reach..=reach {
+                for dz in -reach..=reach {
                     let Some(bucket) = self.grid.get(&[x + dx, y + dy, z + dz]) else { continue };
                     for &i in bucket {
                         let s = &self.samples[i as usize];

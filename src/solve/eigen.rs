@@ -34,11 +34,18 @@ pub struct EigenOptions {
     pub max_iterations: usize,
     /// Extra block vectors beyond the requested count. Default 4.
     pub extra_vectors: usize,
+    /// Also stop when the sum of the wanted Ritz values (the energy) changed
+    /// by at most this much, relative to max(sum, σ₀), in each of the last
+    /// two iterations: for callers content with any vector of (nearly) the
+    /// bottom eigenspace, such as the smoothest direction field, whose
+    /// eigenvector residual stalls on clustered spectra while the energy has
+    /// long converged. `None` (the default) stops on the residual only.
+    pub energy_tolerance: Option<f64>,
 }
 
 impl Default for EigenOptions {
     fn default() -> Self {
-        Self { shift: None, tolerance: 1e-8, max_iterations: 1000, extra_vectors: 4 }
+        Self { shift: None, tolerance: 1e-8, max_iterations: 1000, extra_vectors: 4, energy_tolerance: None }
     }
 }
 
@@ -190,6 +197,7 @@ pub fn smallest_eigenpairs_with(
     let mut values = vec![0.0; x.len()];
     let mut worst = f64::INFINITY;
     let mut av = vec![0.0; n];
+    let (mut previous_energy, mut settled) = (f64::INFINITY, 0);
 
     for iteration in 0..=options.max_iterations {
         // Rayleigh–Ritz on span [X, W, P].
@@ -224,7 +232,12 @@ pub fn smallest_eigenpairs_with(
             let r: f64 = av.iter().zip(&x[k]).zip(mass).map(|((ax, x), m)| (ax - values[k] * m * x).powi(2) / m).sum::<f64>().sqrt();
             worst = worst.max(r / values[k].abs().max(unit));
         }
-        if worst <= options.tolerance && x.len() >= count {
+        let energy: f64 = values.iter().take(count).sum();
+        if let Some(limit) = options.energy_tolerance {
+            settled = if (previous_energy - energy).abs() <= limit * energy.abs().max(unit) { settled + 1 } else { 0 };
+        }
+        previous_energy = energy;
+        if (worst <= options.tolerance || settled >= 2) && x.len() >= count {
             x.truncate(count);
             values.truncate(count);
             return Ok(Eigenpairs { values, vectors: x, iterations: iteration });
