@@ -167,13 +167,16 @@ fn bad_input_is_refused_by_name() {
 
 #[test]
 fn any_scale_of_coordinates_against_the_spacing() {
-    // Coordinates 1e150 with a spacing of 0.2: cell indices beyond i64, which must not overflow.
+    // Coordinates of 1e150 draw as at 1; a spacing below 1e-9 of the extent is refused.
     let mut mesh = generate::cube_sphere(3);
     let scaled: Vec<Vector3<f64>> = mesh.positions().iter().map(|p| p * 1e150).collect();
     mesh.set_positions(scaled).unwrap();
     let directions: Vec<Vector3<f64>> = mesh.positions().iter().map(|p| p.cross(&Vector3::z()).normalize()).collect();
-    let lines = streamlines(&mesh, &directions, 1, &StreamlineOptions { spacing: 0.2, max_samples: 10_000 }).unwrap();
-    assert!(!lines.is_empty());
     let lines = streamlines(&mesh, &directions, 1, &StreamlineOptions::with_spacing(0.3e150)).unwrap();
     assert!(lines.len() >= 3, "{} lines at a spacing of 0.3 radii", lines.len());
+    let e = streamlines(&mesh, &directions, 1, &StreamlineOptions::with_spacing(0.2)).unwrap_err();
+    assert!(e.to_string().contains("below 1e-9 of the mesh's extent"), "{e}");
+    // Just inside the limit the work stops at the sample budget.
+    let lines = streamlines(&mesh, &directions, 1, &StreamlineOptions { spacing: 2.1e141, max_samples: 20_000 }).unwrap();
+    assert!(!lines.is_empty());
 }

@@ -24,6 +24,9 @@ use nalgebra::{Vector2, Vector3};
 use std::collections::{HashMap, VecDeque};
 use std::hash::{BuildHasherDefault, Hasher};
 
+/// The largest mesh extent, in spacings, that [`streamlines`] accepts.
+pub const MAX_SPACINGS_ACROSS: f64 = 1e9;
+
 /// Options of [`streamlines`].
 #[derive(Debug, Clone)]
 pub struct StreamlineOptions {
@@ -86,8 +89,19 @@ pub fn streamlines(mesh: &PolyMesh, directions: &[Vector3<f64>], degree: u32, op
     if !(options.spacing.is_finite() && options.spacing > 0.0) {
         return Err(Error::InvalidArgument(format!("the streamline spacing must be positive and finite, got {}", options.spacing)));
     }
+    // Grid cells are counted from the bounding box's corner; beyond 1e9
+    // spacings across, no drawing is meaningful and cells would not be exact.
+    let positions = mesh.positions();
+    let origin = positions.iter().fold(Vector3::repeat(f64::INFINITY), |m, p| m.inf(p));
+    let extent = positions.iter().map(|p| (p - origin).amax()).fold(0.0, f64::max);
+    if extent / options.spacing > MAX_SPACINGS_ACROSS {
+        return Err(Error::InvalidArgument(format!(
+            "the streamline spacing {} is below 1e-9 of the mesh's extent {extent:e}: ask for at most 1e9 spacings across",
+            options.spacing
+        )));
+    }
     let field = FaceField::new(mesh, directions, degree);
-    let mut tracer = Tracer::new(mesh, &field, options);
+    let mut tracer = Tracer::new(mesh, &field, options, origin);
     tracer.run();
     Ok(tracer.lines)
 }
@@ -245,10 +259,12 @@ struct Tracer<'a> {
     candidates: VecDeque<Candidate>,
     /// |cos| above which two tangents count as the same line family.
     parallel: f64,
+    /// The grid's corner (the mesh's bounding-box minimum).
+    origin: Vector3<f64>,
 }
 
 impl<'a> Tracer<'a> {
-    fn new(mesh: &'a PolyMesh, field: &'a FaceField, options: &StreamlineOptions) -> Self {
+    fn new(mesh: &'a PolyMesh, field: &'a FaceField, options: &StreamlineOptions, origin: Vector3<f64>) -> Self {
         Self {
             mesh,
             field,
@@ -259,6 +275,7 @@ impl<'a> Tracer<'a> {
             lines: Streamlines { points: Vec::new(), offsets: vec![0] },
             candidates: VecDeque::new(),
             parallel: (0.5 * field.step).cos() - 1e-9,
+            origin,
         }
     }
 
@@ -451,9 +468,8 @@ impl<'a> Tracer<'a> {
     }
 
     fn cell(&self, p: &Vector3<f64>) -> [i64; 3] {
-        // Clamped, so that neighbour cells exist for any coordinate-to-spacing
-        // ratio (cells then merge, and the distance test still decides).
-        [0, 1, 2].map(|i| (p[i] / (0.5 * self.spacing)).floor().clamp(-1e15, 1e15) as i64)
+        // At most 2e9 cells across (see MAX_SPACINGS_ACROSS); clamped for points a little outside the box.
+        [0, 1, 2].map(|i| ((p[i] - self.origin[i]) / (0.5 * self.spacing)).floor().clamp(-4e9, 4e9) as i64)
     }
 
     fn insert(&mut self, sample: Sample) {

@@ -52,7 +52,6 @@ const DEFINED_ON_EVERY_MESH: &[&str] = &[
     "principalCurvatures",
     "covariantDerivative",
     "contours",
-    "fieldStreamlines",
     "isolines",
     "displayTriangles",
     "toObj",
