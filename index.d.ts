@@ -242,6 +242,9 @@ export interface EditingOptions {
   stabilization?: "rest" | "flatten";
 }
 
+/** How a parameterization solves its repeated linear systems: `"auto"`, `"direct"` (sparse Cholesky) or `"amg"` (multigrid CG). */
+export type LinearSolverName = "auto" | "direct" | "amg";
+
 /** Options of {@link Mesh.arapParameterization}. */
 export interface ArapOptions {
   /** Stabilization λ of the polygon Laplacian. Default 1. */
@@ -250,6 +253,12 @@ export interface ArapOptions {
   gradientTolerance?: number;
   /** Local/global iteration cap. Default 200. */
   maxIterations?: number;
+  /**
+   * The global step's solver: `"direct"` factors the Laplacian once (sparse Cholesky, nested dissection) and
+   * substitutes each iteration; `"amg"` runs warm-started multigrid CG; `"auto"` (default) factors up to
+   * 60,000 vertices.
+   */
+  solver?: LinearSolverName;
 }
 
 /** Options of {@link Mesh.spectralConformal}. */
@@ -276,6 +285,12 @@ export interface DistortionOptions {
   maxIterations?: number;
   /** Start from this map (2V) instead of the Tutte embedding; it must not invert any face. */
   initial?: Float64Array | number[];
+  /**
+   * The Newton systems' solver: `"direct"` refactors sparse Cholesky each step on one symbolic analysis (the
+   * Hessian's pattern never changes); `"amg"` runs inexact multigrid CG; `"auto"` (default) factors up to
+   * 80,000 unknowns (40,000 vertices).
+   */
+  solver?: LinearSolverName;
 }
 
 /** An iterative parameterization: the map and how it converged. */
@@ -288,7 +303,7 @@ export interface ParameterizationResult {
   energies: Float64Array;
   /** ‖∇E‖∞ at the end. */
   gradientNorm: number;
-  /** Conjugate-gradient iterations over all linear solves. */
+  /** Conjugate-gradient iterations over all linear solves; 0 where the system is factored instead (ARAP up to 60,000 vertices, projected Newton up to 40,000). */
   linearIterations: number;
   /** Faces whose rest polygon is degenerate, left out of the energy. */
   skippedFaces: number;

@@ -10,7 +10,7 @@
 //! §4.8), and a solve is one forward and one backward substitution.
 
 use super::ordering::nested_dissection;
-use super::{check_symmetric, SolveError};
+use super::{check_symmetric, SolveError, SYMMETRY_TOLERANCE};
 use crate::sparse::Csr;
 
 const NONE: u32 = u32::MAX;
@@ -39,7 +39,8 @@ pub struct SparseCholesky {
 }
 
 impl SparseCholesky {
-    /// Orders, analyses and factors `a` (square, symmetric, positive definite).
+    /// Orders, analyses and factors `a` (square, symmetric to
+    /// [`SYMMETRY_TOLERANCE`] of its largest entry, positive definite).
     pub fn new(a: &Csr) -> Result<Self, SolveError> {
         let mut factor = Self::analyse(a)?;
         factor.factor_values(a.data())?;
@@ -52,7 +53,12 @@ impl SparseCholesky {
         if a.cols() != n {
             return Err(SolveError::DimensionMismatch(format!("a Cholesky factorization needs a square matrix, got {}×{}", n, a.cols())));
         }
-        check_symmetric(a)?;
+        // One triangle is read: rounding-level differences (assembled Hessians) are
+        // accepted, anything larger is a matrix that is not symmetric.
+        let largest = a.data().iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        if crate::sparse::asymmetry(a) > SYMMETRY_TOLERANCE * largest {
+            check_symmetric(a)?;
+        }
         let perm = nested_dissection(a);
         let mut inverse = vec![0u32; n];
         for (new, &old) in perm.iter().enumerate() {

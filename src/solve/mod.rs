@@ -26,6 +26,41 @@ pub use prepared::{PreparedSolve, PreparedSolver};
 use crate::error::SolveError;
 use crate::sparse::Csr;
 
+/// How an application solves its repeated linear systems.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum LinearSolver {
+    /// Sparse Cholesky up to the application's size limit (its documented
+    /// constant), multigrid-preconditioned CG beyond.
+    #[default]
+    Auto,
+    /// Sparse Cholesky ([`SparseCholesky`]) at any size: fastest for many
+    /// solves with one matrix, memory and setup growing faster than n.
+    Direct,
+    /// Multigrid-preconditioned CG at any size.
+    Multigrid,
+}
+
+impl LinearSolver {
+    /// Whether a system of `unknowns` is factored, given the application's `direct_limit`.
+    pub fn factors(self, unknowns: usize, direct_limit: usize) -> bool {
+        match self {
+            LinearSolver::Auto => unknowns <= direct_limit,
+            LinearSolver::Direct => true,
+            LinearSolver::Multigrid => false,
+        }
+    }
+
+    /// Parses "auto", "direct" or "amg".
+    pub fn parse(name: &str) -> Option<Self> {
+        match name {
+            "auto" => Some(LinearSolver::Auto),
+            "direct" => Some(LinearSolver::Direct),
+            "amg" => Some(LinearSolver::Multigrid),
+            _ => None,
+        }
+    }
+}
+
 /// Which preconditioner [`solve_symmetric`] builds.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum PreconditionerKind {

@@ -482,7 +482,8 @@ impl Mesh {
 
     /// ARAP parameterization (Eq. 22 with Ψ(F) = ‖F − R‖², Liu et al. 2008),
     /// local/global from the Tutte embedding on the mesh rescaled to unit area:
-    /// options `{ lambda = 1, gradientTolerance = 1e-4, maxIterations = 200 }`;
+    /// options `{ lambda = 1, gradientTolerance = 1e-4, maxIterations = 200,
+    /// solver = "auto" }` (`"direct"`, `"amg"`: see [`LinearSolver`](crate::solve::LinearSolver));
     /// returns `{ uv (2V, mesh units), iterations, energies, gradientNorm,
     /// linearIterations }`.
     #[wasm_bindgen(js_name = arapParameterization)]
@@ -493,6 +494,7 @@ impl Mesh {
             lambda: input.lambda.unwrap_or(defaults.lambda),
             gradient_tolerance: input.gradient_tolerance.unwrap_or(defaults.gradient_tolerance),
             max_iterations: input.max_iterations.map(|m| m as usize).unwrap_or(defaults.max_iterations),
+            solver: linear_solver(input.solver.as_deref())?,
         };
         parameterization::arap(&self.inner, &options).map(|r| parameterization_object(&r)).map_err(js_error)
     }
@@ -531,7 +533,8 @@ impl Mesh {
     /// Projected Newton on Eq. 22 with an isotropic energy and the
     /// flip-avoiding line search: options `{ energy = "symmetric-dirichlet" |
     /// "arap" | "conformal", lambda = 1, gradientTolerance = 1e-4,
-    /// maxIterations = 100, initial (2V, default the Tutte embedding) }`;
+    /// maxIterations = 100, initial (2V, default the Tutte embedding),
+    /// solver = "auto" | "direct" | "amg" }`;
     /// returns `{ uv (2V), iterations, energies, gradientNorm, linearIterations }`.
     #[wasm_bindgen(js_name = minimizeDistortion)]
     pub fn minimize_distortion(&self, options: JsValue) -> Result<JsValue, JsError> {
@@ -559,6 +562,7 @@ impl Mesh {
             gradient_tolerance: input.gradient_tolerance.unwrap_or(defaults.gradient_tolerance),
             max_iterations: input.max_iterations.map(|m| m as usize).unwrap_or(defaults.max_iterations),
             initial,
+            solver: linear_solver(input.solver.as_deref())?,
         };
         parameterization::minimize_distortion(&self.inner, &options).map(|r| parameterization_object(&r)).map_err(js_error)
     }
@@ -789,6 +793,7 @@ struct NewtonInput {
     gradient_tolerance: Option<f64>,
     max_iterations: Option<u32>,
     initial: Option<Vec<f64>>,
+    solver: Option<String>,
 }
 
 #[derive(Deserialize, Default)]
@@ -797,4 +802,14 @@ struct ArapInput {
     lambda: Option<f64>,
     gradient_tolerance: Option<f64>,
     max_iterations: Option<u32>,
+    solver: Option<String>,
+}
+
+/// The `solver` option: "auto" (default), "direct" or "amg".
+fn linear_solver(name: Option<&str>) -> Result<crate::solve::LinearSolver, JsError> {
+    match name {
+        None => Ok(crate::solve::LinearSolver::Auto),
+        Some(n) => crate::solve::LinearSolver::parse(n)
+            .ok_or_else(|| JsError::new(&format!("unknown solver '{n}' (expected \"auto\", \"direct\" or \"amg\")"))),
+    }
 }

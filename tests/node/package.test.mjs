@@ -387,7 +387,11 @@ test("Tutte and ARAP parameterizations of a disk, with distortion", () => {
   const { uv, iterations, energies, gradientNorm, linearIterations } = mesh.arapParameterization();
   assert.equal(uv.length, 2 * mesh.vertexCount);
   assert.ok(iterations > 0 && gradientNorm < 1e-4 && energies.at(-1) <= energies[0]);
-  assert.ok(linearIterations >= iterations, "at least one CG iteration per global step");
+  assert.equal(linearIterations, 0, "a small disk's global step is factored, not iterated");
+  const iterated = mesh.arapParameterization({ solver: "amg" });
+  assert.ok(iterated.linearIterations >= iterated.iterations, "at least one CG iteration per global step");
+  assert.ok(Math.abs(iterated.energies.at(-1) - energies.at(-1)) <= 1e-6 * energies.at(-1), "both solvers reach the same minimum");
+  assert.throws(() => mesh.arapParameterization({ solver: "cholmod" }), /unknown solver 'cholmod' \(expected "auto", "direct" or "amg"\)/);
   const { conformal, area } = mesh.parameterizationDistortion(uv);
   assert.equal(conformal.length, mesh.faceCount);
   assert.ok(conformal.every((c) => c >= 1 - 1e-9) && area.every((a) => a > 0), "no flipped faces");

@@ -2,14 +2,16 @@
 //! deformation gradient: Eq. 22 with Ψ(F) = ‖F − R‖², R the closest rotation.
 //! The local step takes R_f from F_f; the global step solves
 //! Σ_f (a_f G_fᵗG_f + λ D_fᵗP_fᵗP_f D_f) U = Σ_f a_f G_fᵗ T_f R_f,
-//! whose matrix is the polygon Laplacian (Eq. 14), fixed, so one multigrid
-//! hierarchy serves every iteration (warm-started).
+//! whose matrix is the polygon Laplacian (Eq. 14), fixed: up to
+//! [`DIRECT_ARAP_VERTICES`] it is factored once by sparse Cholesky (one vertex
+//! pinned) and every iteration costs two substitutions; beyond, one multigrid
+//! hierarchy serves every iteration (warm-started CG).
 
 use super::{closest_rotation, unit_area, unit_tutte, FaceJacobians, Parameterization};
 use crate::dec;
 use crate::error::Result;
 use crate::mesh::PolyMesh;
-use crate::solve::{AmgOptions, PcgOptions, PreconditionerKind, PreparedSolve, PreparedSolver};
+use crate::solve::{AmgOptions, LinearSolver, PcgOptions, PreconditionerKind, PreparedSolve, PreparedSolver, SparseCholesky};
 
 /// Options of [`arap`].
 #[derive(Debug, Clone, PartialEq)]
@@ -20,12 +22,36 @@ pub struct ArapOptions {
     pub gradient_tolerance: f64,
     /// Local/global iterations at most. Default 200.
     pub max_iterations: usize,
+    /// The global step's solver; `Auto` factors up to [`DIRECT_ARAP_VERTICES`].
+    pub solver: LinearSolver,
 }
 
 impl Default for ArapOptions {
     fn default() -> Self {
-        Self { lambda: 1.0, gradient_tolerance: 1e-4, max_iterations: 200 }
+        Self { lambda: 1.0, gradient_tolerance: 1e-4, max_iterations: 200, solver: LinearSolver::Auto }
     }
+}
+
+/// Meshes with at most this many vertices factor the global step's Laplacian
+/// once (sparse Cholesky); larger ones solve it by multigrid CG.
+pub const DIRECT_ARAP_VERTICES: usize = 60_000;
+
+/// The Laplacian with vertex 0's row and column replaced by the identity's:
+/// definite, and its solutions with b ⊥ 1 solve the singular system too.
+fn pinned_at_zero(l: &crate::sparse::Csr) -> crate::sparse::Csr {
+    let mut out = l.clone();
+    let indptr = l.indptr().raw_storage().to_vec();
+    let indices = l.indices().to_vec();
+    let values = out.data_mut();
+    for i in 0..l.rows() {
+        for p in indptr[i] as usize..indptr[i + 1] as usize {
+            let j = indices[p] as usize;
+            if i == 0 || j == 0 {
+                values[p] = if i == j { 1.0 } else { 0.0 };
+            }
+        }
+    }
+    out
 }
 
 /// ARAP parameterization (local/global), started from the Tutte embedding.
@@ -44,6 +70,8 @@ pub fn arap(mesh: &PolyMesh, options: &ArapOptions) -> Result<Parameterization> 
     let mut gradient_norm: f64;
     let (mut iterations, mut linear_iterations) = (0, 0);
     let mut warm: [Option<Vec<f64>>; 2] = [None, None];
+    let factor =
+        if options.solver.factors(n, DIRECT_ARAP_VERTICES) { Some(SparseCholesky::new(&pinned_at_zero(solver.matrix()))?) } else { None };
     loop {
         // Local step: closest rotations; energy and right-hand side Σ a_f G_fᵗ T_f R_f.
         let mut rhs = vec![[0.0; 2]; n];
@@ -91,13 +119,27 @@ pub fn arap(mesh: &PolyMesh, options: &ArapOptions) -> Result<Parameterization> 
             // |r| ≤ ¼ of the gradient tolerance (at most 1e-6 relative) keeps
             // the final |∇E|∞ reachable: 36% less time at 58k vertices, same
             // iterations and gradient.
-            let norm = b.iter().map(|x| x * x).sum::<f64>().sqrt().max(f64::MIN_POSITIVE);
-            let tolerance = (0.25 * options.gradient_tolerance / norm).clamp(1e-12, 1e-6);
-            let pcg = PcgOptions { tolerance, constant_nullspace: true, ..PcgOptions::default() };
-            let request = PreparedSolve { initial_guess: warm[c].as_deref(), ..Default::default() };
-            let solution = solver.solve_with(&b, &pcg, request)?;
-            linear_iterations += solution.iterations;
-            let x = solution.x;
+            let x = match &factor {
+                Some(factor) => {
+                    // Exact; then the previous solution's mean (the singular system's free constant).
+                    b[0] = 0.0;
+                    let mut x = factor.solve(&b)?;
+                    let before =
+                        warm[c].as_ref().map_or_else(|| uv.iter().map(|p| p[c]).sum::<f64>(), |w| w.iter().sum::<f64>()) / n as f64;
+                    let shift = before - x.iter().sum::<f64>() / n as f64;
+                    x.iter_mut().for_each(|v| *v += shift);
+                    x
+                }
+                None => {
+                    let norm = b.iter().map(|x| x * x).sum::<f64>().sqrt().max(f64::MIN_POSITIVE);
+                    let tolerance = (0.25 * options.gradient_tolerance / norm).clamp(1e-12, 1e-6);
+                    let pcg = PcgOptions { tolerance, constant_nullspace: true, ..PcgOptions::default() };
+                    let request = PreparedSolve { initial_guess: warm[c].as_deref(), ..Default::default() };
+                    let solution = solver.solve_with(&b, &pcg, request)?;
+                    linear_iterations += solution.iterations;
+                    solution.x
+                }
+            };
             uv.iter_mut().zip(&x).for_each(|(u, x)| u[c] = *x);
             warm[c] = Some(x);
         }

@@ -22,9 +22,9 @@ mod newton;
 mod spectral;
 mod tutte;
 
-pub use arap::{arap, ArapOptions};
+pub use arap::{arap, ArapOptions, DIRECT_ARAP_VERTICES};
 pub use isotropic::{DistortionEnergy, SignedSvd};
-pub use newton::{minimize_distortion, NewtonOptions};
+pub use newton::{minimize_distortion, NewtonOptions, DIRECT_NEWTON_UNKNOWNS};
 pub use spectral::{conformal_energy_matrix, spectral_conformal, AreaTerm, SpectralConformal, SpectralOptions};
 pub use tutte::tutte;
 
@@ -107,7 +107,9 @@ pub struct Parameterization {
     pub energies: Vec<f64>,
     /// The final energy gradient's L∞ norm (mesh at unit area).
     pub gradient_norm: f64,
-    /// CG iterations summed over every linear solve.
+    /// Conjugate-gradient iterations over all linear solves; 0 where the
+    /// system is factored instead ([`DIRECT_ARAP_VERTICES`],
+    /// [`DIRECT_NEWTON_UNKNOWNS`]).
     pub linear_iterations: usize,
     /// Faces left out of the distortion energy Ψ because their rest polygon
     /// is degenerate (§4.4: no gradient, so no deformation gradient); their

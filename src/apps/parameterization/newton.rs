@@ -5,11 +5,14 @@
 //! a_f Ψ(F_f) is a_f K_fᵗ ∂Ψ/∂F and its projected Hessian is
 //! a_f Σ_k max(λ_k, 0) w_k w_kᵗ with w_k = K_fᵗ Q_k for the analytic
 //! eigenpairs (λ_k, Q_k) of ∂²Ψ/∂F²; the stabilization λ ‖P_f D_f U_f‖² adds
-//! 2 S_f ⊗ I₂ with S_f = L_f − a_f K_fᵗK_f. The Newton system is solved by
-//! multigrid-preconditioned CG with one vertex pinned (translations),
-//! inexactly (relative tolerance ‖∇E‖/‖∇E₀‖ ≤ 0.1). After a full step the
-//! exact Hessian is tried first (same preconditioner), falling back to the
-//! projected one on negative curvature.
+//! 2 S_f ⊗ I₂ with S_f = L_f − a_f K_fᵗK_f. The Newton system, with one
+//! vertex pinned (translations), is solved by sparse Cholesky up to
+//! [`DIRECT_NEWTON_UNKNOWNS`] unknowns (the Hessian's pattern never changes,
+//! so the ordering and symbolic analysis are done once and every step only
+//! refactors), and beyond by multigrid-preconditioned CG, inexactly
+//! (relative tolerance ‖∇E‖/‖∇E₀‖ ≤ 0.1). After a full step the exact
+//! Hessian is tried first, falling back to the projected one where it is not
+//! positive definite or its step does not descend.
 //!
 //! Line search: both det F_f(t) and the polygon's vector area A_f(t) in 2D
 //! are quadratic in the step t (the paper's remark in §7.2), so the largest
@@ -18,10 +21,53 @@
 
 use super::{unit_area, unit_tutte, DistortionEnergy, FaceJacobians, Parameterization, SignedSvd};
 use crate::assembly::BlockPattern;
+use crate::error::SolveError;
 use crate::error::{Error, Result};
 use crate::mesh::PolyMesh;
-use crate::solve::{pcg_with, Amg, AmgOptions, PcgControl, PcgOptions};
+use crate::solve::{pcg_with, Amg, AmgOptions, LinearSolver, PcgControl, PcgOptions, PcgSolution, SparseCholesky};
+use crate::sparse::Csr;
 use nalgebra::Vector2;
+
+/// Newton systems with at most this many unknowns (2V) are solved by sparse
+/// Cholesky; larger ones by multigrid CG, whose setup and memory scale better.
+pub const DIRECT_NEWTON_UNKNOWNS: usize = 80_000;
+
+/// H with the rows and columns of `fixed` unknowns replaced by the identity's
+/// (the same stored pattern, so that one symbolic analysis serves every step).
+fn pinned(h: &Csr, fixed: &[bool]) -> Csr {
+    let mut out = h.clone();
+    let mut values = out.data().to_vec();
+    for (i, row) in h.outer_iterator().enumerate() {
+        let start = h.indptr().raw_storage()[i] as usize;
+        for (k, (j, _)) in row.iter().enumerate() {
+            if fixed[i] || fixed[j] {
+                values[start + k] = if i == j { 1.0 } else { 0.0 };
+            }
+        }
+    }
+    out.data_mut().copy_from_slice(&values);
+    out
+}
+
+/// Solves H x = rhs with the `fixed` unknowns held at 0 by Cholesky,
+/// refactoring `factor` when H has its pattern and analysing H otherwise.
+fn direct_solve(factor: &mut Option<SparseCholesky>, h: &Csr, fixed: &[bool], rhs: &[f64]) -> std::result::Result<PcgSolution, SolveError> {
+    let a = pinned(h, fixed);
+    let refactored = match factor.as_mut() {
+        Some(f) => match f.refactor(&a) {
+            Ok(()) => true,
+            Err(SolveError::DimensionMismatch(_)) => false,
+            Err(e) => return Err(e),
+        },
+        None => false,
+    };
+    if !refactored {
+        *factor = Some(SparseCholesky::new(&a)?);
+    }
+    let b: Vec<f64> = rhs.iter().zip(fixed).map(|(&r, &f)| if f { 0.0 } else { r }).collect();
+    let x = factor.as_ref().map(|f| f.solve(&b)).ok_or_else(|| SolveError::Preconditioner("no factor".into()))??;
+    Ok(PcgSolution { x, iterations: 0, residual: 0.0 })
+}
 
 /// Options of [`minimize_distortion`].
 #[derive(Debug, Clone, PartialEq)]
@@ -37,11 +83,20 @@ pub struct NewtonOptions {
     /// Start from these parameter coordinates (mesh units) instead of the
     /// Tutte embedding; faces must not be flipped for barrier energies.
     pub initial: Option<Vec<Vector2<f64>>>,
+    /// The Newton systems' solver; `Auto` factors up to [`DIRECT_NEWTON_UNKNOWNS`] unknowns.
+    pub solver: LinearSolver,
 }
 
 impl Default for NewtonOptions {
     fn default() -> Self {
-        Self { energy: DistortionEnergy::SymmetricDirichlet, lambda: 1.0, gradient_tolerance: 1e-4, max_iterations: 100, initial: None }
+        Self {
+            energy: DistortionEnergy::SymmetricDirichlet,
+            lambda: 1.0,
+            gradient_tolerance: 1e-4,
+            max_iterations: 100,
+            initial: None,
+            solver: LinearSolver::Auto,
+        }
     }
 }
 
@@ -282,6 +337,8 @@ pub fn minimize_distortion(mesh: &PolyMesh, options: &NewtonOptions) -> Result<P
     // the projected one when CG meets negative curvature or the step does not
     // descend (Longva et al. 2023 discuss this trade).
     let mut exact = false;
+    let direct = options.solver.factors(2 * n, DIRECT_NEWTON_UNKNOWNS);
+    let mut factor: Option<SparseCholesky> = None;
     let gradient_norm = loop {
         let (gradient, projected) = problem.gradient_and_hessian(&uv, true);
         let norm = gradient.iter().fold(0.0f64, |m, g| m.max(g.abs()));
@@ -296,9 +353,10 @@ pub fn minimize_distortion(mesh: &PolyMesh, options: &NewtonOptions) -> Result<P
         // H d = −g with vertex 0 held (the energy is translation invariant),
         // preconditioned by multigrid on the projected Hessian in both cases.
         let rhs: Vec<f64> = gradient.iter().map(|g| -g).collect();
-        let preconditioner = Amg::new(&projected, &amg)?;
-        let solve = |h: &crate::sparse::Csr| {
-            pcg_with(h, &rhs, None, &preconditioner, &pcg, PcgControl { fixed: Some(&fixed), ..PcgControl::default() })
+        let preconditioner = if direct { None } else { Some(Amg::new(&projected, &amg)?) };
+        let mut solve = |h: &Csr| match &preconditioner {
+            None => direct_solve(&mut factor, h, &fixed, &rhs),
+            Some(p) => pcg_with(h, &rhs, None, p, &pcg, PcgControl { fixed: Some(&fixed), ..PcgControl::default() }),
         };
         let descends = |x: &[f64]| gradient.iter().zip(x).map(|(g, x)| g * x).sum::<f64>() < 0.0;
         let mut attempt = if exact { solve(&problem.gradient_and_hessian(&uv, false).1) } else { solve(&projected) };
