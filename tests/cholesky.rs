@@ -129,3 +129,36 @@ fn what_cannot_be_factored_is_named() {
     b[2] = f64::NAN;
     assert!(matches!(factor.solve(&b), Err(SolveError::NonFinite(_))));
 }
+
+/// A 2V×2V matrix of 2×2 blocks (a planar map's Hessian) is ordered by its
+/// vertex graph: each vertex's two unknowns stay together, and the solve is exact.
+#[test]
+fn block_matrices_are_ordered_by_vertices() {
+    let mesh = generate::grid_quads(30, 30);
+    let a = heat(&mesh, 0.01);
+    let n = a.rows();
+    // A ⊗ [[2, 1], [1, 2]]: every entry becomes a full 2×2 block.
+    let (mut indptr, mut indices, mut values) = (vec![0u32], Vec::new(), Vec::new());
+    for i in 0..n {
+        for r in 0..2 {
+            for (j, &v) in a.outer_view(i).unwrap().iter() {
+                for c in 0..2 {
+                    indices.push((2 * j + c) as u32);
+                    values.push(v * if r == c { 2.0 } else { 1.0 });
+                }
+            }
+            indptr.push(indices.len() as u32);
+        }
+    }
+    let blocks = polyddg::sparse::csr_from_raw((2 * n, 2 * n), indptr, indices, values).unwrap();
+    let perm = nested_dissection(&blocks);
+    assert!(perm.chunks_exact(2).all(|p| p[0] % 2 == 0 && p[1] == p[0] + 1), "a vertex's two unknowns are split");
+    let factor = SparseCholesky::new(&blocks).unwrap();
+    let b = rhs(2 * n);
+    let residual = relative_residual(&blocks, &factor.solve(&b).unwrap(), &b);
+    let scalar = SparseCholesky::new(&a).unwrap().factor_nnz();
+    println!("blocks: nnz(L) {} (scalar matrix {scalar}), residual {residual:.1e}", factor.factor_nnz());
+    assert!(residual < 1e-13, "residual {residual}");
+    // Each scalar entry of L becomes at most a full block: ≤ 4× the scalar fill (plus the diagonal blocks' upper halves).
+    assert!(factor.factor_nnz() <= 4 * scalar, "{} against {scalar}", factor.factor_nnz());
+}

@@ -50,10 +50,44 @@ struct Work<'g> {
 
 /// A permutation `perm` (new index → old index) that reduces the fill of the
 /// Cholesky factor of the symmetric matrix `a` (only its pattern is read).
+/// A matrix of 2×2 blocks (rows 2v and 2v + 1 with one pattern that pairs
+/// columns, as a 2V×2V Hessian of planar maps) is ordered by its vertex graph,
+/// each vertex's two unknowns kept together.
 pub fn nested_dissection(a: &Csr) -> Vec<u32> {
-    let graph = Graph::of(a);
+    if let Some(vertices) = paired_rows(a) {
+        return dissect(&vertices).iter().flat_map(|&v| [2 * v, 2 * v + 1]).collect();
+    }
+    dissect(&Graph::of(a))
+}
+
+/// The vertex graph of a 2×2-block pattern, or None when `a` is not one.
+fn paired_rows(a: &Csr) -> Option<Graph> {
     let n = a.rows();
-    let mut work = Work { graph: &graph, piece: vec![0; n], level: vec![u32::MAX; n], next_piece: 1, order: Vec::with_capacity(n) };
+    if n < 2 || n % 2 != 0 {
+        return None;
+    }
+    let indptr = a.indptr();
+    let indptr = indptr.raw_storage();
+    let indices = a.indices();
+    let row = |i: usize| &indices[indptr[i] as usize..indptr[i + 1] as usize];
+    let mut offsets = Vec::with_capacity(n / 2 + 1);
+    let mut neighbours = Vec::with_capacity(a.nnz() / 4);
+    offsets.push(0);
+    for v in 0..n / 2 {
+        let (even, odd) = (row(2 * v), row(2 * v + 1));
+        if even != odd || even.len() % 2 != 0 || even.chunks_exact(2).any(|c| c[0] % 2 != 0 || c[1] != c[0] + 1) {
+            return None;
+        }
+        neighbours.extend(even.chunks_exact(2).map(|c| c[0] / 2).filter(|&w| w as usize != v));
+        offsets.push(neighbours.len());
+    }
+    Some(Graph { offsets, neighbours })
+}
+
+/// Nested dissection of a graph.
+fn dissect(graph: &Graph) -> Vec<u32> {
+    let n = graph.offsets.len() - 1;
+    let mut work = Work { graph, piece: vec![0; n], level: vec![u32::MAX; n], next_piece: 1, order: Vec::with_capacity(n) };
     let all: Vec<u32> = (0..n as u32).collect();
     work.dissect(all, 0);
     work.order
