@@ -320,6 +320,27 @@ pub fn diagonal_of<T: Scalar>(a: &CsMatI<T, u32>) -> Vec<f64> {
     d
 }
 
+/// `m` with the rows and columns of the `fixed` unknowns replaced by the
+/// identity's, keeping every stored entry (zeros included): definite where `m`
+/// is definite on the free unknowns, and with the same pattern at every call,
+/// so that one symbolic factorization serves them all.
+pub fn with_identity_rows(m: &Csr, fixed: &[bool]) -> Csr {
+    let mut out = m.clone();
+    let indptr = m.indptr();
+    let indptr = indptr.raw_storage();
+    let indices = m.indices();
+    let values = out.data_mut();
+    for i in 0..m.rows() {
+        for p in indptr[i] as usize..indptr[i + 1] as usize {
+            let j = indices[p] as usize;
+            if fixed[i] || fixed[j] {
+                values[p] = if i == j { 1.0 } else { 0.0 };
+            }
+        }
+    }
+    out
+}
+
 /// max |A_ij − A_ji| over all entries, 0 for an exactly symmetric matrix.
 pub fn asymmetry(a: &Csr) -> f64 {
     let t = a.transpose_view().to_csr();

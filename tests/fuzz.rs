@@ -173,13 +173,8 @@ fn call(mesh: &PolyMesh, op: &Op) -> Outcome {
                 .map_err(err)
         }
         "isolines" => {
-            let values = numbers(a, 0)?;
             let spacing = a.get(1).and_then(Json::as_f64).unwrap_or(f64::NAN);
-            if values.len() != nv || !(spacing > 0.0 && spacing.is_finite()) {
-                return Err("bad isoline arguments".into());
-            }
-            level_set::level_sets(mesh, &values, spacing, 2_000_000);
-            Ok(())
+            level_set::level_sets(mesh, &numbers(a, 0)?, spacing, 2_000_000).map(|_| ()).map_err(err)
         }
         "displayTriangles" => {
             sized(polyddg::mesh::display_triangles(mesh).faces.len() * 3, polyddg::mesh::display_triangles(mesh).indices.len())

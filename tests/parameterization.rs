@@ -2,7 +2,7 @@
 
 use polyddg::apps::parameterization::{
     arap, distortion, flipped_faces, mean_conformal_distortion, mean_distortion, minimize_distortion, require_disk, spectral_conformal,
-    tutte, ArapOptions, DistortionEnergy, NewtonOptions, SpectralOptions,
+    tutte, ArapOptions, DistortionEnergy, NewtonOptions, Parameterization, SpectralOptions,
 };
 use polyddg::solve::LinearSolver;
 use polyddg::{generate, read_obj, PolyMesh};
@@ -252,32 +252,31 @@ fn degenerate_rest_faces_are_skipped_in_distortion_and_energies() {
     assert!(result.skipped_faces == 1 && result.energies.iter().all(|e| e.is_finite()));
 }
 
-/// The factored and the multigrid paths solve the same systems: the same
-/// minimum, up to the iterative path's inexact solves.
+/// The factored path runs no CG and reaches the multigrid path's minimum (up
+/// to its inexact solves); both converge.
+fn assert_same_minimum(label: &str, direct: &Parameterization, multigrid: &Parameterization) {
+    let (ed, em) = (*direct.energies.last().unwrap(), *multigrid.energies.last().unwrap());
+    eprintln!(
+        "{label}: direct {ed:.10} in {} iterations ({} CG), multigrid {em:.10} in {} iterations ({} CG)",
+        direct.iterations, direct.linear_iterations, multigrid.iterations, multigrid.linear_iterations
+    );
+    assert_eq!(direct.linear_iterations, 0, "{label}");
+    assert!(multigrid.linear_iterations > 0, "{label}");
+    assert!(direct.gradient_norm < 1e-4 && multigrid.gradient_norm < 1e-4, "{label}");
+    assert!((ed - em).abs() < 1e-6 * em, "{label}: energies {ed} and {em}");
+}
+
+/// The factored and the multigrid paths solve the same systems.
 #[test]
 fn direct_and_multigrid_solvers_reach_the_same_maps() {
     for (name, disk) in disks() {
         let arap_with = |solver| arap(&disk, &ArapOptions { solver, ..Default::default() }).unwrap();
-        let (direct, multigrid) = (arap_with(LinearSolver::Direct), arap_with(LinearSolver::Multigrid));
-        let (ed, em) = (*direct.energies.last().unwrap(), *multigrid.energies.last().unwrap());
-        eprintln!(
-            "{name}: ARAP energy direct {ed:.10} ({} CG), multigrid {em:.10} ({} CG)",
-            direct.linear_iterations, multigrid.linear_iterations
-        );
-        assert_eq!(direct.linear_iterations, 0);
-        assert!(multigrid.linear_iterations > 0);
-        assert!((ed - em).abs() < 1e-6 * em, "{name}: ARAP energies {ed} and {em}");
+        assert_same_minimum(&format!("{name}, ARAP"), &arap_with(LinearSolver::Direct), &arap_with(LinearSolver::Multigrid));
         if name == "mountain.obj" {
             continue; // 51k Newton unknowns: the other two disks cover the comparison in a fraction of the time
         }
         let newton_with = |solver| minimize_distortion(&disk, &NewtonOptions { solver, ..Default::default() }).unwrap();
-        let (direct, multigrid) = (newton_with(LinearSolver::Direct), newton_with(LinearSolver::Multigrid));
-        let (ed, em) = (*direct.energies.last().unwrap(), *multigrid.energies.last().unwrap());
-        eprintln!(
-            "{name}: symmetric Dirichlet direct {ed:.10} in {} steps, multigrid {em:.10} in {} steps",
-            direct.iterations, multigrid.iterations
-        );
-        assert!(direct.gradient_norm < 1e-4 && multigrid.gradient_norm < 1e-4);
-        assert!((ed - em).abs() < 1e-6 * em, "{name}: symmetric Dirichlet energies {ed} and {em}");
+        let label = format!("{name}, symmetric Dirichlet");
+        assert_same_minimum(&label, &newton_with(LinearSolver::Direct), &newton_with(LinearSolver::Multigrid));
     }
 }

@@ -141,7 +141,7 @@ impl PartSolver {
             poisson: PreparedSolver::new(l, PreconditionerKind::Amg, &AmgOptions::default())?,
             gradient,
             divergence,
-            face_areas: dec::face_frames(mesh).iter().map(|f| f.area).collect(),
+            face_areas: dec::face_areas(mesh),
         })
     }
 

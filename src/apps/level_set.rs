@@ -8,6 +8,7 @@
 //! [`level_sets`] traces every multiple of a spacing at once (isolines).
 
 use crate::mesh::PolyMesh;
+use crate::{Error, Result};
 use nalgebra::Vector3;
 
 /// Segments of {φ = 0} on the faces where `keep(face)` holds.
@@ -23,13 +24,16 @@ pub fn zero_level_set(mesh: &PolyMesh, values: &[f64], keep: impl Fn(usize) -> b
 }
 
 /// Segments of {φ = k · spacing} for every integer k, traced per polygon
-/// (isolines of a distance, say); none for a spacing that is not positive and
-/// finite, and at most `max_segments` in all.
-pub fn level_sets(mesh: &PolyMesh, values: &[f64], spacing: f64, max_segments: usize) -> Vec<[Vector3<f64>; 2]> {
-    let mut segments = Vec::new();
-    if !(spacing.is_finite() && spacing > 0.0) {
-        return segments;
+/// (isolines of a distance, say), at most `max_segments` in all. Refuses a
+/// `values` of the wrong length and a spacing that is not positive and finite.
+pub fn level_sets(mesh: &PolyMesh, values: &[f64], spacing: f64, max_segments: usize) -> Result<Vec<[Vector3<f64>; 2]>> {
+    if values.len() != mesh.vertex_count() {
+        return Err(Error::InvalidArgument(format!("expected one value per vertex ({}), got {}", mesh.vertex_count(), values.len())));
     }
+    if !(spacing.is_finite() && spacing > 0.0) {
+        return Err(Error::InvalidArgument(format!("the isoline spacing must be positive and finite, got {spacing}")));
+    }
+    let mut segments = Vec::new();
     let mut crossings = Vec::new();
     for face in mesh.faces() {
         let (lo, hi) = face.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
@@ -45,7 +49,7 @@ pub fn level_sets(mesh: &PolyMesh, values: &[f64], spacing: f64, max_segments: u
             k += 1.0;
         }
     }
-    segments
+    Ok(segments)
 }
 
 /// The segments of {φ = level} in one polygon, appended to `segments`.

@@ -479,10 +479,10 @@ impl<'a> Tracer<'a> {
     }
 
     /// True if a parallel sample lies within `radius` of `point`: of another
-    /// line, or of `line` itself more than two spacings of arc away.
+    /// line, or of `line` itself more than two spacings of arc away. Tangents
+    /// are unit vectors (lifted from unit directions in orthonormal frames).
     fn blocked(&self, point: &Vector3<f64>, tangent: &Vector3<f64>, line: u32, arc: f64, radius: f64) -> bool {
         let [x, y, z] = self.cell(point);
-        let t = tangent.normalize();
         // Cells are half a spacing wide: the radius reaches this many of them.
         let reach = (radius / (0.5 * self.spacing)).ceil() as i64;
         for dx in -reach..=reach {
@@ -497,7 +497,7 @@ impl<'a> Tracer<'a> {
                         if s.line == line && (s.arc - arc).abs() <= 2.0 * self.spacing {
                             continue;
                         }
-                        if s.tangent.normalize().dot(&t).abs() >= self.parallel {
+                        if s.tangent.dot(tangent).abs() >= self.parallel {
                             return true;
                         }
                     }

@@ -126,21 +126,24 @@ impl SparseCholesky {
 
     /// The nonzero pattern of row k of L (without the diagonal), in an order
     /// where every node precedes its ancestors, written to `stack[top..]`.
+    /// Each path is first written at the bottom of `stack` (the pattern so
+    /// far, at the top, never meets it: together they are at most n nodes).
     fn row_pattern(&self, k: usize, flag: &mut [u32], stack: &mut [u32]) -> usize {
         let mut top = self.n;
         flag[k] = k as u32;
-        let mut path = Vec::new();
         for &row in self.upper(k) {
             let mut i = row;
-            path.clear();
+            let mut len = 0;
             while flag[i as usize] != k as u32 {
-                path.push(i);
+                stack[len] = i;
+                len += 1;
                 flag[i as usize] = k as u32;
                 i = self.parent[i as usize];
             }
-            while let Some(i) = path.pop() {
+            while len > 0 {
+                len -= 1;
                 top -= 1;
-                stack[top] = i;
+                stack[top] = stack[len];
             }
         }
         top
@@ -176,9 +179,6 @@ impl SparseCholesky {
             && a.indices() == self.indices.as_slice();
         if !same {
             return Err(SolveError::DimensionMismatch("refactor needs a matrix with the pattern the factor was analysed for".into()));
-        }
-        if a.data().iter().any(|v| !v.is_finite()) {
-            return Err(SolveError::NonFinite("matrix"));
         }
         self.factor_values(a.data())
     }

@@ -292,13 +292,8 @@ impl Mesh {
     /// polygon: a Float32Array of segment end points (6 per segment), at most
     /// `maxSegments` (default 2e6) segments. Faces with a non-finite value have none.
     pub fn isolines(&self, values: &[f64], spacing: f64, max_segments: Option<u32>) -> Result<js_sys::Float32Array, JsError> {
-        if values.len() != self.inner.vertex_count() {
-            return Err(JsError::new(&format!("expected one value per vertex ({}), got {}", self.inner.vertex_count(), values.len())));
-        }
-        if !(spacing.is_finite() && spacing > 0.0) {
-            return Err(JsError::new(&format!("the isoline spacing must be positive and finite, got {spacing}")));
-        }
-        let segments = level_set::level_sets(&self.inner, values, spacing, max_segments.map_or(2_000_000, |m| m as usize));
+        let segments =
+            level_set::level_sets(&self.inner, values, spacing, max_segments.map_or(2_000_000, |m| m as usize)).map_err(js_error)?;
         let flat: Vec<f32> = segments.iter().flatten().flat_map(|p| [p.x as f32, p.y as f32, p.z as f32]).collect();
         Ok(js_sys::Float32Array::from(&flat[..]))
     }

@@ -36,24 +36,6 @@ impl Default for ArapOptions {
 /// once (sparse Cholesky); larger ones solve it by multigrid CG.
 pub const DIRECT_ARAP_VERTICES: usize = 60_000;
 
-/// The Laplacian with vertex 0's row and column replaced by the identity's:
-/// definite, and its solutions with b ⊥ 1 solve the singular system too.
-fn pinned_at_zero(l: &crate::sparse::Csr) -> crate::sparse::Csr {
-    let mut out = l.clone();
-    let indptr = l.indptr().raw_storage().to_vec();
-    let indices = l.indices().to_vec();
-    let values = out.data_mut();
-    for i in 0..l.rows() {
-        for p in indptr[i] as usize..indptr[i + 1] as usize {
-            let j = indices[p] as usize;
-            if i == 0 || j == 0 {
-                values[p] = if i == j { 1.0 } else { 0.0 };
-            }
-        }
-    }
-    out
-}
-
 /// ARAP parameterization (local/global), started from the Tutte embedding.
 pub fn arap(mesh: &PolyMesh, options: &ArapOptions) -> Result<Parameterization> {
     mesh.require_solvable("ARAP", 1)?;
@@ -70,8 +52,14 @@ pub fn arap(mesh: &PolyMesh, options: &ArapOptions) -> Result<Parameterization> 
     let mut gradient_norm: f64;
     let (mut iterations, mut linear_iterations) = (0, 0);
     let mut warm: [Option<Vec<f64>>; 2] = [None, None];
-    let factor =
-        if options.solver.factors(n, DIRECT_ARAP_VERTICES) { Some(SparseCholesky::new(&pinned_at_zero(solver.matrix()))?) } else { None };
+    // Vertex 0 pinned: definite, and with b ⊥ 1 its solutions solve the singular system too.
+    let mut vertex_zero = vec![false; n];
+    vertex_zero[0] = true;
+    let factor = if options.solver.factors(n, DIRECT_ARAP_VERTICES) {
+        Some(SparseCholesky::new(&crate::sparse::with_identity_rows(solver.matrix(), &vertex_zero))?)
+    } else {
+        None
+    };
     loop {
         // Local step: closest rotations; energy and right-hand side Σ a_f G_fᵗ T_f R_f.
         let mut rhs = vec![[0.0; 2]; n];
@@ -124,8 +112,7 @@ pub fn arap(mesh: &PolyMesh, options: &ArapOptions) -> Result<Parameterization> 
                     // Exact; then the previous solution's mean (the singular system's free constant).
                     b[0] = 0.0;
                     let mut x = factor.solve(&b)?;
-                    let before =
-                        warm[c].as_ref().map_or_else(|| uv.iter().map(|p| p[c]).sum::<f64>(), |w| w.iter().sum::<f64>()) / n as f64;
+                    let before = uv.iter().map(|p| p[c]).sum::<f64>() / n as f64;
                     let shift = before - x.iter().sum::<f64>() / n as f64;
                     x.iter_mut().for_each(|v| *v += shift);
                     x

@@ -32,41 +32,23 @@ use nalgebra::Vector2;
 /// Cholesky; larger ones by multigrid CG, whose setup and memory scale better.
 pub const DIRECT_NEWTON_UNKNOWNS: usize = 80_000;
 
-/// H with the rows and columns of `fixed` unknowns replaced by the identity's
-/// (the same stored pattern, so that one symbolic analysis serves every step).
-fn pinned(h: &Csr, fixed: &[bool]) -> Csr {
-    let mut out = h.clone();
-    let mut values = out.data().to_vec();
-    for (i, row) in h.outer_iterator().enumerate() {
-        let start = h.indptr().raw_storage()[i] as usize;
-        for (k, (j, _)) in row.iter().enumerate() {
-            if fixed[i] || fixed[j] {
-                values[start + k] = if i == j { 1.0 } else { 0.0 };
-            }
-        }
-    }
-    out.data_mut().copy_from_slice(&values);
-    out
-}
-
 /// Solves H x = rhs with the `fixed` unknowns held at 0 by Cholesky,
 /// refactoring `factor` when H has its pattern and analysing H otherwise.
 fn direct_solve(factor: &mut Option<SparseCholesky>, h: &Csr, fixed: &[bool], rhs: &[f64]) -> std::result::Result<PcgSolution, SolveError> {
-    let a = pinned(h, fixed);
-    let refactored = match factor.as_mut() {
-        Some(f) => match f.refactor(&a) {
-            Ok(()) => true,
-            Err(SolveError::DimensionMismatch(_)) => false,
-            Err(e) => return Err(e),
-        },
-        None => false,
+    let a = crate::sparse::with_identity_rows(h, fixed);
+    let factor = match factor {
+        Some(f) => {
+            match f.refactor(&a) {
+                Ok(()) => {}
+                Err(SolveError::DimensionMismatch(_)) => *f = SparseCholesky::new(&a)?,
+                Err(e) => return Err(e),
+            }
+            f
+        }
+        None => factor.insert(SparseCholesky::new(&a)?),
     };
-    if !refactored {
-        *factor = Some(SparseCholesky::new(&a)?);
-    }
     let b: Vec<f64> = rhs.iter().zip(fixed).map(|(&r, &f)| if f { 0.0 } else { r }).collect();
-    let x = factor.as_ref().map(|f| f.solve(&b)).ok_or_else(|| SolveError::Preconditioner("no factor".into()))??;
-    Ok(PcgSolution { x, iterations: 0, residual: 0.0 })
+    Ok(PcgSolution { x: factor.solve(&b)?, iterations: 0, residual: 0.0 })
 }
 
 /// Options of [`minimize_distortion`].
