@@ -162,3 +162,57 @@ fn block_matrices_are_ordered_by_vertices() {
     // Each scalar entry of L becomes at most a full block: ≤ 4× the scalar fill (plus the diagonal blocks' upper halves).
     assert!(factor.factor_nnz() <= 4 * scalar, "{} against {scalar}", factor.factor_nnz());
 }
+
+/// Irregular patterns reach every path of the supernodal factorization: a
+/// dense block wider than one panel (the in-supernode update), a hub row
+/// coupled to everything (one tall supernode updated by all), independent
+/// pieces (a forest of elimination trees) and isolated diagonal entries.
+#[test]
+fn irregular_patterns_factor_exactly() {
+    let n = 700;
+    let mut triplets: Vec<(usize, usize, f64)> = Vec::new();
+    let couple = |i: usize, j: usize, w: f64, t: &mut Vec<(usize, usize, f64)>| {
+        t.push((i, j, -w));
+        t.push((j, i, -w));
+        t.push((i, i, w));
+        t.push((j, j, w));
+    };
+    // 0..120: a dense block (every pair coupled).
+    for i in 0..120 {
+        for j in i + 1..120 {
+            couple(i, j, 1.0 + ((i * 7 + j * 3) % 5) as f64, &mut triplets);
+        }
+    }
+    // 120..400: a random sparse graph with a hub at 120.
+    let mut state = 12345u64;
+    let mut random = move || {
+        state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (state >> 33) as usize
+    };
+    for i in 121..400 {
+        couple(120, i, 0.5, &mut triplets);
+        for _ in 0..3 {
+            let j = 121 + random() % 279;
+            if j != i {
+                couple(i, j, 1.0 + (random() % 10) as f64 / 10.0, &mut triplets);
+            }
+        }
+    }
+    // 400..690: a separate path, then 690..700 isolated.
+    for i in 400..689 {
+        couple(i, i + 1, 2.0, &mut triplets);
+    }
+    for i in 0..n {
+        triplets.push((i, i, 0.1 + (i % 3) as f64 * 0.05));
+    }
+    let mut tri = sprs::TriMatI::<f64, u32>::new((n, n));
+    for (i, j, v) in triplets {
+        tri.add_triplet(i, j, v);
+    }
+    let a: Csr = tri.to_csr();
+    let factor = SparseCholesky::new(&a).unwrap();
+    let b = rhs(n);
+    let residual = relative_residual(&a, &factor.solve(&b).unwrap(), &b);
+    println!("irregular: nnz(L) {}, residual {residual:.1e}", factor.factor_nnz());
+    assert!(residual < 1e-12, "residual {residual}");
+}

@@ -218,24 +218,44 @@ impl Work<'_> {
     }
 
     /// A level separator of a connected piece: (left, right, separator), or
-    /// None when the level structure is too shallow to split.
+    /// None when the level structure is too shallow to split. Only the
+    /// vertices of a level with a neighbour in the next level separate; the
+    /// others join the left side (George & Liu 1981, §8.2), and the level is
+    /// chosen by the size of what remains.
     fn split(&mut self, vertices: &[u32], id: u32) -> Option<(Vec<u32>, Vec<u32>, Vec<u32>)> {
         let (visited, starts) = self.pseudo_peripheral(vertices[0], id);
-        self.clear_levels(&visited);
         let depth = starts.len() - 1;
         if depth < 3 {
+            self.clear_levels(&visited);
             return None;
         }
+        let separating = |work: &Self, k: usize, v: u32| {
+            work.graph.neighbours(v as usize).iter().any(|&w| work.piece[w as usize] == id && work.level[w as usize] == k as u32 + 1)
+        };
+        let trimmed = |work: &Self, k: usize| visited[starts[k]..starts[k + 1]].iter().filter(|&&v| separating(work, k, v)).count();
         // Among levels whose start lies in the middle 40% of the vertices, the smallest.
         let n = visited.len();
         let (lo, hi) = ((3 * n) / 10, (7 * n) / 10);
+        let off_middle = |k: usize| (starts[k] as i64 - (n / 2) as i64).unsigned_abs();
         let best = (1..depth - 1)
             .filter(|&k| starts[k] >= lo && starts[k] <= hi)
-            .min_by_key(|&k| (starts[k + 1] - starts[k], (starts[k] as i64 - (n / 2) as i64).unsigned_abs()))
-            .or_else(|| (1..depth - 1).min_by_key(|&k| (starts[k] as i64 - (n / 2) as i64).unsigned_abs()))?;
-        let left = visited[..starts[best]].to_vec();
-        let separator = visited[starts[best]..starts[best + 1]].to_vec();
+            .min_by_key(|&k| (trimmed(self, k), off_middle(k)))
+            .or_else(|| (1..depth - 1).min_by_key(|&k| off_middle(k)));
+        let Some(best) = best else {
+            self.clear_levels(&visited);
+            return None;
+        };
+        let mut left = visited[..starts[best]].to_vec();
+        let mut separator = Vec::new();
+        for &v in &visited[starts[best]..starts[best + 1]] {
+            if separating(self, best, v) {
+                separator.push(v);
+            } else {
+                left.push(v);
+            }
+        }
         let right = visited[starts[best + 1]..].to_vec();
+        self.clear_levels(&visited);
         Some((left, right, separator))
     }
 
