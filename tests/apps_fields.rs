@@ -153,20 +153,27 @@ fn a_kept_geodesic_solver_answers_each_query_for_its_own_source() {
     let mesh = generate::cube_sphere(16);
     let x = mesh.positions();
     let mut solver = GeodesicSolver::new(&mesh, &GeodesicOptions::default()).unwrap();
-    for sources in [vec![0], vec![700], vec![0, 1300], vec![0]] {
+    for (query, sources) in [vec![0], vec![700], vec![0, 1300, 900], vec![0]].into_iter().enumerate() {
         let d = solver.distance(&mesh, &sources).unwrap();
         let mut mean = 0.0;
         for (v, p) in x.iter().enumerate() {
             let exact = sources.iter().map(|&s| great_circle(&x[s], p)).fold(f64::MAX, f64::min);
             mean += (d[v] - exact).abs() / x.len() as f64;
         }
-        // The same mean errors as the one-off solve of that query (0.020 measured for one source).
-        let fresh = geodesic_distance(&mesh, &sources, &GeodesicOptions::default()).unwrap();
+        // The same distances as a one-off solve of that query, solved tighter than
+        // the default 1e-10 (later queries are factored, the first is iterative).
+        let tight = GeodesicOptions { tolerance: 1e-12, ..GeodesicOptions::default() };
+        let fresh = geodesic_distance(&mesh, &sources, &tight).unwrap();
         let gap = d.iter().zip(&fresh).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
         eprintln!("sources {sources:?}: mean error {mean:.4}, kept vs fresh {gap:.1e}");
         assert!(sources.iter().all(|&s| d[s] == 0.0));
         assert!(mean < 0.06, "sources {sources:?}: mean error {mean}");
-        assert!(gap < 1e-7, "sources {sources:?}: kept and fresh solvers differ by {gap}");
+        // The first query is iterative to the default 1e-10 (1.4e-6 measured); later
+        // ones are factored, as exact as the tight reference (4.5e-8 measured).
+        let bound = if query == 0 { 3e-6 } else { 1e-7 };
+        assert!(gap < bound, "sources {sources:?}: kept and fresh solvers differ by {gap}");
+        // The first query factors nothing; the second factors the component.
+        assert_eq!(solver.factored_components(), usize::from(query > 0), "query {query}");
     }
     let other = generate::cube_sphere(8);
     assert!(solver.distance(&other, &[0]).unwrap_err().to_string().contains("another mesh"));

@@ -6,7 +6,7 @@
 use crate::dec;
 use crate::error::{Error, Result};
 use crate::mesh::PolyMesh;
-use crate::solve::{AmgOptions, PcgOptions, PreconditionerKind, PreparedSolve, PreparedSolver};
+use crate::solve::{solve_symmetric, AmgOptions, PcgOptions, PreconditionerKind, PreparedSolve, PreparedSolver, SparseCholesky};
 use crate::sparse::{diagonal, mul_vec, Csr};
 use nalgebra::Vector3;
 
@@ -53,11 +53,24 @@ pub fn geodesic_distance(mesh: &PolyMesh, sources: &[usize], options: &GeodesicO
     GeodesicSolver::new(mesh, options)?.distance(mesh, sources)
 }
 
-/// The heat method prepared for repeated queries on one mesh: per
-/// face-connected component, the heat operator M + t L with its incomplete
-/// Cholesky factor, the Laplacian with its multigrid hierarchy, and the
-/// gradient, built on the first query that reaches the component and kept.
-/// A later query costs the two preconditioned solves and a divergence.
+/// Components of at most this many vertices are factored from their second
+/// query on (two sparse Cholesky factors, about 2 × 75 entries per vertex);
+/// larger ones keep iterative solvers with their preconditioners.
+pub const DIRECT_GEODESIC_VERTICES: usize = 150_000;
+
+/// Queries with at most this many sources use the factored Poisson step
+/// (one extra pair of triangular solves per source beyond the first);
+/// more sources are solved iteratively.
+pub const DIRECT_GEODESIC_SOURCES: usize = 16;
+
+/// The heat method prepared for repeated queries on one mesh, per
+/// face-connected component: the first query is solved iteratively, nothing
+/// kept but the operators; from the second on, a component of at most
+/// [`DIRECT_GEODESIC_VERTICES`] keeps sparse Cholesky factors of the heat
+/// operator M + t L and of the pinned Laplacian (one symbolic analysis for
+/// both), so a query costs a few triangular solves, a gradient and a
+/// divergence. Larger components keep the iterative solvers (IC(0) and
+/// multigrid) instead.
 pub struct GeodesicSolver {
     options: GeodesicOptions,
     components: crate::mesh::Components,
@@ -66,13 +79,32 @@ pub struct GeodesicSolver {
     counts: (usize, usize),
 }
 
-/// The prepared operators of one connected component.
+/// What one connected component keeps between queries.
 struct PartSolver {
-    heat: PreparedSolver,
-    poisson: PreparedSolver,
+    operators: Operators,
+    solves: PartSolves,
+}
+
+/// A component's operators.
+struct Operators {
+    laplacian: Csr,
+    heat: Csr,
     gradient: Csr,
     divergence: Csr,
     face_areas: Vec<f64>,
+}
+
+/// How a component's two linear systems are solved.
+enum PartSolves {
+    /// Not solved yet: the first query builds preconditioners for itself only.
+    Unsolved,
+    /// Solved once: the next query prepares the kept solves.
+    SolvedOnce,
+    /// Factored: the heat operator and L + L_pp e_p e_pᵀ (p the component's
+    /// first vertex; positive definite on a connected mesh).
+    Factored { heat: Box<SparseCholesky>, laplacian: Box<SparseCholesky> },
+    /// Too large to factor: the preconditioned solvers, kept.
+    Iterative { heat: Box<PreparedSolver>, poisson: Box<PreparedSolver> },
 }
 
 impl GeodesicSolver {
@@ -91,6 +123,11 @@ impl GeodesicSolver {
     /// The options it was prepared with.
     pub fn options(&self) -> &GeodesicOptions {
         &self.options
+    }
+
+    /// How many components answer their later queries from factors.
+    pub fn factored_components(&self) -> usize {
+        self.parts.iter().filter(|p| matches!(p, Some(PartSolver { solves: PartSolves::Factored { .. }, .. }))).count()
     }
 
     /// The distance from `sources` on `mesh` (the mesh it was built for), as [`geodesic_distance`].
@@ -120,7 +157,9 @@ impl GeodesicSolver {
                 self.parts[p] = Some(PartSolver::new(part, &self.options)?);
             }
             let solver = self.parts[p].as_mut().ok_or_else(|| Error::InvalidArgument("internal: no part solver".into()))?;
-            let local: Vec<usize> = given.iter().map(|&(s, ())| s).collect();
+            let mut local: Vec<usize> = given.iter().map(|&(s, ())| s).collect();
+            local.sort_unstable();
+            local.dedup();
             values.push(solver.distance(&local, self.options.tolerance)?);
         }
         Ok(self.components.scatter_vertices(&values, f64::NAN))
@@ -129,35 +168,87 @@ impl GeodesicSolver {
 
 impl PartSolver {
     fn new(mesh: &PolyMesh, options: &GeodesicOptions) -> Result<Self> {
-        let l = dec::laplacian(mesh, options.lambda)?;
+        let laplacian = dec::laplacian(mesh, options.lambda)?;
         let h = longest_diagonal(mesh);
         let t = options.time_factor * h * h;
-        let heat = &diagonal(&dec::vertex_areas(mesh)) + &(&l * t);
+        let heat = &diagonal(&dec::vertex_areas(mesh)) + &(&laplacian * t);
         let gradient = dec::gradient(mesh);
         let divergence = gradient.transpose_view().to_csr();
-        Ok(Self {
-            // The heat step is well conditioned; the Poisson step is where multigrid pays off.
-            heat: PreparedSolver::new(heat, PreconditionerKind::IncompleteCholesky, &AmgOptions::default())?,
-            poisson: PreparedSolver::new(l, PreconditionerKind::Amg, &AmgOptions::default())?,
-            gradient,
-            divergence,
-            face_areas: dec::face_areas(mesh),
-        })
+        let operators = Operators { laplacian, heat, gradient, divergence, face_areas: dec::face_areas(mesh) };
+        Ok(Self { operators, solves: PartSolves::Unsolved })
     }
 
     /// Heat step (M + t L) u = δ, normalized face gradients X = −∇u/|∇u|,
     /// then L φ = Gᵗ A X with φ = 0 at the sources.
     fn distance(&mut self, sources: &[usize], tolerance: f64) -> Result<Vec<f64>> {
-        let nv = self.heat.matrix().rows();
+        let ops = &self.operators;
+        let nv = ops.heat.rows();
         let pcg = PcgOptions { tolerance, ..PcgOptions::default() };
         let mut delta = vec![0.0; nv];
         for &s in sources {
             delta[s] = 1.0;
         }
+        let mut fixed = vec![None; nv];
+        for &s in sources {
+            fixed[s] = Some(0.0);
+        }
         // Each query starts cold: the previous source's solution is no better a guess than zero.
         let cold = || PreparedSolve { cold: true, ..Default::default() };
-        let u = self.heat.solve_with(&delta, &pcg, cold())?.x;
-        let grad = mul_vec(&self.gradient, &u);
+        if let PartSolves::Unsolved = self.solves {
+            // The heat step is well conditioned; the Poisson step is where multigrid pays off.
+            let u = solve_symmetric(&ops.heat, &delta, None, PreconditionerKind::IncompleteCholesky, &pcg)?.x;
+            let b = ops.divergence_of_normalized_gradient(&u);
+            self.solves = PartSolves::SolvedOnce;
+            return Ok(super::poisson::solve_with_fixed(&ops.laplacian, &b, &fixed, PreconditionerKind::Amg, &pcg)?.x);
+        }
+        if let PartSolves::SolvedOnce = self.solves {
+            self.solves = ops.prepared()?;
+        }
+        match &mut self.solves {
+            PartSolves::Factored { heat, laplacian } => {
+                let u = heat.solve(&delta)?;
+                let b = ops.divergence_of_normalized_gradient(&u);
+                if sources.len() > DIRECT_GEODESIC_SOURCES {
+                    return Ok(super::poisson::solve_with_fixed(&ops.laplacian, &b, &fixed, PreconditionerKind::Amg, &pcg)?.x);
+                }
+                factored_poisson(laplacian, &b, sources)
+            }
+            PartSolves::Iterative { heat, poisson } => {
+                let u = heat.solve_with(&delta, &pcg, cold())?.x;
+                let b = ops.divergence_of_normalized_gradient(&u);
+                Ok(poisson.solve_with(&b, &pcg, PreparedSolve { fixed: Some(&fixed), ..cold() })?.x)
+            }
+            PartSolves::Unsolved | PartSolves::SolvedOnce => Err(Error::InvalidArgument("internal: geodesic solves not prepared".into())),
+        }
+    }
+}
+
+impl Operators {
+    /// What later queries keep: factors up to [`DIRECT_GEODESIC_VERTICES`], preconditioners beyond.
+    fn prepared(&self) -> Result<PartSolves> {
+        let n = self.heat.rows();
+        if n > DIRECT_GEODESIC_VERTICES {
+            return Ok(PartSolves::Iterative {
+                heat: Box::new(PreparedSolver::new(self.heat.clone(), PreconditionerKind::IncompleteCholesky, &AmgOptions::default())?),
+                poisson: Box::new(PreparedSolver::new(self.laplacian.clone(), PreconditionerKind::Amg, &AmgOptions::default())?),
+            });
+        }
+        // M + t L and L have one pattern (L stores its diagonal): one analysis, two factorizations.
+        let heat = SparseCholesky::new(&self.heat)?;
+        let pinned = 0;
+        let mut pinned_laplacian = self.laplacian.clone();
+        let diagonal = pinned_laplacian
+            .get_mut(pinned, pinned)
+            .ok_or_else(|| Error::InvalidArgument("internal: the Laplacian stores no diagonal entry".into()))?;
+        *diagonal *= 2.0;
+        let mut laplacian = heat.clone();
+        laplacian.refactor(&pinned_laplacian)?;
+        Ok(PartSolves::Factored { heat: Box::new(heat), laplacian: Box::new(laplacian) })
+    }
+
+    /// Gᵗ A X for the normalized face gradients X = −∇u/|∇u| (zero where ∇u vanishes).
+    fn divergence_of_normalized_gradient(&self, u: &[f64]) -> Vec<f64> {
+        let grad = mul_vec(&self.gradient, u);
         let mut weighted = vec![0.0; grad.len()];
         for (f, &area) in self.face_areas.iter().enumerate() {
             let v = Vector3::new(grad[3 * f], grad[3 * f + 1], grad[3 * f + 2]);
@@ -166,11 +257,54 @@ impl PartSolver {
                 weighted[3 * f..3 * f + 3].copy_from_slice((-v / norm * area).as_slice());
             }
         }
-        let b = mul_vec(&self.divergence, &weighted);
-        let mut fixed = vec![None; nv];
-        for &s in sources {
-            fixed[s] = Some(0.0);
-        }
-        Ok(self.poisson.solve_with(&b, &pcg, PreparedSolve { fixed: Some(&fixed), ..cold() })?.x)
+        mul_vec(&self.divergence, &weighted)
     }
+}
+
+/// L φ = b with φ = 0 at the k sources, from the factor of the pinned
+/// Laplacian P = L + L_pp e_p e_pᵀ: for a compatible right-hand side
+/// (Σ = 0), P⁻¹ v solves L φ = v with φ_p = 0. The solution is
+/// P⁻¹ (b + Σ r_s e_s) + c 1, the reactions r (Σ r = 0) and the shift c
+/// from the k + 1 conditions φ_s = 0; one source needs only the shift.
+fn factored_poisson(laplacian: &SparseCholesky, b: &[f64], sources: &[usize]) -> Result<Vec<f64>> {
+    let mut phi = laplacian.solve(b)?;
+    let k = sources.len();
+    let mut shift = -phi[sources[0]];
+    if k > 1 {
+        let responses: Vec<Vec<f64>> = sources
+            .iter()
+            .map(|&s| {
+                let mut e = vec![0.0; b.len()];
+                e[s] = 1.0;
+                laplacian.solve(&e)
+            })
+            .collect::<std::result::Result<_, _>>()?;
+        let mut system = nalgebra::DMatrix::<f64>::zeros(k + 1, k + 1);
+        let mut rhs = nalgebra::DVector::<f64>::zeros(k + 1);
+        for (j, &sj) in sources.iter().enumerate() {
+            for (i, response) in responses.iter().enumerate() {
+                system[(j, i)] = response[sj];
+            }
+            system[(j, k)] = 1.0;
+            system[(k, j)] = 1.0;
+            rhs[j] = -phi[sj];
+        }
+        let solution = system
+            .lu()
+            .solve(&rhs)
+            .ok_or_else(|| Error::InvalidArgument("geodesic distance: the sources' conditions are singular (a repeated source?)".into()))?;
+        for (i, response) in responses.iter().enumerate() {
+            for (x, r) in phi.iter_mut().zip(response) {
+                *x += solution[i] * r;
+            }
+        }
+        shift = solution[k];
+    }
+    for x in &mut phi {
+        *x += shift;
+    }
+    for &s in sources {
+        phi[s] = 0.0;
+    }
+    Ok(phi)
 }
