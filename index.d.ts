@@ -271,6 +271,11 @@ export interface SpectralOptions {
   tolerance?: number;
   /** Iteration cap of the inverse subspace iteration. Default 200. */
   maxIterations?: number;
+  /**
+   * The inverse iteration's solver: `"direct"` factors L_C once (sparse Cholesky), so each iteration is exact and
+   * a few suffice; `"amg"` runs multigrid CG per iteration; `"auto"` (default) factors up to 80,000 vertices.
+   */
+  solver?: LinearSolverName;
 }
 
 /** Options of {@link Mesh.minimizeDistortion}. */
@@ -317,7 +322,7 @@ export interface SpectralResult {
   eigenvalue: number;
   /** Inverse subspace iterations. */
   iterations: number;
-  /** Conjugate-gradient iterations over all inner solves. */
+  /** Conjugate-gradient iterations over all inner solves (0 when factored). */
   linearIterations: number;
 }
 

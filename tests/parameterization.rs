@@ -109,6 +109,19 @@ fn spectral_conformal_is_conformal_within_one_percent_and_beats_triangulations()
         assert!(flipped_faces(&mesh, &polygons.uv).is_empty(), "{name}: flipped faces");
         assert!(qc - 1.0 < bound, "{name}: mean quasi-conformal distortion {qc}");
         assert!(qc < qc_triangles, "{name}: polygons {qc} should beat the fan triangulation {qc_triangles}");
+        // Multigrid CG reaches the same eigenpair as the factored solves (the map up to a rotation).
+        let multigrid =
+            spectral_conformal(&mesh, &SpectralOptions { solver: LinearSolver::Multigrid, ..SpectralOptions::default() }).unwrap();
+        let qc_multigrid = mean_conformal_distortion(&mesh, &multigrid.uv).unwrap();
+        let gap = (multigrid.eigenvalue - polygons.eigenvalue).abs() / polygons.eigenvalue;
+        eprintln!(
+            "{name}: multigrid σ gap {gap:.1e}, {} block iterations, {} CG; QC gap {:.1e}",
+            multigrid.iterations,
+            multigrid.linear_iterations,
+            (qc_multigrid - qc).abs()
+        );
+        assert!(polygons.linear_iterations == 0 && multigrid.linear_iterations > 0);
+        assert!(gap < 1e-9 && (qc_multigrid - qc).abs() < 1e-9, "{name}: σ gap {gap}, QC {qc_multigrid} against {qc}");
     }
     // A planar disk maps by a similarity, hexagons and concave zigzags included.
     for grid in [generate::grid_hexagons(6), generate::grid_zigzag(6, 5, 0.3)] {

@@ -281,7 +281,47 @@ pub fn inverse_subspace_iteration(
     pcg: &super::PcgOptions,
     options: &EigenOptions,
 ) -> Result<InverseIteration, SolveError> {
-    let n = solver.matrix().rows();
+    let a = solver.matrix().clone();
+    // Y = A⁻¹ B X, warm-started at X / σ (exact for converged pairs).
+    let solve = |rhs: &[f64], x: &[f64], sigma: f64| {
+        let guess: Vec<f64> = if sigma > 0.0 { x.iter().map(|x| x / sigma).collect() } else { vec![0.0; x.len()] };
+        let request = super::PreparedSolve { fixed, initial_guess: Some(&guess), ..Default::default() };
+        solver.solve_with(rhs, pcg, request).map(|s| (s.x, s.iterations))
+    };
+    inverse_iteration_with(&a, solve, b, start, count, orthogonal_to, options)
+}
+
+/// [`inverse_subspace_iteration`] with a sparse Cholesky factor of the
+/// (positive definite) A: each solve is exact, so the iteration converges at
+/// the full rate (σ_count / σ_block)^k, and `linear_iterations` stays 0.
+pub fn factored_inverse_subspace_iteration(
+    a: &crate::sparse::Csr,
+    factor: &super::SparseCholesky,
+    b: &[f64],
+    start: Vec<Vec<f64>>,
+    count: usize,
+    orthogonal_to: &[Vec<f64>],
+    options: &EigenOptions,
+) -> Result<InverseIteration, SolveError> {
+    if factor.rows() != a.rows() {
+        return Err(SolveError::DimensionMismatch(format!("the factor has {} rows, the matrix {}", factor.rows(), a.rows())));
+    }
+    let solve = |rhs: &[f64], _: &[f64], _: f64| factor.solve(rhs).map(|x| (x, 0));
+    inverse_iteration_with(a, solve, b, start, count, orthogonal_to, options)
+}
+
+/// The iteration itself; `solve(rhs, x, σ)` returns A⁻¹ rhs (x, σ: the
+/// current Ritz pair, for warm starts) and the iterations it took.
+fn inverse_iteration_with(
+    a: &crate::sparse::Csr,
+    mut solve: impl FnMut(&[f64], &[f64], f64) -> Result<(Vec<f64>, usize), SolveError>,
+    b: &[f64],
+    start: Vec<Vec<f64>>,
+    count: usize,
+    orthogonal_to: &[Vec<f64>],
+    options: &EigenOptions,
+) -> Result<InverseIteration, SolveError> {
+    let n = a.rows();
     if b.len() != n || start.iter().any(|v| v.len() != n) || orthogonal_to.iter().any(|v| v.len() != n) {
         return Err(SolveError::DimensionMismatch(format!("vectors must have length {n}")));
     }
@@ -300,26 +340,23 @@ pub fn inverse_subspace_iteration(
     let mut linear_iterations = 0;
     let mut worst = f64::INFINITY;
     let mut ax = vec![0.0; n];
-    let a_norm = solver.matrix().outer_iterator().map(|row| row.iter().map(|(_, v)| v.abs()).sum::<f64>()).fold(0.0, f64::max);
+    let a_norm = a.outer_iterator().map(|row| row.iter().map(|(_, v)| v.abs()).sum::<f64>()).fold(0.0, f64::max);
     for iteration in 0..=options.max_iterations {
-        // Y = A⁻¹ B X, warm-started at X / σ (exact for converged pairs).
         let mut y = Vec::with_capacity(x.len());
         for (xk, &sigma) in x.iter().zip(&values) {
             let rhs: Vec<f64> = xk.iter().zip(b).map(|(x, b)| x * b).collect();
-            let guess: Vec<f64> = if sigma > 0.0 { xk.iter().map(|x| x / sigma).collect() } else { vec![0.0; n] };
-            let request = super::PreparedSolve { fixed, initial_guess: Some(&guess), ..Default::default() };
-            let solution = solver.solve_with(&rhs, pcg, request)?;
-            linear_iterations += solution.iterations;
-            y.push(solution.x);
+            let (solution, iterations) = solve(&rhs, xk, sigma)?;
+            linear_iterations += iterations;
+            y.push(solution);
         }
         // Rayleigh–Ritz on span Y, B-orthonormalized.
         let basis = m_orthonormal_basis(b, &constraints, y);
-        let (eig, order) = rayleigh_ritz(solver.matrix(), &basis);
+        let (eig, order) = rayleigh_ritz(a, &basis);
         x = order.iter().map(|&c| ritz_vector(&basis, &eig, c, 0)).collect();
         values = order.iter().map(|&c| eig.eigenvalues[c]).collect();
         worst = 0.0;
         for k in 0..count.min(x.len()) {
-            spmv(solver.matrix(), &x[k], &mut ax);
+            spmv(a, &x[k], &mut ax);
             let scale = a_norm * x[k].iter().map(|v| v * v).sum::<f64>().sqrt();
             let r: f64 = ax.iter().zip(&x[k]).zip(b).map(|((ax, x), b)| (ax - values[k] * b * x).powi(2)).sum::<f64>().sqrt();
             worst = worst.max(if scale > 0.0 { r / scale } else { r });

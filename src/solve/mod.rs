@@ -15,7 +15,10 @@ mod prepared;
 
 pub use amg::{Amg, AmgOptions};
 pub use cholesky::SparseCholesky;
-pub use eigen::{inverse_subspace_iteration, smallest_eigenpairs, smallest_eigenpairs_with, EigenOptions, Eigenpairs, InverseIteration};
+pub use eigen::{
+    factored_inverse_subspace_iteration, inverse_subspace_iteration, smallest_eigenpairs, smallest_eigenpairs_with, EigenOptions,
+    Eigenpairs, InverseIteration,
+};
 pub use pcg::{
     check_row_lengths, check_symmetric, check_system, pcg, pcg_with, PcgControl, PcgOptions, PcgSolution, Progress, MAX_ROW_ENTRIES,
     SYMMETRY_TOLERANCE,

@@ -496,7 +496,8 @@ impl Mesh {
 
     /// Spectral conformal parameterization (Mullen et al. 2008) with the
     /// polygon Laplacian: options `{ lambda = 0.01, area = "deformation-gradient"
-    /// | "polygon-areas", tolerance = 1e-8, maxIterations = 200 }`; returns
+    /// | "polygon-areas", tolerance = 1e-8, maxIterations = 200, solver =
+    /// "auto" | "direct" | "amg" }`; returns
     /// `{ uv (2V, scaled to the mesh's area), eigenvalue, iterations,
     /// linearIterations }`. Throws for non-disks.
     #[wasm_bindgen(js_name = spectralConformal)]
@@ -515,6 +516,7 @@ impl Mesh {
             area,
             tolerance: input.tolerance.unwrap_or(defaults.tolerance),
             max_iterations: input.max_iterations.map(|m| m as usize).unwrap_or(defaults.max_iterations),
+            solver: linear_solver(input.solver.as_deref())?,
         };
         let result = parameterization::spectral_conformal(&self.inner, &options).map_err(js_error)?;
         let object = Object::new();
@@ -778,6 +780,7 @@ struct SpectralInput {
     area: Option<String>,
     tolerance: Option<f64>,
     max_iterations: Option<u32>,
+    solver: Option<String>,
 }
 
 #[derive(Deserialize, Default)]

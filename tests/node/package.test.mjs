@@ -413,6 +413,12 @@ test("spectral conformal and projected Newton parameterizations of an opened clo
   const total = weights.reduce((s, a) => s + a, 0);
   const meanConformal = conformal.reduce((s, c, f) => s + c * weights[f], 0) / total;
   assert.ok(area.every((a) => a > 0) && meanConformal < 1.1, `mean quasi-conformal distortion ${meanConformal}`);
+  // Factored by default (no CG); multigrid CG reaches the same eigenvalue.
+  const iterated = mesh.spectralConformal({ solver: "amg" });
+  assert.equal(conformalMap.linearIterations, 0);
+  assert.ok(iterated.linearIterations > 0);
+  assert.ok(Math.abs(iterated.eigenvalue - conformalMap.eigenvalue) < 1e-8 * conformalMap.eigenvalue, `${iterated.eigenvalue} vs ${conformalMap.eigenvalue}`);
+  assert.throws(() => mesh.spectralConformal({ solver: "lu" }), /unknown solver 'lu'/);
   const newton = mesh.minimizeDistortion({ energy: "symmetric-dirichlet" });
   assert.ok(newton.iterations < 100 && newton.gradientNorm < 1e-4);
   assert.ok(newton.energies.every((e, i) => i === 0 || e < newton.energies[i - 1]), "monotone decrease");

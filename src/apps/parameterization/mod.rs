@@ -25,7 +25,7 @@ mod tutte;
 pub use arap::{arap, ArapOptions, DIRECT_ARAP_VERTICES};
 pub use isotropic::{DistortionEnergy, SignedSvd};
 pub use newton::{minimize_distortion, NewtonOptions, DIRECT_NEWTON_UNKNOWNS};
-pub use spectral::{conformal_energy_matrix, spectral_conformal, AreaTerm, SpectralConformal, SpectralOptions};
+pub use spectral::{conformal_energy_matrix, spectral_conformal, AreaTerm, SpectralConformal, SpectralOptions, DIRECT_SPECTRAL_UNKNOWNS};
 pub use tutte::tutte;
 
 use crate::dec;

@@ -20,7 +20,10 @@ use super::{unit_area, unit_tutte};
 use crate::dec;
 use crate::error::Result;
 use crate::mesh::PolyMesh;
-use crate::solve::{inverse_subspace_iteration, AmgOptions, EigenOptions, PcgOptions, PreconditionerKind, PreparedSolver};
+use crate::solve::{
+    factored_inverse_subspace_iteration, inverse_subspace_iteration, AmgOptions, EigenOptions, LinearSolver, PcgOptions,
+    PreconditionerKind, PreparedSolver, SparseCholesky,
+};
 use crate::sparse::{csr_from_parts, Csr};
 use nalgebra::Vector2;
 
@@ -38,11 +41,19 @@ pub struct SpectralOptions {
     pub tolerance: f64,
     /// Block iterations at most. Default 200.
     pub max_iterations: usize,
+    /// How the inverse iteration solves with L_C: [`LinearSolver::Auto`]
+    /// factors up to [`DIRECT_SPECTRAL_UNKNOWNS`] (2V) unknowns.
+    pub solver: LinearSolver,
 }
+
+/// Conformal energy matrices with at most this many unknowns (2V) are
+/// factored once by sparse Cholesky (exact solves, a handful of block
+/// iterations); larger ones use multigrid CG, whose memory grows linearly.
+pub const DIRECT_SPECTRAL_UNKNOWNS: usize = 160_000;
 
 impl Default for SpectralOptions {
     fn default() -> Self {
-        Self { lambda: 0.01, area: AreaTerm::default(), tolerance: 1e-8, max_iterations: 200 }
+        Self { lambda: 0.01, area: AreaTerm::default(), tolerance: 1e-8, max_iterations: 200, solver: LinearSolver::Auto }
     }
 }
 
@@ -164,12 +175,17 @@ pub fn spectral_conformal(mesh: &PolyMesh, options: &SpectralOptions) -> Result<
     // (A shift near σ₁ makes the solves no cheaper and the iteration slower.)
     let shift = 1e-8 * crate::sparse::diagonal_of(&lc).iter().fold(0.0f64, |m, d| m.max(*d));
     let shifted = &lc + &(&crate::sparse::diagonal(&b) * shift);
-    let mut solver = PreparedSolver::new(shifted, PreconditionerKind::Amg, &AmgOptions::vector())?;
-    // Inverse iteration needs only the dominant directions of each solve:
-    // 1e-6 gives the same map as 1e-10 with half the CG iterations.
-    let pcg = PcgOptions { tolerance: 1e-6, ..PcgOptions::default() };
     let eigen = EigenOptions { tolerance: options.tolerance, max_iterations: options.max_iterations, ..EigenOptions::default() };
-    let found = inverse_subspace_iteration(&mut solver, &b, start, 1, &translations, None, &pcg, &eigen)?;
+    let found = if options.solver.factors(2 * n, DIRECT_SPECTRAL_UNKNOWNS) {
+        let factor = SparseCholesky::new(&shifted)?;
+        factored_inverse_subspace_iteration(&shifted, &factor, &b, start, 1, &translations, &eigen)?
+    } else {
+        let mut solver = PreparedSolver::new(shifted, PreconditionerKind::Amg, &AmgOptions::vector())?;
+        // Inverse iteration needs only the dominant directions of each solve:
+        // 1e-6 gives the same map as 1e-10 with half the CG iterations.
+        let pcg = PcgOptions { tolerance: 1e-6, ..PcgOptions::default() };
+        inverse_subspace_iteration(&mut solver, &b, start, 1, &translations, None, &pcg, &eigen)?
+    };
     let x = &found.pairs.vectors[0];
     let mut uv: Vec<Vector2<f64>> = x.chunks_exact(2).map(|c| Vector2::new(c[0], c[1])).collect();
     // Unit area (the eigenvector's scale is arbitrary), positively oriented.
