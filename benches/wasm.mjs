@@ -3,10 +3,11 @@
 // JavaScript API. Run `npm run build` first, then `npm run bench`
 // (POLYDDG_BENCH_SIZES=10k,100k restricts the sizes; POLYDDG_BENCH_ONLY=directional
 // runs only the curvature / direction field / geodesic table, =solvers the solver
-// tables, =real the table of the shared real meshes). Prints Markdown tables.
+// tables, =real the table of the shared real meshes and a generated scan-like
+// one). Prints Markdown tables.
 import { readFileSync } from "node:fs";
 import { init, Mesh, prepareSolver, solveSymmetric, wasmMemoryBytes } from "../index.js";
-import { cubeSphere, toObj } from "../tests/support/generated.mjs";
+import { cubeSphere, scanLikeObj, toObj } from "../tests/support/generated.mjs";
 
 await init();
 
@@ -220,8 +221,11 @@ if (only === "" || only === "real") {
   // The shared real meshes (meshes/PROVENANCE.md): what an interactive session does on each.
   console.log("| real mesh (wasm) | V | F | faceCurvatures | smoothest 4-field (unconstrained, first) | re-solve after a stroke, tol 1e-6 | streamlines, 1% of the size apart | geodesic, first query | geodesic, later query |");
   console.log("|---|---|---|---|---|---|---|---|---|");
-  for (const file of ["spot_quadrangulated.obj", "blub_quadrangulated.obj", "quadknot.obj", "wingnut.obj", "mountain.obj"]) {
-    const text = readFileSync(new URL(`../meshes/${file}`, import.meta.url), "utf8");
+  // The generated scan-like mesh: Blub subdivided twice, with noise and three holes.
+  const scanText = scanLikeObj(Mesh, readFileSync(new URL("../meshes/blub_quadrangulated.obj", import.meta.url), "utf8"));
+  const files = ["spot_quadrangulated.obj", "blub_quadrangulated.obj", "quadknot.obj", "wingnut.obj", "mountain.obj", "scan-like (generated)"];
+  for (const file of files) {
+    const text = file.endsWith(".obj") ? readFileSync(new URL(`../meshes/${file}`, import.meta.url), "utf8") : scanText;
     const timeOn = (call) => {
       const m = Mesh.fromObj(text);
       const t = performance.now();

@@ -85,3 +85,73 @@ export function messyScan(collapsed = 4) {
     patchFaces: n * n,
   };
 }
+
+/**
+ * A large scan-like quad mesh from a polygon mesh `{ positions, sizes, faces }`:
+ * `levels` rounds of subdivision without smoothing (each n-gon split into n quads
+ * at its centroid and edge midpoints, so every face is non-planar where the
+ * base is curved), each vertex displaced along a pseudo-random direction by up
+ * to `noise` × the final mean edge (sensor noise), as flat arrays. Used with
+ * `Mesh.cutHole` for holes. Deterministic (seeded).
+ */
+export function scanLike({ positions, sizes, faces }, levels = 2, noise = 0.15, seed = 1) {
+  let P = Array.from(positions);
+  let S = Array.from(sizes);
+  let F = Array.from(faces);
+  for (let level = 0; level < levels; level++) {
+    const midpoint = new Map();
+    const point = (xyz) => (P.push(...xyz), P.length / 3 - 1);
+    const mid = (a, b) => {
+      const key = a < b ? `${a},${b}` : `${b},${a}`;
+      if (!midpoint.has(key)) midpoint.set(key, point([0, 1, 2].map((i) => (P[3 * a + i] + P[3 * b + i]) / 2)));
+      return midpoint.get(key);
+    };
+    const [nextS, nextF] = [[], []];
+    let offset = 0;
+    for (const n of S) {
+      const corners = F.slice(offset, offset + n);
+      offset += n;
+      const c = point([0, 1, 2].map((i) => corners.reduce((s, v) => s + P[3 * v + i], 0) / n));
+      for (let k = 0; k < n; k++) {
+        const [prev, v, next] = [corners[(k + n - 1) % n], corners[k], corners[(k + 1) % n]];
+        nextF.push(v, mid(v, next), c, mid(prev, v));
+        nextS.push(4);
+      }
+    }
+    [S, F] = [nextS, nextF];
+  }
+  let [edgeSum, edges, offset] = [0, 0, 0];
+  for (const n of S) {
+    for (let k = 0; k < n; k++) {
+      const [a, b] = [F[offset + k], F[offset + ((k + 1) % n)]];
+      edgeSum += Math.hypot(P[3 * a] - P[3 * b], P[3 * a + 1] - P[3 * b + 1], P[3 * a + 2] - P[3 * b + 2]);
+      edges++;
+    }
+    offset += n;
+  }
+  let state = seed >>> 0;
+  const random = () => ((state = (Math.imul(state, 1664525) + 1013904223) >>> 0) / 2 ** 32) * 2 - 1;
+  const amplitude = (noise * edgeSum) / edges;
+  for (let i = 0; i < P.length; i++) P[i] += amplitude * random();
+  return { positions: Float64Array.from(P), sizes: Uint32Array.from(S), faces: Uint32Array.from(F) };
+}
+
+/**
+ * The benchmarks' scan-like mesh as OBJ text: `scanLike` of the OBJ `baseText`
+ * (Blub in the benchmarks: 112k vertices) with three holes cut by `cutHole`.
+ * `Mesh` is the package's class (this module stays free of the wasm).
+ */
+export function scanLikeObj(Mesh, baseText) {
+  const base = Mesh.fromObj(baseText);
+  const scan = scanLike({ positions: base.positions(), sizes: base.faceSizes(), faces: base.faceVertices() });
+  base.free();
+  let mesh = Mesh.fromArrays(scan.positions, scan.sizes, scan.faces);
+  for (const [seed, faces] of [[0, 400], [50000, 900], [90000, 250]]) {
+    const { mesh: cut } = mesh.cutHole(seed, faces);
+    mesh.free();
+    mesh = cut;
+  }
+  const text = mesh.toObj();
+  mesh.free();
+  return text;
+}
