@@ -690,8 +690,10 @@ export class Mesh {
   /**
    * Heat-method geodesic distance (§7.2, Crane et al. 2013) from the sources, V, 0 at the sources. Per
    * face-connected component: Infinity on components without a source; NaN at vertices in no face. The mesh
-   * keeps the operators, incomplete Cholesky factor and multigrid hierarchy of its last options, so later
-   * queries with the same options cost two preconditioned solves and a divergence.
+   * keeps the operators of its last options. The first query solves iteratively; the second factors each
+   * component of up to 150,000 vertices (sparse Cholesky of M + tL and of the pinned Laplacian), so later
+   * queries with the same options and up to 16 sources cost a few triangular solves and a divergence (larger
+   * components keep their incomplete Cholesky factor and multigrid hierarchy instead).
    * @param sources Vertex ids.
    * @throws Error for a source that does not exist or is in no face.
    */

@@ -301,8 +301,9 @@ impl Mesh {
     /// Heat-method geodesic distance (Crane et al. 2013) from the source
     /// vertices; options `{ timeFactor = 1, lambda = 1 }` (t = timeFactor · h²,
     /// h the longest polygon diagonal). Distance 0 at the sources. The mesh
-    /// keeps the prepared operators of its last options, so later queries
-    /// cost two preconditioned solves.
+    /// keeps a [`geodesic::GeodesicSolver`] for its last options: from the
+    /// second query on, components are factored and a query is a few
+    /// triangular solves.
     #[wasm_bindgen(js_name = geodesicDistance)]
     pub fn geodesic_distance(&self, sources: &[u32], options: JsValue) -> Result<Vec<f64>, JsError> {
         let input: GeodesicInput = parse_options(options, "geodesic options")?;
