@@ -267,6 +267,7 @@ fn the_unconstrained_field_stops_once_its_energy_has_settled() {
     let r = reference.values[0];
     eprintln!("energy {e:.12} in {} iterations; reference {r:.12} in {} iterations", field.iterations, reference.iterations);
     assert!((e - r).abs() <= 1e-6 * r, "energy {e} against the converged {r}");
-    // Measured: 44 iterations; 88 when stopping on the residual (1e-5) alone; 569 for the reference.
+    // Measured: 40 iterations (energy 8.4e-9 from the reference); 88 when stopping on the
+    // residual (1e-5) alone; 569 for the reference.
     assert!(field.iterations < 60, "{} iterations", field.iterations);
 }

@@ -46,6 +46,14 @@ pub const LINEAR_TOLERANCE: f64 = 1e-9;
 /// iterations at which the unconstrained solve stops (at most its tolerance).
 const ENERGY_TOLERANCE: f64 = 1e-8;
 
+/// Block vectors of the unconstrained eigen-solve beyond the one wanted. The
+/// real form of the complex operator pairs every eigenvalue (u and i·u), so
+/// a block of two spans the pair; a larger block converges in about as many
+/// iterations on these spectra while its Rayleigh–Ritz and
+/// orthogonalization work grows with the square of the block (measured: 2–2.5×
+/// slower with four extra vectors, on cube spheres, tori and scans).
+const EXTRA_BLOCK_VECTORS: usize = 1;
+
 /// Default relative eigen-residual of the unconstrained solve: the field's
 /// energy is then within ~1e-10 of the minimum, and clustered spectra
 /// (symmetric meshes) converge slowly below it.
@@ -334,7 +342,13 @@ impl ComponentSolver {
             let tolerance = options.tolerance.unwrap_or(EIGEN_TOLERANCE);
             // Any field of (nearly) the bottom eigenspace is as smooth: stop once the energy has settled.
             let energy_tolerance = Some(ENERGY_TOLERANCE.min(tolerance));
-            let eigen = EigenOptions { tolerance, shift: Some(self.shift), energy_tolerance, ..EigenOptions::default() };
+            let eigen = EigenOptions {
+                tolerance,
+                shift: Some(self.shift),
+                energy_tolerance,
+                extra_vectors: EXTRA_BLOCK_VECTORS,
+                ..EigenOptions::default()
+            };
             self.solver.prepare_for(&vec![false; 2 * nv])?;
             let eig = smallest_eigenpairs_with(&self.laplacian, &self.mass, 1, &[], &eigen, Some(self.solver.preconditioner()))?;
             let iterations = eig.iterations;
