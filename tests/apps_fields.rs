@@ -191,3 +191,40 @@ fn interpolation_reproduces_linear_scalars_and_parallel_vectors_on_planes() {
     let w = interpolate_vectors(&mesh, &vectors[..3], 1.0).unwrap();
     assert!(w.iter().all(|w| (w - Vector3::new(0.6, 0.8, 0.0)).norm() < 1e-8));
 }
+
+/// The heat step's time: the polygon Laplacian is not an M-matrix, so a
+/// short heat time makes (M + t L)⁻¹ δ negative away from the source, and
+/// the normalized gradient then points the wrong way there. The default
+/// t = h² (h the longest polygon diagonal) keeps the heat positive on the
+/// shared meshes; a quarter of it does not on Blub and wingnut.
+#[test]
+fn the_default_heat_time_keeps_the_heat_positive() {
+    use polyddg::solve::SparseCholesky;
+    let negatives = |mesh: &PolyMesh, factor: f64| {
+        let h = polyddg::apps::geodesic::longest_diagonal(mesh);
+        let l = dec::laplacian(mesh, 1.0).unwrap();
+        let heat = &polyddg::sparse::diagonal(&dec::vertex_areas(mesh)) + &(&l * (factor * h * h));
+        let cholesky = SparseCholesky::new(&heat).unwrap();
+        let n = mesh.vertex_count();
+        [0, n / 3, n / 2]
+            .iter()
+            .map(|&s| {
+                let mut delta = vec![0.0; n];
+                delta[s] = 1.0;
+                cholesky.solve(&delta).unwrap().iter().filter(|&&u| u < 0.0).count()
+            })
+            .max()
+            .unwrap()
+    };
+    for name in ["spot_quadrangulated.obj", "blub_quadrangulated.obj", "quadknot.obj", "wingnut.obj", "mountain.obj"] {
+        let path = format!("{}/meshes/{name}", env!("CARGO_MANIFEST_DIR"));
+        let mesh = polyddg::read_obj(&std::fs::read_to_string(path).unwrap()).unwrap();
+        let (default, quarter) = (negatives(&mesh, 1.0), negatives(&mesh, 0.25));
+        eprintln!("{name}: negative heat at {default} vertices with the default time, {quarter} with a quarter of it");
+        assert_eq!(default, 0, "{name}");
+        if name.starts_with("blub") || name.starts_with("wingnut") {
+            // Measured 175 and 37: the test can tell a short time from the default.
+            assert!(quarter > 20, "{name}: {quarter}");
+        }
+    }
+}
