@@ -11,7 +11,7 @@ mod common;
 use nalgebra::{Matrix3, Vector3};
 use polyddg::apps::direction_field::{smoothest_direction_field, DirectionFieldOptions};
 use polyddg::apps::editing::{poisson_editing, EditingOptions};
-use polyddg::apps::geodesic::{geodesic_distance, GeodesicOptions};
+use polyddg::apps::geodesic::{geodesic_distance, GeodesicOptions, GeodesicSolver};
 use polyddg::apps::{contours, curvature, interpolation, parameterization, poisson};
 use polyddg::dec::{self, NormalSource};
 use polyddg::generate::{cube_sphere, fan_triangulate, grid_quads};
@@ -137,6 +137,17 @@ fn check_every_entry_point(name: &str, mesh: &PolyMesh) {
             Some((p, _)) if p == home => assert!(d.is_finite() && *d >= -1e-9, "{name}: distance at {v} is {d}"),
             Some(_) => assert_eq!(*d, f64::INFINITY, "{name}: distance at {v} on another component"),
         }
+    }
+    // A kept solver answers its second query (factored, or iterative where a
+    // pivot is at rounding level) as the one-off solve does.
+    let mut kept = GeodesicSolver::new(mesh, &GeodesicOptions::default()).unwrap();
+    kept.distance(mesh, &[anchor]).unwrap_or_else(|e| panic!("{name}: step 7, first query: {e}"));
+    let again = kept.distance(mesh, &[anchor]).unwrap_or_else(|e| panic!("{name}: step 7, second query: {e}"));
+    let largest = distance.iter().filter(|d| d.is_finite()).fold(0.0f64, |m, d| m.max(d.abs()));
+    for (v, (a, d)) in again.iter().zip(&distance).enumerate() {
+        let same =
+            if d.is_finite() { (a - d).abs() <= 1e-5 * largest.max(1e-300) } else { a.is_nan() == d.is_nan() && (a.is_nan() || a == d) };
+        assert!(same, "{name}: vertex {v}: second query {a}, one-off {d}");
     }
     assert_eq!(distance[anchor], 0.0);
 

@@ -4,7 +4,7 @@
 //! φ = 0 at the sources.
 
 use crate::dec;
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, SolveError};
 use crate::mesh::PolyMesh;
 use crate::solve::{solve_symmetric, AmgOptions, PcgOptions, PreconditionerKind, PreparedSolve, PreparedSolver, SparseCholesky};
 use crate::sparse::{diagonal, mul_vec, Csr};
@@ -100,8 +100,8 @@ enum PartSolves {
     Unsolved,
     /// Solved once: the next query prepares the kept solves.
     SolvedOnce,
-    /// Factored: the heat operator and L + L_pp e_p e_pᵀ (p the component's
-    /// first vertex; positive definite on a connected mesh).
+    /// Factored: the heat operator and L + L_pp e_p e_pᵀ (p the vertex of
+    /// the largest L_pp; positive definite on a connected mesh).
     Factored { heat: Box<SparseCholesky>, laplacian: Box<SparseCholesky> },
     /// Too large to factor: the preconditioned solvers, kept.
     Iterative { heat: Box<PreparedSolver>, poisson: Box<PreparedSolver> },
@@ -226,21 +226,32 @@ impl PartSolver {
 impl Operators {
     /// What later queries keep: factors up to [`DIRECT_GEODESIC_VERTICES`], preconditioners beyond.
     fn prepared(&self) -> Result<PartSolves> {
-        let n = self.heat.rows();
-        if n > DIRECT_GEODESIC_VERTICES {
-            return Ok(PartSolves::Iterative {
-                heat: Box::new(PreparedSolver::new(self.heat.clone(), PreconditionerKind::IncompleteCholesky, &AmgOptions::default())?),
-                poisson: Box::new(PreparedSolver::new(self.laplacian.clone(), PreconditionerKind::Amg, &AmgOptions::default())?),
-            });
+        if self.heat.rows() <= DIRECT_GEODESIC_VERTICES {
+            match self.factored() {
+                Ok(solves) => return Ok(solves),
+                // Rounding-level pivots on nearly degenerate meshes: CG still solves these.
+                Err(Error::Solve(SolveError::Factorization { .. })) => {}
+                Err(e) => return Err(e),
+            }
         }
-        // M + t L and L have one pattern (L stores its diagonal): one analysis, two factorizations.
+        Ok(PartSolves::Iterative {
+            heat: Box::new(PreparedSolver::new(self.heat.clone(), PreconditionerKind::IncompleteCholesky, &AmgOptions::default())?),
+            poisson: Box::new(PreparedSolver::new(self.laplacian.clone(), PreconditionerKind::Amg, &AmgOptions::default())?),
+        })
+    }
+
+    /// The two factors. M + t L and L have one pattern (L stores its
+    /// diagonal): one analysis, two factorizations. L is pinned at its
+    /// largest diagonal entry, doubled.
+    fn factored(&self) -> Result<PartSolves> {
         let heat = SparseCholesky::new(&self.heat)?;
-        let pinned = 0;
+        let diagonal = crate::sparse::diagonal_of(&self.laplacian);
+        let pinned = (0..diagonal.len()).max_by(|&a, &b| diagonal[a].total_cmp(&diagonal[b])).unwrap_or(0);
         let mut pinned_laplacian = self.laplacian.clone();
-        let diagonal = pinned_laplacian
+        let entry = pinned_laplacian
             .get_mut(pinned, pinned)
             .ok_or_else(|| Error::InvalidArgument("internal: the Laplacian stores no diagonal entry".into()))?;
-        *diagonal *= 2.0;
+        *entry *= 2.0;
         let mut laplacian = heat.clone();
         laplacian.refactor(&pinned_laplacian)?;
         Ok(PartSolves::Factored { heat: Box::new(heat), laplacian: Box::new(laplacian) })
