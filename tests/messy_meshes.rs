@@ -210,6 +210,19 @@ fn defect_meshes() -> Vec<(&'static str, PolyMesh)> {
     faces.push(vec![b, a, n]);
     out.push(("vertex with only a zero-area face", PolyMesh::new(positions, &faces).unwrap()));
 
+    // Collapsed quads: four quads of a closed mesh shrunk to their centroids
+    // (zero area, coincident corners; the demo's messy scan).
+    let sphere = cube_sphere(12);
+    let mut positions = sphere.positions().to_vec();
+    for k in 0..4 {
+        let corners = sphere.face(37 + 131 * k).to_vec();
+        let centroid = corners.iter().map(|&v| positions[v as usize]).sum::<Vector3<f64>>() / 4.0;
+        for v in corners {
+            positions[v as usize] = centroid;
+        }
+    }
+    out.push(("collapsed quads", PolyMesh::new(positions, &faces_of(&sphere)).unwrap()));
+
     // Cancelling normals: a double-sided triangle beside the disk.
     let mut positions = grid.positions().to_vec();
     positions.extend([Vector3::new(3.0, 0.0, 0.0), Vector3::new(4.0, 0.0, 0.0), Vector3::new(3.0, 1.0, 0.2)]);

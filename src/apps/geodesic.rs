@@ -4,7 +4,7 @@
 //! φ = 0 at the sources.
 
 use crate::dec;
-use crate::error::{Error, Result, SolveError};
+use crate::error::{Error, Result};
 use crate::mesh::PolyMesh;
 use crate::solve::{solve_symmetric, AmgOptions, PcgOptions, PreconditionerKind, PreparedSolve, PreparedSolver, SparseCholesky};
 use crate::sparse::{diagonal, mul_vec, Csr};
@@ -229,8 +229,9 @@ impl Operators {
         if self.heat.rows() <= DIRECT_GEODESIC_VERTICES {
             match self.factored() {
                 Ok(solves) => return Ok(solves),
-                // Rounding-level pivots on nearly degenerate meshes: CG still solves these.
-                Err(Error::Solve(SolveError::Factorization { .. })) => {}
+                // Rounding-level pivots on nearly degenerate meshes: CG solves these,
+                // as it solved the first query.
+                Err(Error::Solve(_)) => {}
                 Err(e) => return Err(e),
             }
         }
@@ -240,20 +241,27 @@ impl Operators {
         })
     }
 
-    /// The two factors. M + t L and L have one pattern (L stores its
-    /// diagonal): one analysis, two factorizations. L is pinned at its
-    /// largest diagonal entry, doubled.
+    /// The two factors. L's nonzero entries lie in the pattern of M + t L, so
+    /// L is written on that pattern: one analysis, two factorizations (a
+    /// second analysis if it does not fit). L is pinned at its largest
+    /// diagonal entry, doubled.
     fn factored(&self) -> Result<PartSolves> {
         let heat = SparseCholesky::new(&self.heat)?;
-        let diagonal = crate::sparse::diagonal_of(&self.laplacian);
+        let shared = on_pattern(&self.heat, &self.laplacian);
+        let mut pinned_laplacian = shared.clone().unwrap_or_else(|| self.laplacian.clone());
+        let diagonal = crate::sparse::diagonal_of(&pinned_laplacian);
         let pinned = (0..diagonal.len()).max_by(|&a, &b| diagonal[a].total_cmp(&diagonal[b])).unwrap_or(0);
-        let mut pinned_laplacian = self.laplacian.clone();
-        let entry = pinned_laplacian
-            .get_mut(pinned, pinned)
-            .ok_or_else(|| Error::InvalidArgument("internal: the Laplacian stores no diagonal entry".into()))?;
-        *entry *= 2.0;
-        let mut laplacian = heat.clone();
-        laplacian.refactor(&pinned_laplacian)?;
+        if let Some(entry) = pinned_laplacian.get_mut(pinned, pinned) {
+            *entry *= 2.0;
+        }
+        let laplacian = match shared {
+            Some(_) => {
+                let mut factor = heat.clone();
+                factor.refactor(&pinned_laplacian)?;
+                factor
+            }
+            None => SparseCholesky::new(&pinned_laplacian)?,
+        };
         Ok(PartSolves::Factored { heat: Box::new(heat), laplacian: Box::new(laplacian) })
     }
 
@@ -318,4 +326,21 @@ fn factored_poisson(laplacian: &SparseCholesky, b: &[f64], sources: &[usize]) ->
         phi[s] = 0.0;
     }
     Ok(phi)
+}
+
+/// The entries of `values` written on the pattern of `pattern` (zeros where
+/// `values` has none), or None when `values` has a nonzero entry outside it
+/// (sums such as M + t L drop the entries that cancel to zero).
+fn on_pattern(pattern: &Csr, values: &Csr) -> Option<Csr> {
+    let indptr = pattern.indptr().raw_storage().to_vec();
+    let indices = pattern.indices();
+    let mut data = vec![0.0; pattern.nnz()];
+    for (i, row) in values.outer_iterator().enumerate() {
+        let (start, end) = (indptr[i] as usize, indptr[i + 1] as usize);
+        for (j, &v) in row.iter().filter(|(_, &v)| v != 0.0) {
+            let k = indices[start..end].binary_search(&(j as u32)).ok()?;
+            data[start + k] = v;
+        }
+    }
+    crate::sparse::csr_from_raw((pattern.rows(), pattern.cols()), indptr, indices.to_vec(), data).ok()
 }

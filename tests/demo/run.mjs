@@ -323,9 +323,13 @@ try {
   });
 
   await check("cancel stops a long computation and the page stays usable", async () => {
+    // Projected Newton on the 25.6k-vertex mountain (a disk): many seconds, on any machine.
+    await page.locator('[data-testid="mesh-file"]').setInputFiles(join(root, "meshes", "mountain.obj"));
+    await page.waitForFunction(() => document.querySelector('[data-testid="mesh-stats"]').textContent.startsWith("mountain.obj"), null, { timeout: 60_000 });
+    await idle();
     await page.locator('[data-testid="mode"]').selectOption("param");
     await idle();
-    await page.locator("#param-method").selectOption("dirichlet"); // projected Newton: seconds
+    await page.locator("#param-method").selectOption("dirichlet");
     await page.waitForFunction(() => document.querySelector('[data-testid="status"]').dataset.busy === "true");
     assert.equal(await page.locator('[data-testid="cancel"]').isEnabled(), true);
     await page.waitForTimeout(300);
