@@ -248,19 +248,19 @@ impl Operators {
     fn factored(&self) -> Result<PartSolves> {
         let heat = SparseCholesky::new(&self.heat)?;
         let shared = on_pattern(&self.heat, &self.laplacian);
-        let mut pinned_laplacian = shared.clone().unwrap_or_else(|| self.laplacian.clone());
+        let shares_pattern = shared.is_some();
+        let mut pinned_laplacian = shared.unwrap_or_else(|| self.laplacian.clone());
         let diagonal = crate::sparse::diagonal_of(&pinned_laplacian);
         let pinned = (0..diagonal.len()).max_by(|&a, &b| diagonal[a].total_cmp(&diagonal[b])).unwrap_or(0);
         if let Some(entry) = pinned_laplacian.get_mut(pinned, pinned) {
             *entry *= 2.0;
         }
-        let laplacian = match shared {
-            Some(_) => {
-                let mut factor = heat.clone();
-                factor.refactor(&pinned_laplacian)?;
-                factor
-            }
-            None => SparseCholesky::new(&pinned_laplacian)?,
+        let laplacian = if shares_pattern {
+            let mut factor = heat.clone();
+            factor.refactor(&pinned_laplacian)?;
+            factor
+        } else {
+            SparseCholesky::new(&pinned_laplacian)?
         };
         Ok(PartSolves::Factored { heat: Box::new(heat), laplacian: Box::new(laplacian) })
     }

@@ -281,14 +281,8 @@ pub fn inverse_subspace_iteration(
     pcg: &super::PcgOptions,
     options: &EigenOptions,
 ) -> Result<InverseIteration, SolveError> {
-    let a = solver.matrix().clone();
-    // Y = A⁻¹ B X, warm-started at X / σ (exact for converged pairs).
-    let solve = |rhs: &[f64], x: &[f64], sigma: f64| {
-        let guess: Vec<f64> = if sigma > 0.0 { x.iter().map(|x| x / sigma).collect() } else { vec![0.0; x.len()] };
-        let request = super::PreparedSolve { fixed, initial_guess: Some(&guess), ..Default::default() };
-        solver.solve_with(rhs, pcg, request).map(|s| (s.x, s.iterations))
-    };
-    inverse_iteration_with(&a, solve, b, start, count, orthogonal_to, options)
+    let mut operator = IterativeInverse { solver, fixed, pcg };
+    inverse_iteration_with(&mut operator, b, start, count, orthogonal_to, options)
 }
 
 /// [`inverse_subspace_iteration`] with a sparse Cholesky factor of the
@@ -306,22 +300,62 @@ pub fn factored_inverse_subspace_iteration(
     if factor.rows() != a.rows() {
         return Err(SolveError::DimensionMismatch(format!("the factor has {} rows, the matrix {}", factor.rows(), a.rows())));
     }
-    let solve = |rhs: &[f64], _: &[f64], _: f64| factor.solve(rhs).map(|x| (x, 0));
-    inverse_iteration_with(a, solve, b, start, count, orthogonal_to, options)
+    inverse_iteration_with(&mut FactoredInverse { a, factor }, b, start, count, orthogonal_to, options)
 }
 
-/// The iteration itself; `solve(rhs, x, σ)` returns A⁻¹ rhs (x, σ: the
-/// current Ritz pair, for warm starts) and the iterations it took.
+/// A and the application of A⁻¹ that inverse subspace iteration uses.
+trait Inverse {
+    fn matrix(&self) -> &crate::sparse::Csr;
+    /// A⁻¹ rhs and the CG iterations it took; (x, σ) is the current Ritz pair, for warm starts.
+    fn solve(&mut self, rhs: &[f64], x: &[f64], sigma: f64) -> Result<(Vec<f64>, usize), SolveError>;
+}
+
+/// A prepared, warm-started PCG solve per application.
+struct IterativeInverse<'a> {
+    solver: &'a mut super::PreparedSolver,
+    fixed: Option<&'a [Option<f64>]>,
+    pcg: &'a super::PcgOptions,
+}
+
+impl Inverse for IterativeInverse<'_> {
+    fn matrix(&self) -> &crate::sparse::Csr {
+        self.solver.matrix()
+    }
+
+    /// Warm-started at x / σ (exact for converged pairs).
+    fn solve(&mut self, rhs: &[f64], x: &[f64], sigma: f64) -> Result<(Vec<f64>, usize), SolveError> {
+        let guess: Vec<f64> = if sigma > 0.0 { x.iter().map(|x| x / sigma).collect() } else { vec![0.0; x.len()] };
+        let request = super::PreparedSolve { fixed: self.fixed, initial_guess: Some(&guess), ..Default::default() };
+        self.solver.solve_with(rhs, self.pcg, request).map(|s| (s.x, s.iterations))
+    }
+}
+
+/// Forward and backward substitution with a factor of A.
+struct FactoredInverse<'a> {
+    a: &'a crate::sparse::Csr,
+    factor: &'a super::SparseCholesky,
+}
+
+impl Inverse for FactoredInverse<'_> {
+    fn matrix(&self) -> &crate::sparse::Csr {
+        self.a
+    }
+
+    fn solve(&mut self, rhs: &[f64], _: &[f64], _: f64) -> Result<(Vec<f64>, usize), SolveError> {
+        self.factor.solve(rhs).map(|x| (x, 0))
+    }
+}
+
+/// The iteration itself, for either way of applying A⁻¹.
 fn inverse_iteration_with(
-    a: &crate::sparse::Csr,
-    mut solve: impl FnMut(&[f64], &[f64], f64) -> Result<(Vec<f64>, usize), SolveError>,
+    operator: &mut impl Inverse,
     b: &[f64],
     start: Vec<Vec<f64>>,
     count: usize,
     orthogonal_to: &[Vec<f64>],
     options: &EigenOptions,
 ) -> Result<InverseIteration, SolveError> {
-    let n = a.rows();
+    let n = operator.matrix().rows();
     if b.len() != n || start.iter().any(|v| v.len() != n) || orthogonal_to.iter().any(|v| v.len() != n) {
         return Err(SolveError::DimensionMismatch(format!("vectors must have length {n}")));
     }
@@ -340,23 +374,23 @@ fn inverse_iteration_with(
     let mut linear_iterations = 0;
     let mut worst = f64::INFINITY;
     let mut ax = vec![0.0; n];
-    let a_norm = a.outer_iterator().map(|row| row.iter().map(|(_, v)| v.abs()).sum::<f64>()).fold(0.0, f64::max);
+    let a_norm = operator.matrix().outer_iterator().map(|row| row.iter().map(|(_, v)| v.abs()).sum::<f64>()).fold(0.0, f64::max);
     for iteration in 0..=options.max_iterations {
         let mut y = Vec::with_capacity(x.len());
         for (xk, &sigma) in x.iter().zip(&values) {
             let rhs: Vec<f64> = xk.iter().zip(b).map(|(x, b)| x * b).collect();
-            let (solution, iterations) = solve(&rhs, xk, sigma)?;
+            let (solution, iterations) = operator.solve(&rhs, xk, sigma)?;
             linear_iterations += iterations;
             y.push(solution);
         }
         // Rayleigh–Ritz on span Y, B-orthonormalized.
         let basis = m_orthonormal_basis(b, &constraints, y);
-        let (eig, order) = rayleigh_ritz(a, &basis);
+        let (eig, order) = rayleigh_ritz(operator.matrix(), &basis);
         x = order.iter().map(|&c| ritz_vector(&basis, &eig, c, 0)).collect();
         values = order.iter().map(|&c| eig.eigenvalues[c]).collect();
         worst = 0.0;
         for k in 0..count.min(x.len()) {
-            spmv(a, &x[k], &mut ax);
+            spmv(operator.matrix(), &x[k], &mut ax);
             let scale = a_norm * x[k].iter().map(|v| v * v).sum::<f64>().sqrt();
             let r: f64 = ax.iter().zip(&x[k]).zip(b).map(|((ax, x), b)| (ax - values[k] * b * x).powi(2)).sum::<f64>().sqrt();
             worst = worst.max(if scale > 0.0 { r / scale } else { r });

@@ -42,11 +42,12 @@ impl Symbolic {
         let n = a.rows();
         let order = nested_dissection(a);
         // Postordering the elimination tree keeps the fill and makes every supernode contiguous.
-        let parent = elimination_tree(a, &order);
+        let parent = elimination_tree(a, &order, &inverse_of(&order));
         let post = postorder(&parent);
         let perm: Vec<u32> = post.iter().map(|&k| order[k as usize]).collect();
-        let parent = elimination_tree(a, &perm);
-        let counts = column_counts(a, &perm, &parent);
+        let inverse = inverse_of(&perm);
+        let parent = elimination_tree(a, &perm, &inverse);
+        let counts = column_counts(a, &perm, &inverse, &parent);
         let first = relaxed_supernodes(&parent, &counts);
         let mut column_super = vec![0u32; n];
         for s in 0..first.len() - 1 {
@@ -54,7 +55,7 @@ impl Symbolic {
                 column_super[j as usize] = s as u32;
             }
         }
-        let (lower_offsets, lower_rows, lower_source) = lower_triangle(a, &perm);
+        let (lower_offsets, lower_rows, lower_source) = lower_triangle(a, &perm, &inverse);
         let mut symbolic = Self {
             n,
             perm,
@@ -146,12 +147,11 @@ fn inverse_of(perm: &[u32]) -> Vec<u32> {
 }
 
 /// The elimination tree of P A Pᵀ (`NONE` at roots): Liu's algorithm with path compression.
-fn elimination_tree(a: &Csr, perm: &[u32]) -> Vec<u32> {
+fn elimination_tree(a: &Csr, perm: &[u32], inverse: &[u32]) -> Vec<u32> {
     let n = perm.len();
-    let inverse = inverse_of(perm);
     let (mut parent, mut ancestor) = (vec![NONE; n], vec![NONE; n]);
     for (k, &old) in perm.iter().enumerate() {
-        for (j, _) in permuted_row(a, &inverse, old as usize) {
+        for (j, _) in permuted_row(a, inverse, old as usize) {
             let mut i = j;
             while i != NONE && (i as usize) < k {
                 let next = ancestor[i as usize];
@@ -198,14 +198,13 @@ fn postorder(parent: &[u32]) -> Vec<u32> {
 /// Entries of each column of L (the diagonal included), from the row
 /// subtrees: row k of L is the union of the tree paths from the entries of
 /// row k of C's lower triangle up to k.
-fn column_counts(a: &Csr, perm: &[u32], parent: &[u32]) -> Vec<usize> {
+fn column_counts(a: &Csr, perm: &[u32], inverse: &[u32], parent: &[u32]) -> Vec<usize> {
     let n = perm.len();
-    let inverse = inverse_of(perm);
     let mut counts = vec![1usize; n];
     let mut flag = vec![NONE; n];
     for k in 0..n {
         flag[k] = k as u32;
-        for (j, _) in permuted_row(a, &inverse, perm[k] as usize) {
+        for (j, _) in permuted_row(a, inverse, perm[k] as usize) {
             let mut i = j;
             while (i as usize) < k && flag[i as usize] != k as u32 {
                 flag[i as usize] = k as u32;
@@ -275,15 +274,14 @@ fn relaxed_supernodes(parent: &[u32], counts: &[usize]) -> Vec<u32> {
 }
 
 /// The lower triangle of P A Pᵀ by columns, with each entry's position in `a.data()`.
-fn lower_triangle(a: &Csr, perm: &[u32]) -> (Vec<u32>, Vec<u32>, Vec<u32>) {
+fn lower_triangle(a: &Csr, perm: &[u32], inverse: &[u32]) -> (Vec<u32>, Vec<u32>, Vec<u32>) {
     let n = perm.len();
-    let inverse = inverse_of(perm);
     let mut offsets = Vec::with_capacity(n + 1);
     let (mut rows, mut source) = (Vec::with_capacity(a.nnz() / 2 + n), Vec::with_capacity(a.nnz() / 2 + n));
     offsets.push(0);
     for (k, &old) in perm.iter().enumerate() {
         // Column k of the lower triangle is row perm[k] of A at new indices ≥ k (A is symmetric).
-        for (j, p) in permuted_row(a, &inverse, old as usize) {
+        for (j, p) in permuted_row(a, inverse, old as usize) {
             if j as usize >= k {
                 rows.push(j);
                 source.push(p);
