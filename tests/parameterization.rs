@@ -162,6 +162,33 @@ fn symmetric_dirichlet_newton_decreases_monotonically_and_converges() {
 }
 
 #[test]
+fn newton_pins_the_rotation_and_converges_quadratically() {
+    // The energy is invariant under rotations of the plane. Unless one is
+    // pinned, the exact Hessian is indefinite along the rotation near the
+    // solution, every step falls back to the projected Hessian, and the tail
+    // converges linearly: 45 steps on Spot through a small hole, 26 with the
+    // pin (the last ones on the exact Hessian).
+    let closed = shared("spot_quadrangulated.obj");
+    let (spot, _, _) = generate::cut_hole(&closed, 0, closed.face_count() / 20);
+    let result = minimize_distortion(&spot, &NewtonOptions::default()).unwrap();
+    eprintln!(
+        "Spot disk: {} Newton iterations, energy {:.10}, |∇E|∞ {:.1e}",
+        result.iterations,
+        result.energies.last().unwrap(),
+        result.gradient_norm
+    );
+    assert!(result.iterations <= 32 && result.gradient_norm < 1e-4, "{} iterations, gradient {}", result.iterations, result.gradient_norm);
+    // The pin is undone: from a given start, vertex 0 and the direction to
+    // the vertex farthest from it stay where the start put them.
+    let start = tutte(&spot).unwrap();
+    let result = minimize_distortion(&spot, &NewtonOptions { initial: Some(start.clone()), ..Default::default() }).unwrap();
+    let far = (0..start.len()).max_by(|&a, &b| (start[a] - start[0]).norm().total_cmp(&(start[b] - start[0]).norm())).unwrap();
+    let angle = |uv: &[nalgebra::Vector2<f64>]| (uv[far].y - uv[0].y).atan2(uv[far].x - uv[0].x);
+    assert!((result.uv[0] - start[0]).norm() < 1e-12 * start[far].norm(), "vertex 0 moved");
+    assert!((angle(&result.uv) - angle(&start)).abs() < 1e-12, "turned by {}", angle(&result.uv) - angle(&start));
+}
+
+#[test]
 fn newton_on_the_arap_energy_reaches_the_local_global_minimum() {
     let mesh = cut_cube_sphere();
     let local_global = arap(&mesh, &ArapOptions { gradient_tolerance: 1e-7, ..Default::default() }).unwrap();

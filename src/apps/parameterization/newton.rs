@@ -6,7 +6,8 @@
 //! a_f Σ_k max(λ_k, 0) w_k w_kᵗ with w_k = K_fᵗ Q_k for the analytic
 //! eigenpairs (λ_k, Q_k) of ∂²Ψ/∂F²; the stabilization λ ‖P_f D_f U_f‖² adds
 //! 2 S_f ⊗ I₂ with S_f = L_f − a_f K_fᵗK_f. The Newton system, with one
-//! vertex pinned (translations), is solved by sparse Cholesky up to
+//! vertex pinned (translations) and one coordinate of a second (rotations),
+//! is solved by sparse Cholesky up to
 //! [`DIRECT_NEWTON_UNKNOWNS`] unknowns (the Hessian's pattern never changes,
 //! so the ordering and symbolic analysis are done once and every step only
 //! refactors), and beyond by multigrid-preconditioned CG, inexactly
@@ -299,16 +300,29 @@ pub fn minimize_distortion(mesh: &PolyMesh, options: &NewtonOptions) -> Result<P
         return Err(Error::InvalidArgument("the initial parameterization has flipped or degenerate faces".into()));
     }
     let mut energies = vec![e];
+    // The energy is invariant under rigid motions of the plane. Vertex 0 is
+    // held (translations), and so is the direction from it to the farthest
+    // vertex (rotations): uv is turned about vertex 0 until that direction is
+    // +x, the far vertex's y is held, and the turn is undone at the end.
+    // Without the second pin the Hessian is singular along the rotation, and
+    // the exact Hessian, whose curvature there is g·(u − u₀), goes indefinite
+    // near every solution: Newton then falls back to the projected Hessian
+    // and converges only linearly.
+    let far = (0..n).max_by(|&a, &b| (uv[a] - uv[0]).norm().total_cmp(&(uv[b] - uv[0]).norm())).unwrap_or(0);
+    let (origin, reach) = (uv[0], uv[far] - uv[0]);
+    let turn = nalgebra::Rotation2::new(reach.y.atan2(reach.x));
+    uv.iter_mut().for_each(|u| *u = origin + turn.inverse() * (*u - origin));
     let mut fixed = vec![false; 2 * n];
     fixed[0] = true;
     fixed[1] = true;
+    if far != 0 {
+        fixed[2 * far + 1] = true;
+    }
     if options.energy == DistortionEnergy::Conformal {
         // MIPS is scale invariant but the stabilization is not, so the energy
-        // would shrink the map forever: hold a second vertex, the farthest
-        // from vertex 0, as LSCM does (scale and rotation fixed).
-        let far = (0..n).max_by(|&a, &b| (uv[a] - uv[0]).norm().total_cmp(&(uv[b] - uv[0]).norm())).unwrap_or(0);
+        // would shrink the map forever: hold the far vertex entirely, as LSCM
+        // does (scale and rotation fixed).
         fixed[2 * far] = true;
-        fixed[2 * far + 1] = true;
     }
     let (mut iterations, mut linear_iterations) = (0, 0);
     let amg = AmgOptions::vector();
@@ -319,6 +333,10 @@ pub fn minimize_distortion(mesh: &PolyMesh, options: &NewtonOptions) -> Result<P
     // the projected one when CG meets negative curvature or the step does not
     // descend (Longva et al. 2023 discuss this trade).
     let mut exact = false;
+    // After the exact Hessian fails, it is tried again only once the gradient
+    // has shrunk tenfold: far from the solution it fails step after step, and
+    // each failure costs an assembly and (most of) a factorization.
+    let mut exact_retry_below = f64::INFINITY;
     let direct = options.solver.factors(2 * n, DIRECT_NEWTON_UNKNOWNS);
     let mut factor: Option<SparseCholesky> = None;
     let gradient_norm = loop {
@@ -341,9 +359,11 @@ pub fn minimize_distortion(mesh: &PolyMesh, options: &NewtonOptions) -> Result<P
             Some(p) => pcg_with(h, &rhs, None, p, &pcg, PcgControl { fixed: Some(&fixed), ..PcgControl::default() }),
         };
         let descends = |x: &[f64]| gradient.iter().zip(x).map(|(g, x)| g * x).sum::<f64>() < 0.0;
+        exact &= norm <= exact_retry_below;
         let mut attempt = if exact { solve(&problem.gradient_and_hessian(&uv, false).1) } else { solve(&projected) };
         if exact && !attempt.as_ref().is_ok_and(|s| descends(&s.x)) {
             exact = false;
+            exact_retry_below = 0.1 * norm;
             attempt = solve(&projected);
         }
         let solution = attempt?;
@@ -371,11 +391,15 @@ pub fn minimize_distortion(mesh: &PolyMesh, options: &NewtonOptions) -> Result<P
                 exact = t == 1.0;
             }
             // The exact Hessian's step failed: retry projected.
-            None if exact => exact = false,
+            None if exact => {
+                exact = false;
+                exact_retry_below = 0.1 * norm;
+            }
             // No decrease along the Newton direction at machine precision: converged as far as it goes.
             None => break norm,
         }
     };
+    uv.iter_mut().for_each(|u| *u = origin + turn * (*u - origin));
     Ok(Parameterization::scaled_back(
         uv,
         scale,
