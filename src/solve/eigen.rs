@@ -99,8 +99,9 @@ fn m_orthonormal_basis(m: &[f64], fixed: &[Vec<f64>], candidates: Vec<Vec<f64>>)
 }
 
 /// Rayleigh–Ritz on an M-orthonormal `basis`: the eigen-decomposition of
-/// Bᵗ A B and its columns ordered by ascending eigenvalue.
-fn rayleigh_ritz(a: &Csr, basis: &[Vec<f64>]) -> (SymmetricEigen<f64, nalgebra::Dyn>, Vec<usize>) {
+/// Bᵗ A B, its columns ordered by ascending eigenvalue, and A B (whose
+/// combinations give A times each Ritz vector without another product).
+fn rayleigh_ritz(a: &Csr, basis: &[Vec<f64>]) -> (SymmetricEigen<f64, nalgebra::Dyn>, Vec<usize>, Vec<Vec<f64>>) {
     let dim = basis.len();
     let a_basis: Vec<Vec<f64>> = basis
         .iter()
@@ -114,7 +115,7 @@ fn rayleigh_ritz(a: &Csr, basis: &[Vec<f64>]) -> (SymmetricEigen<f64, nalgebra::
     let eig = SymmetricEigen::new((&h + h.transpose()) * 0.5);
     let mut order: Vec<usize> = (0..dim).collect();
     order.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
-    (eig, order)
+    (eig, order, a_basis)
 }
 
 /// σ₀ = mean_i A_ii / Σ_i M_ii: the floor of the relative eigen-residual
@@ -193,10 +194,11 @@ pub fn smallest_eigenpairs_with(
     let start: Vec<Vec<f64>> =
         (0..block).map(|k| (0..n).map(|i| (((i + 1) * (2 * k + 3)) as f64 * 0.618_033_988_749_895).fract() - 0.5).collect()).collect();
     let mut x = m_orthonormal_basis(mass, &fixed, start);
+    // A x_k for the current block, combined from Rayleigh–Ritz's A B.
+    let mut ax: Vec<Vec<f64>> = Vec::new();
     let mut p: Vec<Vec<f64>> = Vec::new();
     let mut values = vec![0.0; x.len()];
     let mut worst = f64::INFINITY;
-    let mut av = vec![0.0; n];
     let (mut previous_energy, mut settled) = (f64::INFINITY, 0);
 
     for iteration in 0..=options.max_iterations {
@@ -205,10 +207,10 @@ pub fn smallest_eigenpairs_with(
             Vec::new()
         } else {
             x.iter()
+                .zip(&ax)
                 .zip(&values)
-                .map(|(xk, &theta)| {
-                    spmv(a, xk, &mut av);
-                    let r: Vec<f64> = av.iter().zip(xk).zip(mass).map(|((ax, x), m)| ax - theta * m * x).collect();
+                .map(|((xk, axk), &theta)| {
+                    let r: Vec<f64> = axk.iter().zip(xk).zip(mass).map(|((ax, x), m)| ax - theta * m * x).collect();
                     let mut z = vec![0.0; n];
                     preconditioner.apply(&r, &mut z);
                     z
@@ -217,10 +219,11 @@ pub fn smallest_eigenpairs_with(
         };
         let basis = m_orthonormal_basis(mass, &fixed, x.iter().cloned().chain(w).chain(p.iter().cloned()).collect());
         let dim = basis.len();
-        let (eig, mut order) = rayleigh_ritz(a, &basis);
+        let (eig, mut order, a_basis) = rayleigh_ritz(a, &basis);
         order.truncate(block.min(dim));
         let x_len = x.len().min(dim);
         let new_x: Vec<Vec<f64>> = order.iter().map(|&c| ritz_vector(&basis, &eig, c, 0)).collect();
+        ax = order.iter().map(|&c| ritz_vector(&a_basis, &eig, c, 0)).collect();
         // P: the part of the new X outside the old X's span (locally optimal direction).
         p = if iteration == 0 { Vec::new() } else { order.iter().map(|&c| ritz_vector(&basis, &eig, c, x_len)).collect() };
         x = new_x;
@@ -228,8 +231,7 @@ pub fn smallest_eigenpairs_with(
         // Residuals of the wanted pairs.
         worst = 0.0;
         for k in 0..count.min(x.len()) {
-            spmv(a, &x[k], &mut av);
-            let r: f64 = av.iter().zip(&x[k]).zip(mass).map(|((ax, x), m)| (ax - values[k] * m * x).powi(2) / m).sum::<f64>().sqrt();
+            let r: f64 = ax[k].iter().zip(&x[k]).zip(mass).map(|((ax, x), m)| (ax - values[k] * m * x).powi(2) / m).sum::<f64>().sqrt();
             worst = worst.max(r / values[k].abs().max(unit));
         }
         let energy: f64 = values.iter().take(count).sum();
@@ -373,7 +375,6 @@ fn inverse_iteration_with(
     let mut values: Vec<f64> = vec![0.0; x.len()];
     let mut linear_iterations = 0;
     let mut worst = f64::INFINITY;
-    let mut ax = vec![0.0; n];
     let a_norm = operator.matrix().outer_iterator().map(|row| row.iter().map(|(_, v)| v.abs()).sum::<f64>()).fold(0.0, f64::max);
     for iteration in 0..=options.max_iterations {
         let mut y = Vec::with_capacity(x.len());
@@ -385,12 +386,12 @@ fn inverse_iteration_with(
         }
         // Rayleigh–Ritz on span Y, B-orthonormalized.
         let basis = m_orthonormal_basis(b, &constraints, y);
-        let (eig, order) = rayleigh_ritz(operator.matrix(), &basis);
+        let (eig, order, a_basis) = rayleigh_ritz(operator.matrix(), &basis);
         x = order.iter().map(|&c| ritz_vector(&basis, &eig, c, 0)).collect();
         values = order.iter().map(|&c| eig.eigenvalues[c]).collect();
         worst = 0.0;
         for k in 0..count.min(x.len()) {
-            spmv(operator.matrix(), &x[k], &mut ax);
+            let ax = ritz_vector(&a_basis, &eig, order[k], 0);
             let scale = a_norm * x[k].iter().map(|v| v * v).sum::<f64>().sqrt();
             let r: f64 = ax.iter().zip(&x[k]).zip(b).map(|((ax, x), b)| (ax - values[k] * b * x).powi(2)).sum::<f64>().sqrt();
             worst = worst.max(if scale > 0.0 { r / scale } else { r });
