@@ -217,6 +217,8 @@ fn transport_aggregates(graph: &BlockGraph, theta: f64) -> Option<TransportAggre
     let mut local: Vec<(f64, f64)> = vec![(1.0, 0.0); nodes];
     let mut region = vec![u32::MAX; nodes];
     let mut placed = vec![u32::MAX; nodes];
+    // The aggregate whose walk last queued each node, and with what strength.
+    let mut queued = vec![(u32::MAX, 0.0f64); nodes];
     let mut heap = std::collections::BinaryHeap::new();
     for (g, group) in members.iter().enumerate() {
         let g = g as u32;
@@ -226,7 +228,11 @@ fn transport_aggregates(graph: &BlockGraph, theta: f64) -> Option<TransportAggre
                 region[indices[e] as usize] = g;
             }
         }
+        heap.clear();
         heap.push((Strength(f64::INFINITY), group[0]));
+        // The walk ends once every member is placed: the rest of the region
+        // only ever serves as stepping stones towards members.
+        let mut unplaced = group.len();
         while let Some((_, j)) = heap.pop() {
             if placed[j] == g {
                 continue;
@@ -246,10 +252,21 @@ fn transport_aggregates(graph: &BlockGraph, theta: f64) -> Option<TransportAggre
             }
             local[j] = if any { closest_rotation(m) } else { (1.0, 0.0) };
             placed[j] = g;
+            if agg[j] == g {
+                unplaced -= 1;
+                if unplaced == 0 {
+                    break;
+                }
+            }
             for e in indptr[j] as usize..indptr[j + 1] as usize {
                 let k = indices[e] as usize;
                 if region[k] == g && placed[k] != g {
-                    heap.push((Strength(blocks[e].iter().map(|x| x * x).sum::<f64>()), k));
+                    // Only a stronger coupling than k already has in the heap changes when k is placed.
+                    let strength = blocks[e].iter().map(|x| x * x).sum::<f64>();
+                    if queued[k].0 != g || strength > queued[k].1 {
+                        queued[k] = (g, strength);
+                        heap.push((Strength(strength), k));
+                    }
                 }
             }
         }
