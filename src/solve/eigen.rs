@@ -13,9 +13,10 @@
 //! the paired eigenvalues of the real form of complex operators such as the
 //! vector Laplacian).
 
+use super::amg::COMPLEX_DEFECT;
 use super::{IncompleteCholesky, Preconditioner};
 use crate::error::SolveError;
-use crate::sparse::{diagonal, diagonal_of, spmv, Csr};
+use crate::sparse::{as_complex, as_complex_mut, complex_form, diagonal, diagonal_of, spmv, ComplexCsr, Csr};
 use nalgebra::{DMatrix, SymmetricEigen};
 
 /// Options of [`smallest_eigenpairs`].
@@ -98,16 +99,44 @@ fn m_orthonormal_basis(m: &[f64], fixed: &[Vec<f64>], candidates: Vec<Vec<f64>>)
     basis
 }
 
+/// How A multiplies a vector: as stored, or, for a matrix of 2×2 blocks
+/// αI + βJ (the vector Laplacian's real form), as its complex form on
+/// interleaved (re, im) vectors — one complex entry and one index per block
+/// instead of four reals and four indices, so about half the memory traffic.
+enum Product<'a> {
+    Real(&'a Csr),
+    Complex(ComplexCsr),
+}
+
+impl<'a> Product<'a> {
+    fn of(a: &'a Csr) -> Self {
+        if a.rows() == a.cols() && a.rows() % 2 == 0 && a.rows() > 0 {
+            let (complex, defect) = complex_form(a);
+            if defect <= COMPLEX_DEFECT {
+                return Product::Complex(complex);
+            }
+        }
+        Product::Real(a)
+    }
+
+    fn apply(&self, x: &[f64], y: &mut [f64]) {
+        match self {
+            Product::Real(a) => spmv(a, x, y),
+            Product::Complex(a) => spmv(a, as_complex(x), as_complex_mut(y)),
+        }
+    }
+}
+
 /// Rayleigh–Ritz on an M-orthonormal `basis`: the eigen-decomposition of
 /// Bᵗ A B, its columns ordered by ascending eigenvalue, and A B (whose
 /// combinations give A times each Ritz vector without another product).
-fn rayleigh_ritz(a: &Csr, basis: &[Vec<f64>]) -> (SymmetricEigen<f64, nalgebra::Dyn>, Vec<usize>, Vec<Vec<f64>>) {
+fn rayleigh_ritz(a: &Product<'_>, basis: &[Vec<f64>]) -> (SymmetricEigen<f64, nalgebra::Dyn>, Vec<usize>, Vec<Vec<f64>>) {
     let dim = basis.len();
     let a_basis: Vec<Vec<f64>> = basis
         .iter()
         .map(|v| {
             let mut out = vec![0.0; v.len()];
-            spmv(a, v, &mut out);
+            a.apply(v, &mut out);
             out
         })
         .collect();
@@ -194,6 +223,7 @@ pub fn smallest_eigenpairs_with(
     let start: Vec<Vec<f64>> =
         (0..block).map(|k| (0..n).map(|i| (((i + 1) * (2 * k + 3)) as f64 * 0.618_033_988_749_895).fract() - 0.5).collect()).collect();
     let mut x = m_orthonormal_basis(mass, &fixed, start);
+    let product = Product::of(a);
     // A x_k for the current block, combined from Rayleigh–Ritz's A B.
     let mut ax: Vec<Vec<f64>> = Vec::new();
     let mut p: Vec<Vec<f64>> = Vec::new();
@@ -219,7 +249,7 @@ pub fn smallest_eigenpairs_with(
         };
         let basis = m_orthonormal_basis(mass, &fixed, x.iter().cloned().chain(w).chain(p.iter().cloned()).collect());
         let dim = basis.len();
-        let (eig, mut order, a_basis) = rayleigh_ritz(a, &basis);
+        let (eig, mut order, a_basis) = rayleigh_ritz(&product, &basis);
         order.truncate(block.min(dim));
         let x_len = x.len().min(dim);
         let new_x: Vec<Vec<f64>> = order.iter().map(|&c| ritz_vector(&basis, &eig, c, 0)).collect();
@@ -386,7 +416,7 @@ fn inverse_iteration_with(
         }
         // Rayleigh–Ritz on span Y, B-orthonormalized.
         let basis = m_orthonormal_basis(b, &constraints, y);
-        let (eig, order, a_basis) = rayleigh_ritz(operator.matrix(), &basis);
+        let (eig, order, a_basis) = rayleigh_ritz(&Product::Real(operator.matrix()), &basis);
         x = order.iter().map(|&c| ritz_vector(&basis, &eig, c, 0)).collect();
         values = order.iter().map(|&c| eig.eigenvalues[c]).collect();
         worst = 0.0;
