@@ -188,6 +188,12 @@ impl SparseCholesky {
                 let column = &block[j * h..(j + 1) * h];
                 let yj = y[f + j] / column[j];
                 y[f + j] = yj;
+                // A zero stays zero and updates nothing: with a sparse
+                // right-hand side (a heat source, a unit reaction) the forward
+                // pass only works along the source's path up the elimination tree.
+                if yj == 0.0 {
+                    continue;
+                }
                 for (&r, &v) in rows[j + 1..].iter().zip(&column[j + 1..]) {
                     y[r as usize] -= v * yj;
                 }
