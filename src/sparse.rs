@@ -462,3 +462,15 @@ pub fn complex_form(a: &Csr) -> (ComplexCsr, f64) {
     let nodes = a.rows() / 2;
     (csr_from_parts((nodes, nodes), indptr, indices, values), relative)
 }
+
+/// The lower triangle of the complex form of `a` when `a` is exactly the real
+/// form of a Hermitian matrix (square of even size, 2×2 blocks αI + βJ with
+/// defect 0, Hermitian), for [`hermitian_spmv`]: a quarter of the stored
+/// entries and indices of `a`. `None` otherwise.
+pub(crate) fn exact_hermitian_lower(a: &Csr) -> Option<ComplexCsr> {
+    if a.rows() != a.cols() || a.rows() % 2 != 0 {
+        return None;
+    }
+    let (complex, defect) = complex_form(a);
+    (defect == 0.0 && adjoint(&complex) == complex).then(|| lower_triangle(&complex))
+}

@@ -13,10 +13,9 @@
 //! the paired eigenvalues of the real form of complex operators such as the
 //! vector Laplacian).
 
-use super::amg::COMPLEX_DEFECT;
 use super::{IncompleteCholesky, Preconditioner};
 use crate::error::SolveError;
-use crate::sparse::{as_complex, as_complex_mut, complex_form, diagonal, diagonal_of, spmv, ComplexCsr, Csr};
+use crate::sparse::{as_complex, as_complex_mut, diagonal, diagonal_of, exact_hermitian_lower, hermitian_spmv, spmv, ComplexCsr, Csr};
 use nalgebra::{DMatrix, SymmetricEigen};
 
 /// Options of [`smallest_eigenpairs`].
@@ -99,30 +98,24 @@ fn m_orthonormal_basis(m: &[f64], fixed: &[Vec<f64>], candidates: Vec<Vec<f64>>)
     basis
 }
 
-/// How A multiplies a vector: as stored, or, for a matrix of 2×2 blocks
-/// αI + βJ (the vector Laplacian's real form), as its complex form on
-/// interleaved (re, im) vectors — one complex entry and one index per block
-/// instead of four reals and four indices, so about half the memory traffic.
+/// How A multiplies a vector: as stored, or, when A is exactly the real form
+/// of a Hermitian matrix (the vector Laplacian), by the lower triangle of its
+/// complex form on interleaved (re, im) vectors, a quarter of the entries
+/// and indices.
 enum Product<'a> {
     Real(&'a Csr),
-    Complex(ComplexCsr),
+    Hermitian(ComplexCsr),
 }
 
 impl<'a> Product<'a> {
     fn of(a: &'a Csr) -> Self {
-        if a.rows() == a.cols() && a.rows() % 2 == 0 && a.rows() > 0 {
-            let (complex, defect) = complex_form(a);
-            if defect <= COMPLEX_DEFECT {
-                return Product::Complex(complex);
-            }
-        }
-        Product::Real(a)
+        exact_hermitian_lower(a).map_or(Product::Real(a), Product::Hermitian)
     }
 
     fn apply(&self, x: &[f64], y: &mut [f64]) {
         match self {
             Product::Real(a) => spmv(a, x, y),
-            Product::Complex(a) => spmv(a, as_complex(x), as_complex_mut(y)),
+            Product::Hermitian(lower) => hermitian_spmv(lower, as_complex(x), as_complex_mut(y)),
         }
     }
 }

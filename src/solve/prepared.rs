@@ -17,7 +17,7 @@
 use super::pcg::pcg_operator;
 use super::{build_preconditioner, AmgOptions, PcgControl, PcgOptions, PcgSolution, Preconditioner, PreconditionerKind, Progress};
 use crate::error::SolveError;
-use crate::sparse::{adjoint, as_complex, as_complex_mut, complex_form, hermitian_spmv, lower_triangle, spmv, ComplexCsr, Csr};
+use crate::sparse::{as_complex, as_complex_mut, exact_hermitian_lower, hermitian_spmv, spmv, ComplexCsr, Csr};
 
 /// A symmetric positive (semi-)definite matrix, its preconditioner and the
 /// last solution (the next solve's initial guess).
@@ -147,14 +147,9 @@ impl PreparedSolver {
         })
     }
 
-    /// The lower triangle of the complex form of `a` when `a` is exactly the
-    /// real form of a Hermitian matrix (block size 2, defect 0).
+    /// [`exact_hermitian_lower`] of `a` for a block-size-2 system.
     fn exact_complex_form(a: &Csr, amg: &AmgOptions) -> Option<ComplexCsr> {
-        if amg.block_size != 2 {
-            return None;
-        }
-        let (complex, defect) = complex_form(a);
-        (defect == 0.0 && adjoint(&complex) == complex).then(|| lower_triangle(&complex))
+        (amg.block_size == 2).then(|| exact_hermitian_lower(a)).flatten()
     }
 
     /// y = A x.

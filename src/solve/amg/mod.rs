@@ -77,8 +77,8 @@ impl AmgOptions {
 }
 
 /// Relative defect ([`complex_form`]) below which a 2×2-block matrix is
-/// treated as complex (here and by the eigen-solvers): rounding, not structure.
-pub(super) const COMPLEX_DEFECT: f64 = 1e-12;
+/// treated as complex: rounding, not structure.
+const COMPLEX_DEFECT: f64 = 1e-12;
 
 /// The two kinds of hierarchy.
 #[derive(Debug, Clone)]
