@@ -29,6 +29,11 @@ use crate::solve::{pcg_with, Amg, AmgOptions, LinearSolver, PcgControl, PcgOptio
 use crate::sparse::Csr;
 use nalgebra::Vector2;
 
+/// After the exact Hessian fails, it is tried again once the gradient has
+/// shrunk by this factor: far from the solution it fails step after step, and
+/// each failure costs an assembly and (most of) a factorization.
+const EXACT_RETRY_SHRINK: f64 = 0.1;
+
 /// Newton systems with at most this many unknowns (2V) are solved by sparse
 /// Cholesky; larger ones by multigrid CG, whose setup and memory scale better.
 pub const DIRECT_NEWTON_UNKNOWNS: usize = 80_000;
@@ -333,9 +338,7 @@ pub fn minimize_distortion(mesh: &PolyMesh, options: &NewtonOptions) -> Result<P
     // the projected one when CG meets negative curvature or the step does not
     // descend (Longva et al. 2023 discuss this trade).
     let mut exact = false;
-    // After the exact Hessian fails, it is tried again only once the gradient
-    // has shrunk tenfold: far from the solution it fails step after step, and
-    // each failure costs an assembly and (most of) a factorization.
+    // Gradient norm below which the exact Hessian is tried again ([`EXACT_RETRY_SHRINK`]).
     let mut exact_retry_below = f64::INFINITY;
     let direct = options.solver.factors(2 * n, DIRECT_NEWTON_UNKNOWNS);
     let mut factor: Option<SparseCholesky> = None;
@@ -363,7 +366,7 @@ pub fn minimize_distortion(mesh: &PolyMesh, options: &NewtonOptions) -> Result<P
         let mut attempt = if exact { solve(&problem.gradient_and_hessian(&uv, false).1) } else { solve(&projected) };
         if exact && !attempt.as_ref().is_ok_and(|s| descends(&s.x)) {
             exact = false;
-            exact_retry_below = 0.1 * norm;
+            exact_retry_below = EXACT_RETRY_SHRINK * norm;
             attempt = solve(&projected);
         }
         let solution = attempt?;
@@ -393,7 +396,7 @@ pub fn minimize_distortion(mesh: &PolyMesh, options: &NewtonOptions) -> Result<P
             // The exact Hessian's step failed: retry projected.
             None if exact => {
                 exact = false;
-                exact_retry_below = 0.1 * norm;
+                exact_retry_below = EXACT_RETRY_SHRINK * norm;
             }
             // No decrease along the Newton direction at machine precision: converged as far as it goes.
             None => break norm,
