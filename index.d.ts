@@ -224,9 +224,11 @@ export interface DirectionFieldOptions {
 
 /** Options of {@link Mesh.geodesicDistance}. */
 export interface GeodesicOptions {
-  /** Heat time t = timeFactor · h², h the longest polygon diagonal. Default 1. */
+  /** Shortest heat time t = timeFactor · h², h the mean edge length. Default 0.5. */
   timeFactor?: number;
-  /** Stabilization λ (Eq. 13). Default 1. */
+  /** Double the heat time (at most 6 times) while a query's heat is negative somewhere; the mesh's kept solver keeps the longer time for later queries with the same options. Default true. */
+  adaptTime?: boolean;
+  /** Stabilization λ (Eq. 13). Default 1/3 (the isotropic nine-point stencil on square faces). */
   lambda?: number;
 }
 

@@ -381,61 +381,6 @@ fn sizes_of(mesh: &PolyMesh) -> Vec<u32> {
     mesh.face_offsets().windows(2).map(|w| w[1] - w[0]).collect()
 }
 
-/// A scan-like quad mesh, as `scanLike` in tests/support/generated.mjs: two
-/// rounds of subdivision without smoothing (an n-gon becomes n quads at its
-/// centroid and edge midpoints), pseudo-random noise of up to 0.15 mean edges
-/// on every coordinate, and three holes.
-fn scan_like(base: &PolyMesh) -> PolyMesh {
-    use std::collections::HashMap;
-    let mut positions = base.positions().to_vec();
-    let mut faces: Vec<Vec<u32>> = base.faces().map(<[u32]>::to_vec).collect();
-    for _ in 0..2 {
-        let mut midpoints: HashMap<(u32, u32), u32> = HashMap::new();
-        let mut next = Vec::with_capacity(4 * faces.len());
-        for face in &faces {
-            let n = face.len();
-            let centroid = face.iter().map(|&v| positions[v as usize]).sum::<nalgebra::Vector3<f64>>() / n as f64;
-            positions.push(centroid);
-            let c = (positions.len() - 1) as u32;
-            let mut mid = |a: u32, b: u32| {
-                *midpoints.entry((a.min(b), a.max(b))).or_insert_with(|| {
-                    positions.push((positions[a as usize] + positions[b as usize]) / 2.0);
-                    (positions.len() - 1) as u32
-                })
-            };
-            for k in 0..n {
-                let (prev, v, after) = (face[(k + n - 1) % n], face[k], face[(k + 1) % n]);
-                next.push(vec![v, mid(v, after), c, mid(prev, v)]);
-            }
-        }
-        faces = next;
-    }
-    let (mut total, mut count) = (0.0, 0);
-    for face in &faces {
-        for k in 0..face.len() {
-            total += (positions[face[k] as usize] - positions[face[(k + 1) % face.len()] as usize]).norm();
-            count += 1;
-        }
-    }
-    let amplitude = 0.15 * total / count as f64;
-    let mut state = 1u32;
-    let mut random = || {
-        state = state.wrapping_mul(1664525).wrapping_add(1013904223);
-        state as f64 / 2f64.powi(32) * 2.0 - 1.0
-    };
-    for p in &mut positions {
-        for k in 0..3 {
-            p[k] += amplitude * random();
-        }
-    }
-    let sizes: Vec<u32> = faces.iter().map(|f| f.len() as u32).collect();
-    let mut mesh = PolyMesh::from_flat_vectors(positions, &sizes, faces.concat()).unwrap();
-    for (seed, hole) in [(0, 400), (50_000, 900), (90_000, 250)] {
-        mesh = generate::cut_hole(&mesh, seed, hole).0;
-    }
-    mesh
-}
-
 /// The shared real meshes and the scan-like one: curvatures, the
 /// unconstrained smoothest 4-field, first and later geodesic queries, and the
 /// sparse Cholesky factorization of the heat operator M + t L.
@@ -450,7 +395,7 @@ fn real_mesh_benchmarks() {
             .iter()
             .map(|f| (f.to_string(), read(f)))
             .collect();
-    meshes.push(("scan-like (generated)".into(), scan_like(&read("blub_quadrangulated.obj"))));
+    meshes.push(("scan-like (generated)".into(), generate::scan_like(&read("blub_quadrangulated.obj"))));
     println!("\n| real mesh (native) | V | F | frames + face curvatures | smoothest 4-field (unconstrained) | geodesic, first query | geodesic, later query | Cholesky of M + t L: analyse + factor | refactor | solve | nnz(L) per row |");
     println!("|---|---|---|---|---|---|---|---|---|---|---|");
     for (name, mesh) in &meshes {
@@ -474,8 +419,9 @@ fn real_mesh_benchmarks() {
             q += 1;
             black_box(solver.distance(mesh, &[(q * 7919) % mesh.vertex_count()]).unwrap());
         });
-        let h = polyddg::apps::geodesic::longest_diagonal(mesh);
-        let heat = &sparse::diagonal(&dec::vertex_areas(mesh)) + &(&dec::laplacian(mesh, 1.0).unwrap() * (h * h));
+        let h = polyddg::apps::geodesic::mean_edge_length(mesh);
+        let heat =
+            &sparse::diagonal(&dec::vertex_areas(mesh)) + &(&dec::laplacian(mesh, options.lambda).unwrap() * (options.time_factor * h * h));
         let analyse = median(runs, || {
             black_box(SparseCholesky::new(&heat).unwrap());
         });

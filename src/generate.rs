@@ -2,7 +2,7 @@
 //! and benchmarks: planar grids of triangles, quads, hexagons and concave
 //! zigzag polygons; spheres of quads and of hexagons/pentagons; tori of
 //! triangles, quads, sheared quads and hexagons; barycentric duals and fan
-//! triangulations.
+//! triangulations; holes; a scan-like subdivided, noisy mesh.
 
 use crate::mesh::PolyMesh;
 use nalgebra::Vector3;
@@ -391,4 +391,60 @@ pub fn keep_faces(mesh: &PolyMesh, keep: &[bool]) -> (PolyMesh, Vec<u32>, Vec<u3
     let positions = original.iter().map(|&v| mesh.positions()[v as usize]).collect();
     let kept_faces = (0..mesh.face_count() as u32).filter(|&f| keep[f as usize]).collect();
     (build(positions, &faces), original, kept_faces)
+}
+
+/// A scan-like quad mesh, as `scanLike` in tests/support/generated.mjs: two
+/// rounds of subdivision without smoothing (an n-gon becomes n quads at its
+/// centroid and edge midpoints), pseudo-random noise of up to 0.15 mean edges
+/// on every coordinate, and three holes (of 400, 900 and 250 faces, grown
+/// from faces 0, 50,000 and 90,000 where the mesh has them). The benchmarks'
+/// large real-world stand-in: from Blub, 112k vertices.
+pub fn scan_like(base: &PolyMesh) -> PolyMesh {
+    let mut positions = base.positions().to_vec();
+    let mut faces: Vec<Vec<u32>> = base.faces().map(<[u32]>::to_vec).collect();
+    for _ in 0..2 {
+        let mut midpoints: HashMap<(u32, u32), u32> = HashMap::new();
+        let mut next = Vec::with_capacity(4 * faces.len());
+        for face in &faces {
+            let n = face.len();
+            let centroid = face.iter().map(|&v| positions[v as usize]).sum::<Vector3<f64>>() / n as f64;
+            positions.push(centroid);
+            let c = (positions.len() - 1) as u32;
+            let mut mid = |a: u32, b: u32| {
+                *midpoints.entry((a.min(b), a.max(b))).or_insert_with(|| {
+                    positions.push((positions[a as usize] + positions[b as usize]) / 2.0);
+                    (positions.len() - 1) as u32
+                })
+            };
+            for k in 0..n {
+                let (prev, v, after) = (face[(k + n - 1) % n], face[k], face[(k + 1) % n]);
+                next.push(vec![v, mid(v, after), c, mid(prev, v)]);
+            }
+        }
+        faces = next;
+    }
+    let (mut total, mut count) = (0.0, 0);
+    for face in &faces {
+        for k in 0..face.len() {
+            total += (positions[face[k] as usize] - positions[face[(k + 1) % face.len()] as usize]).norm();
+            count += 1;
+        }
+    }
+    let amplitude = 0.15 * total / count as f64;
+    let mut state = 1u32;
+    let mut random = || {
+        state = state.wrapping_mul(1664525).wrapping_add(1013904223);
+        state as f64 / 2f64.powi(32) * 2.0 - 1.0
+    };
+    for p in &mut positions {
+        for k in 0..3 {
+            p[k] += amplitude * random();
+        }
+    }
+    let faces: Vec<Vec<usize>> = faces.iter().map(|f| f.iter().map(|&v| v as usize).collect()).collect();
+    let mut mesh = build(positions, &faces);
+    for (seed, hole) in [(0, 400), (50_000, 900), (90_000, 250)] {
+        mesh = cut_hole(&mesh, seed, hole).0;
+    }
+    mesh
 }

@@ -106,8 +106,8 @@ fn great_circle(a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
     a.normalize().cross(&b.normalize()).norm().atan2(a.normalize().dot(&b.normalize()))
 }
 
-fn geodesic_mean_error(mesh: &PolyMesh, factor: f64) -> f64 {
-    let d = geodesic_distance(mesh, &[0], &GeodesicOptions { time_factor: factor, ..Default::default() }).unwrap();
+fn geodesic_mean_error(mesh: &PolyMesh) -> f64 {
+    let d = geodesic_distance(mesh, &[0], &GeodesicOptions::default()).unwrap();
     assert_eq!(d[0], 0.0);
     let x = mesh.positions();
     d.iter().zip(x).map(|(d, p)| (d - great_circle(&x[0], p)).abs()).sum::<f64>() / d.len() as f64
@@ -115,12 +115,12 @@ fn geodesic_mean_error(mesh: &PolyMesh, factor: f64) -> f64 {
 
 #[test]
 fn heat_geodesics_on_spheres_converge() {
-    // Finest mean errors measured: 0.020 (quads), 0.025 (hexagons).
+    // Finest mean errors measured: 0.0103 (quads), 0.0116 (hexagons).
     for (name, meshes, bound) in [
-        ("quad sphere", [8, 16, 32].map(generate::cube_sphere).to_vec(), 0.04),
-        ("hex sphere", (2..=4).map(generate::hexagon_sphere).collect(), 0.05),
+        ("quad sphere", [8, 16, 32].map(generate::cube_sphere).to_vec(), 0.02),
+        ("hex sphere", (2..=4).map(generate::hexagon_sphere).collect(), 0.023),
     ] {
-        let errors: Vec<f64> = meshes.iter().map(|m| geodesic_mean_error(m, 1.0)).collect();
+        let errors: Vec<f64> = meshes.iter().map(geodesic_mean_error).collect();
         eprintln!("{name}: faces {:?}, mean errors {errors:?}", meshes.iter().map(|m| m.face_count()).collect::<Vec<_>>());
         assert!(errors.windows(2).all(|w| w[1] < w[0]), "{name}: error must decrease");
         assert!(errors[2] < bound, "{name}: mean error {} at {} faces", errors[2], meshes[2].face_count());
@@ -140,7 +140,8 @@ fn heat_geodesics_with_several_sources() {
     }
     eprintln!("three sources on a 1536-quad sphere: mean error {mean:.4}");
     assert!(sources.iter().all(|&s| d[s] == 0.0));
-    assert!(mean < 0.05, "mean error {mean}");
+    // Measured 0.0184.
+    assert!(mean < 0.035, "mean error {mean}");
     assert!(geodesic_distance(&mesh, &[], &GeodesicOptions::default()).is_err());
     assert!(geodesic_distance(&mesh, &[99_999], &GeodesicOptions::default()).unwrap_err().to_string().contains("99999"));
 }
@@ -160,20 +161,17 @@ fn a_kept_geodesic_solver_answers_each_query_for_its_own_source() {
             let exact = sources.iter().map(|&s| great_circle(&x[s], p)).fold(f64::MAX, f64::min);
             mean += (d[v] - exact).abs() / x.len() as f64;
         }
-        // The same distances as a one-off solve of that query, solved tighter than
-        // the default 1e-10 (later queries are factored, the first is iterative).
-        let tight = GeodesicOptions { tolerance: 1e-12, ..GeodesicOptions::default() };
-        let fresh = geodesic_distance(&mesh, &sources, &tight).unwrap();
+        // The same distances as a one-off solve of that query at the kept solver's heat time.
+        let time_factor = solver.time_factors()[0].unwrap();
+        let fresh = geodesic_distance(&mesh, &sources, &GeodesicOptions { time_factor, adapt_time: false, ..Default::default() }).unwrap();
         let gap = d.iter().zip(&fresh).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
         eprintln!("sources {sources:?}: mean error {mean:.4}, kept vs fresh {gap:.1e}");
         assert!(sources.iter().all(|&s| d[s] == 0.0));
-        assert!(mean < 0.06, "sources {sources:?}: mean error {mean}");
-        // The first query is iterative to the default 1e-10 (1.4e-6 measured); later
-        // ones are factored, as exact as the tight reference (4.5e-8 measured).
-        let bound = if query == 0 { 3e-6 } else { 1e-7 };
-        assert!(gap < bound, "sources {sources:?}: kept and fresh solvers differ by {gap}");
-        // The first query factors nothing; the second factors the component.
-        assert_eq!(solver.factored_components(), usize::from(query > 0), "query {query}");
+        // Measured 0.0152-0.0211.
+        assert!(mean < 0.04, "sources {sources:?}: mean error {mean}");
+        assert!(gap < 1e-12, "sources {sources:?}: kept and fresh solvers differ by {gap}");
+        // The component is factored on the first query.
+        assert_eq!(solver.factored_components(), 1, "query {query}");
     }
     let other = generate::cube_sphere(8);
     assert!(solver.distance(&other, &[0]).unwrap_err().to_string().contains("another mesh"));
@@ -190,41 +188,4 @@ fn interpolation_reproduces_linear_scalars_and_parallel_vectors_on_planes() {
     let vectors: Vec<(usize, Vector3<f64>)> = given.iter().map(|&(v, _)| (v, Vector3::new(0.6, 0.8, 0.0))).collect();
     let w = interpolate_vectors(&mesh, &vectors[..3], 1.0).unwrap();
     assert!(w.iter().all(|w| (w - Vector3::new(0.6, 0.8, 0.0)).norm() < 1e-8));
-}
-
-/// The heat step's time: the polygon Laplacian is not an M-matrix, so a
-/// short heat time makes (M + t L)⁻¹ δ negative away from the source, and
-/// the normalized gradient then points the wrong way there. The default
-/// t = h² (h the longest polygon diagonal) keeps the heat positive on the
-/// shared meshes; a quarter of it does not on Blub and wingnut.
-#[test]
-fn the_default_heat_time_keeps_the_heat_positive() {
-    use polyddg::solve::SparseCholesky;
-    let negatives = |mesh: &PolyMesh, factor: f64| {
-        let h = polyddg::apps::geodesic::longest_diagonal(mesh);
-        let l = dec::laplacian(mesh, 1.0).unwrap();
-        let heat = &polyddg::sparse::diagonal(&dec::vertex_areas(mesh)) + &(&l * (factor * h * h));
-        let cholesky = SparseCholesky::new(&heat).unwrap();
-        let n = mesh.vertex_count();
-        [0, n / 3, n / 2]
-            .iter()
-            .map(|&s| {
-                let mut delta = vec![0.0; n];
-                delta[s] = 1.0;
-                cholesky.solve(&delta).unwrap().iter().filter(|&&u| u < 0.0).count()
-            })
-            .max()
-            .unwrap()
-    };
-    for name in ["spot_quadrangulated.obj", "blub_quadrangulated.obj", "quadknot.obj", "wingnut.obj", "mountain.obj"] {
-        let path = format!("{}/meshes/{name}", env!("CARGO_MANIFEST_DIR"));
-        let mesh = polyddg::read_obj(&std::fs::read_to_string(path).unwrap()).unwrap();
-        let (default, quarter) = (negatives(&mesh, 1.0), negatives(&mesh, 0.25));
-        eprintln!("{name}: negative heat at {default} vertices with the default time, {quarter} with a quarter of it");
-        assert_eq!(default, 0, "{name}");
-        if name.starts_with("blub") || name.starts_with("wingnut") {
-            // Measured 175 and 37: the test can tell a short time from the default.
-            assert!(quarter > 20, "{name}: {quarter}");
-        }
-    }
 }

@@ -6,43 +6,70 @@
 use crate::dec;
 use crate::error::{Error, Result};
 use crate::mesh::PolyMesh;
-use crate::solve::{solve_symmetric, AmgOptions, PcgOptions, PreconditionerKind, PreparedSolve, PreparedSolver, SparseCholesky};
+use crate::solve::{AmgOptions, PcgOptions, PreconditionerKind, PreparedSolve, PreparedSolver, SparseCholesky};
 use crate::sparse::{diagonal, mul_vec, Csr};
 use nalgebra::Vector3;
 
 /// Options of [`geodesic_distance`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct GeodesicOptions {
-    /// The heat time is t = `time_factor` · h², h the longest polygon diagonal
-    /// of the mesh (the longest distance between two vertices of one face, so
-    /// that heat reaches across every face; §7.2). Default 1.
+    /// The shortest heat time, t = `time_factor` · h², h the mean edge length
+    /// of the component (the length scale of Crane et al. 2013, §3.2.4).
+    /// Default 0.5.
     pub time_factor: f64,
-    /// Stabilization weight λ. Default 1.
+    /// Double the heat time while the heat of a query is negative somewhere,
+    /// at most [`MAX_HEAT_LENGTHENINGS`] times. The polygon Laplacian is not
+    /// an M-matrix, so (M + t L)⁻¹ δ oscillates in the far field below some
+    /// time, which grows with the mesh's extent in edge lengths, and where
+    /// the heat is negative its normalized gradient points the wrong way. A
+    /// solver's time only grows: a query that lengthens it answers later
+    /// queries with the longer time. Default true.
+    pub adapt_time: bool,
+    /// Stabilization weight λ of the Laplacian (Eq. 13). Default 1/3, not the
+    /// paper's λ = 1 (the most accurate for Poisson problems, Fig. 4): the
+    /// entry of the Laplacian between opposite corners of a square is λ − 1/2,
+    /// so for λ > 1/2 it is positive and short-time heat turns negative, and at
+    /// λ = 1/3 a grid of squares gets the isotropic nine-point stencil. On the
+    /// shared meshes this gives the most accurate distances.
     pub lambda: f64,
-    /// Relative residual of the solves. Default 1e-10.
+    /// Relative residual of the iterative solves (components too large to
+    /// factor, or with pivots at rounding level). Default 1e-10.
     pub tolerance: f64,
 }
 
 impl Default for GeodesicOptions {
     fn default() -> Self {
-        Self { time_factor: 1.0, lambda: 1.0, tolerance: 1e-10 }
+        Self { time_factor: 0.5, adapt_time: true, lambda: 1.0 / 3.0, tolerance: 1e-10 }
     }
 }
 
-/// The longest distance between two vertices of a face, over all faces.
-pub fn longest_diagonal(mesh: &PolyMesh) -> f64 {
+/// How many times a solver may double its heat time (up to 64 times the
+/// shortest time).
+pub const MAX_HEAT_LENGTHENINGS: u32 = 6;
+
+/// A factored heat step is negative where any value is below zero: its far
+/// field, however small, is what orients the distant faces. An iterative heat
+/// step is accurate only to its tolerance, so there heat below −10 ·
+/// tolerance · max u counts.
+const ITERATIVE_NEGATIVE_HEAT: f64 = 10.0;
+
+/// The mean length of the face edges (each face's edges counted once per
+/// face), 0 for a mesh without faces.
+pub fn mean_edge_length(mesh: &PolyMesh) -> f64 {
     let x = mesh.positions();
-    mesh.faces()
-        .map(|face| {
-            let mut longest = 0.0f64;
-            for (i, &a) in face.iter().enumerate() {
-                for &b in &face[i + 1..] {
-                    longest = longest.max((x[a as usize] - x[b as usize]).norm());
-                }
-            }
-            longest
-        })
-        .fold(0.0, f64::max)
+    let (mut total, mut count) = (0.0, 0usize);
+    for face in mesh.faces() {
+        for (i, &a) in face.iter().enumerate() {
+            let b = face[(i + 1) % face.len()];
+            total += (x[a as usize] - x[b as usize]).norm();
+            count += 1;
+        }
+    }
+    if count == 0 {
+        0.0
+    } else {
+        total / count as f64
+    }
 }
 
 /// Approximate geodesic distance from the `sources` to every vertex. Each
@@ -53,9 +80,9 @@ pub fn geodesic_distance(mesh: &PolyMesh, sources: &[usize], options: &GeodesicO
     GeodesicSolver::new(mesh, options)?.distance(mesh, sources)
 }
 
-/// Components of at most this many vertices are factored from their second
-/// query on (two sparse Cholesky factors, about 2 × 75 entries per vertex);
-/// larger ones keep iterative solvers with their preconditioners.
+/// Components of at most this many vertices are factored (two sparse
+/// Cholesky factors, about 2 × 75 entries per vertex); larger ones are
+/// solved by preconditioned conjugate gradients.
 pub const DIRECT_GEODESIC_VERTICES: usize = 150_000;
 
 /// Queries with at most this many sources use the factored Poisson step
@@ -64,8 +91,7 @@ pub const DIRECT_GEODESIC_VERTICES: usize = 150_000;
 pub const DIRECT_GEODESIC_SOURCES: usize = 16;
 
 /// The heat method prepared for repeated queries on one mesh, per
-/// face-connected component: the first query is solved iteratively, nothing
-/// kept but the operators; from the second on, a component of at most
+/// face-connected component, on its first query: a component of at most
 /// [`DIRECT_GEODESIC_VERTICES`] keeps sparse Cholesky factors of the heat
 /// operator M + t L and of the pinned Laplacian (one symbolic analysis for
 /// both), so a query costs a few triangular solves, a gradient and a
@@ -82,13 +108,17 @@ pub struct GeodesicSolver {
 /// What one connected component keeps between queries.
 struct PartSolver {
     operators: Operators,
+    /// The shortest heat time, `time_factor` · h².
+    shortest_time: f64,
+    /// How many times the heat time was doubled.
+    lengthenings: u32,
     solves: PartSolves,
 }
 
 /// A component's operators.
 struct Operators {
     laplacian: Csr,
-    heat: Csr,
+    masses: Vec<f64>,
     gradient: Csr,
     divergence: Csr,
     face_areas: Vec<f64>,
@@ -96,14 +126,10 @@ struct Operators {
 
 /// How a component's two linear systems are solved.
 enum PartSolves {
-    /// Not solved yet: the first query builds preconditioners for itself only.
-    Unsolved,
-    /// Solved once: the next query prepares the kept solves.
-    SolvedOnce,
     /// Factored: the heat operator and L + L_pp e_p e_pᵀ (p the vertex of
     /// the largest L_pp; positive definite on a connected mesh).
     Factored { heat: Box<SparseCholesky>, laplacian: Box<SparseCholesky> },
-    /// Too large to factor: the preconditioned solvers, kept.
+    /// Too large to factor, or pivots at rounding level: the preconditioned solvers.
     Iterative { heat: Box<PreparedSolver>, poisson: Box<PreparedSolver> },
 }
 
@@ -125,9 +151,16 @@ impl GeodesicSolver {
         &self.options
     }
 
-    /// How many components answer their later queries from factors.
+    /// How many components answer their queries from factors.
     pub fn factored_components(&self) -> usize {
         self.parts.iter().filter(|p| matches!(p, Some(PartSolver { solves: PartSolves::Factored { .. }, .. }))).count()
+    }
+
+    /// The time factor each component's heat step uses now (t / h²), `None`
+    /// for a component not queried yet: `time_factor` · 2^k after k
+    /// lengthenings.
+    pub fn time_factors(&self) -> Vec<Option<f64>> {
+        self.parts.iter().map(|p| p.as_ref().map(|p| self.options.time_factor * p.lengthening())).collect()
     }
 
     /// The distance from `sources` on `mesh` (the mesh it was built for), as [`geodesic_distance`].
@@ -160,7 +193,7 @@ impl GeodesicSolver {
             let mut local: Vec<usize> = given.iter().map(|&(s, ())| s).collect();
             local.sort_unstable();
             local.dedup();
-            values.push(solver.distance(&local, self.options.tolerance)?);
+            values.push(solver.distance(&local, &self.options)?);
         }
         Ok(self.components.scatter_vertices(&values, f64::NAN))
     }
@@ -169,74 +202,95 @@ impl GeodesicSolver {
 impl PartSolver {
     fn new(mesh: &PolyMesh, options: &GeodesicOptions) -> Result<Self> {
         let laplacian = dec::laplacian(mesh, options.lambda)?;
-        let h = longest_diagonal(mesh);
-        let t = options.time_factor * h * h;
-        let heat = &diagonal(&dec::vertex_areas(mesh)) + &(&laplacian * t);
+        let h = mean_edge_length(mesh);
+        let shortest_time = options.time_factor * h * h;
         let gradient = dec::gradient(mesh);
         let divergence = gradient.transpose_view().to_csr();
-        let operators = Operators { laplacian, heat, gradient, divergence, face_areas: dec::face_areas(mesh) };
-        Ok(Self { operators, solves: PartSolves::Unsolved })
+        let operators = Operators { laplacian, masses: dec::vertex_areas(mesh), gradient, divergence, face_areas: dec::face_areas(mesh) };
+        let solves = operators.prepared(shortest_time)?;
+        Ok(Self { operators, shortest_time, lengthenings: 0, solves })
     }
 
-    /// Heat step (M + t L) u = δ, normalized face gradients X = −∇u/|∇u|,
-    /// then L φ = Gᵗ A X with φ = 0 at the sources.
-    fn distance(&mut self, sources: &[usize], tolerance: f64) -> Result<Vec<f64>> {
-        let ops = &self.operators;
-        let nv = ops.heat.rows();
-        let pcg = PcgOptions { tolerance, ..PcgOptions::default() };
+    /// 2^k after k lengthenings.
+    fn lengthening(&self) -> f64 {
+        f64::from(1u32 << self.lengthenings)
+    }
+
+    /// Heat step (M + t L) u = δ (t lengthened while u is negative, when
+    /// adapting), normalized face gradients X = −∇u/|∇u|, then L φ = Gᵗ A X
+    /// with φ = 0 at the sources.
+    fn distance(&mut self, sources: &[usize], options: &GeodesicOptions) -> Result<Vec<f64>> {
+        let nv = self.operators.masses.len();
+        let pcg = PcgOptions { tolerance: options.tolerance, ..PcgOptions::default() };
         let mut delta = vec![0.0; nv];
         for &s in sources {
             delta[s] = 1.0;
         }
+        // Each query starts cold: the previous source's solution is no better a guess than zero.
+        let cold = || PreparedSolve { cold: true, ..Default::default() };
+        let u = loop {
+            let (u, negative) = match &mut self.solves {
+                PartSolves::Factored { heat, .. } => (heat.solve(&delta)?, 0.0),
+                PartSolves::Iterative { heat, .. } => {
+                    (heat.solve_with(&delta, &pcg, cold())?.x, ITERATIVE_NEGATIVE_HEAT * options.tolerance)
+                }
+            };
+            let largest = u.iter().fold(0.0f64, |m, &x| m.max(x));
+            if !options.adapt_time || self.lengthenings >= MAX_HEAT_LENGTHENINGS || u.iter().all(|&x| x >= -negative * largest) {
+                break u;
+            }
+            self.lengthenings += 1;
+            let heat = self.operators.heat(self.shortest_time * self.lengthening());
+            match &mut self.solves {
+                PartSolves::Factored { heat: factor, .. } => match factor.refactor(&heat) {
+                    Ok(()) => {}
+                    // A sum that cancelled to a different pattern: analyse it anew.
+                    Err(crate::error::SolveError::DimensionMismatch(_)) => **factor = SparseCholesky::new(&heat)?,
+                    Err(e) => return Err(e.into()),
+                },
+                PartSolves::Iterative { heat: solver, .. } => {
+                    **solver = PreparedSolver::new(heat, PreconditionerKind::IncompleteCholesky, &AmgOptions::default())?
+                }
+            }
+        };
+        let ops = &self.operators;
+        let b = ops.divergence_of_normalized_gradient(&u);
         let mut fixed = vec![None; nv];
         for &s in sources {
             fixed[s] = Some(0.0);
         }
-        // Each query starts cold: the previous source's solution is no better a guess than zero.
-        let cold = || PreparedSolve { cold: true, ..Default::default() };
-        if let PartSolves::Unsolved = self.solves {
-            // The heat step is well conditioned; the Poisson step is where multigrid pays off.
-            let u = solve_symmetric(&ops.heat, &delta, None, PreconditionerKind::IncompleteCholesky, &pcg)?.x;
-            let b = ops.divergence_of_normalized_gradient(&u);
-            self.solves = PartSolves::SolvedOnce;
-            return Ok(super::poisson::solve_with_fixed(&ops.laplacian, &b, &fixed, PreconditionerKind::Amg, &pcg)?.x);
-        }
-        if let PartSolves::SolvedOnce = self.solves {
-            self.solves = ops.prepared()?;
-        }
         match &mut self.solves {
-            PartSolves::Factored { heat, laplacian } => {
-                let u = heat.solve(&delta)?;
-                let b = ops.divergence_of_normalized_gradient(&u);
+            PartSolves::Factored { laplacian, .. } => {
                 if sources.len() > DIRECT_GEODESIC_SOURCES {
                     return Ok(super::poisson::solve_with_fixed(&ops.laplacian, &b, &fixed, PreconditionerKind::Amg, &pcg)?.x);
                 }
                 factored_poisson(laplacian, &b, sources)
             }
-            PartSolves::Iterative { heat, poisson } => {
-                let u = heat.solve_with(&delta, &pcg, cold())?.x;
-                let b = ops.divergence_of_normalized_gradient(&u);
-                Ok(poisson.solve_with(&b, &pcg, PreparedSolve { fixed: Some(&fixed), ..cold() })?.x)
-            }
-            PartSolves::Unsolved | PartSolves::SolvedOnce => Err(Error::InvalidArgument("internal: geodesic solves not prepared".into())),
+            PartSolves::Iterative { poisson, .. } => Ok(poisson.solve_with(&b, &pcg, PreparedSolve { fixed: Some(&fixed), ..cold() })?.x),
         }
     }
 }
 
 impl Operators {
-    /// What later queries keep: factors up to [`DIRECT_GEODESIC_VERTICES`], preconditioners beyond.
-    fn prepared(&self) -> Result<PartSolves> {
-        if self.heat.rows() <= DIRECT_GEODESIC_VERTICES {
-            match self.factored() {
+    /// M + t L.
+    fn heat(&self, time: f64) -> Csr {
+        &diagonal(&self.masses) + &(&self.laplacian * time)
+    }
+
+    /// The solves of a component at heat time `time`: factors up to
+    /// [`DIRECT_GEODESIC_VERTICES`], preconditioners beyond.
+    fn prepared(&self, time: f64) -> Result<PartSolves> {
+        let heat = self.heat(time);
+        if heat.rows() <= DIRECT_GEODESIC_VERTICES {
+            match self.factored(&heat) {
                 Ok(solves) => return Ok(solves),
-                // Rounding-level pivots on nearly degenerate meshes: CG solves these,
-                // as it solved the first query.
+                // Rounding-level pivots on nearly degenerate meshes: CG solves these.
                 Err(Error::Solve(_)) => {}
                 Err(e) => return Err(e),
             }
         }
         Ok(PartSolves::Iterative {
-            heat: Box::new(PreparedSolver::new(self.heat.clone(), PreconditionerKind::IncompleteCholesky, &AmgOptions::default())?),
+            heat: Box::new(PreparedSolver::new(heat, PreconditionerKind::IncompleteCholesky, &AmgOptions::default())?),
             poisson: Box::new(PreparedSolver::new(self.laplacian.clone(), PreconditionerKind::Amg, &AmgOptions::default())?),
         })
     }
@@ -245,9 +299,9 @@ impl Operators {
     /// L is written on that pattern: one analysis, two factorizations (a
     /// second analysis if it does not fit). L is pinned at its largest
     /// diagonal entry, doubled.
-    fn factored(&self) -> Result<PartSolves> {
-        let heat = SparseCholesky::new(&self.heat)?;
-        let shared = on_pattern(&self.heat, &self.laplacian);
+    fn factored(&self, heat_matrix: &Csr) -> Result<PartSolves> {
+        let heat = SparseCholesky::new(heat_matrix)?;
+        let shared = on_pattern(heat_matrix, &self.laplacian);
         let shares_pattern = shared.is_some();
         let mut pinned_laplacian = shared.unwrap_or_else(|| self.laplacian.clone());
         let diagonal = crate::sparse::diagonal_of(&pinned_laplacian);

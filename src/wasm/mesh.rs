@@ -299,17 +299,19 @@ impl Mesh {
     }
 
     /// Heat-method geodesic distance (Crane et al. 2013) from the source
-    /// vertices; options `{ timeFactor = 1, lambda = 1 }` (t = timeFactor · h²,
-    /// h the longest polygon diagonal). Distance 0 at the sources. The mesh
-    /// keeps a [`geodesic::GeodesicSolver`] for its last options: from the
-    /// second query on, components are factored and a query is a few
-    /// triangular solves.
+    /// vertices; options `{ timeFactor = 0.5, adaptTime = true, lambda = 1/3 }`
+    /// (the shortest heat time t = timeFactor · h², h the mean edge length;
+    /// see [`GeodesicOptions`]). Distance 0 at the sources. The mesh keeps a
+    /// [`geodesic::GeodesicSolver`] for its last options: components are
+    /// factored on the first query and a later query is a few triangular
+    /// solves.
     #[wasm_bindgen(js_name = geodesicDistance)]
     pub fn geodesic_distance(&self, sources: &[u32], options: JsValue) -> Result<Vec<f64>, JsError> {
         let input: GeodesicInput = parse_options(options, "geodesic options")?;
         let defaults = GeodesicOptions::default();
         let options = GeodesicOptions {
             time_factor: input.time_factor.unwrap_or(defaults.time_factor),
+            adapt_time: input.adapt_time.unwrap_or(defaults.adapt_time),
             lambda: input.lambda.unwrap_or(defaults.lambda),
             ..defaults
         };
@@ -738,6 +740,7 @@ enum MergeInput {
 #[serde(rename_all = "camelCase", default, deny_unknown_fields)]
 struct GeodesicInput {
     time_factor: Option<f64>,
+    adapt_time: Option<bool>,
     lambda: Option<f64>,
 }
 
