@@ -216,3 +216,20 @@ fn irregular_patterns_factor_exactly() {
     println!("irregular: nnz(L) {}, residual {residual:.1e}", factor.factor_nnz());
     assert!(residual < 1e-12, "residual {residual}");
 }
+
+/// The pieces nested dissection leaves unsplit are ordered by minimum degree
+/// counting their separator neighbours: on Spot and a cube sphere that keeps
+/// nnz(L) a fifth below a profile (reverse Cuthill–McKee) order of them.
+#[test]
+fn small_pieces_are_ordered_by_minimum_degree() {
+    let spot =
+        polyddg::read_obj(&std::fs::read_to_string(format!("{}/meshes/spot_quadrangulated.obj", env!("CARGO_MANIFEST_DIR"))).unwrap())
+            .unwrap();
+    // Measured nnz(L) per row: Spot 39.7, cube sphere 40 (9,602 vertices) 47.3 (reverse Cuthill–McKee leaves: 51.1, 60.0).
+    for (name, mesh, measured) in [("Spot", spot, 39.7), ("cube sphere", generate::cube_sphere(40), 47.3)] {
+        let a = heat(&mesh, 0.01);
+        let per_row = SparseCholesky::new(&a).unwrap().factor_nnz() as f64 / a.rows() as f64;
+        println!("{name}: nnz(L) per row {per_row:.1}");
+        assert!(per_row < 1.08 * measured, "{name}: nnz(L) per row {per_row}");
+    }
+}

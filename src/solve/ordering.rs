@@ -5,9 +5,10 @@
 //! search from a pseudo-peripheral vertex (the level nearest the middle, in
 //! vertex count, among the smallest ones), the two sides are ordered
 //! recursively and the separator last; pieces of at most [`LEAF_SIZE`]
-//! vertices are ordered by reverse Cuthill–McKee. On the graphs of surface
-//! meshes (planar-like, separators of size O(√n)) this keeps the factor's fill
-//! near O(n log n).
+//! vertices are ordered by minimum degree (their neighbours in the
+//! separators counted), pieces too shallow to split by reverse Cuthill–McKee.
+//! On the graphs of surface meshes (planar-like, separators of size O(√n))
+//! this keeps the factor's fill near O(n log n).
 
 use crate::sparse::Csr;
 
@@ -111,7 +112,7 @@ impl Work<'_> {
                 Task::Piece(v, id) => (v, id),
             };
             if vertices.len() <= LEAF_SIZE {
-                self.reverse_cuthill_mckee(&vertices, id);
+                self.minimum_degree(&vertices);
                 continue;
             }
             let components = self.components(&vertices, id);
@@ -257,6 +258,59 @@ impl Work<'_> {
         let right = visited[starts[best + 1]..].to_vec();
         self.clear_levels(&visited);
         Some((left, right, separator))
+    }
+
+    /// Minimum-degree order of a small piece: the vertex of fewest neighbours
+    /// in the elimination graph goes first, its neighbours become a clique.
+    /// Neighbours outside the piece (separator vertices, ordered after it)
+    /// count, so that fill reaching the separators is avoided too.
+    fn minimum_degree(&mut self, vertices: &[u32]) {
+        let k = vertices.len();
+        // Local indices in `level`: the piece's vertices 0..k, then its outside neighbours.
+        let mut local: Vec<u32> = vertices.to_vec();
+        for (i, &v) in vertices.iter().enumerate() {
+            self.level[v as usize] = i as u32;
+        }
+        for &v in vertices {
+            for &w in self.graph.neighbours(v as usize) {
+                if self.level[w as usize] == u32::MAX {
+                    self.level[w as usize] = local.len() as u32;
+                    local.push(w);
+                }
+            }
+        }
+        let words = local.len().div_ceil(64);
+        let mut rows = vec![0u64; k * words];
+        for (i, &v) in vertices.iter().enumerate() {
+            for &w in self.graph.neighbours(v as usize) {
+                let j = self.level[w as usize] as usize;
+                rows[i * words + j / 64] |= 1 << (j % 64);
+            }
+        }
+        self.clear_levels(&local);
+        let mut alive = vec![true; k];
+        let mut clique = vec![0u64; words];
+        for _ in 0..k {
+            let degree = |i: usize| rows[i * words..(i + 1) * words].iter().map(|w| w.count_ones()).sum::<u32>();
+            let Some(v) = (0..k).filter(|&i| alive[i]).min_by_key(|&i| degree(i)) else { break };
+            alive[v] = false;
+            self.order.push(vertices[v]);
+            clique.copy_from_slice(&rows[v * words..(v + 1) * words]);
+            for u in 0..k {
+                if alive[u] && clique[u / 64] & (1 << (u % 64)) != 0 {
+                    let row = &mut rows[u * words..(u + 1) * words];
+                    for (r, c) in row.iter_mut().zip(&clique) {
+                        *r |= c;
+                    }
+                    row[u / 64] &= !(1 << (u % 64));
+                    row[v / 64] &= !(1 << (v % 64));
+                }
+            }
+        }
+        // Retire the piece so that later pieces' searches never enter it.
+        for &v in vertices {
+            self.piece[v as usize] = u32::MAX;
+        }
     }
 
     /// Reverse Cuthill–McKee order of a small piece (each component from a pseudo-peripheral vertex).
