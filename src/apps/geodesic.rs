@@ -193,7 +193,14 @@ impl GeodesicSolver {
             let mut local: Vec<usize> = given.iter().map(|&(s, ())| s).collect();
             local.sort_unstable();
             local.dedup();
-            values.push(solver.distance(&local, &self.options)?);
+            match solver.distance(&local, &self.options) {
+                Ok(distance) => values.push(distance),
+                Err(e) => {
+                    // Whatever the failed query left half-changed is rebuilt by the next one.
+                    self.parts[p] = None;
+                    return Err(e);
+                }
+            }
         }
         Ok(self.components.scatter_vertices(&values, f64::NAN))
     }
@@ -211,7 +218,7 @@ impl PartSolver {
         Ok(Self { operators, shortest_time, lengthenings: 0, solves })
     }
 
-    /// 2^k after k lengthenings.
+    /// 2^k after k doublings.
     fn lengthening(&self) -> f64 {
         f64::from(1u32 << self.lengthenings)
     }
@@ -239,19 +246,23 @@ impl PartSolver {
             if !options.adapt_time || self.lengthenings >= MAX_HEAT_LENGTHENINGS || u.iter().all(|&x| x >= -negative * largest) {
                 break u;
             }
-            self.lengthenings += 1;
-            let heat = self.operators.heat(self.shortest_time * self.lengthening());
-            match &mut self.solves {
+            let lengthenings = self.lengthenings + 1;
+            let heat = self.operators.heat(self.shortest_time * f64::from(1u32 << lengthenings));
+            let refactored = match &mut self.solves {
                 PartSolves::Factored { heat: factor, .. } => match factor.refactor(&heat) {
-                    Ok(()) => {}
                     // A sum that cancelled to a different pattern: analyse it anew.
-                    Err(crate::error::SolveError::DimensionMismatch(_)) => **factor = SparseCholesky::new(&heat)?,
-                    Err(e) => return Err(e.into()),
+                    Err(crate::error::SolveError::DimensionMismatch(_)) => SparseCholesky::new(&heat).map(|f| **factor = f),
+                    other => other,
                 },
                 PartSolves::Iterative { heat: solver, .. } => {
-                    **solver = PreparedSolver::new(heat, PreconditionerKind::IncompleteCholesky, &AmgOptions::default())?
+                    PreparedSolver::new(heat.clone(), PreconditionerKind::IncompleteCholesky, &AmgOptions::default()).map(|p| **solver = p)
                 }
+            };
+            // A pivot at rounding level: the component goes on iteratively, as it would have from the start.
+            if refactored.is_err() {
+                self.solves = self.operators.iterative(heat)?;
             }
+            self.lengthenings = lengthenings;
         };
         let ops = &self.operators;
         let b = ops.divergence_of_normalized_gradient(&u);
@@ -289,6 +300,11 @@ impl Operators {
                 Err(e) => return Err(e),
             }
         }
+        self.iterative(heat)
+    }
+
+    /// The preconditioned solvers of the heat operator `heat` and of L.
+    fn iterative(&self, heat: Csr) -> Result<PartSolves> {
         Ok(PartSolves::Iterative {
             heat: Box::new(PreparedSolver::new(heat, PreconditionerKind::IncompleteCholesky, &AmgOptions::default())?),
             poisson: Box::new(PreparedSolver::new(self.laplacian.clone(), PreconditionerKind::Amg, &AmgOptions::default())?),
