@@ -224,3 +224,31 @@ fn a_zero_right_hand_side_returns_zero_at_once() {
     let solution = prepared.solve_with(&zeros, &PcgOptions::default(), request).unwrap();
     assert!(solution.iterations > 0 && solution.x[0] == 1.0 && solution.x[1] > 0.0);
 }
+
+/// A strength threshold too high for Blub's anisotropic quads makes small
+/// aggregates, and each Galerkin product denser (on the 112k scan-like mesh
+/// at θ = 0.25: 109, then 536 entries per row): coarsening stops at the first
+/// level averaging more than 200 per row, which is smoothed, instead of
+/// multiplying nearly dense matrices for minutes.
+#[test]
+fn coarsening_stops_where_galerkin_products_turn_dense() {
+    let blub =
+        polyddg::read_obj(&std::fs::read_to_string(format!("{}/meshes/blub_quadrangulated.obj", env!("CARGO_MANIFEST_DIR"))).unwrap())
+            .unwrap();
+    let mesh = polyddg::generate::scan_like(&blub);
+    let masses = polyddg::dec::vertex_areas(&mesh);
+    let mean = masses.iter().sum::<f64>() / masses.len() as f64;
+    let a = &polyddg::dec::laplacian(&mesh, 1.0).unwrap()
+        + &polyddg::sparse::diagonal(&masses.iter().map(|m| 1e-3 * m / mean).collect::<Vec<_>>());
+    let amg = Amg::new(&a, &AmgOptions { strength_threshold: 0.25, ..AmgOptions::default() }).unwrap();
+    let (sizes, entries) = (amg.level_sizes(), amg.level_entries());
+    eprintln!("θ = 0.25: levels {sizes:?}, entries {entries:?}");
+    let last = sizes.len() - 1;
+    assert!(amg.coarsest_is_smoothed() && entries[last] > 200 * sizes[last], "{sizes:?} {entries:?}");
+    assert!((0..last).all(|k| entries[k] <= 200 * sizes[k]), "{sizes:?} {entries:?}");
+    // It still preconditions: CG converges.
+    let b: Vec<f64> = (0..a.rows()).map(|i| ((i * 7919) % 1000) as f64 / 1000.0 - 0.5).collect();
+    let solution = pcg(&a, &b, None, &amg, &PcgOptions { tolerance: 1e-8, ..PcgOptions::default() }).unwrap();
+    eprintln!("θ = 0.25: {} CG iterations", solution.iterations);
+    assert!(solution.residual < 1e-8);
+}

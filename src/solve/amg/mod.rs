@@ -80,6 +80,11 @@ impl AmgOptions {
 /// treated as complex: rounding, not structure.
 const COMPLEX_DEFECT: f64 = 1e-12;
 
+/// Coarsening stops at a level (above `max_coarse` unknowns) whose rows hold
+/// more than this many entries on average; the default hierarchies of mesh
+/// matrices stay below 60.
+const MAX_COARSE_ROW_ENTRIES: usize = 200;
+
 /// The two kinds of hierarchy.
 #[derive(Debug, Clone)]
 enum Cycle {
@@ -152,6 +157,13 @@ fn build<T: Scalar>(
         let coarse = multiply(&r, &multiply(&current, &p));
         levels.push(Level::new(&current, &diag, p, r));
         current = coarse;
+        // Aggregates too small for the matrix (a strength threshold too high
+        // for anisotropic elements) make every Galerkin product denser, and
+        // the next one would cost the square of a nearly dense level: stop,
+        // and smooth this level instead.
+        if current.rows() > options.max_coarse && current.nnz() > MAX_COARSE_ROW_ENTRIES * current.rows() {
+            break;
+        }
     }
     Hierarchy::new(levels, current)
 }
