@@ -160,7 +160,7 @@ impl GeodesicSolver {
     /// for a component not queried yet: `time_factor` · 2^k after k
     /// lengthenings.
     pub fn time_factors(&self) -> Vec<Option<f64>> {
-        self.parts.iter().map(|p| p.as_ref().map(|p| self.options.time_factor * p.lengthening())).collect()
+        self.parts.iter().map(|p| p.as_ref().map(|p| self.options.time_factor * doubling(p.lengthenings))).collect()
     }
 
     /// The distance from `sources` on `mesh` (the mesh it was built for), as [`geodesic_distance`].
@@ -218,11 +218,6 @@ impl PartSolver {
         Ok(Self { operators, shortest_time, lengthenings: 0, solves })
     }
 
-    /// 2^k after k doublings.
-    fn lengthening(&self) -> f64 {
-        f64::from(1u32 << self.lengthenings)
-    }
-
     /// Heat step (M + t L) u = δ (t lengthened while u is negative, when
     /// adapting), normalized face gradients X = −∇u/|∇u|, then L φ = Gᵗ A X
     /// with φ = 0 at the sources.
@@ -247,16 +242,14 @@ impl PartSolver {
                 break u;
             }
             let lengthenings = self.lengthenings + 1;
-            let heat = self.operators.heat(self.shortest_time * f64::from(1u32 << lengthenings));
+            let heat = self.operators.heat(self.shortest_time * doubling(lengthenings));
             let refactored = match &mut self.solves {
                 PartSolves::Factored { heat: factor, .. } => match factor.refactor(&heat) {
                     // A sum that cancelled to a different pattern: analyse it anew.
                     Err(crate::error::SolveError::DimensionMismatch(_)) => SparseCholesky::new(&heat).map(|f| **factor = f),
                     other => other,
                 },
-                PartSolves::Iterative { heat: solver, .. } => {
-                    PreparedSolver::new(heat.clone(), PreconditionerKind::IncompleteCholesky, &AmgOptions::default()).map(|p| **solver = p)
-                }
+                PartSolves::Iterative { heat: solver, .. } => heat_solver(heat.clone()).map(|p| **solver = p),
             };
             // A pivot at rounding level: the component goes on iteratively, as it would have from the start.
             if refactored.is_err() {
@@ -306,7 +299,7 @@ impl Operators {
     /// The preconditioned solvers of the heat operator `heat` and of L.
     fn iterative(&self, heat: Csr) -> Result<PartSolves> {
         Ok(PartSolves::Iterative {
-            heat: Box::new(PreparedSolver::new(heat, PreconditionerKind::IncompleteCholesky, &AmgOptions::default())?),
+            heat: Box::new(heat_solver(heat)?),
             poisson: Box::new(PreparedSolver::new(self.laplacian.clone(), PreconditionerKind::Amg, &AmgOptions::default())?),
         })
     }
@@ -348,6 +341,16 @@ impl Operators {
         }
         mul_vec(&self.divergence, &weighted)
     }
+}
+
+/// 2^k: the heat time after k doublings, in units of the shortest.
+fn doubling(k: u32) -> f64 {
+    f64::from(1u32 << k)
+}
+
+/// The iterative heat step: IC(0)-preconditioned CG on M + t L, which is well conditioned.
+fn heat_solver(heat: Csr) -> std::result::Result<PreparedSolver, crate::error::SolveError> {
+    PreparedSolver::new(heat, PreconditionerKind::IncompleteCholesky, &AmgOptions::default())
 }
 
 /// L φ = b with φ = 0 at the k sources, from the factor of the pinned
