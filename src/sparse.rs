@@ -467,7 +467,7 @@ pub fn complex_form(a: &Csr) -> (ComplexCsr, f64) {
 /// form of a Hermitian matrix (square of even size, 2×2 blocks αI + βJ with
 /// defect 0, Hermitian), for [`hermitian_spmv`]: a quarter of the stored
 /// entries and indices of `a`. `None` otherwise.
-pub(crate) fn exact_hermitian_lower(a: &Csr) -> Option<ComplexCsr> {
+pub fn exact_hermitian_lower(a: &Csr) -> Option<ComplexCsr> {
     if a.rows() != a.cols() || a.rows() % 2 != 0 {
         return None;
     }

@@ -11,7 +11,8 @@ use crate::dec;
 use crate::error::{Error, Result};
 use crate::mesh::{Components, PolyMesh};
 use crate::solve::{
-    pcg_with, smallest_eigenpairs_with, AmgOptions, EigenOptions, PcgControl, PcgOptions, PreconditionerKind, PreparedSolve, PreparedSolver,
+    pcg_with, smallest_eigenpairs_with, smallest_hermitian_eigenpair, AmgOptions, EigenOptions, PcgControl, PcgOptions, PreconditionerKind,
+    PreparedSolve, PreparedSolver,
 };
 use crate::sparse::{diagonal, Csr};
 use crate::vector::{minimal_rotation, rotation_angle, vector_laplacian, Connection};
@@ -350,9 +351,17 @@ impl ComponentSolver {
                 ..EigenOptions::default()
             };
             self.solver.prepare_for(&vec![false; 2 * nv])?;
-            let eig = smallest_eigenpairs_with(&self.laplacian, &self.mass, 1, &[], &eigen, Some(self.solver.preconditioner()))?;
-            let iterations = eig.iterations;
-            let mut u = eig.vectors.into_iter().next().unwrap_or_default();
+            // The complex form needs one complex vector where the real form's block needs two.
+            let (mut u, iterations) = match self.solver.hermitian_lower() {
+                Some(lower) => {
+                    let pair = smallest_hermitian_eigenpair(lower, &self.areas, &eigen, self.solver.preconditioner())?;
+                    (pair.vector, pair.iterations)
+                }
+                None => {
+                    let eig = smallest_eigenpairs_with(&self.laplacian, &self.mass, 1, &[], &eigen, Some(self.solver.preconditioner()))?;
+                    (eig.vectors.into_iter().next().unwrap_or_default(), eig.iterations)
+                }
+            };
             // ‖u‖_M = 1 from the eigen-solver; scaled to mean |u_v|² = 1, the
             // magnitude constraints have, so that it warm-starts the next solve.
             let total_area: f64 = self.areas.iter().sum();

@@ -8,6 +8,7 @@
 mod amg;
 mod cholesky;
 mod eigen;
+mod hermitian_eigen;
 pub mod ordering;
 mod pcg;
 mod precond;
@@ -19,6 +20,7 @@ pub use eigen::{
     factored_inverse_subspace_iteration, inverse_subspace_iteration, smallest_eigenpairs, smallest_eigenpairs_with, EigenOptions,
     Eigenpairs, InverseIteration,
 };
+pub use hermitian_eigen::{smallest_hermitian_eigenpair, HermitianEigenpair};
 pub use pcg::{
     check_row_lengths, check_symmetric, check_system, pcg, pcg_with, PcgControl, PcgOptions, PcgSolution, Progress, MAX_ROW_ENTRIES,
     SYMMETRY_TOLERANCE,

@@ -165,6 +165,12 @@ impl PreparedSolver {
         &self.a
     }
 
+    /// The lower triangle of the complex Hermitian form of the matrix, when
+    /// it is exactly the real form of one (2×2 blocks αI + βJ, block size 2).
+    pub fn hermitian_lower(&self) -> Option<&ComplexCsr> {
+        self.complex.as_ref()
+    }
+
     /// The preconditioner kind.
     pub fn kind(&self) -> PreconditionerKind {
         self.kind

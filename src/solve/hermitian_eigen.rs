@@ -1,0 +1,195 @@
+//! The smallest eigenpair of a complex Hermitian problem A x = σ M x (A
+//! positive semi-definite, M diagonal positive), by LOBPCG with a block of
+//! one complex vector.
+//!
+//! The real form of a Hermitian matrix pairs every eigenvalue (x and i·x),
+//! so the real block solver ([`super::smallest_eigenpairs_with`]) needs a
+//! block of two to span one eigenvector and multiplies six vectors per
+//! step. Here the trial space [x, w, p] is spanned over ℂ: one complex
+//! product A w and one preconditioner application per step. The products
+//! A x and A p are carried along as the same combinations of the trial
+//! basis' products (Knyazev 2001), and the trial basis is M-orthonormalized
+//! (twice, dropping dependent directions, as Hetmaniuk & Lehoucq 2006 do)
+//! with its products transformed alike.
+//!
+//! Vectors are interleaved (re, im) `f64` slices, as the preconditioners and
+//! [`crate::sparse::as_complex`] take them.
+
+use super::{EigenOptions, Preconditioner};
+use crate::error::SolveError;
+use crate::sparse::{as_complex, as_complex_mut, hermitian_spmv, Complex, ComplexCsr};
+use nalgebra::{DMatrix, SymmetricEigen};
+
+/// What [`smallest_hermitian_eigenpair`] found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HermitianEigenpair {
+    /// σ₁, the smallest eigenvalue.
+    pub value: f64,
+    /// x₁ (interleaved re, im) with xᴴ M x = 1.
+    pub vector: Vec<f64>,
+    /// LOBPCG iterations done.
+    pub iterations: usize,
+}
+
+/// xᴴ diag(m) y over interleaved vectors (`m` one weight per complex entry).
+fn m_dot(m: &[f64], x: &[f64], y: &[f64]) -> Complex {
+    let mut sum = Complex::new(0.0, 0.0);
+    for ((m, x), y) in m.iter().zip(as_complex(x)).zip(as_complex(y)) {
+        sum += x.conj() * y * *m;
+    }
+    sum
+}
+
+/// y += c x.
+fn axpy(c: Complex, x: &[f64], y: &mut [f64]) {
+    as_complex_mut(y).iter_mut().zip(as_complex(x)).for_each(|(y, x)| *y += c * x);
+}
+
+/// A trial vector and its product with A.
+struct Trial {
+    v: Vec<f64>,
+    av: Vec<f64>,
+}
+
+/// M-orthonormalizes `candidates` in order (Gram–Schmidt, twice), applying
+/// every operation to their products too; drops vectors that keep at most
+/// 10⁻¹⁰ of their norm.
+fn orthonormalize(m: &[f64], candidates: Vec<Trial>) -> Vec<Trial> {
+    let mut basis: Vec<Trial> = Vec::with_capacity(candidates.len());
+    for mut t in candidates {
+        let before = m_dot(m, &t.v, &t.v).re.sqrt();
+        if !(before > 0.0 && before.is_finite()) {
+            continue;
+        }
+        for _ in 0..2 {
+            for q in &basis {
+                let c = -m_dot(m, &q.v, &t.v);
+                axpy(c, &q.v, &mut t.v);
+                axpy(c, &q.av, &mut t.av);
+            }
+        }
+        let after = m_dot(m, &t.v, &t.v).re.sqrt();
+        if after > 1e-10 * before {
+            t.v.iter_mut().for_each(|x| *x /= after);
+            t.av.iter_mut().for_each(|x| *x /= after);
+            basis.push(t);
+        }
+    }
+    basis
+}
+
+/// The smallest eigenvalue of the Hermitian Qᴴ A Q (Q M-orthonormal) and
+/// its unit coefficient vector, from the real symmetric form [[X, −Y], [Y, X]].
+fn smallest_ritz_pair(basis: &[Trial]) -> (f64, Vec<Complex>) {
+    let d = basis.len();
+    let dot = |x: &[f64], y: &[f64]| as_complex(x).iter().zip(as_complex(y)).map(|(x, y)| x.conj() * y).sum::<Complex>();
+    let mut h = DMatrix::<Complex>::zeros(d, d);
+    for i in 0..d {
+        for j in 0..d {
+            h[(i, j)] = dot(&basis[i].v, &basis[j].av);
+        }
+    }
+    let h = (&h + h.adjoint()) * Complex::new(0.5, 0.0);
+    let real = DMatrix::from_fn(2 * d, 2 * d, |i, j| {
+        let entry = h[(i % d, j % d)];
+        match (i < d, j < d) {
+            (true, true) | (false, false) => entry.re,
+            (true, false) => -entry.im,
+            (false, true) => entry.im,
+        }
+    });
+    let eig = SymmetricEigen::new(real);
+    let k = (0..2 * d).min_by(|&a, &b| eig.eigenvalues[a].total_cmp(&eig.eigenvalues[b])).unwrap_or(0);
+    let c = (0..d).map(|i| Complex::new(eig.eigenvectors[(i, k)], eig.eigenvectors[(i + d, k)])).collect();
+    (eig.eigenvalues[k], c)
+}
+
+/// Σ_j c_j v_j over the trial vectors from index `from` on, and the same of their products.
+fn combine(basis: &[Trial], c: &[Complex], from: usize) -> Trial {
+    let n = basis.first().map_or(0, |t| t.v.len());
+    let mut out = Trial { v: vec![0.0; n], av: vec![0.0; n] };
+    for (t, &c) in basis.iter().zip(c).skip(from) {
+        axpy(c, &t.v, &mut out.v);
+        axpy(c, &t.av, &mut out.av);
+    }
+    out
+}
+
+/// The smallest eigenpair of A x = σ M x for A Hermitian positive
+/// semi-definite, given by the lower triangle `lower` of its complex form,
+/// and M = diag(`mass`) (one positive weight per complex unknown).
+///
+/// `preconditioner` approximates (A + s M)⁻¹ on interleaved vectors (e.g.
+/// the complex multigrid of a vector Laplacian); it should commute with
+/// multiplication by i, as the complex hierarchies do. Stops as
+/// [`super::smallest_eigenpairs`] does: on the relative eigen-residual
+/// `options.tolerance` (with the same spectrum unit σ₀, counted over the
+/// real form) or, with `options.energy_tolerance`, once σ settled over two
+/// iterations. `options.shift` and `options.extra_vectors` are not used.
+pub fn smallest_hermitian_eigenpair(
+    lower: &ComplexCsr,
+    mass: &[f64],
+    options: &EigenOptions,
+    preconditioner: &dyn Preconditioner,
+) -> Result<HermitianEigenpair, SolveError> {
+    let n = lower.rows();
+    if lower.cols() != n || mass.len() != n {
+        return Err(SolveError::DimensionMismatch(format!("A is {}x{} and M has {} entries", n, lower.cols(), mass.len())));
+    }
+    if n == 0 {
+        return Err(SolveError::DimensionMismatch("cannot find an eigenpair of an empty problem".into()));
+    }
+    if mass.iter().any(|m| !(*m > 0.0 && m.is_finite())) {
+        return Err(SolveError::NonFinite("mass matrix (entries must be positive)"));
+    }
+    if lower.data().iter().any(|v| !(v.re.is_finite() && v.im.is_finite())) {
+        return Err(SolveError::NonFinite("matrix"));
+    }
+    let multiply = |x: &[f64]| {
+        let mut y = vec![0.0; x.len()];
+        hermitian_spmv(lower, as_complex(x), as_complex_mut(&mut y));
+        y
+    };
+    // σ₀ of the real form: mean diagonal over Σ M, each counted twice.
+    let diagonal_sum: f64 = lower.outer_iterator().enumerate().map(|(i, row)| row.get(i).map_or(0.0, |v| v.re)).sum();
+    let unit = Some(diagonal_sum / n as f64 / (2.0 * mass.iter().sum::<f64>())).filter(|u| *u > 0.0 && u.is_finite()).unwrap_or(1.0);
+    // A deterministic, well-spread start, as the real solver's first vector.
+    let start: Vec<f64> = (0..2 * n).map(|i| ((i + 1) as f64 * 3.0 * 0.618_033_988_749_895).fract() - 0.5).collect();
+    let start_product = multiply(&start);
+    let mut x = orthonormalize(mass, vec![Trial { v: start, av: start_product }])
+        .pop()
+        .ok_or(SolveError::DimensionMismatch("the start vector vanished".into()))?;
+    let mut p: Option<Trial> = None;
+    let mut value = m_dot(&vec![1.0; n], &x.v, &x.av).re;
+    let (mut previous, mut settled, mut worst) = (f64::INFINITY, 0, f64::INFINITY);
+    for iteration in 1..=options.max_iterations {
+        let mut r = x.av.clone();
+        as_complex_mut(&mut r).iter_mut().zip(as_complex(&x.v)).zip(mass).for_each(|((r, x), m)| *r -= x * (value * m));
+        let mut w = vec![0.0; 2 * n];
+        preconditioner.apply(&r, &mut w);
+        let aw = multiply(&w);
+        let mut candidates = vec![x, Trial { v: w, av: aw }];
+        candidates.extend(p.take());
+        let basis = orthonormalize(mass, candidates);
+        let (theta, c) = smallest_ritz_pair(&basis);
+        x = combine(&basis, &c, 0);
+        p = (basis.len() > 1).then(|| combine(&basis, &c, 1));
+        value = theta;
+        let residual: f64 = as_complex(&x.av)
+            .iter()
+            .zip(as_complex(&x.v))
+            .zip(mass)
+            .map(|((ax, x), m)| (ax - x * (value * m)).norm_sqr() / m)
+            .sum::<f64>()
+            .sqrt();
+        worst = residual / value.abs().max(unit);
+        if let Some(limit) = options.energy_tolerance {
+            settled = if (previous - value).abs() <= limit * value.abs().max(unit) { settled + 1 } else { 0 };
+        }
+        previous = value;
+        if worst <= options.tolerance || settled >= 2 {
+            return Ok(HermitianEigenpair { value, vector: x.v, iterations: iteration });
+        }
+    }
+    Err(SolveError::EigenNotConverged { iterations: options.max_iterations, residual: worst, tolerance: options.tolerance })
+}
