@@ -163,6 +163,20 @@ fn non_symmetric_matrices_are_refused() {
     assert!(matches!(error, SolveError::NotSymmetric { row: 3, col: 4, .. }), "{message}");
     assert!(message.contains("entry (3, 4)") && !message.contains("Dirichlet"), "{message}");
     assert!(PreparedSolver::new(broken, PreconditionerKind::Amg, &AmgOptions::default()).is_err());
+    // A 2×2-block system is checked too, when it is not the real form of a
+    // Hermitian matrix: here a block αI at (3, 4) without its transpose,
+    // which keeps the complex form's structure.
+    let sphere = generate::cube_sphere(4);
+    let connection = polyddg::vector::Connection::levi_civita(&sphere).unwrap();
+    let vector = polyddg::vector::vector_laplacian(&sphere, &connection, 1.0, 4).unwrap();
+    let shifted = &vector + &polyddg::sparse::diagonal(&vec![1e-3; vector.rows()]);
+    assert!(PreparedSolver::new(shifted.clone(), PreconditionerKind::Amg, &AmgOptions::vector()).is_ok());
+    let mut one_sided = sprs::TriMatI::<f64, u32>::new(shifted.shape());
+    one_sided.add_triplet(6, 8, 0.01);
+    one_sided.add_triplet(7, 9, 0.01);
+    let broken_block = &shifted + &one_sided.to_csr();
+    let error = PreparedSolver::new(broken_block, PreconditionerKind::Amg, &AmgOptions::vector()).unwrap_err();
+    assert!(matches!(error, SolveError::NotSymmetric { .. }), "{error}");
     // Rounding-level asymmetry is accepted.
     let mut tiny = sprs::TriMatI::<f64, u32>::new(l.shape());
     tiny.add_triplet(3, 4, 1e-14 * l.get(3, 4).unwrap());

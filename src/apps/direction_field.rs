@@ -14,7 +14,7 @@ use crate::solve::{
     pcg_with, smallest_eigenpairs_with, smallest_hermitian_eigenpair, AmgOptions, EigenOptions, PcgControl, PcgOptions, PreconditionerKind,
     PreparedSolve, PreparedSolver,
 };
-use crate::sparse::{diagonal, Csr};
+use crate::sparse::diagonal;
 use crate::vector::{minimal_rotation, rotation_angle, vector_laplacian, Connection};
 use nalgebra::{Vector2, Vector3};
 use std::f64::consts::{PI, TAU};
@@ -274,7 +274,6 @@ struct ComponentSolver {
     degree: u32,
     vertex_count: usize,
     connection: Connection,
-    laplacian: Csr,
     areas: Vec<f64>,
     mass: Vec<f64>,
     shift: f64,
@@ -319,9 +318,9 @@ impl ComponentSolver {
         let mean_mass = mass.iter().sum::<f64>() / mass.len() as f64;
         let shift = 1e-6 * diag.iter().zip(&mass).filter(|(_, &m)| m > 1e-8 * mean_mass).map(|(d, m)| d / m).fold(0.0, f64::max);
         let basis = &laplacian + &(&diagonal(&mass) * shift);
-        let solver = PreparedSolver::with_basis(laplacian.clone(), basis, PreconditionerKind::Amg, &AmgOptions::vector())?;
+        let solver = PreparedSolver::with_basis(laplacian, basis, PreconditionerKind::Amg, &AmgOptions::vector())?;
         let transport = EdgeTransport::new(mesh, &connection);
-        Ok(Self { degree, vertex_count: mesh.vertex_count(), connection, laplacian, areas, mass, shift, solver, transport, rescaled })
+        Ok(Self { degree, vertex_count: mesh.vertex_count(), connection, areas, mass, shift, solver, transport, rescaled })
     }
 
     fn solve(&mut self, mesh: &PolyMesh, options: &DirectionFieldOptions) -> Result<DirectionField> {
@@ -358,7 +357,8 @@ impl ComponentSolver {
                     (pair.vector, pair.iterations)
                 }
                 None => {
-                    let eig = smallest_eigenpairs_with(&self.laplacian, &self.mass, 1, &[], &eigen, Some(self.solver.preconditioner()))?;
+                    let eig =
+                        smallest_eigenpairs_with(self.solver.matrix(), &self.mass, 1, &[], &eigen, Some(self.solver.preconditioner()))?;
                     (eig.vectors.into_iter().next().unwrap_or_default(), eig.iterations)
                 }
             };
@@ -392,7 +392,7 @@ impl ComponentSolver {
                 // The penalty only stiffens a few rows: the unconstrained
                 // hierarchy still preconditions L + W well.
                 self.solver.prepare_for(&vec![false; 2 * nv])?;
-                let a = &self.laplacian + &diagonal(&penalty);
+                let a = self.solver.matrix() + &diagonal(&penalty);
                 let x0 = self.solver.last_solution().map(<[f64]>::to_vec);
                 pcg_with(&a, &rhs, x0.as_deref(), self.solver.preconditioner(), &pcg, PcgControl::default())?
             } else {

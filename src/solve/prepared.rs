@@ -120,7 +120,11 @@ impl PreparedSolver {
     /// size; e.g. A + s M with a small s when A is singular).
     pub fn with_basis(a: Csr, basis: Csr, kind: PreconditionerKind, amg: &AmgOptions) -> Result<Self, SolveError> {
         super::check_system(&a, &vec![0.0; a.rows()])?;
-        super::check_symmetric(&a)?;
+        let complex = Self::exact_complex_form(&a, amg);
+        // The exact real form of a Hermitian matrix is symmetric; anything else is checked.
+        if complex.is_none() {
+            super::check_symmetric(&a)?;
+        }
         if basis.shape() != a.shape() {
             return Err(SolveError::DimensionMismatch(format!(
                 "the preconditioner's matrix is {:?}, the system's {:?}",
@@ -130,7 +134,6 @@ impl PreparedSolver {
         }
         let preconditioner = build_preconditioner(kind, &basis, amg)?;
         let n = a.rows();
-        let complex = Self::exact_complex_form(&a, amg);
         let correction = diagonal_difference(&a, &basis);
         Ok(Self {
             a,
