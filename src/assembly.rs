@@ -92,6 +92,47 @@ impl BlockPattern {
         Self { size, indptr, indices, slots }
     }
 
+    /// The pattern of 2×2 blocks that this pattern's entries become when
+    /// each index i is split into 2i and 2i + 1 (a vector per vertex), for
+    /// face blocks of 2n_f × 2n_f (row and column 2j + a for corner j,
+    /// component a): the same pattern as [`BlockPattern::new`] on the
+    /// doubled items, without sorting any row again. `face_offsets` and
+    /// `items` are the ones this pattern was built with.
+    pub fn doubled(&self, face_offsets: &[u32], items: &[u32]) -> Self {
+        let rows = self.indptr.len() - 1;
+        let mut indptr = Vec::with_capacity(2 * rows + 1);
+        let mut indices = Vec::with_capacity(4 * self.indices.len());
+        indptr.push(0u32);
+        for r in 0..rows {
+            let row = &self.indices[self.indptr[r] as usize..self.indptr[r + 1] as usize];
+            for _ in 0..2 {
+                indices.extend(row.iter().flat_map(|&c| [2 * c, 2 * c + 1]));
+                indptr.push(indices.len() as u32);
+            }
+        }
+        let mut slots = Vec::with_capacity(4 * self.slots.len());
+        let mut cursor = 0;
+        for w in face_offsets.windows(2) {
+            let n = (w[1] - w[0]) as usize;
+            let face_slots = &self.slots[cursor..cursor + n * n];
+            for j in 0..n {
+                let r = items[w[0] as usize + j] as usize;
+                for a in 0..2 {
+                    for k in 0..n {
+                        // Entry (j, k) sits at position p of scalar row r (corner
+                        // j's index); its block takes positions 2p, 2p + 1 of
+                        // rows 2r and 2r + 1.
+                        let p = face_slots[j * n + k] - self.indptr[r];
+                        let start = indptr[2 * r + a];
+                        slots.extend([start + 2 * p, start + 2 * p + 1]);
+                    }
+                }
+            }
+            cursor += n * n;
+        }
+        Self { size: 2 * self.size, indptr, indices, slots }
+    }
+
     /// Σ_f block_f scattered into a `size × size` CSR matrix. `block(f, out)`
     /// writes face f's row-major n_f × n_f block into `out`.
     pub fn assemble(&self, face_offsets: &[u32], mut block: impl FnMut(usize, &mut [f64])) -> Csr {
@@ -110,5 +151,36 @@ impl BlockPattern {
             cursor += n * n;
         }
         csr_from_parts((self.size, self.size), self.indptr.clone(), self.indices.clone(), values)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Faces of three to eleven corners, with shared and boundary vertices.
+    fn mixed_faces() -> (usize, Vec<u32>, Vec<u32>) {
+        let faces: [&[u32]; 5] = [&[0, 1, 5, 4], &[1, 2, 6, 5], &[2, 3, 7], &[3, 8, 9, 10, 11, 12, 13, 14, 15, 16, 7], &[4, 5, 17]];
+        let mut offsets = vec![0u32];
+        let mut items = Vec::new();
+        for face in faces {
+            items.extend_from_slice(face);
+            offsets.push(items.len() as u32);
+        }
+        (18, offsets, items)
+    }
+
+    #[test]
+    fn doubling_a_pattern_matches_building_it_on_the_doubled_items() {
+        let (size, offsets, items) = mixed_faces();
+        let scalar = BlockPattern::new(size, &offsets, &items);
+        let doubled_offsets: Vec<u32> = offsets.iter().map(|&o| 2 * o).collect();
+        let doubled_items: Vec<u32> = items.iter().flat_map(|&v| [2 * v, 2 * v + 1]).collect();
+        let expected = BlockPattern::new(2 * size, &doubled_offsets, &doubled_items);
+        let doubled = scalar.doubled(&offsets, &items);
+        assert_eq!(doubled.size, expected.size);
+        assert_eq!(doubled.indptr, expected.indptr);
+        assert_eq!(doubled.indices, expected.indices);
+        assert_eq!(doubled.slots, expected.slots);
     }
 }

@@ -61,8 +61,18 @@ pub fn rotation_angle(r: &Matrix2<f64>) -> f64 {
 }
 
 /// Rⁿ for a 2×2 rotation R: the connection of n-direction fields (§5.4).
+/// The rotation of R's first column, as [`rotation_angle`] reads it, raised
+/// to the n-th power by repeated squaring of its unit complex number
+/// (cheaper than atan2 and sin_cos, which dominated assembling the
+/// n-direction Laplacian), in the exact form [[c, −s], [s, c]].
 pub fn rotation_power(r: &Matrix2<f64>, n: i32) -> Matrix2<f64> {
-    rotation2(rotation_angle(r) * n as f64)
+    let column = nalgebra::Complex::new(r[(0, 0)], r[(1, 0)]);
+    let length = column.norm();
+    if !(length > 0.0 && length.is_finite()) {
+        return rotation2(rotation_angle(r) * n as f64);
+    }
+    let power = (column / length).powi(n);
+    Matrix2::new(power.re, -power.im, power.im, power.re)
 }
 
 /// Normals and tangent frames of vertices and faces (§5).
@@ -224,8 +234,7 @@ pub fn directional_derivative(covariant: &Matrix2<f64>, s: &Vector2<f64>) -> Vec
 /// corners of face f are the unknowns 2v, 2v + 1 of its vertices.
 fn vector_block_pattern(mesh: &PolyMesh) -> (Vec<u32>, BlockPattern) {
     let doubled_offsets: Vec<u32> = mesh.face_offsets().iter().map(|&o| 2 * o).collect();
-    let items: Vec<u32> = mesh.face_vertices().iter().flat_map(|&v| [2 * v, 2 * v + 1]).collect();
-    let pattern = BlockPattern::new(2 * mesh.vertex_count(), &doubled_offsets, &items);
+    let pattern = mesh.vertex_block_pattern().doubled(mesh.face_offsets(), mesh.face_vertices());
     (doubled_offsets, pattern)
 }
 

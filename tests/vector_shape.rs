@@ -170,6 +170,16 @@ fn vector_laplacian_of_degree_n_uses_nth_powers() {
     assert!(e1 > 0.0 && e4 > 0.0 && (e1 - e4).abs() > 1e-6 * e1);
     let r4 = vector::rotation_power(&vector::rotation2(0.3), 4);
     assert!((rotation_angle(&r4) - 1.2).abs() < 1e-12);
+    // Every degree and sign, against the rotation by n times the angle, in the exact form [[c, −s], [s, c]].
+    for k in 0..200 {
+        let theta = std::f64::consts::PI * (k as f64 / 100.0 - 1.0);
+        for n in -12..=12 {
+            let power = vector::rotation_power(&vector::rotation2(theta), n);
+            let expected = vector::rotation2(n as f64 * theta);
+            assert!((power - expected).amax() < 1e-14, "θ = {theta}, n = {n}: {power} against {expected}");
+            assert!(power[(0, 0)] == power[(1, 1)] && power[(0, 1)] == -power[(1, 0)]);
+        }
+    }
 }
 
 #[test]

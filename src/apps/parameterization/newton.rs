@@ -122,13 +122,8 @@ impl<'a> Problem<'a> {
             stabilization.push(s);
         }
         // Unknowns 2v, 2v + 1 per vertex; each face's block is 2n_f × 2n_f.
-        let mut offsets = vec![0u32];
-        let mut items = Vec::new();
-        for face in mesh.faces() {
-            items.extend(face.iter().flat_map(|&v| [2 * v, 2 * v + 1]));
-            offsets.push(items.len() as u32);
-        }
-        let pattern = BlockPattern::new(2 * mesh.vertex_count(), &offsets, &items);
+        let offsets: Vec<u32> = mesh.face_offsets().iter().map(|&o| 2 * o).collect();
+        let pattern = mesh.vertex_block_pattern().doubled(mesh.face_offsets(), mesh.face_vertices());
         Ok(Self { mesh, energy, jacobians, stabilization, offsets, pattern })
     }
 
