@@ -160,7 +160,8 @@ pub fn smallest_hermitian_eigenpair(
         .pop()
         .ok_or(SolveError::DimensionMismatch("the start vector vanished".into()))?;
     let mut p: Option<Trial> = None;
-    let mut value = m_dot(&vec![1.0; n], &x.v, &x.av).re;
+    // xᴴ A x, an unweighted product.
+    let mut value: f64 = x.v.iter().zip(&x.av).map(|(a, b)| a * b).sum();
     let (mut previous, mut settled, mut worst) = (f64::INFINITY, 0, f64::INFINITY);
     for iteration in 1..=options.max_iterations {
         let mut r = x.av.clone();

@@ -1,6 +1,7 @@
 //! Our own iterative solvers: preconditioned conjugate gradient with Jacobi
 //! and IC(0) preconditioners, the convenience [`solve_symmetric`], and the
-//! generalized eigen-solver [`smallest_eigenpairs`], smoothed-aggregation
+//! generalized eigen-solvers [`smallest_eigenpairs`] (real blocks) and
+//! [`smallest_hermitian_eigenpair`] (one complex vector), smoothed-aggregation
 //! multigrid ([`Amg`], scalar and 2×2-block), [`PreparedSolver`] for
 //! repeated solves with one matrix, and the sparse direct [`SparseCholesky`]
 //! (nested-dissection ordering) for matrices solved many times.
