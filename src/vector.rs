@@ -62,9 +62,9 @@ pub fn rotation_angle(r: &Matrix2<f64>) -> f64 {
 
 /// Rⁿ for a 2×2 rotation R: the connection of n-direction fields (§5.4).
 /// The rotation of R's first column, as [`rotation_angle`] reads it, raised
-/// to the n-th power by repeated squaring of its unit complex number
-/// (cheaper than atan2 and sin_cos, which dominated assembling the
-/// n-direction Laplacian), in the exact form [[c, −s], [s, c]].
+/// to the n-th power by repeated squaring of its unit complex number (no
+/// atan2 and sin_cos for each corner of the n-direction Laplacian), in the
+/// exact form [[c, −s], [s, c]].
 pub fn rotation_power(r: &Matrix2<f64>, n: i32) -> Matrix2<f64> {
     let column = nalgebra::Complex::new(r[(0, 0)], r[(1, 0)]);
     let length = column.norm();
