@@ -232,7 +232,7 @@ pub fn directional_derivative(covariant: &Matrix2<f64>, s: &Vector2<f64>) -> Vec
 
 /// Face offsets and block pattern of 2×2-block (2V×2V) vertex operators: the
 /// corners of face f are the unknowns 2v, 2v + 1 of its vertices.
-fn vector_block_pattern(mesh: &PolyMesh) -> (Vec<u32>, BlockPattern) {
+pub(crate) fn vector_block_pattern(mesh: &PolyMesh) -> (Vec<u32>, BlockPattern) {
     let doubled_offsets: Vec<u32> = mesh.face_offsets().iter().map(|&o| 2 * o).collect();
     let pattern = mesh.vertex_block_pattern().doubled(mesh.face_offsets(), mesh.face_vertices());
     (doubled_offsets, pattern)

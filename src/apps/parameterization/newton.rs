@@ -122,8 +122,7 @@ impl<'a> Problem<'a> {
             stabilization.push(s);
         }
         // Unknowns 2v, 2v + 1 per vertex; each face's block is 2n_f × 2n_f.
-        let offsets: Vec<u32> = mesh.face_offsets().iter().map(|&o| 2 * o).collect();
-        let pattern = mesh.vertex_block_pattern().doubled(mesh.face_offsets(), mesh.face_vertices());
+        let (offsets, pattern) = crate::vector::vector_block_pattern(mesh);
         Ok(Self { mesh, energy, jacobians, stabilization, offsets, pattern })
     }
 
