@@ -104,6 +104,13 @@ fn smallest_ritz_pair(basis: &[Trial]) -> (f64, Vec<Complex>) {
     (eig.eigenvalues[k], c)
 }
 
+/// A x − σ M x.
+fn residual(x: &Trial, value: f64, mass: &[f64]) -> Vec<f64> {
+    let mut r = x.av.clone();
+    as_complex_mut(&mut r).iter_mut().zip(as_complex(&x.v)).zip(mass).for_each(|((r, x), m)| *r -= x * (value * m));
+    r
+}
+
 /// Σ_j c_j v_j over the trial vectors from index `from` on, and the same of their products.
 fn combine(basis: &[Trial], c: &[Complex], from: usize) -> Trial {
     let n = basis.first().map_or(0, |t| t.v.len());
@@ -162,10 +169,9 @@ pub fn smallest_hermitian_eigenpair(
     let mut p: Option<Trial> = None;
     // xᴴ A x, an unweighted product.
     let mut value: f64 = x.v.iter().zip(&x.av).map(|(a, b)| a * b).sum();
+    let mut r = residual(&x, value, mass);
     let (mut previous, mut settled, mut worst) = (f64::INFINITY, 0, f64::INFINITY);
     for iteration in 1..=options.max_iterations {
-        let mut r = x.av.clone();
-        as_complex_mut(&mut r).iter_mut().zip(as_complex(&x.v)).zip(mass).for_each(|((r, x), m)| *r -= x * (value * m));
         let mut w = vec![0.0; 2 * n];
         preconditioner.apply(&r, &mut w);
         let aw = multiply(&w);
@@ -176,14 +182,10 @@ pub fn smallest_hermitian_eigenpair(
         x = combine(&basis, &c, 0);
         p = (basis.len() > 1).then(|| combine(&basis, &c, 1));
         value = theta;
-        let residual: f64 = as_complex(&x.av)
-            .iter()
-            .zip(as_complex(&x.v))
-            .zip(mass)
-            .map(|((ax, x), m)| (ax - x * (value * m)).norm_sqr() / m)
-            .sum::<f64>()
-            .sqrt();
-        worst = residual / value.abs().max(unit);
+        // The next step's residual, whose ‖·‖_{M⁻¹} is this step's test.
+        r = residual(&x, value, mass);
+        let norm = as_complex(&r).iter().zip(mass).map(|(r, m)| r.norm_sqr() / m).sum::<f64>().sqrt();
+        worst = norm / value.abs().max(unit);
         if let Some(limit) = options.energy_tolerance {
             settled = if (previous - value).abs() <= limit * value.abs().max(unit) { settled + 1 } else { 0 };
         }
