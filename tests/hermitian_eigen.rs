@@ -7,46 +7,57 @@ use polyddg::sparse::{diagonal, exact_hermitian_lower, mul_vec, ComplexCsr};
 use polyddg::vector::{vector_laplacian, Connection};
 use polyddg::{dec, generate, Csr, SolveError};
 
-/// A noisy scan-like quad mesh with a hole, its 4-direction vector
-/// Laplacian (real form), lumped vertex areas, and the complex lower triangle.
-fn problem() -> (Csr, Vec<f64>, ComplexCsr) {
+/// A noisy scan-like quad mesh with a hole: its 4-direction vector
+/// Laplacian (real form), lumped vertex areas, the real form's mass (each
+/// area twice) and the complex lower triangle.
+struct Problem {
+    l: Csr,
+    areas: Vec<f64>,
+    mass: Vec<f64>,
+    lower: ComplexCsr,
+}
+
+fn problem() -> Problem {
     let mesh = generate::scan_like(&generate::cube_sphere(8));
     let connection = Connection::levi_civita(&mesh).unwrap();
     let l = vector_laplacian(&mesh, &connection, 1.0, 4).unwrap();
     let areas = dec::vertex_areas(&mesh);
+    let mass = areas.iter().flat_map(|&a| [a, a]).collect();
     let lower = exact_hermitian_lower(&l).expect("the vector Laplacian is the real form of a Hermitian matrix");
-    (l, areas, lower)
+    Problem { l, areas, mass, lower }
 }
 
-fn multigrid(l: &Csr, areas: &[f64], shift: f64) -> Amg {
-    let mass: Vec<f64> = areas.iter().flat_map(|&a| [a, a]).collect();
-    Amg::new(&(l + &(&diagonal(&mass) * shift)), &AmgOptions::vector()).unwrap()
-}
+impl Problem {
+    /// The multigrid of L + shift · M.
+    fn multigrid(&self, shift: f64) -> Amg {
+        Amg::new(&(&self.l + &(&diagonal(&self.mass) * shift)), &AmgOptions::vector()).unwrap()
+    }
 
-/// σ₁ of the real form by the real block solver, converged far below any test's tolerance.
-fn converged_minimum(l: &Csr, mass: &[f64]) -> f64 {
-    let strict = EigenOptions { tolerance: 1e-10, max_iterations: 5000, ..EigenOptions::default() };
-    smallest_eigenpairs(l, mass, 1, &[], &strict).unwrap().values[0]
+    /// σ₁ of the real form by the real block solver, converged far below any test's tolerance.
+    fn converged_minimum(&self) -> f64 {
+        let strict = EigenOptions { tolerance: 1e-10, max_iterations: 5000, ..EigenOptions::default() };
+        smallest_eigenpairs(&self.l, &self.mass, 1, &[], &strict).unwrap().values[0]
+    }
 }
 
 #[test]
 fn the_complex_solver_finds_the_real_forms_smallest_eigenpair() {
-    let (l, areas, lower) = problem();
-    let mass: Vec<f64> = areas.iter().flat_map(|&a| [a, a]).collect();
-    let reference = converged_minimum(&l, &mass);
-    let amg = multigrid(&l, &areas, 1e-6 * reference);
+    let problem = problem();
+    let Problem { l, areas, mass, lower } = &problem;
+    let reference = problem.converged_minimum();
+    let amg = problem.multigrid(1e-6 * reference);
     let options = EigenOptions { tolerance: 1e-9, ..EigenOptions::default() };
-    let pair = smallest_hermitian_eigenpair(&lower, &areas, &options, &amg).unwrap();
+    let pair = smallest_hermitian_eigenpair(lower, areas, &options, &amg).unwrap();
     eprintln!("σ = {:.15} in {} iterations, reference {reference:.15}", pair.value, pair.iterations);
     assert!((pair.value - reference).abs() <= 1e-10 * reference, "σ = {} against {reference}", pair.value);
     // An eigenvector of the real matrix, measured here, not by the solver.
     let x = &pair.vector;
-    let norm: f64 = x.iter().zip(&mass).map(|(x, m)| m * x * x).sum();
+    let norm: f64 = x.iter().zip(mass).map(|(x, m)| m * x * x).sum();
     assert!((norm - 1.0).abs() < 1e-12, "xᴴ M x = {norm}");
-    let lx = mul_vec(&l, x);
+    let lx = mul_vec(l, x);
     let quotient: f64 = x.iter().zip(&lx).map(|(a, b)| a * b).sum();
     assert!((quotient - reference).abs() <= 1e-10 * reference, "Rayleigh quotient {quotient} against {reference}");
-    let residual: f64 = lx.iter().zip(x).zip(&mass).map(|((lx, x), m)| (lx - reference * m * x).powi(2) / m).sum::<f64>().sqrt();
+    let residual: f64 = lx.iter().zip(x).zip(mass).map(|((lx, x), m)| (lx - reference * m * x).powi(2) / m).sum::<f64>().sqrt();
     assert!(residual <= 1e-8 * reference, "‖L x − σ M x‖ = {residual:e}, σ = {reference}");
     // Measured: 50 iterations.
     assert!(pair.iterations <= 60, "{} iterations", pair.iterations);
@@ -54,13 +65,13 @@ fn the_complex_solver_finds_the_real_forms_smallest_eigenpair() {
 
 #[test]
 fn the_energy_stop_lands_within_its_tolerance_of_the_minimum() {
-    let (l, areas, lower) = problem();
-    let mass: Vec<f64> = areas.iter().flat_map(|&a| [a, a]).collect();
-    let reference = converged_minimum(&l, &mass);
-    let amg = multigrid(&l, &areas, 1e-6 * reference);
+    let problem = problem();
+    let Problem { l, areas, lower, .. } = &problem;
+    let reference = problem.converged_minimum();
+    let amg = problem.multigrid(1e-6 * reference);
     let loose = EigenOptions { tolerance: 1e-5, energy_tolerance: Some(1e-8), ..EigenOptions::default() };
-    let pair = smallest_hermitian_eigenpair(&lower, &areas, &loose, &amg).unwrap();
-    let lx = mul_vec(&l, &pair.vector);
+    let pair = smallest_hermitian_eigenpair(lower, areas, &loose, &amg).unwrap();
+    let lx = mul_vec(l, &pair.vector);
     let energy: f64 = pair.vector.iter().zip(&lx).map(|(a, b)| a * b).sum();
     eprintln!("energy {energy:.15} in {} iterations, minimum {reference:.15}", pair.iterations);
     assert!(energy >= reference * (1.0 - 1e-12), "below the minimum: {energy} < {reference}");
@@ -70,20 +81,18 @@ fn the_energy_stop_lands_within_its_tolerance_of_the_minimum() {
 
 #[test]
 fn bad_input_is_refused_by_name() {
-    let (l, areas, lower) = problem();
-    let amg = multigrid(&l, &areas, 1e-3);
+    let problem = problem();
+    let Problem { areas, lower, .. } = &problem;
+    let amg = problem.multigrid(1e-3);
     let options = EigenOptions::default();
     let short = &areas[1..];
-    assert!(matches!(smallest_hermitian_eigenpair(&lower, short, &options, &amg), Err(SolveError::DimensionMismatch(_))));
-    let mut zero = areas.clone();
+    assert!(matches!(smallest_hermitian_eigenpair(lower, short, &options, &amg), Err(SolveError::DimensionMismatch(_))));
+    let mut zero = areas.to_vec();
     zero[3] = 0.0;
-    assert!(matches!(smallest_hermitian_eigenpair(&lower, &zero, &options, &amg), Err(SolveError::NonFinite(_))));
+    assert!(matches!(smallest_hermitian_eigenpair(lower, &zero, &options, &amg), Err(SolveError::NonFinite(_))));
     let mut broken = lower.clone();
     broken.data_mut()[5].re = f64::NAN;
-    assert!(matches!(smallest_hermitian_eigenpair(&broken, &areas, &options, &amg), Err(SolveError::NonFinite(_))));
+    assert!(matches!(smallest_hermitian_eigenpair(&broken, areas, &options, &amg), Err(SolveError::NonFinite(_))));
     let capped = EigenOptions { tolerance: 1e-14, max_iterations: 3, ..EigenOptions::default() };
-    assert!(matches!(
-        smallest_hermitian_eigenpair(&lower, &areas, &capped, &amg),
-        Err(SolveError::EigenNotConverged { iterations: 3, .. })
-    ));
+    assert!(matches!(smallest_hermitian_eigenpair(lower, areas, &capped, &amg), Err(SolveError::EigenNotConverged { iterations: 3, .. })));
 }
