@@ -399,41 +399,36 @@ pub(crate) struct BlockRows {
     pub(crate) blocks: Vec<[f64; 4]>,
 }
 
-/// Gathers the 2×2 blocks of a square matrix of even size.
+/// Gathers the 2×2 blocks of a square matrix of even size. The two rows of
+/// a node are sorted, so their block columns are merged in order: no row is
+/// sorted again and nothing is allocated per row.
 pub(crate) fn block_rows(a: &Csr) -> BlockRows {
     assert!(a.rows() == a.cols() && a.rows() % 2 == 0, "block_rows: needs a square matrix of even size");
     let nodes = a.rows() / 2;
+    let indptr_a = a.proper_indptr();
+    let (columns, values) = (a.indices(), a.data());
     let mut indptr = Vec::with_capacity(nodes + 1);
     indptr.push(0u32);
     let (mut indices, mut blocks) = (Vec::with_capacity(a.nnz() / 4), Vec::<[f64; 4]>::with_capacity(a.nnz() / 4));
-    let mut slot = vec![u32::MAX; nodes];
     for i in 0..nodes {
-        let start = indices.len();
-        for k in 0..2 {
-            if let Some(row) = a.outer_view(2 * i + k) {
-                for (col, &v) in row.iter() {
-                    let j = col / 2;
-                    if slot[j] == u32::MAX {
-                        slot[j] = indices.len() as u32;
-                        indices.push(j as u32);
-                        blocks.push([0.0; 4]);
-                    }
-                    blocks[slot[j] as usize][2 * k + col % 2] = v;
+        let (mut p, even_end) = (indptr_a[2 * i] as usize, indptr_a[2 * i + 1] as usize);
+        let (mut q, odd_end) = (even_end, indptr_a[2 * i + 2] as usize);
+        while p < even_end || q < odd_end {
+            let j = match (p < even_end, q < odd_end) {
+                (true, true) => (columns[p] / 2).min(columns[q] / 2),
+                (true, false) => columns[p] / 2,
+                _ => columns[q] / 2,
+            };
+            let mut block = [0.0; 4];
+            for (k, cursor, end) in [(0, &mut p, even_end), (1, &mut q, odd_end)] {
+                while *cursor < end && columns[*cursor] / 2 == j {
+                    block[2 * k + (columns[*cursor] % 2) as usize] = values[*cursor];
+                    *cursor += 1;
                 }
             }
+            indices.push(j);
+            blocks.push(block);
         }
-        // Sort this row's columns (CSR needs them ascending).
-        let mut order: Vec<usize> = (start..indices.len()).collect();
-        order.sort_unstable_by_key(|&e| indices[e]);
-        let sorted_indices: Vec<u32> = order.iter().map(|&e| indices[e]).collect();
-        let sorted_blocks: Vec<[f64; 4]> = order.iter().map(|&e| blocks[e]).collect();
-        for &j in &sorted_indices {
-            slot[j as usize] = u32::MAX;
-        }
-        indices.truncate(start);
-        blocks.truncate(start);
-        indices.extend(sorted_indices);
-        blocks.extend(sorted_blocks);
         indptr.push(indices.len() as u32);
     }
     BlockRows { indptr, indices, blocks }
@@ -472,5 +467,44 @@ pub fn exact_hermitian_lower(a: &Csr) -> Option<ComplexCsr> {
         return None;
     }
     let (complex, defect) = complex_form(a);
-    (defect == 0.0 && adjoint(&complex) == complex).then(|| lower_triangle(&complex))
+    (defect == 0.0 && is_hermitian(&complex)).then(|| lower_triangle(&complex))
+}
+
+/// Whether a square matrix with sorted rows equals its conjugate transpose
+/// exactly, entry for entry (explicit zeros included). One pass: the rows
+/// are visited in order, and the entries above the diagonal of row i meet
+/// the entries of column i below the diagonal in the same order, so every
+/// row keeps a cursor to its next entry left of the diagonal.
+pub fn is_hermitian<T: Scalar>(a: &CsMatI<T, u32>) -> bool {
+    let n = a.rows();
+    if a.cols() != n {
+        return false;
+    }
+    let indptr = a.proper_indptr();
+    let (indices, values) = (a.indices(), a.data());
+    let mut cursor: Vec<usize> = indptr[..n].iter().map(|&p| p as usize).collect();
+    for i in 0..n {
+        let (start, end) = (indptr[i] as usize, indptr[i + 1] as usize);
+        let diagonal = start + indices[start..end].partition_point(|&j| (j as usize) < i);
+        // Every entry left of the diagonal was met from its mirror's row.
+        if cursor[i] != diagonal {
+            return false;
+        }
+        for e in diagonal..end {
+            let j = indices[e] as usize;
+            if j == i {
+                if values[e] != values[e].conj() {
+                    return false;
+                }
+                continue;
+            }
+            // The mirror (j, i) is row j's next entry left of its diagonal.
+            let c = cursor[j];
+            if c >= indptr[j + 1] as usize || indices[c] as usize != i || values[c] != values[e].conj() {
+                return false;
+            }
+            cursor[j] = c + 1;
+        }
+    }
+    true
 }

@@ -1,0 +1,95 @@
+//! The structural conversions the solvers rely on, against dense references:
+//! the complex form of 2×2-block matrices and the exact Hermitian test.
+
+mod common;
+
+use common::Rng;
+use polyddg::sparse::{adjoint, complex_form, is_hermitian, Complex, ComplexCsr, Csr};
+use sprs::TriMatI;
+
+/// A random real 2n×2n matrix with a sparse, irregular pattern: blocks with
+/// one to four stored entries, rows of a node that hold different columns.
+fn random_block_matrix(rng: &mut Rng, nodes: usize) -> Csr {
+    let mut t = TriMatI::<f64, u32>::new((2 * nodes, 2 * nodes));
+    for i in 0..2 * nodes {
+        for _ in 0..1 + rng.index(6) {
+            t.add_triplet(i, rng.index(2 * nodes), rng.range(-1.0, 1.0));
+        }
+    }
+    t.to_csr()
+}
+
+#[test]
+fn the_complex_form_projects_every_block_as_a_dense_reference_does() {
+    let mut rng = Rng::new(7);
+    for nodes in [1, 2, 5, 40] {
+        let a = random_block_matrix(&mut rng, nodes);
+        let dense = a.to_dense();
+        let (complex, defect) = complex_form(&a);
+        let largest = dense.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let mut expected_defect = 0.0f64;
+        for i in 0..nodes {
+            for j in 0..nodes {
+                let b = |r: usize, c: usize| dense[[2 * i + r, 2 * j + c]];
+                let expected = Complex::new(0.5 * (b(0, 0) + b(1, 1)), 0.5 * (b(1, 0) - b(0, 1)));
+                expected_defect = expected_defect.max(0.5 * (b(0, 0) - b(1, 1)).abs()).max(0.5 * (b(1, 0) + b(0, 1)).abs());
+                let stored = complex.get(i, j);
+                let any = (0..2).any(|r| (0..2).any(|c| a.get(2 * i + r, 2 * j + c).is_some()));
+                // A block is stored exactly when one of its four entries is.
+                assert_eq!(stored.is_some(), any, "block ({i}, {j}) of {nodes} nodes");
+                assert_eq!(stored.copied().unwrap_or_default(), expected, "block ({i}, {j}) of {nodes} nodes");
+            }
+        }
+        assert_eq!(defect, expected_defect / largest);
+    }
+}
+
+/// A random Hermitian matrix with a symmetric pattern, explicit zeros included.
+fn random_hermitian(rng: &mut Rng, n: usize) -> ComplexCsr {
+    let mut t = TriMatI::<Complex, u32>::new((n, n));
+    for i in 0..n {
+        t.add_triplet(i, i, Complex::new(rng.range(1.0, 2.0), 0.0));
+        for _ in 0..rng.index(4) {
+            let j = rng.index(n);
+            if j != i && t.find_locations(i, j).is_empty() {
+                let z = if rng.uniform() < 0.2 { Complex::default() } else { Complex::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0)) };
+                t.add_triplet(i, j, z);
+                t.add_triplet(j, i, z.conj());
+            }
+        }
+    }
+    t.to_csr()
+}
+
+#[test]
+fn the_hermitian_test_agrees_with_the_conjugate_transpose() {
+    let mut rng = Rng::new(11);
+    let reference = |a: &ComplexCsr| adjoint(a) == *a;
+    for n in [1, 2, 6, 50] {
+        let a = random_hermitian(&mut rng, n);
+        assert!(is_hermitian(&a) && reference(&a));
+        let off: Vec<(usize, usize)> = a.iter().map(|(_, (i, j))| (i as usize, j as usize)).filter(|&(i, j)| i != j).collect();
+        for &(i, j) in off.iter().take(8) {
+            // One entry changed on one side only.
+            let mut changed = a.clone();
+            *changed.get_mut(i, j).unwrap() += Complex::new(0.0, 1e-12);
+            assert!(!is_hermitian(&changed) && !reference(&changed), "({i}, {j}) changed");
+            // One entry dropped from one side only (the pattern no longer symmetric).
+            let mut t = TriMatI::<Complex, u32>::new((n, n));
+            for (v, (r, c)) in a.iter() {
+                if (r as usize, c as usize) != (i, j) {
+                    t.add_triplet(r as usize, c as usize, *v);
+                }
+            }
+            let dropped: ComplexCsr = t.to_csr();
+            assert!(!is_hermitian(&dropped) && !reference(&dropped), "({i}, {j}) dropped");
+        }
+        // A diagonal entry that is not real.
+        let mut diagonal = a.clone();
+        *diagonal.get_mut(n - 1, n - 1).unwrap() += Complex::new(0.0, 1e-12);
+        assert!(!is_hermitian(&diagonal));
+    }
+    // Not square.
+    let wide: ComplexCsr = TriMatI::<Complex, u32>::new((2, 3)).to_csr();
+    assert!(!is_hermitian(&wide));
+}
