@@ -458,16 +458,21 @@ pub fn complex_form(a: &Csr) -> (ComplexCsr, f64) {
     (csr_from_parts((nodes, nodes), indptr, indices, values), relative)
 }
 
-/// The lower triangle of the complex form of `a` when `a` is exactly the real
-/// form of a Hermitian matrix (square of even size, 2×2 blocks αI + βJ with
-/// defect 0, Hermitian), for [`hermitian_spmv`]: a quarter of the stored
-/// entries and indices of `a`. `None` otherwise.
-pub fn exact_hermitian_lower(a: &Csr) -> Option<ComplexCsr> {
+/// The complex form of `a` when `a` is exactly the real form of a Hermitian
+/// matrix (square of even size, 2×2 blocks αI + βJ with defect 0,
+/// Hermitian). `None` otherwise.
+pub fn exact_hermitian(a: &Csr) -> Option<ComplexCsr> {
     if a.rows() != a.cols() || a.rows() % 2 != 0 {
         return None;
     }
     let (complex, defect) = complex_form(a);
-    (defect == 0.0 && is_hermitian(&complex)).then(|| lower_triangle(&complex))
+    (defect == 0.0 && is_hermitian(&complex)).then_some(complex)
+}
+
+/// The lower triangle of [`exact_hermitian`], for [`hermitian_spmv`]: a
+/// quarter of the stored entries and indices of `a`.
+pub fn exact_hermitian_lower(a: &Csr) -> Option<ComplexCsr> {
+    exact_hermitian(a).map(|complex| lower_triangle(&complex))
 }
 
 /// Whether a square matrix with sorted rows equals its conjugate transpose

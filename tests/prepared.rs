@@ -304,3 +304,54 @@ fn products_from_the_last_sweep_keep_a_constant_nullspace() {
     );
     assert!(swept.iterations.abs_diff(multiplied.iterations) <= 1 && difference <= 1e-8 * scale);
 }
+
+#[test]
+fn a_shifted_solver_solves_as_one_given_the_shifted_basis() {
+    // PreparedSolver::shifted builds the multigrid of A + diag(s) without
+    // forming the sum (from A's complex form when it has one) and forms the
+    // sum only for a rebuild with pinned entries. It must solve exactly as
+    // with_basis given A + diag(s): same iterations, same solutions, with
+    // no, few (fitted) and many (rebuilt) fixed entries, on the vector
+    // Laplacian (complex), with a shift that breaks the complex structure,
+    // and on a scalar Laplacian.
+    let (nv, a, mass) = sphere_cross_field_system();
+    let scale = 0.05 * polyddg::sparse::diagonal_of(&a).iter().zip(&mass).map(|(d, m)| d / m).fold(0.0, f64::max);
+    let paired: Vec<f64> = mass.iter().map(|m| scale * m).collect();
+    let unpaired: Vec<f64> = paired.iter().enumerate().map(|(i, s)| if i % 2 == 0 { *s } else { 0.5 * s }).collect();
+    let sphere = generate::cube_sphere(20);
+    let scalar = &dec::laplacian(&sphere, 1.0).unwrap() + &polyddg::sparse::diagonal(&dec::vertex_areas(&sphere));
+    let scalar_shift: Vec<f64> = (0..scalar.rows()).map(|i| 1e-3 * (1.0 + (i % 3) as f64)).collect();
+    let cases = [("complex", &a, &paired, AmgOptions::vector()), ("unpaired", &a, &unpaired, AmgOptions::vector())];
+    let scalar_case = [("scalar", &scalar, &scalar_shift, AmgOptions::default())];
+    let options = PcgOptions { tolerance: 1e-10, ..Default::default() };
+    for (name, a, shift, amg) in cases.into_iter().chain(scalar_case) {
+        let n = a.rows();
+        let basis = a + &polyddg::sparse::diagonal(shift);
+        let mut shifted = PreparedSolver::shifted(a.clone(), shift, PreconditionerKind::Amg, &amg).unwrap();
+        let mut reference = PreparedSolver::with_basis(a.clone(), basis, PreconditionerKind::Amg, &amg).unwrap();
+        let b: Vec<f64> = (0..n).map(|i| ((i % 7) as f64 - 3.0) * 1e-3).collect();
+        let few: Vec<Option<f64>> = (0..n).map(|i| (i % 997 == 0).then_some(0.5)).collect();
+        let many: Vec<Option<f64>> = (0..n).map(|i| (i % 9 < 2).then(|| (i as f64).sin())).collect();
+        for (label, fixed) in [("none", None), ("few", Some(&few[..])), ("many", Some(&many[..]))] {
+            let request = || PreparedSolve { fixed, cold: true, ..Default::default() };
+            let x = shifted.solve_with(&b, &options, request()).unwrap();
+            let y = reference.solve_with(&b, &options, request()).unwrap();
+            let largest = y.x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let difference = x.x.iter().zip(&y.x).fold(0.0f64, |m, (p, q)| m.max((p - q).abs()));
+            eprintln!("{name}, {label} fixed: {} and {} iterations, solutions differ by {difference:.1e}", x.iterations, y.iterations);
+            assert_eq!(x.iterations, y.iterations, "{name}, {label} fixed");
+            assert!(difference <= 1e-9 * largest, "{name}, {label} fixed: {difference:.1e} of {largest:.1e}");
+        }
+        assert_eq!(shifted.builds(), reference.builds(), "{name}");
+    }
+    // Bad shifts are refused by name.
+    let short = PreparedSolver::shifted(a.clone(), &paired[1..], PreconditionerKind::Amg, &AmgOptions::vector());
+    assert!(matches!(short, Err(SolveError::DimensionMismatch(m)) if m.contains("shift")));
+    let mut nan = paired.clone();
+    nan[3] = f64::NAN;
+    assert!(matches!(
+        PreparedSolver::shifted(a.clone(), &nan, PreconditionerKind::Amg, &AmgOptions::vector()),
+        Err(SolveError::NonFinite(_))
+    ));
+    let _ = nv;
+}

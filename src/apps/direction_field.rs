@@ -317,8 +317,8 @@ impl ComponentSolver {
         // left out of the maximum.
         let mean_mass = mass.iter().sum::<f64>() / mass.len() as f64;
         let shift = 1e-6 * diag.iter().zip(&mass).filter(|(_, &m)| m > 1e-8 * mean_mass).map(|(d, m)| d / m).fold(0.0, f64::max);
-        let basis = &laplacian + &(&diagonal(&mass) * shift);
-        let solver = PreparedSolver::with_basis(laplacian, basis, PreconditionerKind::Amg, &AmgOptions::vector())?;
+        let basis_shift: Vec<f64> = mass.iter().map(|m| shift * m).collect();
+        let solver = PreparedSolver::shifted(laplacian, &basis_shift, PreconditionerKind::Amg, &AmgOptions::vector())?;
         let transport = EdgeTransport::new(mesh, &connection);
         Ok(Self { degree, vertex_count: mesh.vertex_count(), connection, areas, mass, shift, solver, transport, rescaled })
     }

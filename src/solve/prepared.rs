@@ -15,9 +15,13 @@
 //! large change rebuilds it for the pinned matrix.
 
 use super::pcg::pcg_operator;
+use super::Amg;
 use super::{build_preconditioner, AmgOptions, PcgControl, PcgOptions, PcgSolution, Preconditioner, PreconditionerKind, Progress};
 use crate::error::SolveError;
-use crate::sparse::{as_complex, as_complex_mut, exact_hermitian_lower, hermitian_spmv, spmv, ComplexCsr, Csr};
+use crate::sparse::{
+    as_complex, as_complex_mut, diagonal, exact_hermitian, exact_hermitian_lower, hermitian_spmv, lower_triangle, spmv, Complex,
+    ComplexCsr, Csr,
+};
 
 /// A symmetric positive (semi-)definite matrix, its preconditioner and the
 /// last solution (the next solve's initial guess).
@@ -38,7 +42,9 @@ pub struct PreparedSolver {
     a: Csr,
     /// Lower triangle of the complex form of `a`, when it has one.
     complex: Option<ComplexCsr>,
-    basis: Csr,
+    /// The matrix the preconditioner approximates; `None` for A + diag(c),
+    /// c the `correction`, formed only when a rebuild with pinned entries needs it.
+    basis: Option<Csr>,
     kind: PreconditionerKind,
     amg: AmgOptions,
     preconditioner: Box<dyn Preconditioner>,
@@ -95,6 +101,16 @@ fn pin(m: &Csr, pinned: &[bool]) -> Csr {
     crate::sparse::csr_from_parts((m.rows(), m.cols()), indptr, indices, values)
 }
 
+/// `a` (complex) with `shift[2v]` added to the real part of its diagonal
+/// entry v, or `None` when a diagonal entry is not stored.
+fn shifted_diagonal(a: &ComplexCsr, shift: &[f64]) -> Option<ComplexCsr> {
+    let mut shifted = a.clone();
+    for v in 0..shifted.rows() {
+        *shifted.get_mut(v, v)? += Complex::new(shift[2 * v], 0.0);
+    }
+    Some(shifted)
+}
+
 /// c with `basis` = `a` + diag(c), or `None` when they differ off the
 /// diagonal (an entry stored in one and not the other must be zero).
 fn diagonal_difference(a: &Csr, basis: &Csr) -> Option<Vec<f64>> {
@@ -133,9 +149,54 @@ impl PreparedSolver {
             )));
         }
         let preconditioner = build_preconditioner(kind, &basis, amg)?;
-        let n = a.rows();
         let correction = diagonal_difference(&a, &basis);
-        Ok(Self {
+        Ok(Self::from_parts(a, complex, Some(basis), kind, amg, preconditioner, correction))
+    }
+
+    /// Solves with `a` and builds the preconditioner from A + diag(`shift`)
+    /// (e.g. s M with a small s when A is singular), as
+    /// [`PreparedSolver::with_basis`] would, without forming that sum: a
+    /// complex multigrid is built from the complex form of `a` (found once,
+    /// and kept for the products) with the shift on its diagonal.
+    pub fn shifted(a: Csr, shift: &[f64], kind: PreconditionerKind, amg: &AmgOptions) -> Result<Self, SolveError> {
+        super::check_system(&a, &vec![0.0; a.rows()])?;
+        if shift.len() != a.rows() {
+            return Err(SolveError::DimensionMismatch(format!("a diagonal shift of length {} for {} unknowns", shift.len(), a.rows())));
+        }
+        if shift.iter().any(|v| !v.is_finite()) {
+            return Err(SolveError::NonFinite("diagonal shift"));
+        }
+        let complex = (amg.block_size == 2).then(|| exact_hermitian(&a)).flatten();
+        // The exact real form of a Hermitian matrix is symmetric; anything else is checked.
+        if complex.is_none() {
+            super::check_symmetric(&a)?;
+        }
+        let paired = shift.chunks_exact(2).all(|pair| pair[0] == pair[1]);
+        let complex_basis =
+            complex.as_ref().filter(|_| kind == PreconditionerKind::Amg && paired).and_then(|full| shifted_diagonal(full, shift));
+        let (preconditioner, basis): (Box<dyn Preconditioner>, Option<Csr>) = match complex_basis {
+            Some(complex_basis) => (Box::new(Amg::from_complex(complex_basis, amg)?), None),
+            None => {
+                let basis = &a + &diagonal(shift);
+                (build_preconditioner(kind, &basis, amg)?, Some(basis))
+            }
+        };
+        let lower = complex.map(|full| lower_triangle(&full));
+        Ok(Self::from_parts(a, lower, basis, kind, amg, preconditioner, Some(shift.to_vec())))
+    }
+
+    /// A solver not used yet, from its checked parts.
+    fn from_parts(
+        a: Csr,
+        complex: Option<ComplexCsr>,
+        basis: Option<Csr>,
+        kind: PreconditionerKind,
+        amg: &AmgOptions,
+        preconditioner: Box<dyn Preconditioner>,
+        correction: Option<Vec<f64>>,
+    ) -> Self {
+        let n = a.rows();
+        Self {
             a,
             complex,
             basis,
@@ -147,7 +208,7 @@ impl PreparedSolver {
             builds: 1,
             last: None,
             correction,
-        })
+        }
     }
 
     /// [`exact_hermitian_lower`] of `a` for a block-size-2 system.
@@ -224,12 +285,21 @@ impl PreparedSolver {
 
     /// Rebuilds the preconditioner for the current matrix (after large shifts).
     pub fn rebuild(&mut self) -> Result<(), SolveError> {
-        self.basis = self.a.clone();
+        self.basis = Some(self.a.clone());
         self.correction = Some(vec![0.0; self.a.rows()]);
-        self.preconditioner = build_preconditioner(self.kind, &pin(&self.basis, &self.pinned), &self.amg)?;
+        self.preconditioner = build_preconditioner(self.kind, &pin(&self.a, &self.pinned), &self.amg)?;
         self.fitted.fill(false);
         self.builds += 1;
         Ok(())
+    }
+
+    /// The matrix the preconditioner approximates, formed on first use.
+    fn basis(&mut self) -> &Csr {
+        if self.basis.is_none() {
+            let shift = self.correction.as_deref().unwrap_or_default();
+            self.basis = Some(&self.a + &diagonal(shift));
+        }
+        self.basis.as_ref().expect("the basis was just formed")
     }
 
     /// Makes `x` the last solution, the next solve's initial guess (e.g. a
@@ -254,7 +324,7 @@ impl PreparedSolver {
         }
         let changed = mask.iter().zip(&self.pinned).filter(|(a, b)| a != b).count();
         if changed > self.a.rows() / 50 {
-            self.preconditioner = build_preconditioner(self.kind, &pin(&self.basis, mask), &self.amg)?;
+            self.preconditioner = build_preconditioner(self.kind, &pin(self.basis(), mask), &self.amg)?;
             self.pinned = mask.to_vec();
             self.fitted.fill(false);
             self.builds += 1;

@@ -41,7 +41,7 @@ mod cycle;
 
 use super::Preconditioner;
 use crate::error::SolveError;
-use crate::sparse::{adjoint, as_complex, as_complex_mut, complex_form, diagonal_of, multiply, spmv, Csr, Scalar};
+use crate::sparse::{adjoint, as_complex, as_complex_mut, complex_form, diagonal_of, multiply, spmv, ComplexCsr, Csr, Scalar};
 use cycle::{Hierarchy, Level};
 use sprs::CsMatI;
 
@@ -194,6 +194,18 @@ impl Amg {
             }
         };
         Ok(Self { cycle })
+    }
+
+    /// Builds the hierarchy of a complex Hermitian matrix with positive real
+    /// diagonal (the complex form of a 2×2-block matrix, as
+    /// [`Amg::new`] would find it; `options.block_size` is not read). It
+    /// preconditions the real form: vectors are interleaved (re, im) pairs.
+    pub fn from_complex(a: ComplexCsr, options: &AmgOptions) -> Result<Self, SolveError> {
+        if a.rows() != a.cols() {
+            return Err(SolveError::DimensionMismatch(format!("AMG needs a square matrix, got {}x{}", a.rows(), a.cols())));
+        }
+        let theta = options.strength_threshold;
+        Ok(Self { cycle: Cycle::Complex(build(a, options, |m, _| aggregation::complex_transport_prolongator(m, theta))?) })
     }
 
     /// Number of levels (including the coarsest).
