@@ -137,31 +137,55 @@ impl Ord for Strength {
 }
 
 /// The node graph of a 2×2-block matrix: each node's block columns
-/// (ascending) and the row-major 2×2 blocks in the same order.
-struct BlockGraph(BlockRows);
+/// (ascending) and the row-major 2×2 blocks in the same order. A complex
+/// matrix is read in place, each entry α + iβ as the block αI + βJ.
+enum BlockGraph<'a> {
+    Real(BlockRows),
+    Complex { indptr: std::borrow::Cow<'a, [u32]>, matrix: &'a ComplexCsr },
+}
 
-impl BlockGraph {
-    /// The blocks αI + βJ of a complex matrix of entries α + iβ.
-    fn of_complex(a: &ComplexCsr) -> Self {
-        Self(BlockRows {
-            indptr: a.indptr().raw_storage().to_vec(),
-            indices: a.indices().to_vec(),
-            blocks: a.data().iter().map(|z| [z.re, -z.im, z.im, z.re]).collect(),
-        })
+impl<'a> BlockGraph<'a> {
+    fn of_complex(matrix: &'a ComplexCsr) -> Self {
+        Self::Complex { indptr: matrix.proper_indptr(), matrix }
+    }
+
+    fn indptr(&self) -> &[u32] {
+        match self {
+            Self::Real(rows) => &rows.indptr,
+            Self::Complex { indptr, .. } => indptr,
+        }
+    }
+
+    fn indices(&self) -> &[u32] {
+        match self {
+            Self::Real(rows) => &rows.indices,
+            Self::Complex { matrix, .. } => matrix.indices(),
+        }
+    }
+
+    /// The row-major block of stored entry `e`.
+    fn block(&self, e: usize) -> [f64; 4] {
+        match self {
+            Self::Real(rows) => rows.blocks[e],
+            Self::Complex { matrix, .. } => {
+                let z = matrix.data()[e];
+                [z.re, -z.im, z.im, z.re]
+            }
+        }
     }
 
     fn nodes(&self) -> usize {
-        self.0.indptr.len() - 1
+        self.indptr().len() - 1
     }
 
     /// Frobenius norms of the blocks, negated off the diagonal: the scalar
     /// graph that aggregation reads strengths from.
     fn strength_graph(&self) -> Csr {
-        let BlockRows { indptr, indices, blocks } = &self.0;
+        let (indptr, indices) = (self.indptr(), self.indices());
         let norms = (0..self.nodes())
             .flat_map(|i| (indptr[i] as usize..indptr[i + 1] as usize).map(move |e| (i, e)))
             .map(|(i, e)| {
-                let norm = blocks[e].iter().map(|x| x * x).sum::<f64>().sqrt();
+                let norm = self.block(e).iter().map(|x| x * x).sum::<f64>().sqrt();
                 if indices[e] as usize == i {
                     norm
                 } else {
@@ -170,7 +194,7 @@ impl BlockGraph {
             })
             .collect();
         let n = self.nodes();
-        csr_from_parts((n, n), indptr.clone(), indices.clone(), norms)
+        csr_from_parts((n, n), indptr.to_vec(), indices.to_vec(), norms)
     }
 }
 
@@ -188,7 +212,7 @@ struct TransportAggregates {
 /// parallel field of its aggregate, or `None` when aggregation would not coarsen.
 fn transport_aggregates(graph: &BlockGraph, theta: f64) -> Option<TransportAggregates> {
     let nodes = graph.nodes();
-    let BlockRows { indptr, indices, blocks } = &graph.0;
+    let (indptr, indices) = (graph.indptr(), graph.indices());
     let strength = graph.strength_graph();
     let strength_diagonal = diagonal_of(&strength);
     let (mut agg, mut count) = aggregate(&strength, &strength_diagonal, theta);
@@ -239,10 +263,11 @@ fn transport_aggregates(graph: &BlockGraph, theta: f64) -> Option<TransportAggre
             }
             let mut m = [0.0; 4];
             let mut any = false;
-            for e in indptr[j] as usize..indptr[j + 1] as usize {
-                let k = indices[e] as usize;
+            let row = indptr[j] as usize..indptr[j + 1] as usize;
+            for (e, &k) in row.clone().zip(&indices[row]) {
+                let k = k as usize;
                 if k != j && placed[k] == g {
-                    let (b, (c, s)) = (blocks[e], local[k]);
+                    let (b, (c, s)) = (graph.block(e), local[k]);
                     m[0] -= b[0] * c + b[1] * s;
                     m[1] -= -b[0] * s + b[1] * c;
                     m[2] -= b[2] * c + b[3] * s;
@@ -258,11 +283,12 @@ fn transport_aggregates(graph: &BlockGraph, theta: f64) -> Option<TransportAggre
                     break;
                 }
             }
-            for e in indptr[j] as usize..indptr[j + 1] as usize {
-                let k = indices[e] as usize;
+            let row = indptr[j] as usize..indptr[j + 1] as usize;
+            for (e, &k) in row.clone().zip(&indices[row]) {
+                let k = k as usize;
                 if region[k] == g && placed[k] != g {
                     // Only a stronger coupling than k already has in the heap changes when k is placed.
-                    let strength = blocks[e].iter().map(|x| x * x).sum::<f64>();
+                    let strength = graph.block(e).iter().map(|x| x * x).sum::<f64>();
                     if queued[k].0 != g || strength > queued[k].1 {
                         queued[k] = (g, strength);
                         heap.push((Strength(strength), k));
@@ -280,7 +306,7 @@ fn transport_aggregates(graph: &BlockGraph, theta: f64) -> Option<TransportAggre
 /// Tentative prolongator of a real 2×2-block matrix: each node's two
 /// unknowns are its aggregate's two turned by the node's rotation.
 pub(super) fn real_transport_prolongator(a: &Csr, theta: f64) -> Option<Csr> {
-    let TransportAggregates { aggregate: agg, count, rotation } = transport_aggregates(&BlockGraph(block_rows(a)), theta)?;
+    let TransportAggregates { aggregate: agg, count, rotation } = transport_aggregates(&BlockGraph::Real(block_rows(a)), theta)?;
     let nodes = agg.len();
     let mut indices = Vec::with_capacity(4 * nodes);
     let mut values = Vec::with_capacity(4 * nodes);
