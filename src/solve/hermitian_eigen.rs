@@ -51,9 +51,9 @@ struct Trial {
     av: Vec<f64>,
 }
 
-/// M-orthonormalizes `candidates` in order (Gram–Schmidt, twice), applying
-/// every operation to their products too; drops vectors that keep at most
-/// 10⁻¹⁰ of their norm.
+/// M-orthonormalizes `candidates` in order (Gram–Schmidt, repeated once
+/// after cancellation), applying every operation to their products too;
+/// drops vectors that keep at most 10⁻¹⁰ of their norm.
 fn orthonormalize(m: &[f64], candidates: Vec<Trial>) -> Vec<Trial> {
     let mut basis: Vec<Trial> = Vec::with_capacity(candidates.len());
     for mut t in candidates {
@@ -61,14 +61,25 @@ fn orthonormalize(m: &[f64], candidates: Vec<Trial>) -> Vec<Trial> {
         if !(before > 0.0 && before.is_finite()) {
             continue;
         }
+        // A second pass only after cancellation: when one pass kept at least
+        // 1/√2 of the norm, the result is orthogonal to working precision
+        // ("twice is enough", Parlett 1980, §6.9, Kahan's criterion).
+        let mut after = before;
         for _ in 0..2 {
+            if basis.is_empty() {
+                break;
+            }
+            let previous = after;
             for q in &basis {
                 let c = -m_dot(m, &q.v, &t.v);
                 axpy(c, &q.v, &mut t.v);
                 axpy(c, &q.av, &mut t.av);
             }
+            after = m_dot(m, &t.v, &t.v).re.sqrt();
+            if after >= std::f64::consts::FRAC_1_SQRT_2 * previous {
+                break;
+            }
         }
-        let after = m_dot(m, &t.v, &t.v).re.sqrt();
         if after > 1e-10 * before {
             t.v.iter_mut().for_each(|x| *x /= after);
             t.av.iter_mut().for_each(|x| *x /= after);
@@ -83,13 +94,15 @@ fn orthonormalize(m: &[f64], candidates: Vec<Trial>) -> Vec<Trial> {
 fn smallest_ritz_pair(basis: &[Trial]) -> (f64, Vec<Complex>) {
     let d = basis.len();
     let dot = |x: &[f64], y: &[f64]| as_complex(x).iter().zip(as_complex(y)).map(|(x, y)| x.conj() * y).sum::<Complex>();
+    // Qᴴ A Q is Hermitian: its upper triangle, mirrored.
     let mut h = DMatrix::<Complex>::zeros(d, d);
     for i in 0..d {
-        for j in 0..d {
+        for j in i..d {
             h[(i, j)] = dot(&basis[i].v, &basis[j].av);
+            h[(j, i)] = h[(i, j)].conj();
         }
+        h[(i, i)].im = 0.0;
     }
-    let h = (&h + h.adjoint()) * Complex::new(0.5, 0.0);
     let real = DMatrix::from_fn(2 * d, 2 * d, |i, j| {
         let entry = h[(i % d, j % d)];
         match (i < d, j < d) {
@@ -195,4 +208,36 @@ pub fn smallest_hermitian_eigenpair(
         }
     }
     Err(SolveError::EigenNotConverged { iterations: options.max_iterations, residual: worst, tolerance: options.tolerance })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A vector within 10⁻⁹ of the first loses nine digits to cancellation:
+    /// one Gram–Schmidt pass leaves it about 10⁻⁷ off orthogonal, the
+    /// repeated pass restores working precision. The products follow.
+    #[test]
+    fn a_nearly_dependent_vector_is_orthogonalized_again() {
+        let n = 500;
+        let m: Vec<f64> = (0..n).map(|i| 1.0 + (i % 7) as f64).collect();
+        let x: Vec<f64> = (0..2 * n).map(|i| ((i * 37 % 101) as f64 / 50.0 - 1.0).sin()).collect();
+        let y: Vec<f64> = (0..2 * n).map(|i| ((i * 53 % 97) as f64 / 40.0 - 1.0).cos()).collect();
+        let near: Vec<f64> = x.iter().zip(&y).map(|(x, y)| x + 1e-9 * y).collect();
+        // Products of the diagonal operator 2 + (i mod 3), to check they are transformed alike.
+        let times = |v: &[f64]| -> Vec<f64> { v.iter().enumerate().map(|(i, x)| (2.0 + (i / 2 % 3) as f64) * x).collect() };
+        let candidates = vec![Trial { av: times(&x), v: x }, Trial { av: times(&near), v: near }];
+        let basis = orthonormalize(&m, candidates);
+        assert_eq!(basis.len(), 2);
+        let overlap = m_dot(&m, &basis[0].v, &basis[1].v).norm();
+        // Measured 8e-18; one pass leaves 1e-7.
+        assert!(overlap < 1e-15, "overlap {overlap:.1e}");
+        for t in &basis {
+            assert!((m_dot(&m, &t.v, &t.v).re - 1.0).abs() < 1e-12);
+            let expected = times(&t.v);
+            let error = t.av.iter().zip(&expected).fold(0.0f64, |e, (a, b)| e.max((a - b).abs()));
+            // Measured 2e-8: the cancellation's rounding, scaled up by 10⁹.
+            assert!(error < 4e-8, "product off by {error:.1e}");
+        }
+    }
 }
