@@ -115,8 +115,11 @@ impl Work<'_> {
                 self.minimum_degree(&vertices);
                 continue;
             }
-            let components = self.components(&vertices, id);
-            if components.len() > 1 {
+            // One search from the piece's first vertex tells whether the piece
+            // is connected, and it is the first search of the pseudo-peripheral one.
+            let first = self.levels(vertices[0], id);
+            if first.0.len() < vertices.len() {
+                let components = self.components(first.0, &vertices, id);
                 // Independent pieces: each ordered by itself (pushed in reverse, so processed in order).
                 for component in components.into_iter().rev() {
                     let cid = self.fresh(&component);
@@ -124,7 +127,7 @@ impl Work<'_> {
                 }
                 continue;
             }
-            match self.split(&vertices, id) {
+            match self.split(first, id) {
                 Some((left, right, separator)) => {
                     let (lid, rid) = (self.fresh(&left), self.fresh(&right));
                     // Separator last: left, right, then separator.
@@ -177,10 +180,11 @@ impl Work<'_> {
         }
     }
 
-    /// The connected components of piece `id`.
-    fn components(&mut self, vertices: &[u32], id: u32) -> Vec<Vec<u32>> {
-        let mut out = Vec::new();
-        let mut seen = 0;
+    /// The connected components of piece `id`, the first being `first`, the
+    /// search from `vertices[0]` (its levels still marked).
+    fn components(&mut self, first: Vec<u32>, vertices: &[u32], id: u32) -> Vec<Vec<u32>> {
+        let mut seen = first.len();
+        let mut out = vec![first];
         for &v in vertices {
             if self.level[v as usize] != u32::MAX {
                 continue;
@@ -202,7 +206,13 @@ impl Work<'_> {
     /// last level's vertex of least degree while the structure gets deeper.
     /// The levels are left marked; the caller clears them.
     fn pseudo_peripheral(&mut self, start: u32, id: u32) -> (Vec<u32>, Vec<usize>) {
-        let (mut visited, mut starts) = self.levels(start, id);
+        let first = self.levels(start, id);
+        self.pseudo_peripheral_from(first, id)
+    }
+
+    /// [`Work::pseudo_peripheral`] from the levels of a search already done.
+    fn pseudo_peripheral_from(&mut self, first: (Vec<u32>, Vec<usize>), id: u32) -> (Vec<u32>, Vec<usize>) {
+        let (mut visited, mut starts) = first;
         for _ in 0..8 {
             let last = &visited[starts[starts.len() - 2]..];
             let degree = |v: u32| self.graph.neighbours(v as usize).iter().filter(|&&w| self.piece[w as usize] == id).count();
@@ -218,13 +228,14 @@ impl Work<'_> {
         (visited, starts)
     }
 
-    /// A level separator of a connected piece: (left, right, separator), or
+    /// A level separator of a connected piece, given the levels `first` of a
+    /// search from one of its vertices: (left, right, separator), or
     /// None when the level structure is too shallow to split. Only the
     /// vertices of a level with a neighbour in the next level separate; the
     /// others join the left side (George & Liu 1981, §8.2), and the level is
     /// chosen by the size of what remains.
-    fn split(&mut self, vertices: &[u32], id: u32) -> Option<(Vec<u32>, Vec<u32>, Vec<u32>)> {
-        let (visited, starts) = self.pseudo_peripheral(vertices[0], id);
+    fn split(&mut self, first: (Vec<u32>, Vec<usize>), id: u32) -> Option<(Vec<u32>, Vec<u32>, Vec<u32>)> {
+        let (visited, starts) = self.pseudo_peripheral_from(first, id);
         let depth = starts.len() - 1;
         if depth < 3 {
             self.clear_levels(&visited);
