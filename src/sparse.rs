@@ -214,11 +214,71 @@ pub fn csr_from_raw(shape: (usize, usize), indptr: Vec<u32>, indices: Vec<u32>, 
     Ok(csr_from_parts(shape, indptr, indices, values))
 }
 
+/// Calls `pair(a_ij, a_ji)` once for every unordered pair {i, j} with an
+/// entry on either side (`None` for a side that stores none; a diagonal
+/// entry is paired with itself), in one pass over a square matrix with
+/// sorted rows and no transpose: the entries above the diagonal of row i
+/// meet the entries of column i below the diagonal in row order, so each
+/// row keeps a cursor to its next entry left of the diagonal. Stops at the
+/// first pair for which `pair` returns false and returns false then.
+fn all_mirrored_pairs<T: Scalar>(a: &CsMatI<T, u32>, mut pair: impl FnMut(Option<T>, Option<T>) -> bool) -> bool {
+    let n = a.rows();
+    let indptr = a.proper_indptr();
+    let (indices, values) = (a.indices(), a.data());
+    let mut cursor: Vec<usize> = indptr[..n].iter().map(|&p| p as usize).collect();
+    for i in 0..n {
+        let (start, end) = (indptr[i] as usize, indptr[i + 1] as usize);
+        let diagonal = start + indices[start..end].partition_point(|&j| (j as usize) < i);
+        // Entries left of the diagonal that no earlier row's upper entry met.
+        for &v in &values[cursor[i]..diagonal] {
+            if !pair(Some(v), None) {
+                return false;
+            }
+        }
+        for e in diagonal..end {
+            let j = indices[e] as usize;
+            if j == i {
+                if !pair(Some(values[e]), Some(values[e])) {
+                    return false;
+                }
+                continue;
+            }
+            // Row j's left entries before column i have no mirror in rows < i.
+            let (row_end, mut c) = (indptr[j + 1] as usize, cursor[j]);
+            while c < row_end && (indices[c] as usize) < i {
+                if !pair(Some(values[c]), None) {
+                    return false;
+                }
+                c += 1;
+            }
+            let mirror = (c < row_end && indices[c] as usize == i).then(|| {
+                c += 1;
+                values[c - 1]
+            });
+            cursor[j] = c;
+            if !pair(Some(values[e]), mirror) {
+                return false;
+            }
+        }
+    }
+    true
+}
+
 /// The first entry (i, j), i < j in row order, where a_ij and a_ji differ by
 /// more than `relative` · max(|a_ij|, |a_ji|) (an entry stored on one side
 /// only counts as 0 on the other), with both values; `None` for a symmetric
-/// matrix. One pass over the entries and one over the transpose.
+/// matrix. One pass over the entries; a matrix that fails it is merged
+/// with its transpose to find the entry.
 pub fn first_asymmetry(a: &Csr, relative: f64) -> Option<(usize, usize, f64, f64)> {
+    // The usual answer, symmetric, from one pass without a transpose; the
+    // merge with the transpose below only runs to name the entry.
+    let close = |x: Option<f64>, y: Option<f64>| {
+        let (x, y) = (x.unwrap_or(0.0), y.unwrap_or(0.0));
+        (x - y).abs() <= relative * x.abs().max(y.abs())
+    };
+    if a.rows() == a.cols() && all_mirrored_pairs(a, close) {
+        return None;
+    }
     let t = a.transpose_view().to_csr();
     let (ap, tp) = (a.proper_indptr(), t.proper_indptr());
     let (ai, av, ti, tv) = (a.indices(), a.data(), t.indices(), t.data());
@@ -341,11 +401,19 @@ pub fn with_identity_rows(m: &Csr, fixed: &[bool]) -> Csr {
     out
 }
 
-/// max |A_ij − A_ji| over all entries, 0 for an exactly symmetric matrix.
+/// max |A_ij − A_ji| over all entries (an entry stored on one side only
+/// counts as 0 on the other), 0 for an exactly symmetric matrix, ∞ for one
+/// that is not square. One pass, no transpose.
 pub fn asymmetry(a: &Csr) -> f64 {
-    let t = a.transpose_view().to_csr();
-    let diff = a - &t;
-    diff.data().iter().fold(0.0f64, |m, v| m.max(v.abs()))
+    if a.rows() != a.cols() {
+        return f64::INFINITY;
+    }
+    let mut largest = 0.0f64;
+    all_mirrored_pairs(a, |x, y| {
+        largest = largest.max((x.unwrap_or(0.0) - y.unwrap_or(0.0)).abs());
+        true
+    });
+    largest
 }
 
 /// C = A B (Gustavson's row-by-row product with a dense accumulator; rows
@@ -476,40 +544,8 @@ pub fn exact_hermitian_lower(a: &Csr) -> Option<ComplexCsr> {
 }
 
 /// Whether a square matrix with sorted rows equals its conjugate transpose
-/// exactly, entry for entry (explicit zeros included). One pass: the rows
-/// are visited in order, and the entries above the diagonal of row i meet
-/// the entries of column i below the diagonal in the same order, so every
-/// row keeps a cursor to its next entry left of the diagonal.
+/// exactly, entry for entry (explicit zeros included), in one pass
+/// without a transpose.
 pub fn is_hermitian<T: Scalar>(a: &CsMatI<T, u32>) -> bool {
-    let n = a.rows();
-    if a.cols() != n {
-        return false;
-    }
-    let indptr = a.proper_indptr();
-    let (indices, values) = (a.indices(), a.data());
-    let mut cursor: Vec<usize> = indptr[..n].iter().map(|&p| p as usize).collect();
-    for i in 0..n {
-        let (start, end) = (indptr[i] as usize, indptr[i + 1] as usize);
-        let diagonal = start + indices[start..end].partition_point(|&j| (j as usize) < i);
-        // Every entry left of the diagonal was met from its mirror's row.
-        if cursor[i] != diagonal {
-            return false;
-        }
-        for e in diagonal..end {
-            let j = indices[e] as usize;
-            if j == i {
-                if values[e] != values[e].conj() {
-                    return false;
-                }
-                continue;
-            }
-            // The mirror (j, i) is row j's next entry left of its diagonal.
-            let c = cursor[j];
-            if c >= indptr[j + 1] as usize || indices[c] as usize != i || values[c] != values[e].conj() {
-                return false;
-            }
-            cursor[j] = c + 1;
-        }
-    }
-    true
+    a.rows() == a.cols() && all_mirrored_pairs(a, |x, y| matches!((x, y), (Some(x), Some(y)) if y == x.conj()))
 }

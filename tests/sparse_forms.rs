@@ -93,3 +93,73 @@ fn the_hermitian_test_agrees_with_the_conjugate_transpose() {
     let wide: ComplexCsr = TriMatI::<Complex, u32>::new((2, 3)).to_csr();
     assert!(!is_hermitian(&wide));
 }
+
+/// A random matrix whose pattern and values are symmetric except for a few
+/// one-sided entries (left or right of the diagonal) and changed values.
+fn nearly_symmetric(rng: &mut Rng, n: usize, defects: usize) -> Csr {
+    let mut entries = std::collections::BTreeMap::new();
+    for i in 0..n {
+        entries.insert((i, i), rng.range(1.0, 2.0));
+        for _ in 0..rng.index(4) {
+            let j = rng.index(n);
+            if j != i {
+                let v = rng.range(-1.0, 1.0);
+                entries.insert((i, j), v);
+                entries.insert((j, i), v);
+            }
+        }
+    }
+    for _ in 0..defects {
+        let (i, j) = (rng.index(n), rng.index(n));
+        match rng.index(3) {
+            0 => {
+                entries.remove(&(i, j));
+            }
+            1 => {
+                entries.insert((i, j), rng.range(-1.0, 1.0));
+            }
+            _ => {
+                entries.entry((i, j)).and_modify(|v| *v *= 1.0 + 1e-9);
+            }
+        }
+    }
+    let mut t = TriMatI::<f64, u32>::new((n, n));
+    for (&(i, j), &v) in &entries {
+        t.add_triplet(i, j, v);
+    }
+    t.to_csr()
+}
+
+#[test]
+fn the_one_pass_symmetry_tests_agree_with_the_dense_transpose() {
+    use polyddg::sparse::{asymmetry, first_asymmetry};
+    let mut rng = Rng::new(5);
+    let (mut symmetric, mut asymmetric) = (0, 0);
+    for case in 0..400 {
+        let n = 1 + case % 30;
+        let a = nearly_symmetric(&mut rng, n, case % 4);
+        let dense = a.to_dense();
+        let mut largest = 0.0f64;
+        let mut first = None;
+        for i in 0..n {
+            for j in 0..n {
+                let (x, y) = (dense[[i, j]], dense[[j, i]]);
+                largest = largest.max((x - y).abs());
+                // Row order of the pairs (i, j) with i < j, as the merge reports them.
+                if i < j && first.is_none() && (x - y).abs() > 1e-12 * x.abs().max(y.abs()) {
+                    first = Some((i, j, x, y));
+                }
+            }
+        }
+        assert_eq!(asymmetry(&a), largest, "case {case}");
+        let found = first_asymmetry(&a, 1e-12);
+        assert_eq!(found.is_some(), first.is_some(), "case {case}: {found:?} against {first:?}");
+        if found.is_some() {
+            asymmetric += 1;
+        } else {
+            symmetric += 1;
+        }
+    }
+    // Both kinds occur often enough to matter.
+    assert!(symmetric > 100 && asymmetric > 100, "{symmetric} symmetric, {asymmetric} not");
+}
