@@ -9,8 +9,9 @@
 //! product A w and one preconditioner application per step. The products
 //! A x and A p are carried along as the same combinations of the trial
 //! basis' products (Knyazev 2001), and the trial basis is M-orthonormalized
-//! (twice, dropping dependent directions, as Hetmaniuk & Lehoucq 2006 do)
-//! with its products transformed alike.
+//! (Gram–Schmidt, repeated after cancellation; dependent directions are
+//! dropped, as Hetmaniuk & Lehoucq 2006 do) with its products transformed
+//! alike.
 //!
 //! Vectors are interleaved (re, im) `f64` slices, as the preconditioners and
 //! [`crate::sparse::as_complex`] take them.

@@ -295,11 +295,11 @@ impl PreparedSolver {
 
     /// The matrix the preconditioner approximates, formed on first use.
     fn basis(&mut self) -> &Csr {
-        if self.basis.is_none() {
-            let shift = self.correction.as_deref().unwrap_or_default();
-            self.basis = Some(&self.a + &diagonal(shift));
-        }
-        self.basis.as_ref().expect("the basis was just formed")
+        let (a, correction) = (&self.a, &self.correction);
+        self.basis.get_or_insert_with(|| match correction {
+            Some(c) => a + &diagonal(c),
+            None => a.clone(),
+        })
     }
 
     /// Makes `x` the last solution, the next solve's initial guess (e.g. a

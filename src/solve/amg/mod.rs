@@ -200,7 +200,7 @@ impl Amg {
     /// diagonal (the complex form of a 2×2-block matrix, as
     /// [`Amg::new`] would find it; `options.block_size` is not read). It
     /// preconditions the real form: vectors are interleaved (re, im) pairs.
-    pub fn from_complex(a: ComplexCsr, options: &AmgOptions) -> Result<Self, SolveError> {
+    pub(crate) fn from_complex(a: ComplexCsr, options: &AmgOptions) -> Result<Self, SolveError> {
         if a.rows() != a.cols() {
             return Err(SolveError::DimensionMismatch(format!("AMG needs a square matrix, got {}x{}", a.rows(), a.cols())));
         }
