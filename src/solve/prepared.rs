@@ -103,12 +103,35 @@ fn pin(m: &Csr, pinned: &[bool]) -> Csr {
 
 /// `a` (complex) with `shift[2v]` added to the real part of its diagonal
 /// entry v, or `None` when a diagonal entry is not stored.
-fn shifted_diagonal(a: &ComplexCsr, shift: &[f64]) -> Option<ComplexCsr> {
-    let mut shifted = a.clone();
-    for v in 0..shifted.rows() {
-        *shifted.get_mut(v, v)? += Complex::new(shift[2 * v], 0.0);
+fn shifted_diagonal(mut a: ComplexCsr, shift: &[f64]) -> Option<ComplexCsr> {
+    for v in 0..a.rows() {
+        *a.get_mut(v, v)? += Complex::new(shift[2 * v], 0.0);
     }
-    Some(shifted)
+    Some(a)
+}
+
+/// A diagonal shift of the right length with finite entries.
+fn check_shift(shift: &[f64], unknowns: usize) -> Result<(), SolveError> {
+    if shift.len() != unknowns {
+        return Err(SolveError::DimensionMismatch(format!("a diagonal shift of length {} for {unknowns} unknowns", shift.len())));
+    }
+    if shift.iter().any(|v| !v.is_finite()) {
+        return Err(SolveError::NonFinite("diagonal shift"));
+    }
+    Ok(())
+}
+
+/// Checks the system matrix of a prepared solver and returns its exact
+/// complex form ([`exact_hermitian`]) when it is a block-size-2 system that
+/// has one; any other matrix must be symmetric (the exact real form of a
+/// Hermitian matrix is).
+fn checked_complex_form(a: &Csr, amg: &AmgOptions) -> Result<Option<ComplexCsr>, SolveError> {
+    super::check_system(a, &vec![0.0; a.rows()])?;
+    let complex = (amg.block_size == 2).then(|| exact_hermitian(a)).flatten();
+    if complex.is_none() {
+        super::check_symmetric(a)?;
+    }
+    Ok(complex)
 }
 
 /// c with `basis` = `a` + diag(c), or `None` when they differ off the
@@ -135,12 +158,7 @@ impl PreparedSolver {
     /// Solves with `a` but builds the preconditioner from `basis` (same
     /// size; e.g. A + s M with a small s when A is singular).
     pub fn with_basis(a: Csr, basis: Csr, kind: PreconditionerKind, amg: &AmgOptions) -> Result<Self, SolveError> {
-        super::check_system(&a, &vec![0.0; a.rows()])?;
-        let complex = Self::exact_complex_form(&a, amg);
-        // The exact real form of a Hermitian matrix is symmetric; anything else is checked.
-        if complex.is_none() {
-            super::check_symmetric(&a)?;
-        }
+        let complex = checked_complex_form(&a, amg)?.map(|full| lower_triangle(&full));
         if basis.shape() != a.shape() {
             return Err(SolveError::DimensionMismatch(format!(
                 "the preconditioner's matrix is {:?}, the system's {:?}",
@@ -159,21 +177,12 @@ impl PreparedSolver {
     /// complex multigrid is built from the complex form of `a` (found once,
     /// and kept for the products) with the shift on its diagonal.
     pub fn shifted(a: Csr, shift: &[f64], kind: PreconditionerKind, amg: &AmgOptions) -> Result<Self, SolveError> {
-        super::check_system(&a, &vec![0.0; a.rows()])?;
-        if shift.len() != a.rows() {
-            return Err(SolveError::DimensionMismatch(format!("a diagonal shift of length {} for {} unknowns", shift.len(), a.rows())));
-        }
-        if shift.iter().any(|v| !v.is_finite()) {
-            return Err(SolveError::NonFinite("diagonal shift"));
-        }
-        let complex = (amg.block_size == 2).then(|| exact_hermitian(&a)).flatten();
-        // The exact real form of a Hermitian matrix is symmetric; anything else is checked.
-        if complex.is_none() {
-            super::check_symmetric(&a)?;
-        }
+        let complex = checked_complex_form(&a, amg)?;
+        check_shift(shift, a.rows())?;
+        // The products read the lower triangle; the full form, shifted in place, becomes the multigrid's.
+        let lower = complex.as_ref().map(lower_triangle);
         let paired = shift.chunks_exact(2).all(|pair| pair[0] == pair[1]);
-        let complex_basis =
-            complex.as_ref().filter(|_| kind == PreconditionerKind::Amg && paired).and_then(|full| shifted_diagonal(full, shift));
+        let complex_basis = complex.filter(|_| kind == PreconditionerKind::Amg && paired).and_then(|full| shifted_diagonal(full, shift));
         let (preconditioner, basis): (Box<dyn Preconditioner>, Option<Csr>) = match complex_basis {
             Some(complex_basis) => (Box::new(Amg::from_complex(complex_basis, amg)?), None),
             None => {
@@ -181,7 +190,6 @@ impl PreparedSolver {
                 (build_preconditioner(kind, &basis, amg)?, Some(basis))
             }
         };
-        let lower = complex.map(|full| lower_triangle(&full));
         Ok(Self::from_parts(a, lower, basis, kind, amg, preconditioner, Some(shift.to_vec())))
     }
 
@@ -263,16 +271,7 @@ impl PreparedSolver {
     /// needing a few more iterations the further the shift moves A. Call
     /// [`PreparedSolver::rebuild`] when it has moved far.
     pub fn shift_diagonal(&mut self, shift: &[f64]) -> Result<(), SolveError> {
-        if shift.len() != self.a.rows() {
-            return Err(SolveError::DimensionMismatch(format!(
-                "a diagonal shift of length {} for {} unknowns",
-                shift.len(),
-                self.a.rows()
-            )));
-        }
-        if shift.iter().any(|v| !v.is_finite()) {
-            return Err(SolveError::NonFinite("diagonal shift"));
-        }
+        check_shift(shift, self.a.rows())?;
         let shifted = &self.a + &crate::sparse::diagonal(shift);
         self.a = shifted;
         // basis = A + diag(c) before, so A + diag(shift) + diag(c − shift) now.
