@@ -250,24 +250,43 @@ fn fields_do_not_depend_on_the_mesh_scale() {
     }
 }
 
+/// The smallest eigenvalue of L^∇ (λ = 1) converged on the eigen-residual alone.
+fn converged_smallest_energy(mesh: &PolyMesh, degree: i32) -> (f64, usize) {
+    let connection = Connection::levi_civita(mesh).unwrap();
+    let l = vector_laplacian(mesh, &connection, 1.0, degree).unwrap();
+    let mass: Vec<f64> = dec::vertex_areas(mesh).iter().flat_map(|&a| [a, a]).collect();
+    let strict = EigenOptions { tolerance: 1e-9, max_iterations: 5000, ..EigenOptions::default() };
+    let reference = smallest_eigenpairs(&l, &mass, 1, &[], &strict).unwrap();
+    (reference.values[0], reference.iterations)
+}
+
 /// On a symmetric mesh the bottom of the spectrum clusters and the
 /// eigenvector residual stalls long after the energy has converged: the
 /// unconstrained solve stops on the energy, which must match a fully
-/// converged reference, in far fewer iterations.
+/// converged reference, in far fewer iterations. On the icosphere and the
+/// knot the energy first settles on a plateau, a higher member of the
+/// cluster (1e-5 and 6e-6 above the minimum), before the residual grows and
+/// the iteration moves on to the bottom: a test of the energy alone stops there.
 #[test]
-fn the_unconstrained_field_stops_once_its_energy_has_settled() {
-    let mesh = generate::cube_sphere(16);
-    let field = smoothest_direction_field(&mesh, &DirectionFieldOptions { degree: 4, ..Default::default() }).unwrap();
-    let e = energy(&mesh, 4, &field.power);
-    let connection = Connection::levi_civita(&mesh).unwrap();
-    let l = vector_laplacian(&mesh, &connection, 1.0, 4).unwrap();
-    let mass: Vec<f64> = dec::vertex_areas(&mesh).iter().flat_map(|&a| [a, a]).collect();
-    let strict = EigenOptions { tolerance: 1e-9, max_iterations: 5000, ..EigenOptions::default() };
-    let reference = smallest_eigenpairs(&l, &mass, 1, &[], &strict).unwrap();
-    let r = reference.values[0];
-    eprintln!("energy {e:.12} in {} iterations; reference {r:.12} in {} iterations", field.iterations, reference.iterations);
-    assert!((e - r).abs() <= 1e-6 * r, "energy {e} against the converged {r}");
-    // Measured: 40 iterations (energy 8.4e-9 from the reference); 88 when stopping on the
-    // residual (1e-5) alone; 569 for the reference.
-    assert!(field.iterations < 60, "{} iterations", field.iterations);
+fn the_unconstrained_field_stops_once_its_energy_has_settled_at_the_bottom() {
+    let knot = polyddg::read_obj(&std::fs::read_to_string("meshes/quadknot.obj").unwrap()).unwrap();
+    // (mesh, bound on the relative energy error, bound on the iterations); measured in the comments.
+    let cases = [
+        ("cube sphere 16", generate::cube_sphere(16), 1e-8, 90), // 1.2e-9 in 52 iterations; 569 for the reference
+        ("icosphere 5", generate::icosphere(5), 5e-8, 45),       // 2.0e-8 in 24 (a plateau 1.0e-5 above at 12)
+        ("quad knot", knot, 2e-6, 40),                           // 8.6e-7 in 22 (a plateau 5.7e-6 above at 12)
+    ];
+    for (name, mesh, bound, most) in cases {
+        let field = smoothest_direction_field(&mesh, &DirectionFieldOptions { degree: 4, ..Default::default() }).unwrap();
+        let e = energy(&mesh, 4, &field.power);
+        let (r, reference_iterations) = converged_smallest_energy(&mesh, 4);
+        let error = (e - r) / r;
+        eprintln!(
+            "{name}: energy {e:.13} in {} iterations; reference {r:.13} in {reference_iterations}; error {error:.1e}",
+            field.iterations
+        );
+        assert!(error > -1e-12, "{name}: below the converged minimum ({error:e})");
+        assert!(error <= bound, "{name}: energy {e} against the converged {r} ({error:.1e})");
+        assert!(field.iterations <= most, "{name}: {} iterations", field.iterations);
+    }
 }

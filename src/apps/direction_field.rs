@@ -35,7 +35,8 @@ pub struct DirectionFieldOptions {
     /// with constraints (default [`LINEAR_TOLERANCE`]), the relative
     /// eigen-residual of the smallest eigenvector without (default
     /// [`EIGEN_TOLERANCE`]; that solve also stops once the energy changed by
-    /// at most min(1e-8, tolerance) relative over two iterations). `None`
+    /// at most min(1e-8, tolerance) relative in each of three iterations and
+    /// the residual stopped growing, see [`EigenOptions::energy_tolerance`]). `None`
     /// takes the default of the path.
     pub tolerance: Option<f64>,
 }
@@ -43,8 +44,9 @@ pub struct DirectionFieldOptions {
 /// Default relative residual of the constrained (linear) solve.
 pub const LINEAR_TOLERANCE: f64 = 1e-9;
 
-/// Relative change of the smoothest field's energy over two eigen-solver
-/// iterations at which the unconstrained solve stops (at most its tolerance).
+/// Relative change of the smoothest field's energy per eigen-solver
+/// iteration below which the unconstrained solve counts it as settled (at
+/// most its tolerance; see [`EigenOptions::energy_tolerance`]).
 const ENERGY_TOLERANCE: f64 = 1e-8;
 
 /// Block vectors of the unconstrained eigen-solve beyond the one wanted. The

@@ -36,10 +36,14 @@ pub struct EigenOptions {
     pub extra_vectors: usize,
     /// Also stop when the sum of the wanted Ritz values (the energy) changed
     /// by at most this much, relative to max(sum, σ₀), in each of the last
-    /// two iterations: for callers content with any vector of (nearly) the
-    /// bottom eigenspace, such as the smoothest direction field, whose
-    /// eigenvector residual stalls on clustered spectra while the energy has
-    /// long converged. `None` (the default) stops on the residual only.
+    /// three iterations and the largest eigen-residual did not grow in the
+    /// last one: for callers content with any vector of (nearly) the bottom
+    /// eigenspace, such as the smoothest direction field, whose eigenvector
+    /// residual stalls on clustered spectra while the energy has long
+    /// converged. The residual condition keeps the solve from stopping on a
+    /// plateau, a higher member of a cluster where the energy rests before
+    /// the lower members' components grow (and with them the residual).
+    /// `None` (the default) stops on the residual only.
     pub energy_tolerance: Option<f64>,
 }
 
@@ -58,6 +62,47 @@ pub struct Eigenpairs {
     pub vectors: Vec<Vec<f64>>,
     /// LOBPCG iterations done.
     pub iterations: usize,
+}
+
+/// Iterations over which the energy must have settled ([`EnergyTest`]).
+const SETTLED_ITERATIONS: usize = 3;
+
+/// The energy stop of [`EigenOptions::energy_tolerance`].
+///
+/// Commentary: where the lowest eigenvalues cluster (near-symmetric meshes),
+/// a one-vector (or small-block) iteration first converges towards a higher
+/// member of the cluster: the energy settles on a plateau while the lower
+/// members' components are still tiny, and then falls again as they grow,
+/// the eigen-residual rising as it does. A plateau's energy can lie 10⁻⁵ to
+/// 10⁻⁴ (relative) above the minimum. Settling over three iterations and a
+/// residual that has stopped growing tell those plateaus from the bottom:
+/// on spheres, tori, the shared meshes and a scan the result lies within
+/// 10⁻⁶ of the fully converged minimum (`tests/direction_fields.rs` holds
+/// three of them). It is a heuristic: no test on one vector can tell a
+/// tight enough cluster from a single eigenvalue.
+#[derive(Debug, Clone)]
+pub(super) struct EnergyTest {
+    limit: Option<f64>,
+    previous_energy: f64,
+    previous_residual: f64,
+    settled: usize,
+}
+
+impl EnergyTest {
+    pub(super) fn new(limit: Option<f64>) -> Self {
+        Self { limit, previous_energy: f64::INFINITY, previous_residual: f64::INFINITY, settled: 0 }
+    }
+
+    /// Records one iteration's energy and (relative) eigen-residual; whether
+    /// the energy has settled, relative to max(|energy|, `unit`).
+    pub(super) fn settled(&mut self, energy: f64, residual: f64, unit: f64) -> bool {
+        let Some(limit) = self.limit else { return false };
+        let small_change = (self.previous_energy - energy).abs() <= limit * energy.abs().max(unit);
+        self.settled = if small_change { self.settled + 1 } else { 0 };
+        let residual_not_growing = residual <= self.previous_residual;
+        (self.previous_energy, self.previous_residual) = (energy, residual);
+        self.settled >= SETTLED_ITERATIONS && residual_not_growing
+    }
 }
 
 fn m_dot(m: &[f64], a: &[f64], b: &[f64]) -> f64 {
@@ -222,7 +267,7 @@ pub fn smallest_eigenpairs_with(
     let mut p: Vec<Vec<f64>> = Vec::new();
     let mut values = vec![0.0; x.len()];
     let mut worst = f64::INFINITY;
-    let (mut previous_energy, mut settled) = (f64::INFINITY, 0);
+    let mut energy_test = EnergyTest::new(options.energy_tolerance);
 
     for iteration in 0..=options.max_iterations {
         // Rayleigh–Ritz on span [X, W, P].
@@ -258,11 +303,8 @@ pub fn smallest_eigenpairs_with(
             worst = worst.max(r / values[k].abs().max(unit));
         }
         let energy: f64 = values.iter().take(count).sum();
-        if let Some(limit) = options.energy_tolerance {
-            settled = if (previous_energy - energy).abs() <= limit * energy.abs().max(unit) { settled + 1 } else { 0 };
-        }
-        previous_energy = energy;
-        if (worst <= options.tolerance || settled >= 2) && x.len() >= count {
+        let settled = energy_test.settled(energy, worst, unit);
+        if (worst <= options.tolerance || settled) && x.len() >= count {
             x.truncate(count);
             values.truncate(count);
             return Ok(Eigenpairs { values, vectors: x, iterations: iteration });

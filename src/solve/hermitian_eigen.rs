@@ -16,6 +16,7 @@
 //! Vectors are interleaved (re, im) `f64` slices, as the preconditioners and
 //! [`crate::sparse::as_complex`] take them.
 
+use super::eigen::EnergyTest;
 use super::{EigenOptions, Preconditioner};
 use crate::error::SolveError;
 use crate::sparse::{as_complex, as_complex_mut, hermitian_spmv, Complex, ComplexCsr};
@@ -145,8 +146,8 @@ fn combine(basis: &[Trial], c: &[Complex], from: usize) -> Trial {
 /// multiplication by i, as the complex hierarchies do. Stops as
 /// [`super::smallest_eigenpairs`] does: on the relative eigen-residual
 /// `options.tolerance` (with the same spectrum unit σ₀, counted over the
-/// real form) or, with `options.energy_tolerance`, once σ settled over two
-/// iterations. `options.shift` and `options.extra_vectors` are not used.
+/// real form) or, with `options.energy_tolerance`, once σ has settled as
+/// [`EigenOptions::energy_tolerance`] describes. `options.shift` and `options.extra_vectors` are not used.
 pub fn smallest_hermitian_eigenpair(
     lower: &ComplexCsr,
     mass: &[f64],
@@ -184,7 +185,8 @@ pub fn smallest_hermitian_eigenpair(
     // xᴴ A x, an unweighted product.
     let mut value: f64 = x.v.iter().zip(&x.av).map(|(a, b)| a * b).sum();
     let mut r = residual(&x, value, mass);
-    let (mut previous, mut settled, mut worst) = (f64::INFINITY, 0, f64::INFINITY);
+    let mut energy_test = EnergyTest::new(options.energy_tolerance);
+    let mut worst = f64::INFINITY;
     for iteration in 1..=options.max_iterations {
         let mut w = vec![0.0; 2 * n];
         preconditioner.apply(&r, &mut w);
@@ -200,11 +202,7 @@ pub fn smallest_hermitian_eigenpair(
         r = residual(&x, value, mass);
         let norm = as_complex(&r).iter().zip(mass).map(|(r, m)| r.norm_sqr() / m).sum::<f64>().sqrt();
         worst = norm / value.abs().max(unit);
-        if let Some(limit) = options.energy_tolerance {
-            settled = if (previous - value).abs() <= limit * value.abs().max(unit) { settled + 1 } else { 0 };
-        }
-        previous = value;
-        if worst <= options.tolerance || settled >= 2 {
+        if worst <= options.tolerance || energy_test.settled(value, worst, unit) {
             return Ok(HermitianEigenpair { value, vector: x.v, iterations: iteration });
         }
     }
