@@ -469,3 +469,38 @@ fn inverse_iteration_with(
     }
     Err(SolveError::EigenNotConverged { iterations: options.max_iterations, residual: worst, tolerance: options.tolerance })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::EnergyTest;
+
+    /// Feeds (energy, residual) pairs and returns the 1-based iteration at which the test stops.
+    fn stop(sequence: &[(f64, f64)]) -> Option<usize> {
+        let mut test = EnergyTest::new(Some(1e-8));
+        sequence.iter().position(|&(energy, residual)| test.settled(energy, residual, 1.0)).map(|k| k + 1)
+    }
+
+    /// The energy rests on a plateau while the residual turns and grows:
+    /// not settled. The same energies with a falling residual are.
+    #[test]
+    fn a_plateau_whose_residual_grows_is_not_settled() {
+        let plateau =
+            [(4.1, 1e-1), (4.0007, 1e-2), (4.0007 - 1e-9, 4e-3), (4.0007 - 2e-9, 3e-3), (4.0007 - 3e-9, 7e-3), (4.0007 - 4e-9, 2e-2)];
+        assert_eq!(stop(&plateau), None);
+        let falling: Vec<(f64, f64)> = plateau.iter().enumerate().map(|(k, &(e, _))| (e, 10f64.powi(-(k as i32) - 1))).collect();
+        assert_eq!(stop(&falling), Some(5));
+    }
+
+    /// Two settled iterations are not enough; a change above the limit restarts the count.
+    #[test]
+    fn three_settled_iterations_are_needed() {
+        let e = 2.0;
+        assert_eq!(stop(&[(e + 1.0, 1.0), (e, 0.5), (e, 0.4), (e, 0.3)]), None);
+        assert_eq!(stop(&[(e + 1.0, 1.0), (e, 0.5), (e, 0.4), (e, 0.3), (e, 0.2)]), Some(5));
+        assert_eq!(stop(&[(e + 1.0, 1.0), (e, 0.5), (e, 0.4), (e - 1e-6, 0.3), (e - 1e-6, 0.2), (e - 1e-6, 0.1)]), None);
+        assert_eq!(stop(&[(e, 1.0), (e, 0.5), (e, 0.4), (e, 0.3)]), Some(4));
+        // Without a limit it never stops.
+        let mut off = EnergyTest::new(None);
+        assert!((0..10).all(|_| !off.settled(e, 0.1, 1.0)));
+    }
+}
