@@ -272,8 +272,8 @@ fn the_unconstrained_field_stops_once_its_energy_has_settled_at_the_bottom() {
     let knot = polyddg::read_obj(&std::fs::read_to_string("meshes/quadknot.obj").unwrap()).unwrap();
     // (mesh, bound on the relative energy error, bound on the iterations); measured in the comments.
     let cases = [
-        ("cube sphere 16", generate::cube_sphere(16), 1e-8, 90), // 1.2e-9 in 52 iterations; 569 for the reference
-        ("icosphere 5", generate::icosphere(5), 5e-8, 45),       // 2.0e-8 in 24 (a plateau 1.0e-5 above at 12)
+        ("cube sphere 16", generate::cube_sphere(16), 1e-8, 90), // 1.3e-9 in 52 iterations; 439 for the reference
+        ("icosphere 5", generate::icosphere(5), 5e-8, 45),       // 2.4e-8 in 25 (a plateau 1.0e-5 above at 12)
         ("quad knot", knot, 2e-6, 40),                           // 8.6e-7 in 22 (a plateau 5.7e-6 above at 12)
     ];
     for (name, mesh, bound, most) in cases {

@@ -75,8 +75,8 @@ fn the_energy_stop_lands_within_its_tolerance_of_the_minimum() {
     let energy: f64 = pair.vector.iter().zip(&lx).map(|(a, b)| a * b).sum();
     eprintln!("energy {energy:.15} in {} iterations, minimum {reference:.15}", pair.iterations);
     assert!(energy >= reference * (1.0 - 1e-12), "below the minimum: {energy} < {reference}");
-    // Measured: 3.9e-10 relative, in 24 iterations.
-    assert!(energy - reference <= 8e-10 * reference, "energy {energy} against the minimum {reference}");
+    // Measured: 1.4e-10 relative, in 25 iterations.
+    assert!(energy - reference <= 3e-10 * reference, "energy {energy} against the minimum {reference}");
 }
 
 #[test]

@@ -35,7 +35,7 @@ pub struct DirectionFieldOptions {
     /// with constraints (default [`LINEAR_TOLERANCE`]), the relative
     /// eigen-residual of the smallest eigenvector without (default
     /// [`EIGEN_TOLERANCE`]; that solve also stops once the energy changed by
-    /// at most min(1e-8, tolerance) relative in each of three iterations and
+    /// at most min(1e-8, tolerance) relative in each of four iterations and
     /// the residual stopped growing, see [`EigenOptions::energy_tolerance`]). `None`
     /// takes the default of the path.
     pub tolerance: Option<f64>,

@@ -36,7 +36,7 @@ pub struct EigenOptions {
     pub extra_vectors: usize,
     /// Also stop when the sum of the wanted Ritz values (the energy) changed
     /// by at most this much, relative to max(sum, σ₀), in each of the last
-    /// three iterations and the largest eigen-residual did not grow in the
+    /// four iterations and the largest eigen-residual did not grow in the
     /// last one: for callers content with any vector of (nearly) the bottom
     /// eigenspace, such as the smoothest direction field, whose eigenvector
     /// residual stalls on clustered spectra while the energy has long
@@ -65,7 +65,7 @@ pub struct Eigenpairs {
 }
 
 /// Iterations over which the energy must have settled ([`EnergyTest`]).
-const SETTLED_ITERATIONS: usize = 3;
+const SETTLED_ITERATIONS: usize = 4;
 
 /// The energy stop of [`EigenOptions::energy_tolerance`].
 ///
@@ -74,12 +74,14 @@ const SETTLED_ITERATIONS: usize = 3;
 /// member of the cluster: the energy settles on a plateau while the lower
 /// members' components are still tiny, and then falls again as they grow,
 /// the eigen-residual rising as it does. A plateau's energy can lie 10⁻⁵ to
-/// 10⁻⁴ (relative) above the minimum. Settling over three iterations and a
+/// 10⁻⁴ (relative) above the minimum. Settling over four iterations and a
 /// residual that has stopped growing tell those plateaus from the bottom:
-/// on spheres, tori, the shared meshes and a scan the result lies within
-/// 10⁻⁶ of the fully converged minimum (`tests/direction_fields.rs` holds
-/// three of them). It is a heuristic: no test on one vector can tell a
-/// tight enough cluster from a single eigenvalue.
+/// on spheres, tori, the shared meshes and a scan, from the solver's start
+/// and from an edge-aligned one, the result lies within 10⁻⁶ of the fully
+/// converged minimum (`tests/direction_fields.rs` holds three of them).
+/// Three settled iterations were not enough from the edge-aligned start on
+/// the quad knot (a plateau 9·10⁻⁵ above). It is a heuristic: no test on
+/// one vector can tell a tight enough cluster from a single eigenvalue.
 #[derive(Debug, Clone)]
 pub(super) struct EnergyTest {
     limit: Option<f64>,
@@ -484,21 +486,23 @@ mod tests {
     /// not settled. The same energies with a falling residual are.
     #[test]
     fn a_plateau_whose_residual_grows_is_not_settled() {
-        let plateau =
-            [(4.1, 1e-1), (4.0007, 1e-2), (4.0007 - 1e-9, 4e-3), (4.0007 - 2e-9, 3e-3), (4.0007 - 3e-9, 7e-3), (4.0007 - 4e-9, 2e-2)];
+        let e = 4.0007;
+        let plateau = [(4.1, 1e-1), (e, 1e-2), (e - 1e-9, 4e-3), (e - 2e-9, 3e-3), (e - 3e-9, 2e-3), (e - 4e-9, 7e-3), (e - 5e-9, 2e-2)];
         assert_eq!(stop(&plateau), None);
         let falling: Vec<(f64, f64)> = plateau.iter().enumerate().map(|(k, &(e, _))| (e, 10f64.powi(-(k as i32) - 1))).collect();
-        assert_eq!(stop(&falling), Some(5));
+        assert_eq!(stop(&falling), Some(6));
     }
 
-    /// Two settled iterations are not enough; a change above the limit restarts the count.
+    /// Three settled iterations are not enough; a change above the limit restarts the count.
     #[test]
-    fn three_settled_iterations_are_needed() {
+    fn four_settled_iterations_are_needed() {
         let e = 2.0;
-        assert_eq!(stop(&[(e + 1.0, 1.0), (e, 0.5), (e, 0.4), (e, 0.3)]), None);
-        assert_eq!(stop(&[(e + 1.0, 1.0), (e, 0.5), (e, 0.4), (e, 0.3), (e, 0.2)]), Some(5));
-        assert_eq!(stop(&[(e + 1.0, 1.0), (e, 0.5), (e, 0.4), (e - 1e-6, 0.3), (e - 1e-6, 0.2), (e - 1e-6, 0.1)]), None);
-        assert_eq!(stop(&[(e, 1.0), (e, 0.5), (e, 0.4), (e, 0.3)]), Some(4));
+        assert_eq!(stop(&[(e + 1.0, 1.0), (e, 0.5), (e, 0.4), (e, 0.3), (e, 0.2)]), None);
+        assert_eq!(stop(&[(e + 1.0, 1.0), (e, 0.5), (e, 0.4), (e, 0.3), (e, 0.2), (e, 0.1)]), Some(6));
+        let restarted =
+            [(e + 1.0, 1.0), (e, 0.5), (e, 0.4), (e, 0.3), (e - 1e-6, 0.2), (e - 1e-6, 0.1), (e - 1e-6, 0.05), (e - 1e-6, 0.02)];
+        assert_eq!(stop(&restarted), None);
+        assert_eq!(stop(&[(e, 1.0), (e, 0.5), (e, 0.4), (e, 0.3), (e, 0.2)]), Some(5));
         // Without a limit it never stops.
         let mut off = EnergyTest::new(None);
         assert!((0..10).all(|_| !off.settled(e, 0.1, 1.0)));
