@@ -19,8 +19,7 @@ use super::Amg;
 use super::{build_preconditioner, AmgOptions, PcgControl, PcgOptions, PcgSolution, Preconditioner, PreconditionerKind, Progress};
 use crate::error::SolveError;
 use crate::sparse::{
-    as_complex, as_complex_mut, diagonal, exact_hermitian, exact_hermitian_lower, hermitian_spmv, lower_triangle, spmv, Complex,
-    ComplexCsr, Csr,
+    as_complex, as_complex_mut, diagonal, exact_hermitian, hermitian_spmv, lower_triangle, spmv, Complex, ComplexCsr, Csr,
 };
 
 /// A symmetric positive (semi-)definite matrix, its preconditioner and the
@@ -121,13 +120,18 @@ fn check_shift(shift: &[f64], unknowns: usize) -> Result<(), SolveError> {
     Ok(())
 }
 
+/// [`exact_hermitian`] of `a` for a block-size-2 system.
+fn block_complex_form(a: &Csr, amg: &AmgOptions) -> Option<ComplexCsr> {
+    (amg.block_size == 2).then(|| exact_hermitian(a)).flatten()
+}
+
 /// Checks the system matrix of a prepared solver and returns its exact
 /// complex form ([`exact_hermitian`]) when it is a block-size-2 system that
 /// has one; any other matrix must be symmetric (the exact real form of a
 /// Hermitian matrix is).
 fn checked_complex_form(a: &Csr, amg: &AmgOptions) -> Result<Option<ComplexCsr>, SolveError> {
     super::check_system(a, &vec![0.0; a.rows()])?;
-    let complex = (amg.block_size == 2).then(|| exact_hermitian(a)).flatten();
+    let complex = block_complex_form(a, amg);
     if complex.is_none() {
         super::check_symmetric(a)?;
     }
@@ -219,11 +223,6 @@ impl PreparedSolver {
         }
     }
 
-    /// [`exact_hermitian_lower`] of `a` for a block-size-2 system.
-    fn exact_complex_form(a: &Csr, amg: &AmgOptions) -> Option<ComplexCsr> {
-        (amg.block_size == 2).then(|| exact_hermitian_lower(a)).flatten()
-    }
-
     /// y = A x.
     fn multiply(&self, x: &[f64], y: &mut [f64]) {
         match &self.complex {
@@ -278,7 +277,7 @@ impl PreparedSolver {
         if let Some(correction) = &mut self.correction {
             correction.iter_mut().zip(shift).for_each(|(c, s)| *c -= s);
         }
-        self.complex = Self::exact_complex_form(&self.a, &self.amg);
+        self.complex = block_complex_form(&self.a, &self.amg).map(|full| lower_triangle(&full));
         Ok(())
     }
 
