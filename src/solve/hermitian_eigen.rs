@@ -147,7 +147,8 @@ fn combine(basis: &[Trial], c: &[Complex], from: usize) -> Trial {
 /// [`super::smallest_eigenpairs`] does: on the relative eigen-residual
 /// `options.tolerance` (with the same spectrum unit σ₀, counted over the
 /// real form) or, with `options.energy_tolerance`, once σ has settled as
-/// [`EigenOptions::energy_tolerance`] describes. `options.shift` and `options.extra_vectors` are not used.
+/// [`EigenOptions::energy_tolerance`] describes. `options.shift` and
+/// `options.extra_vectors` are not used.
 pub fn smallest_hermitian_eigenpair(
     lower: &ComplexCsr,
     mass: &[f64],
