@@ -96,3 +96,42 @@ fn bad_input_is_refused_by_name() {
     let capped = EigenOptions { tolerance: 1e-14, max_iterations: 3, ..EigenOptions::default() };
     assert!(matches!(smallest_hermitian_eigenpair(lower, areas, &capped, &amg), Err(SolveError::EigenNotConverged { iterations: 3, .. })));
 }
+
+/// A "preconditioner" that returns one fixed vector: from the second step
+/// on, its direction is already in the search space, the Gram matrix of
+/// the trial basis is singular and the step M-orthonormalizes explicitly,
+/// dropping it. The iteration is stuck in a plane: without the energy stop
+/// it ends in a clear non-convergence error with a finite residual; with
+/// it, it returns the plane's best vector, whose Rayleigh quotient is the
+/// value reported and lies above σ₁.
+struct FixedDirection;
+
+impl polyddg::solve::Preconditioner for FixedDirection {
+    fn apply(&self, _r: &[f64], z: &mut [f64]) {
+        z.iter_mut().enumerate().for_each(|(i, z)| *z = 1.0 + (i % 3) as f64);
+    }
+}
+
+#[test]
+fn a_search_direction_that_repeats_is_dropped_cleanly() {
+    let problem = problem();
+    let Problem { l, areas, mass, lower } = &problem;
+    let options = EigenOptions { tolerance: 1e-9, max_iterations: 40, ..EigenOptions::default() };
+    match smallest_hermitian_eigenpair(lower, areas, &options, &FixedDirection) {
+        Err(SolveError::EigenNotConverged { iterations, residual, .. }) => {
+            assert_eq!(iterations, 40);
+            assert!(residual.is_finite() && residual > 1e-9, "residual {residual}");
+        }
+        other => panic!("expected non-convergence, got {other:?}"),
+    }
+    let settled = EigenOptions { energy_tolerance: Some(1e-8), ..options };
+    let pair = smallest_hermitian_eigenpair(lower, areas, &settled, &FixedDirection).unwrap();
+    let x = &pair.vector;
+    let norm: f64 = x.iter().zip(mass).map(|(x, m)| m * x * x).sum();
+    let quotient: f64 = x.iter().zip(&mul_vec(l, x)).map(|(a, b)| a * b).sum::<f64>() / norm;
+    let reference = problem.converged_minimum();
+    eprintln!("stuck: σ = {:.6e} in {} iterations, quotient {quotient:.6e}, reference {reference:.6e}", pair.value, pair.iterations);
+    assert!((quotient - pair.value).abs() <= 1e-10 * pair.value, "value {} but Rayleigh quotient {quotient}", pair.value);
+    assert!((norm - 1.0).abs() < 1e-10, "xᴴ M x = {norm}");
+    assert!(pair.value > reference);
+}

@@ -8,9 +8,18 @@
 //! step. Here the trial space [x, w, p] is spanned over ℂ: one complex
 //! product A w and one preconditioner application per step. The products
 //! A x and A p are carried along as the same combinations of the trial
-//! basis' products (Knyazev 2001), and the trial basis is M-orthonormalized
+//! basis' products (Knyazev 2001).
+//!
+//! Each step's Rayleigh–Ritz problem is formed from the Gram matrix
+//! [x w p]ᴴ M [x w p] and the projection [x w p]ᴴ A [x w p], in one pass over
+//! the vectors, and solved by a Cholesky factorization of the (diagonally
+//! scaled) Gram matrix; a second pass updates x, p, their products and the
+//! residual. Explicit M-orthonormalization would read the vectors a dozen
+//! times, about as long as the multigrid cycle takes. When the trial vectors
+//! are too close to dependent for the factorization to keep its digits (a
+//! pivot below [`MIN_GRAM_PIVOT`]), that step M-orthonormalizes them instead
 //! (Gram–Schmidt, repeated after cancellation; dependent directions are
-//! dropped, as Hetmaniuk & Lehoucq 2006 do) with its products transformed
+//! dropped, as Hetmaniuk & Lehoucq 2006 do) with their products transformed
 //! alike.
 //!
 //! Vectors are interleaved (re, im) `f64` slices, as the preconditioners and
@@ -92,7 +101,7 @@ fn orthonormalize(m: &[f64], candidates: Vec<Trial>) -> Vec<Trial> {
 }
 
 /// The smallest eigenvalue of the Hermitian Qᴴ A Q (Q M-orthonormal) and
-/// its unit coefficient vector, from the real symmetric form [[X, −Y], [Y, X]].
+/// its unit coefficient vector.
 fn smallest_ritz_pair(basis: &[Trial]) -> (f64, Vec<Complex>) {
     let d = basis.len();
     let dot = |x: &[f64], y: &[f64]| as_complex(x).iter().zip(as_complex(y)).map(|(x, y)| x.conj() * y).sum::<Complex>();
@@ -103,10 +112,22 @@ fn smallest_ritz_pair(basis: &[Trial]) -> (f64, Vec<Complex>) {
             h[(i, j)] = dot(&basis[i].v, &basis[j].av);
             h[(j, i)] = h[(i, j)].conj();
         }
-        h[(i, i)].im = 0.0;
     }
+    smallest_hermitian_pair(&h)
+}
+
+/// The smallest eigenvalue of a small Hermitian matrix (its upper triangle
+/// read, its diagonal taken as real) and a unit eigenvector, from the real
+/// symmetric form [[X, −Y], [Y, X]].
+fn smallest_hermitian_pair(h: &DMatrix<Complex>) -> (f64, Vec<Complex>) {
+    let d = h.nrows();
+    let entry = |i: usize, j: usize| match i.cmp(&j) {
+        std::cmp::Ordering::Less => h[(i, j)],
+        std::cmp::Ordering::Equal => Complex::new(h[(i, i)].re, 0.0),
+        std::cmp::Ordering::Greater => h[(j, i)].conj(),
+    };
     let real = DMatrix::from_fn(2 * d, 2 * d, |i, j| {
-        let entry = h[(i % d, j % d)];
+        let entry = entry(i % d, j % d);
         match (i < d, j < d) {
             (true, true) | (false, false) => entry.re,
             (true, false) => -entry.im,
@@ -117,6 +138,111 @@ fn smallest_ritz_pair(basis: &[Trial]) -> (f64, Vec<Complex>) {
     let k = (0..2 * d).min_by(|&a, &b| eig.eigenvalues[a].total_cmp(&eig.eigenvalues[b])).unwrap_or(0);
     let c = (0..d).map(|i| Complex::new(eig.eigenvectors[(i, k)], eig.eigenvectors[(i + d, k)])).collect();
     (eig.eigenvalues[k], c)
+}
+
+/// The Gram matrix G = Vᴴ M V and the projection H = Vᴴ (A V) of `D` trial
+/// vectors and their products, upper triangles, in one pass over them.
+fn projections<const D: usize>(mass: &[f64], v: [&[f64]; D], av: [&[f64]; D]) -> ([[Complex; D]; D], [[Complex; D]; D]) {
+    let v = v.map(as_complex);
+    let av = av.map(as_complex);
+    let zero = Complex::new(0.0, 0.0);
+    let (mut g, mut h) = ([[zero; D]; D], [[zero; D]; D]);
+    for (k, &m) in mass.iter().enumerate() {
+        let vk: [Complex; D] = std::array::from_fn(|i| v[i][k]);
+        let ak: [Complex; D] = std::array::from_fn(|i| av[i][k]);
+        for i in 0..D {
+            let left = vk[i].conj();
+            for j in i..D {
+                g[i][j] += left * vk[j] * m;
+                h[i][j] += left * ak[j];
+            }
+        }
+    }
+    (g, h)
+}
+
+/// Smallest Cholesky pivot of the scaled Gram matrix (whose diagonal is 1)
+/// accepted by [`generalized_ritz_pair`]: below it the trial vectors are
+/// too close to dependent for the Rayleigh–Ritz step to keep its digits, and
+/// the iteration M-orthonormalizes them explicitly instead.
+const MIN_GRAM_PIVOT: f64 = 1e-6;
+
+/// The smallest Ritz pair of the pencil (H, G) ([`projections`]): θ and
+/// coefficients c with H c = θ G c, cᴴ G c = 1. The basis is scaled to a
+/// unit Gram diagonal, G = L Lᴴ factored, and the Hermitian L⁻¹ H L⁻ᴴ solved;
+/// `None` when a pivot falls below [`MIN_GRAM_PIVOT`].
+fn generalized_ritz_pair<const D: usize>(g: &[[Complex; D]; D], h: &[[Complex; D]; D]) -> Option<(f64, [Complex; D])> {
+    let mut scale = [0.0; D];
+    for i in 0..D {
+        let d = g[i][i].re;
+        if !(d > 0.0 && d.is_finite()) {
+            return None;
+        }
+        scale[i] = 1.0 / d.sqrt();
+    }
+    let upper = |m: &[[Complex; D]; D], i: usize, j: usize| {
+        let e = if i <= j { m[i][j] } else { m[j][i].conj() };
+        e * (scale[i] * scale[j])
+    };
+    // G = L Lᴴ, L lower.
+    let zero = Complex::new(0.0, 0.0);
+    let mut l = [[zero; D]; D];
+    for j in 0..D {
+        let pivot = 1.0 - l[j][..j].iter().map(|e| e.norm_sqr()).sum::<f64>();
+        if !(pivot >= MIN_GRAM_PIVOT) {
+            return None;
+        }
+        l[j][j] = Complex::new(pivot.sqrt(), 0.0);
+        for i in j + 1..D {
+            let sum = (0..j).fold(upper(g, i, j), |sum, k| sum - l[i][k] * l[j][k].conj());
+            l[i][j] = sum / l[j][j].re;
+        }
+    }
+    // L⁻¹, lower, by forward substitution, row by row.
+    let mut inverse = [[zero; D]; D];
+    for i in 0..D {
+        inverse[i] = std::array::from_fn(|col| match col.cmp(&i) {
+            std::cmp::Ordering::Greater => zero,
+            std::cmp::Ordering::Equal => Complex::new(1.0 / l[i][i].re, 0.0),
+            std::cmp::Ordering::Less => (col..i).fold(zero, |sum, k| sum - l[i][k] * inverse[k][col]) / l[i][i].re,
+        });
+    }
+    // L⁻¹ H L⁻ᴴ, Hermitian.
+    let reduced = DMatrix::from_fn(D, D, |i, j| {
+        let mut sum = zero;
+        for a in 0..=i {
+            for b in 0..=j {
+                sum += inverse[i][a] * upper(h, a, b) * inverse[j][b].conj();
+            }
+        }
+        sum
+    });
+    let (theta, y) = smallest_hermitian_pair(&reduced);
+    // c = S L⁻ᴴ y.
+    let c = std::array::from_fn(|i| (i..D).fold(zero, |sum, k| sum + inverse[k][i].conj() * y[k]) * scale[i]);
+    Some((theta, c))
+}
+
+/// The step x ← c₀ x + c₁ w + c₂ p, p ← c₁ w + c₂ p (and their products
+/// alike), and the new residual r = A x − θ M x, in one pass; returns
+/// ‖r‖²_{M⁻¹}.
+fn step(c: [Complex; 3], theta: f64, mass: &[f64], x: &mut Trial, w: &Trial, p: &mut Trial, r: &mut [f64]) -> f64 {
+    let (xv, xa) = (as_complex_mut(&mut x.v), as_complex_mut(&mut x.av));
+    let (pv, pa) = (as_complex_mut(&mut p.v), as_complex_mut(&mut p.av));
+    let (wv, wa) = (as_complex(&w.v), as_complex(&w.av));
+    let r = as_complex_mut(r);
+    let mut norm = 0.0;
+    for k in 0..mass.len() {
+        let new_p = c[1] * wv[k] + c[2] * pv[k];
+        let new_pa = c[1] * wa[k] + c[2] * pa[k];
+        let new_x = c[0] * xv[k] + new_p;
+        let new_xa = c[0] * xa[k] + new_pa;
+        (pv[k], pa[k], xv[k], xa[k]) = (new_p, new_pa, new_x, new_xa);
+        let residual = new_xa - new_x * (theta * mass[k]);
+        r[k] = residual;
+        norm += residual.norm_sqr() / mass[k];
+    }
+    norm
 }
 
 /// A x − σ M x.
@@ -192,17 +318,34 @@ pub fn smallest_hermitian_eigenpair(
         let mut w = vec![0.0; 2 * n];
         preconditioner.apply(&r, &mut w);
         let aw = multiply(&w);
-        let mut candidates = vec![x, Trial { v: w, av: aw }];
-        candidates.extend(p.take());
-        let basis = orthonormalize(mass, candidates);
-        let (theta, c) = smallest_ritz_pair(&basis);
-        x = combine(&basis, &c, 0);
-        p = (basis.len() > 1).then(|| combine(&basis, &c, 1));
-        value = theta;
+        let w = Trial { v: w, av: aw };
+        // Rayleigh–Ritz on span[x, w, p] from its Gram and projected
+        // matrices (two fused passes over the vectors), or, on the first
+        // step (no p yet) and when they are too close to dependent, on an
+        // explicitly M-orthonormalized basis.
+        let ritz = p.as_ref().and_then(|p| {
+            let (g, h) = projections(mass, [&x.v, &w.v, &p.v], [&x.av, &w.av, &p.av]);
+            generalized_ritz_pair(&g, &h)
+        });
+        let norm_squared = match (ritz, p.as_mut()) {
+            (Some((theta, c)), Some(search)) => {
+                value = theta;
+                step(c, theta, mass, &mut x, &w, search, &mut r)
+            }
+            _ => {
+                let mut candidates = vec![x, w];
+                candidates.extend(p.take());
+                let basis = orthonormalize(mass, candidates);
+                let (theta, c) = smallest_ritz_pair(&basis);
+                x = combine(&basis, &c, 0);
+                p = (basis.len() > 1).then(|| combine(&basis, &c, 1));
+                value = theta;
+                r = residual(&x, value, mass);
+                as_complex(&r).iter().zip(mass).map(|(r, m)| r.norm_sqr() / m).sum::<f64>()
+            }
+        };
         // The next step's residual, whose ‖·‖_{M⁻¹} is this step's test.
-        r = residual(&x, value, mass);
-        let norm = as_complex(&r).iter().zip(mass).map(|(r, m)| r.norm_sqr() / m).sum::<f64>().sqrt();
-        worst = norm / value.abs().max(unit);
+        worst = norm_squared.sqrt() / value.abs().max(unit);
         if worst <= options.tolerance || energy_test.settled(value, worst, unit) {
             return Ok(HermitianEigenpair { value, vector: x.v, iterations: iteration });
         }
@@ -239,5 +382,52 @@ mod tests {
             // Measured 2e-8: the cancellation's rounding, scaled up by 10⁹.
             assert!(error < 4e-8, "product off by {error:.1e}");
         }
+    }
+
+    /// Three trial vectors of a diagonal Hermitian operator, and their products.
+    fn trials(n: usize, third: impl Fn(&[f64], &[f64]) -> Vec<f64>) -> (Vec<f64>, Vec<Trial>) {
+        let m: Vec<f64> = (0..n).map(|i| 0.5 + (i % 5) as f64).collect();
+        let x: Vec<f64> = (0..2 * n).map(|i| ((i * 37 % 101) as f64 / 50.0 - 1.0).sin()).collect();
+        let y: Vec<f64> = (0..2 * n).map(|i| ((i * 53 % 97) as f64 / 40.0 - 1.0).cos()).collect();
+        let z = third(&x, &y);
+        let times = |v: &[f64]| -> Vec<f64> { v.iter().enumerate().map(|(i, x)| (1.0 + (i / 2 % 9) as f64).powi(2) * x).collect() };
+        (m, [x, y, z].into_iter().map(|v| Trial { av: times(&v), v }).collect())
+    }
+
+    /// The fused Rayleigh–Ritz step (Gram and projected matrices, scaled
+    /// Cholesky) finds the Ritz pair that explicit M-orthonormalization
+    /// finds, with coefficients of unit M-norm.
+    #[test]
+    fn the_gram_rayleigh_ritz_step_matches_the_orthonormalized_one() {
+        let (m, t) = trials(300, |x, y| x.iter().zip(y).enumerate().map(|(i, (x, y))| 0.3 * x - 2.0 * y + (i as f64).cos()).collect());
+        let (g, h) = projections(&m, [&t[0].v, &t[1].v, &t[2].v], [&t[0].av, &t[1].av, &t[2].av]);
+        let (theta, c) = generalized_ritz_pair(&g, &h).expect("a well-conditioned basis");
+        let reference = smallest_ritz_pair(&orthonormalize(&m, t.iter().map(|t| Trial { v: t.v.clone(), av: t.av.clone() }).collect()));
+        assert!((theta - reference.0).abs() <= 1e-12 * reference.0, "θ {theta} against {}", reference.0);
+        let mut x = vec![0.0; t[0].v.len()];
+        for (t, &c) in t.iter().zip(&c) {
+            axpy(c, &t.v, &mut x);
+        }
+        let norm = m_dot(&m, &x, &x).re;
+        assert!((norm - 1.0).abs() < 1e-12, "‖x‖²_M = {norm}");
+        let mut ax = vec![0.0; x.len()];
+        for (t, &c) in t.iter().zip(&c) {
+            axpy(c, &t.av, &mut ax);
+        }
+        let quotient = m_dot(&vec![1.0; m.len()], &x, &ax).re;
+        assert!((quotient - theta).abs() <= 1e-12 * theta, "xᴴAx {quotient} against θ {theta}");
+    }
+
+    /// A trial vector within 10⁻⁴ of the span of the others (pivot ~10⁻⁸)
+    /// is refused, so that the iteration orthonormalizes explicitly.
+    #[test]
+    fn a_nearly_dependent_trial_basis_is_left_to_explicit_orthonormalization() {
+        let (m, t) = trials(300, |x, y| x.iter().zip(y).enumerate().map(|(i, (x, y))| x + y + 1e-4 * (i as f64).sin()).collect());
+        let (g, h) = projections(&m, [&t[0].v, &t[1].v, &t[2].v], [&t[0].av, &t[1].av, &t[2].av]);
+        assert!(generalized_ritz_pair(&g, &h).is_none());
+        // At 10⁻² off the span (pivot ~10⁻⁴) the step is taken.
+        let (m, t) = trials(300, |x, y| x.iter().zip(y).enumerate().map(|(i, (x, y))| x + y + 1e-2 * (i as f64).sin()).collect());
+        let (g, h) = projections(&m, [&t[0].v, &t[1].v, &t[2].v], [&t[0].av, &t[1].av, &t[2].av]);
+        assert!(generalized_ritz_pair(&g, &h).is_some());
     }
 }
