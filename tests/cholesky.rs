@@ -1,10 +1,12 @@
 //! The sparse Cholesky factorization: exact solves on mesh matrices (with a
-//! fill far below the natural order's), refactorization on one pattern, and
-//! clear errors for what it cannot factor.
+//! fill far below the natural order's), the complex factor of real forms of
+//! Hermitian matrices, refactorization on one pattern, and clear errors for
+//! what it cannot factor.
 
 use polyddg::error::SolveError;
 use polyddg::solve::{ordering::nested_dissection, SparseCholesky};
-use polyddg::sparse::{diagonal, mul_vec, Csr};
+use polyddg::sparse::{csr_from_raw, diagonal, mul_vec, Csr};
+use polyddg::vector::{vector_laplacian, Connection};
 use polyddg::{dec, generate, PolyMesh};
 
 /// M + t L of a mesh: symmetric positive definite, the heat method's matrix.
@@ -231,5 +233,105 @@ fn small_pieces_are_ordered_by_minimum_degree() {
         let per_row = SparseCholesky::new(&a).unwrap().factor_nnz() as f64 / a.rows() as f64;
         println!("{name}: nnz(L) per row {per_row:.1}");
         assert!(per_row < 1.08 * measured, "{name}: nnz(L) per row {per_row}");
+    }
+}
+
+/// M + t L^∇ of a mesh (the vector heat operator, 4-direction fields): the
+/// real form of a complex Hermitian matrix, with blocks αI + βJ, β ≠ 0.
+fn vector_heat(mesh: &PolyMesh, t: f64) -> Csr {
+    let connection = Connection::levi_civita(mesh).unwrap();
+    let areas: Vec<f64> = dec::vertex_areas(mesh).iter().flat_map(|&a| [a, a]).collect();
+    &diagonal(&areas) + &(&vector_laplacian(mesh, &connection, 1.0, 4).unwrap() * t)
+}
+
+/// `a` with entry (0, 0) changed by `delta` (a stored entry).
+fn nudged(a: &Csr, delta: f64) -> Csr {
+    let mut values = a.data().to_vec();
+    values[a.outer_view(0).unwrap().iter().position(|(j, _)| j == 0).unwrap()] += delta;
+    csr_from_raw(a.shape(), a.indptr().raw_storage().to_vec(), a.indices().to_vec(), values).unwrap()
+}
+
+/// The real form of a Hermitian matrix is factored as the complex matrix:
+/// the same solution as the real factorization (to rounding), with about a
+/// quarter of its stored entries. A matrix one rounding step away from that
+/// form is factored as a real one.
+#[test]
+fn real_forms_of_hermitian_matrices_are_factored_as_complex_matrices() {
+    for (name, mesh) in [
+        ("quad sphere", generate::cube_sphere(16)),
+        ("scan-like", generate::scan_like(&generate::cube_sphere(8))),
+        ("hexagon torus", generate::torus(1.0, 0.4, 30, 15, generate::TorusTiling::Hexagons)),
+    ] {
+        let a = vector_heat(&mesh, 0.01);
+        let complex = SparseCholesky::new(&a).unwrap();
+        assert!(complex.is_complex(), "{name}");
+        let b = rhs(a.rows());
+        let x = complex.solve(&b).unwrap();
+        let residual = relative_residual(&a, &x, &b);
+        // A copy whose first diagonal entry is a rounding step larger has no exact complex form.
+        let real_a = nudged(&a, a.outer_view(0).unwrap().get(0).unwrap() * f64::EPSILON);
+        let real = SparseCholesky::new(&real_a).unwrap();
+        assert!(!real.is_complex(), "{name}");
+        let y = real.solve(&b).unwrap();
+        let difference = x.iter().zip(&y).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max) / y.iter().fold(0.0f64, |m, y| m.max(y.abs()));
+        println!(
+            "{name}: n = {}, residual {residual:.1e}, nnz(L) complex {} real {}, solutions differ by {difference:.1e}",
+            a.rows(),
+            complex.factor_nnz(),
+            real.factor_nnz()
+        );
+        assert!(residual < 1e-13, "{name}: residual {residual}");
+        assert!(difference < 1e-12, "{name}: the complex and real factors' solutions differ by {difference}");
+        // One complex entry per 2×2 block of the real factor (whose relaxed supernodes store a few more zeros).
+        let ratio = real.factor_nnz() as f64 / complex.factor_nnz() as f64;
+        assert!(ratio > 3.3, "{name}: the real factor stores {ratio:.2}× the complex one's entries");
+    }
+}
+
+/// A scalar operator on both coordinates of a map (A ⊗ I, β = 0) is the
+/// real form of a real matrix: also factored as complex, and exact.
+#[test]
+fn a_scalar_operator_on_both_coordinates_is_factored_once() {
+    let a = heat(&generate::grid_zigzag(25, 25, 0.25), 0.01);
+    let n = a.rows();
+    let (mut indptr, mut indices, mut values) = (vec![0u32], Vec::new(), Vec::new());
+    for i in 0..n {
+        for c in 0..2 {
+            for (j, &v) in a.outer_view(i).unwrap().iter() {
+                indices.push((2 * j + c) as u32);
+                values.push(v);
+            }
+            indptr.push(indices.len() as u32);
+        }
+    }
+    let both = csr_from_raw((2 * n, 2 * n), indptr, indices, values).unwrap();
+    let factor = SparseCholesky::new(&both).unwrap();
+    assert!(factor.is_complex());
+    let b = rhs(2 * n);
+    let residual = relative_residual(&both, &factor.solve(&b).unwrap(), &b);
+    assert!(residual < 1e-13, "residual {residual}");
+}
+
+/// Refactoring a complex factor with new values of the same form stays
+/// complex; values that leave the form are factored as a real matrix. Both
+/// solve exactly, and an indefinite complex form names a column of its own.
+#[test]
+fn complex_factors_refactor_and_fail_by_name() {
+    let mesh = generate::cube_sphere(10);
+    let mut factor = SparseCholesky::new(&vector_heat(&mesh, 0.01)).unwrap();
+    let next = vector_heat(&mesh, 0.1);
+    factor.refactor(&next).unwrap();
+    assert!(factor.is_complex());
+    let b = rhs(next.rows());
+    let residual = relative_residual(&next, &factor.solve(&b).unwrap(), &b);
+    assert!(residual < 1e-13, "residual {residual}");
+    let off_form = nudged(&next, 1e-3);
+    factor.refactor(&off_form).unwrap();
+    assert!(!factor.is_complex());
+    let residual = relative_residual(&off_form, &factor.solve(&b).unwrap(), &b);
+    assert!(residual < 1e-13, "residual {residual}");
+    match SparseCholesky::new(&(&vector_heat(&mesh, 0.01) * -1.0)) {
+        Err(SolveError::Factorization { column, .. }) => assert!(column % 2 == 0 && column < next.rows(), "column {column}"),
+        other => panic!("expected a factorization error, got {other:?}"),
     }
 }

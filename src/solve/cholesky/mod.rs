@@ -1,5 +1,6 @@
-//! Sparse Cholesky factorization P A Pᵀ = L Lᵀ of a symmetric positive
-//! definite matrix, for systems solved many times with one matrix.
+//! Sparse Cholesky factorization P A Pᵀ = L Lᴴ of a symmetric (or complex
+//! Hermitian) positive definite matrix, for systems solved many times with
+//! one matrix.
 //!
 //! The ordering P is nested dissection ([`super::ordering`]) postordered
 //! along the elimination tree; the symbolic analysis ([`symbolic`]: column
@@ -11,30 +12,76 @@
 //! products of the blocks below it in its descendants ([`dense`]), then
 //! factored as one dense trapezoid. A solve is one forward and one backward
 //! substitution.
+//!
+//! A real 2n×2n matrix made exactly of 2×2 blocks αI + βJ (J the rotation by
+//! a quarter turn) is the real form of the complex n×n matrix of entries
+//! α + iβ, which is Hermitian when the real one is symmetric: the vector
+//! Laplacian, the conformal energy, and (β = 0) any scalar operator applied
+//! to both coordinates of a map. [`SparseCholesky::new`] then factors the
+//! complex matrix, L Lᴴ with complex L: an entry per 2×2 block, so half the
+//! memory and about half the multiply-adds of factoring the real form, and a
+//! real solve of interleaved (re, im) unknowns is the complex solve.
 
 mod dense;
 mod symbolic;
 
 use super::{check_symmetric, SolveError, SYMMETRY_TOLERANCE};
-use crate::sparse::Csr;
+use crate::sparse::{as_complex, exact_hermitian, Complex, ComplexCsr, Csr, Scalar};
 use symbolic::Symbolic;
 
 const NONE: u32 = u32::MAX;
 
-/// A sparse Cholesky factor with its ordering and symbolic analysis.
+/// A sparse Cholesky factor with its ordering and symbolic analysis, of a
+/// real matrix or of the complex form of one (see the module notes).
 #[derive(Debug, Clone)]
 pub struct SparseCholesky {
-    symbolic: Symbolic,
-    /// The pattern of the matrix it was analysed for (refactor checks it).
+    /// The pattern of the real matrix it was analysed for (refactor checks it).
     indptr: Vec<u32>,
     indices: Vec<u32>,
+    factor: Factor,
+}
+
+/// The factor of the real matrix, or of its complex form.
+#[derive(Debug, Clone)]
+enum Factor {
+    Real(Numeric<f64>),
+    Complex(Numeric<Complex>),
+}
+
+/// The supernodal factor of a matrix with entries `T`.
+#[derive(Debug, Clone)]
+struct Numeric<T: Scalar> {
+    symbolic: Symbolic,
     /// The supernodes' dense blocks, column-major, at `symbolic.value_offsets`.
-    values: Vec<f64>,
+    values: Vec<T>,
+}
+
+/// The complex form of `a` when `a` is exactly the real form of a Hermitian
+/// matrix ([`exact_hermitian`]). Rows 0 and 1 are looked at first, so that a
+/// scalar operator (whose first two rows are not a block αI + βJ) costs
+/// nothing more than that look.
+fn complex_structure(a: &Csr) -> Option<ComplexCsr> {
+    let n = a.rows();
+    if n < 2 || n % 2 != 0 {
+        return None;
+    }
+    let (row0, row1) = (a.outer_view(0)?, a.outer_view(1)?);
+    let entry = |row: &sprs::CsVecViewI<'_, f64, u32>, j: usize| row.get(j).copied().unwrap_or(0.0);
+    if row0.nnz() != row1.nnz() || entry(&row0, 0) != entry(&row1, 1) || entry(&row0, 1) != -entry(&row1, 0) {
+        return None;
+    }
+    exact_hermitian(a)
+}
+
+/// The pattern of a complex matrix as a real one (the orderings read patterns).
+fn pattern_of(a: &ComplexCsr) -> Csr {
+    crate::sparse::csr_from_parts(a.shape(), a.indptr().raw_storage().to_vec(), a.indices().to_vec(), vec![1.0; a.nnz()])
 }
 
 impl SparseCholesky {
     /// Orders, analyses and factors `a` (square, symmetric to
-    /// [`SYMMETRY_TOLERANCE`] of its largest entry, positive definite).
+    /// [`SYMMETRY_TOLERANCE`] of its largest entry, positive definite); the
+    /// complex form of `a` when it has one exactly (see the module notes).
     pub fn new(a: &Csr) -> Result<Self, SolveError> {
         let n = a.rows();
         if a.cols() != n {
@@ -46,31 +93,119 @@ impl SparseCholesky {
         if crate::sparse::asymmetry(a) > SYMMETRY_TOLERANCE * largest {
             check_symmetric(a)?;
         }
-        let symbolic = Symbolic::of(a);
-        let size = symbolic.value_offsets[symbolic.supernodes()];
-        let mut factor =
-            Self { symbolic, indptr: a.indptr().raw_storage().to_vec(), indices: a.indices().to_vec(), values: vec![0.0; size] };
-        factor.factor_values(a.data())?;
-        Ok(factor)
+        if a.data().iter().any(|v| !v.is_finite()) {
+            return Err(SolveError::NonFinite("matrix"));
+        }
+        let factor = match complex_structure(a) {
+            Some(complex) => {
+                let mut numeric = Numeric::analyse(&pattern_of(&complex));
+                numeric.factor_values(complex.data()).map_err(paired_column)?;
+                Factor::Complex(numeric)
+            }
+            None => {
+                let mut numeric = Numeric::analyse(a);
+                numeric.factor_values(a.data())?;
+                Factor::Real(numeric)
+            }
+        };
+        Ok(Self { indptr: a.indptr().raw_storage().to_vec(), indices: a.indices().to_vec(), factor })
     }
 
-    /// Factors new values on the pattern the factor was analysed for.
+    /// Factors new values on the pattern the factor was analysed for. A
+    /// complex factor whose new matrix is no longer exactly of complex form is
+    /// analysed again as a real one.
     pub fn refactor(&mut self, a: &Csr) -> Result<(), SolveError> {
-        let same = a.rows() == self.symbolic.n
-            && a.cols() == self.symbolic.n
+        let same = a.rows() == self.rows()
+            && a.cols() == self.rows()
             && a.indptr().raw_storage() == self.indptr.as_slice()
             && a.indices() == self.indices.as_slice();
         if !same {
             return Err(SolveError::DimensionMismatch("refactor needs a matrix with the pattern the factor was analysed for".into()));
         }
-        self.factor_values(a.data())
+        if a.data().iter().any(|v| !v.is_finite()) {
+            return Err(SolveError::NonFinite("matrix"));
+        }
+        match &mut self.factor {
+            Factor::Real(numeric) => numeric.factor_values(a.data()),
+            Factor::Complex(numeric) => match exact_hermitian(a) {
+                // The same real pattern has the same block pattern.
+                Some(complex) => numeric.factor_values(complex.data()).map_err(paired_column),
+                None => {
+                    *self = Self::new(a)?;
+                    Ok(())
+                }
+            },
+        }
+    }
+
+    /// Number of rows.
+    pub fn rows(&self) -> usize {
+        match &self.factor {
+            Factor::Real(numeric) => numeric.symbolic.n,
+            Factor::Complex(numeric) => 2 * numeric.symbolic.n,
+        }
+    }
+
+    /// Whether the complex form of the matrix was factored (see the module notes).
+    pub fn is_complex(&self) -> bool {
+        matches!(self.factor, Factor::Complex(_))
+    }
+
+    /// Stored entries of L (its fill, the explicit zeros of relaxed
+    /// supernodes included): complex entries for a complex factor.
+    pub fn factor_nnz(&self) -> usize {
+        match &self.factor {
+            Factor::Real(numeric) => numeric.factor_nnz(),
+            Factor::Complex(numeric) => numeric.factor_nnz(),
+        }
+    }
+
+    /// Multiply-adds of one numeric factorization (Σ over columns of its
+    /// entries²): complex ones, four real each, for a complex factor.
+    pub fn flops(&self) -> f64 {
+        match &self.factor {
+            Factor::Real(numeric) => numeric.flops(),
+            Factor::Complex(numeric) => numeric.flops(),
+        }
+    }
+
+    /// Solves A x = b.
+    pub fn solve(&self, b: &[f64]) -> Result<Vec<f64>, SolveError> {
+        if b.len() != self.rows() {
+            return Err(SolveError::DimensionMismatch(format!(
+                "the matrix has {} rows but the right-hand side has length {}",
+                self.rows(),
+                b.len()
+            )));
+        }
+        if b.iter().any(|v| !v.is_finite()) {
+            return Err(SolveError::NonFinite("right-hand side"));
+        }
+        Ok(match &self.factor {
+            Factor::Real(numeric) => numeric.solve(b),
+            Factor::Complex(numeric) => numeric.solve(as_complex(b)).into_iter().flat_map(|z| [z.re, z.im]).collect(),
+        })
+    }
+}
+
+/// A failed pivot of the complex form, reported at the first of its node's two real columns.
+fn paired_column(error: SolveError) -> SolveError {
+    match error {
+        SolveError::Factorization { column, pivot } => SolveError::Factorization { column: 2 * column, pivot },
+        other => other,
+    }
+}
+
+impl<T: Scalar> Numeric<T> {
+    /// The symbolic analysis of `pattern`, with room for the factor's values.
+    fn analyse(pattern: &Csr) -> Self {
+        let symbolic = Symbolic::of(pattern);
+        let size = symbolic.value_offsets[symbolic.supernodes()];
+        Self { symbolic, values: vec![T::default(); size] }
     }
 
     /// The left-looking supernodal factorization of the matrix whose stored values are `values`.
-    fn factor_values(&mut self, values: &[f64]) -> Result<(), SolveError> {
-        if values.iter().any(|v| !v.is_finite()) {
-            return Err(SolveError::NonFinite("matrix"));
-        }
+    fn factor_values(&mut self, values: &[T]) -> Result<(), SolveError> {
         let sym = &self.symbolic;
         let ns = sym.supernodes();
         // Local row of each global row in the supernode being factored.
@@ -78,7 +213,7 @@ impl SparseCholesky {
         // Descendants waiting to update supernode s: a linked list from head[s]
         // through next[]; next_row[d] is where d's rows of that update start.
         let (mut head, mut next, mut next_row) = (vec![NONE; ns], vec![NONE; ns], vec![0usize; ns]);
-        self.values.fill(0.0);
+        self.values.fill(T::default());
         for s in 0..ns {
             let (f, l) = sym.columns(s);
             let rows = sym.rows_of(s);
@@ -90,7 +225,8 @@ impl SparseCholesky {
             let block = &mut rest[..height * (l - f)];
             for j in f..l {
                 for q in sym.lower_offsets[j] as usize..sym.lower_offsets[j + 1] as usize {
-                    block[(j - f) * height + local[sym.lower_rows[q] as usize] as usize] += values[sym.lower_source[q] as usize];
+                    // Row perm[j] of A at new column r ≥ j holds C_jr = conj(C_rj).
+                    block[(j - f) * height + local[sym.lower_rows[q] as usize] as usize] += values[sym.lower_source[q] as usize].conj();
                 }
             }
             let mut d = head[s];
@@ -120,7 +256,7 @@ impl SparseCholesky {
             let diagonal = |j: usize| {
                 let q = sym.lower_offsets[f + j] as usize;
                 if q < sym.lower_offsets[f + j + 1] as usize && sym.lower_rows[q] as usize == f + j {
-                    values[sym.lower_source[q] as usize]
+                    values[sym.lower_source[q] as usize].real()
                 } else {
                     0.0
                 }
@@ -138,13 +274,8 @@ impl SparseCholesky {
         Ok(())
     }
 
-    /// Number of rows.
-    pub fn rows(&self) -> usize {
-        self.symbolic.n
-    }
-
-    /// Stored entries of L (its fill, the explicit zeros of relaxed supernodes included).
-    pub fn factor_nnz(&self) -> usize {
+    /// Stored entries of L.
+    fn factor_nnz(&self) -> usize {
         (0..self.symbolic.supernodes())
             .map(|s| {
                 let (f, l) = self.symbolic.columns(s);
@@ -154,8 +285,8 @@ impl SparseCholesky {
             .sum()
     }
 
-    /// Multiply-adds of one numeric factorization (Σ over columns of its entries²).
-    pub fn flops(&self) -> f64 {
+    /// Multiply-adds of one numeric factorization.
+    fn flops(&self) -> f64 {
         (0..self.symbolic.supernodes())
             .map(|s| {
                 let (f, l) = self.symbolic.columns(s);
@@ -165,20 +296,10 @@ impl SparseCholesky {
             .sum()
     }
 
-    /// Solves A x = b.
-    pub fn solve(&self, b: &[f64]) -> Result<Vec<f64>, SolveError> {
+    /// x with P A Pᵀ (P x) = P b, by forward substitution with L and backward with Lᴴ.
+    fn solve(&self, b: &[T]) -> Vec<T> {
         let sym = &self.symbolic;
-        if b.len() != sym.n {
-            return Err(SolveError::DimensionMismatch(format!(
-                "the matrix has {} rows but the right-hand side has length {}",
-                sym.n,
-                b.len()
-            )));
-        }
-        if b.iter().any(|v| !v.is_finite()) {
-            return Err(SolveError::NonFinite("right-hand side"));
-        }
-        let mut y: Vec<f64> = sym.perm.iter().map(|&old| b[old as usize]).collect();
+        let mut y: Vec<T> = sym.perm.iter().map(|&old| b[old as usize]).collect();
         for s in 0..sym.supernodes() {
             let (f, l) = sym.columns(s);
             let rows = sym.rows_of(s);
@@ -186,12 +307,12 @@ impl SparseCholesky {
             let block = &self.values[sym.value_offsets[s]..sym.value_offsets[s] + h * (l - f)];
             for j in 0..l - f {
                 let column = &block[j * h..(j + 1) * h];
-                let yj = y[f + j] / column[j];
+                let yj = y[f + j] * (1.0 / column[j].real());
                 y[f + j] = yj;
                 // A zero stays zero and updates nothing: with a sparse
                 // right-hand side (a heat source, a unit reaction) the forward
                 // pass only works along the source's path up the elimination tree.
-                if yj == 0.0 {
+                if yj == T::default() {
                     continue;
                 }
                 for (&r, &v) in rows[j + 1..].iter().zip(&column[j + 1..]) {
@@ -208,15 +329,15 @@ impl SparseCholesky {
                 let column = &block[j * h..(j + 1) * h];
                 let mut sum = y[f + j];
                 for (&r, &v) in rows[j + 1..].iter().zip(&column[j + 1..]) {
-                    sum -= v * y[r as usize];
+                    sum -= v.conj() * y[r as usize];
                 }
-                y[f + j] = sum / column[j];
+                y[f + j] = sum * (1.0 / column[j].real());
             }
         }
-        let mut x = vec![0.0; sym.n];
+        let mut x = vec![T::default(); sym.n];
         for (new, &old) in sym.perm.iter().enumerate() {
             x[old as usize] = y[new];
         }
-        Ok(x)
+        x
     }
 }
