@@ -165,24 +165,16 @@ fn block_matrices_are_ordered_by_vertices() {
     assert!(factor.factor_nnz() <= 4 * scalar, "{} against {scalar}", factor.factor_nnz());
 }
 
-/// Irregular patterns reach every path of the supernodal factorization: a
+/// The couplings (i, j, weight) of an irregular pattern on 700 unknowns: a
 /// dense block wider than one panel (the in-supernode update), a hub row
 /// coupled to everything (one tall supernode updated by all), independent
 /// pieces (a forest of elimination trees) and isolated diagonal entries.
-#[test]
-fn irregular_patterns_factor_exactly() {
-    let n = 700;
-    let mut triplets: Vec<(usize, usize, f64)> = Vec::new();
-    let couple = |i: usize, j: usize, w: f64, t: &mut Vec<(usize, usize, f64)>| {
-        t.push((i, j, -w));
-        t.push((j, i, -w));
-        t.push((i, i, w));
-        t.push((j, j, w));
-    };
+fn irregular_couplings() -> (usize, Vec<(usize, usize, f64)>) {
+    let mut couplings = Vec::new();
     // 0..120: a dense block (every pair coupled).
     for i in 0..120 {
         for j in i + 1..120 {
-            couple(i, j, 1.0 + ((i * 7 + j * 3) % 5) as f64, &mut triplets);
+            couplings.push((i, j, 1.0 + ((i * 7 + j * 3) % 5) as f64));
         }
     }
     // 120..400: a random sparse graph with a hub at 120.
@@ -192,30 +184,78 @@ fn irregular_patterns_factor_exactly() {
         (state >> 33) as usize
     };
     for i in 121..400 {
-        couple(120, i, 0.5, &mut triplets);
+        couplings.push((120, i, 0.5));
         for _ in 0..3 {
             let j = 121 + random() % 279;
             if j != i {
-                couple(i, j, 1.0 + (random() % 10) as f64 / 10.0, &mut triplets);
+                couplings.push((i, j, 1.0 + (random() % 4) as f64 / 4.0));
             }
         }
     }
     // 400..690: a separate path, then 690..700 isolated.
     for i in 400..689 {
-        couple(i, i + 1, 2.0, &mut triplets);
+        couplings.push((i, i + 1, 2.0));
+    }
+    // Each pair once, and dyadic weights: every sum of the assembly is exact
+    // in any order, so the complex form's two real copies stay identical.
+    let mut seen = std::collections::HashSet::new();
+    couplings.retain(|&(i, j, _)| seen.insert((i.min(j), i.max(j))));
+    (700, couplings)
+}
+
+/// Irregular patterns reach every path of the supernodal factorization
+/// ([`irregular_couplings`]): a graph Laplacian of them plus a small diagonal.
+#[test]
+fn irregular_patterns_factor_exactly() {
+    let (n, couplings) = irregular_couplings();
+    let mut tri = sprs::TriMatI::<f64, u32>::new((n, n));
+    for (i, j, w) in couplings {
+        tri.add_triplet(i, j, -w);
+        tri.add_triplet(j, i, -w);
+        tri.add_triplet(i, i, w);
+        tri.add_triplet(j, j, w);
     }
     for i in 0..n {
-        triplets.push((i, i, 0.1 + (i % 3) as f64 * 0.05));
-    }
-    let mut tri = sprs::TriMatI::<f64, u32>::new((n, n));
-    for (i, j, v) in triplets {
-        tri.add_triplet(i, j, v);
+        tri.add_triplet(i, i, 0.125 + (i % 3) as f64 * 0.0625);
     }
     let a: Csr = tri.to_csr();
     let factor = SparseCholesky::new(&a).unwrap();
     let b = rhs(n);
     let residual = relative_residual(&a, &factor.solve(&b).unwrap(), &b);
     println!("irregular: nnz(L) {}, residual {residual:.1e}", factor.factor_nnz());
+    assert!(residual < 1e-12, "residual {residual}");
+}
+
+/// The same irregular pattern with a unit complex number on every coupling
+/// (a connection Laplacian: −w e^{iφ} at (i, j), −w e^{−iφ} at (j, i)), in
+/// real form: every supernodal path with complex entries.
+#[test]
+fn irregular_complex_patterns_factor_exactly() {
+    let (n, couplings) = irregular_couplings();
+    let mut tri = sprs::TriMatI::<f64, u32>::new((2 * n, 2 * n));
+    // The block αI + βJ of α + iβ at node (i, j).
+    let mut block = |i: usize, j: usize, re: f64, im: f64| {
+        tri.add_triplet(2 * i, 2 * j, re);
+        tri.add_triplet(2 * i, 2 * j + 1, -im);
+        tri.add_triplet(2 * i + 1, 2 * j, im);
+        tri.add_triplet(2 * i + 1, 2 * j + 1, re);
+    };
+    for (k, &(i, j, w)) in couplings.iter().enumerate() {
+        let phi = 0.7 * k as f64;
+        block(i, j, -w * phi.cos(), -w * phi.sin());
+        block(j, i, -w * phi.cos(), w * phi.sin());
+        block(i, i, w, 0.0);
+        block(j, j, w, 0.0);
+    }
+    for i in 0..n {
+        block(i, i, 0.125 + (i % 3) as f64 * 0.0625, 0.0);
+    }
+    let a: Csr = tri.to_csr();
+    let factor = SparseCholesky::new(&a).unwrap();
+    assert!(factor.is_complex());
+    let b = rhs(2 * n);
+    let residual = relative_residual(&a, &factor.solve(&b).unwrap(), &b);
+    println!("irregular complex: nnz(L) {}, residual {residual:.1e}", factor.factor_nnz());
     assert!(residual < 1e-12, "residual {residual}");
 }
 
