@@ -144,6 +144,29 @@ fn vector_laplacians_run_on_their_complex_form() {
     assert!(on_complex <= on_real + 3 && on_real < 40, "complex {on_complex}, real {on_real}");
 }
 
+/// `max_coarse` counts real unknowns on a complex hierarchy too: the quad
+/// knot's vector Laplacian (1440 vertices) coarsens to 385 vertices in one
+/// step, which a limit of 400 complex rows would keep as the coarsest level
+/// (a dense factorization of 770 real unknowns' cost, most of the setup);
+/// it coarsens once more, and converges almost as fast (measured 16
+/// iterations against 15).
+#[test]
+fn a_complex_hierarchy_counts_real_unknowns_towards_its_coarsest_size() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("meshes");
+    let knot = read_obj(&std::fs::read_to_string(dir.join("quadknot.obj")).unwrap()).unwrap();
+    let (a, b) = vector_system(&knot, 4);
+    let options = AmgOptions::vector();
+    let amg = Amg::new(&a, &options).unwrap();
+    let sizes = amg.level_sizes();
+    eprintln!("levels (real unknowns) {sizes:?}");
+    assert!(amg.is_complex());
+    assert!(*sizes.last().unwrap() <= options.max_coarse && sizes.len() >= 3, "levels {sizes:?}");
+    let its = iterations(&a, &b, &options);
+    let factored = iterations(&a, &b, &AmgOptions { max_coarse: 2 * options.max_coarse, ..options });
+    eprintln!("{its} iterations, {factored} with the 385-vertex level factored");
+    assert!(its <= factored + 3, "{its} iterations against {factored}");
+}
+
 #[test]
 fn block_amg_does_not_depend_on_the_vertex_frames() {
     // The same planar vector Laplacian in aligned and in randomly rotated

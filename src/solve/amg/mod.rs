@@ -50,7 +50,8 @@ use sprs::CsMatI;
 pub struct AmgOptions {
     /// Strength threshold θ. Default 0.08.
     pub strength_threshold: f64,
-    /// Stop coarsening below this many unknowns. Default 400.
+    /// Stop coarsening below this many (real) unknowns; a complex hierarchy
+    /// stops at half as many complex ones. Default 400.
     pub max_coarse: usize,
     /// At most this many levels. Default 25.
     pub max_levels: usize,
@@ -122,14 +123,19 @@ fn spectral_radius<T: Scalar>(a: &CsMatI<T, u32>, diag: &[f64]) -> f64 {
 
 /// Coarsens `a` level by level: `tentative` gives each level's tentative
 /// prolongator (or `None` to stop), smoothed by one damped Jacobi step.
+/// `options.max_coarse` counts real unknowns, `unknowns_per_row` of them in
+/// each row (2 on a complex hierarchy: the dense coarsest factorization costs
+/// as much as that of the real form).
 fn build<T: Scalar>(
     a: CsMatI<T, u32>,
     options: &AmgOptions,
+    unknowns_per_row: usize,
     tentative: impl Fn(&CsMatI<T, u32>, &[f64]) -> Option<CsMatI<T, u32>>,
 ) -> Result<Hierarchy<T>, SolveError> {
     let mut levels = Vec::new();
     let mut current = a;
-    while current.rows() > options.max_coarse && levels.len() + 1 < options.max_levels {
+    let coarse_rows = options.max_coarse / unknowns_per_row;
+    while current.rows() > coarse_rows && levels.len() + 1 < options.max_levels {
         let diag = diagonal_of(&current);
         if let Some(i) = diag.iter().position(|d| !(*d > 0.0)) {
             return Err(SolveError::Preconditioner(format!("AMG needs a positive diagonal; row {i} has {}", diag[i])));
@@ -161,7 +167,7 @@ fn build<T: Scalar>(
         // for anisotropic elements) make every Galerkin product denser, and
         // the next one would cost the square of a nearly dense level: stop,
         // and smooth this level instead.
-        if current.rows() > options.max_coarse && current.nnz() > MAX_COARSE_ROW_ENTRIES * current.rows() {
+        if current.rows() > coarse_rows && current.nnz() > MAX_COARSE_ROW_ENTRIES * current.rows() {
             break;
         }
     }
@@ -184,13 +190,13 @@ impl Amg {
         }
         let theta = options.strength_threshold;
         let cycle = if options.block_size == 1 {
-            Cycle::Real(build(a.clone(), options, |m, d| aggregation::constant_prolongator(m, d, theta))?)
+            Cycle::Real(build(a.clone(), options, 1, |m, d| aggregation::constant_prolongator(m, d, theta))?)
         } else {
             match complex_form(a) {
                 (complex, defect) if defect <= COMPLEX_DEFECT => {
-                    Cycle::Complex(build(complex, options, |m, _| aggregation::complex_transport_prolongator(m, theta))?)
+                    Cycle::Complex(build(complex, options, 2, |m, _| aggregation::complex_transport_prolongator(m, theta))?)
                 }
-                _ => Cycle::Real(build(a.clone(), options, |m, _| aggregation::real_transport_prolongator(m, theta))?),
+                _ => Cycle::Real(build(a.clone(), options, 1, |m, _| aggregation::real_transport_prolongator(m, theta))?),
             }
         };
         Ok(Self { cycle })
@@ -205,7 +211,7 @@ impl Amg {
             return Err(SolveError::DimensionMismatch(format!("AMG needs a square matrix, got {}x{}", a.rows(), a.cols())));
         }
         let theta = options.strength_threshold;
-        Ok(Self { cycle: Cycle::Complex(build(a, options, |m, _| aggregation::complex_transport_prolongator(m, theta))?) })
+        Ok(Self { cycle: Cycle::Complex(build(a, options, 2, |m, _| aggregation::complex_transport_prolongator(m, theta))?) })
     }
 
     /// Number of levels (including the coarsest).
