@@ -148,8 +148,7 @@ fn vector_laplacians_run_on_their_complex_form() {
 /// knot's vector Laplacian (1440 vertices) coarsens to 385 vertices in one
 /// step, which a limit of 400 complex rows would keep as the coarsest level
 /// (a dense factorization of 770 real unknowns' cost, most of the setup);
-/// it coarsens once more, and converges almost as fast (measured 16
-/// iterations against 15).
+/// it coarsens once more, and converges almost as fast.
 #[test]
 fn a_complex_hierarchy_counts_real_unknowns_towards_its_coarsest_size() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("meshes");
@@ -162,7 +161,7 @@ fn a_complex_hierarchy_counts_real_unknowns_towards_its_coarsest_size() {
     assert!(amg.is_complex());
     assert!(*sizes.last().unwrap() <= options.max_coarse && sizes.len() >= 3, "levels {sizes:?}");
     let its = iterations(&a, &b, &options);
-    let factored = iterations(&a, &b, &AmgOptions { max_coarse: 2 * options.max_coarse, ..options });
+    let factored = iterations(&a, &b, &AmgOptions { max_coarse: 800, ..options });
     eprintln!("{its} iterations, {factored} with the 385-vertex level factored");
     assert!(its <= factored + 3, "{its} iterations against {factored}");
 }

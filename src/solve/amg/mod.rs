@@ -51,7 +51,11 @@ pub struct AmgOptions {
     /// Strength threshold θ. Default 0.08.
     pub strength_threshold: f64,
     /// Stop coarsening below this many (real) unknowns; a complex hierarchy
-    /// stops at half as many complex ones. Default 400.
+    /// stops at half as many complex ones. Default 200: the coarsest level is
+    /// factored densely (m³/3 multiply-adds) and solved by two dense
+    /// triangular solves per cycle, which at 300–400 unknowns cost more than
+    /// the finest level of a 3k-vertex mesh (Poisson on Spot: 15.0 → 4.7 ms
+    /// native from 400 to 200, one more iteration).
     pub max_coarse: usize,
     /// At most this many levels. Default 25.
     pub max_levels: usize,
@@ -62,7 +66,7 @@ pub struct AmgOptions {
 
 impl Default for AmgOptions {
     fn default() -> Self {
-        Self { strength_threshold: 0.08, max_coarse: 400, max_levels: 25, block_size: 1 }
+        Self { strength_threshold: 0.08, max_coarse: 200, max_levels: 25, block_size: 1 }
     }
 }
 
