@@ -528,9 +528,15 @@ pub fn complex_form(a: &Csr) -> (ComplexCsr, f64) {
 
 /// The complex form of `a` when `a` is exactly the real form of a Hermitian
 /// matrix (square of even size, 2×2 blocks αI + βJ with defect 0,
-/// Hermitian). `None` otherwise.
+/// Hermitian). `None` otherwise. The first diagonal block is looked at
+/// before anything is built, so that a scalar operator (whose first block is
+/// not of that form) costs no more than that look.
 pub fn exact_hermitian(a: &Csr) -> Option<ComplexCsr> {
-    if a.rows() != a.cols() || a.rows() % 2 != 0 {
+    if a.rows() != a.cols() || a.rows() % 2 != 0 || a.rows() == 0 {
+        return None;
+    }
+    let entry = |i: usize, j: usize| a.get(i, j).copied().unwrap_or(0.0);
+    if entry(0, 0) != entry(1, 1) || entry(0, 1) != -entry(1, 0) {
         return None;
     }
     let (complex, defect) = complex_form(a);

@@ -105,12 +105,11 @@ fn orthonormalize(m: &[f64], candidates: Vec<Trial>) -> Vec<Trial> {
 fn smallest_ritz_pair(basis: &[Trial]) -> (f64, Vec<Complex>) {
     let d = basis.len();
     let dot = |x: &[f64], y: &[f64]| as_complex(x).iter().zip(as_complex(y)).map(|(x, y)| x.conj() * y).sum::<Complex>();
-    // Qᴴ A Q is Hermitian: its upper triangle, mirrored.
+    // Qᴴ A Q is Hermitian: its upper triangle is all the solver reads.
     let mut h = DMatrix::<Complex>::zeros(d, d);
     for i in 0..d {
         for j in i..d {
             h[(i, j)] = dot(&basis[i].v, &basis[j].av);
-            h[(j, i)] = h[(i, j)].conj();
         }
     }
     smallest_hermitian_pair(&h)

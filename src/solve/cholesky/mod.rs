@@ -56,23 +56,6 @@ struct Numeric<T: Scalar> {
     values: Vec<T>,
 }
 
-/// The complex form of `a` when `a` is exactly the real form of a Hermitian
-/// matrix ([`exact_hermitian`]). Rows 0 and 1 are looked at first, so that a
-/// scalar operator (whose first two rows are not a block αI + βJ) costs
-/// nothing more than that look.
-fn complex_structure(a: &Csr) -> Option<ComplexCsr> {
-    let n = a.rows();
-    if n < 2 || n % 2 != 0 {
-        return None;
-    }
-    let (row0, row1) = (a.outer_view(0)?, a.outer_view(1)?);
-    let entry = |row: &sprs::CsVecViewI<'_, f64, u32>, j: usize| row.get(j).copied().unwrap_or(0.0);
-    if row0.nnz() != row1.nnz() || entry(&row0, 0) != entry(&row1, 1) || entry(&row0, 1) != -entry(&row1, 0) {
-        return None;
-    }
-    exact_hermitian(a)
-}
-
 /// The pattern of a complex matrix as a real one (the orderings read patterns).
 fn pattern_of(a: &ComplexCsr) -> Csr {
     crate::sparse::csr_from_parts(a.shape(), a.indptr().raw_storage().to_vec(), a.indices().to_vec(), vec![1.0; a.nnz()])
@@ -96,7 +79,7 @@ impl SparseCholesky {
         if a.data().iter().any(|v| !v.is_finite()) {
             return Err(SolveError::NonFinite("matrix"));
         }
-        let factor = match complex_structure(a) {
+        let factor = match exact_hermitian(a) {
             Some(complex) => {
                 let mut numeric = Numeric::analyse(&pattern_of(&complex));
                 numeric.factor_values(complex.data()).map_err(paired_column)?;
