@@ -253,3 +253,64 @@ fn the_last_sweep_gives_the_product_of_z_with_the_matrix() {
     let small = &dec::laplacian(&generate::grid_quads(8, 8), 1.0).unwrap() + &diagonal(&[1.0; 81]);
     assert!(!check_product(&small, &AmgOptions::default(), Some(&every_seventh[..81])));
 }
+
+/// ⟨M⁻¹x, y⟩ − ⟨x, M⁻¹y⟩ relative to their size: CG needs a symmetric V-cycle.
+fn asymmetry(a: &Csr, options: &AmgOptions, fixed: Option<&[bool]>) -> f64 {
+    use polyddg::solve::Preconditioner;
+    let amg = Amg::new(a, options).unwrap();
+    let n = a.rows();
+    let free = |i: usize| fixed.is_none_or(|f| !f[i]);
+    let x: Vec<f64> = (0..n).map(|i| if free(i) { ((i * 37 % 11) as f64 - 5.0).sin() } else { 0.0 }).collect();
+    let y: Vec<f64> = (0..n).map(|i| if free(i) { ((i * 53 % 13) as f64 - 6.0).cos() } else { 0.0 }).collect();
+    let apply = |v: &[f64]| {
+        let mut z = vec![0.0; n];
+        match fixed {
+            Some(mask) => amg.apply_fixed(v, &mut z, mask),
+            None => amg.apply(v, &mut z),
+        }
+        z
+    };
+    let dot = |p: &[f64], q: &[f64]| p.iter().zip(q).map(|(a, b)| a * b).sum::<f64>();
+    let (mx, my) = (apply(&x), apply(&y));
+    (dot(&mx, &y) - dot(&x, &my)).abs() / (dot(&mx, &mx).sqrt() * dot(&y, &y).sqrt())
+}
+
+#[test]
+fn elongated_faces_are_smoothed_by_blocks_and_converge_as_fast_as_isotropic_ones() {
+    // Wingnut's thin faces (aspect ratios up to ~10) leave point smoothing
+    // slow modes; block solves on their strongly coupled aggregates remove
+    // them. A cube sphere has no such aggregate, so nothing changes there.
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("meshes");
+    let wingnut = read_obj(&std::fs::read_to_string(dir.join("wingnut.obj")).unwrap()).unwrap();
+    let (vector, b) = vector_system(&wingnut, 4);
+    let amg = Amg::new(&vector, &AmgOptions::vector()).unwrap();
+    assert!(amg.is_complex());
+    let blocked = amg.block_smoothed_rows();
+    // Measured 794 of 3047 vertices.
+    assert!((400..=1200).contains(&blocked), "{blocked} block-smoothed vertices");
+    let its = iterations(&vector, &b, &AmgOptions::vector());
+    eprintln!("wingnut: {blocked} block-smoothed vertices, {its} iterations");
+    // Measured 20 (33 with point smoothing alone).
+    assert!(its <= 24, "{its} iterations");
+    let scalar =
+        &dec::laplacian(&wingnut, 1.0).unwrap() + &diagonal(&dec::vertex_areas(&wingnut).iter().map(|m| 1e-3 * m).collect::<Vec<_>>());
+    assert!(Amg::new(&scalar, &AmgOptions::default()).unwrap().block_smoothed_rows() > 0);
+    let (sphere, _) = vector_system(&generate::cube_sphere(30), 4);
+    assert_eq!(Amg::new(&sphere, &AmgOptions::vector()).unwrap().block_smoothed_rows(), 0);
+    // The block sweeps keep the V-cycle symmetric, with and without fixed
+    // vertices, and the last sweep's product exact.
+    let vertices: Vec<bool> = (0..vector.rows()).map(|i| (i / 2) % 5 == 1).collect();
+    let every_seventh: Vec<bool> = (0..scalar.rows()).map(|i| i % 7 == 3).collect();
+    for (a, options, fixed) in [
+        (&vector, AmgOptions::vector(), None),
+        (&vector, AmgOptions::vector(), Some(&vertices[..])),
+        (&scalar, AmgOptions::default(), None),
+        (&scalar, AmgOptions::default(), Some(&every_seventh[..])),
+    ] {
+        let defect = asymmetry(a, &options, fixed);
+        eprintln!("asymmetry {defect:.1e}");
+        // Measured 4e-18 to 2e-14.
+        assert!(defect < 5e-14, "asymmetry {defect:.1e}");
+        assert!(check_product(a, &options, fixed));
+    }
+}

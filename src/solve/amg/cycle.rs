@@ -5,6 +5,7 @@
 //! coarsening stopped early (weakly coupled, diagonally dominant rows that
 //! no aggregate takes, where smoothing alone converges).
 
+use super::blocks::BlockSmoother;
 use crate::error::SolveError;
 use crate::sparse::{lower_triangle, multiply, spmv, Scalar};
 use sprs::CsMatI;
@@ -31,14 +32,22 @@ pub(super) struct Smoother<T: Scalar> {
 #[derive(Debug, Clone)]
 pub(super) struct Level<T: Scalar> {
     smoother: Smoother<T>,
+    /// Exact solves on the strongly coupled aggregates (finest level only).
+    blocks: Option<BlockSmoother<T>>,
     pub(super) p: CsMatI<T, u32>,
     pub(super) r: CsMatI<T, u32>,
 }
 
 impl<T: Scalar> Level<T> {
     /// Keeps the lower triangle of `a`, whose diagonal is positive (checked by the caller).
-    pub(super) fn new(a: &CsMatI<T, u32>, diagonal: &[f64], p: CsMatI<T, u32>, r: CsMatI<T, u32>) -> Self {
-        Self { smoother: Smoother::new(a, diagonal), p, r }
+    pub(super) fn new(
+        a: &CsMatI<T, u32>,
+        diagonal: &[f64],
+        p: CsMatI<T, u32>,
+        r: CsMatI<T, u32>,
+        blocks: Option<BlockSmoother<T>>,
+    ) -> Self {
+        Self { smoother: Smoother::new(a, diagonal), blocks, p, r }
     }
 
     fn rows(&self) -> usize {
@@ -202,21 +211,8 @@ fn factor_dense<T: Scalar>(coarsest: &CsMatI<T, u32>, delta: Option<&CsMatI<T, u
     for i in 0..m {
         dense[i * m + i] += T::from_real(1e-10 * scale);
     }
-    // Dense Cholesky A = L Lᴴ, lower factor in place.
-    for j in 0..m {
-        let row_j = &dense[j * m..j * m + j];
-        let d = dense[j * m + j].real() - T::dot_conj(row_j, row_j).real();
-        if !(d > 0.0) {
-            return Err(SolveError::Preconditioner("AMG coarse matrix is not positive definite".into()));
-        }
-        let d = d.sqrt();
-        dense[j * m + j] = T::from_real(d);
-        for i in j + 1..m {
-            let (above, below) = dense.split_at_mut(i * m);
-            let s = below[j] - T::dot_conj(&below[..j], &above[j * m..j * m + j]);
-            below[j] = s * (1.0 / d);
-        }
-    }
+    super::dense::factor_in_place(&mut dense, m)
+        .map_err(|_| SolveError::Preconditioner("AMG coarse matrix is not positive definite".into()))?;
     Ok(dense)
 }
 
@@ -280,6 +276,11 @@ impl<T: Scalar> Hierarchy<T> {
             upper: None,
             pristine_coarse: None,
         })
+    }
+
+    /// Finest-level rows in block-smoothed aggregates.
+    pub(super) fn block_smoothed_rows(&self) -> usize {
+        self.levels.first().and_then(|l| l.blocks.as_ref()).map_or(0, BlockSmoother::rows)
     }
 
     /// Whether the coarsest level is smoothed rather than factored.
@@ -422,21 +423,8 @@ impl<T: Scalar> Hierarchy<T> {
                 return;
             }
         };
-        let m = self.coarse_size;
-        for i in 0..m {
-            let mut s = b[i];
-            for k in 0..i {
-                s -= l[i * m + k] * x[k];
-            }
-            x[i] = s * (1.0 / l[i * m + i].real());
-        }
-        for i in (0..m).rev() {
-            let mut s = x[i];
-            for k in i + 1..m {
-                s -= l[k * m + i].conj() * x[k];
-            }
-            x[i] = s * (1.0 / l[i * m + i].real());
-        }
+        x.copy_from_slice(b);
+        super::dense::solve_in_place(l, &mut x[..self.coarse_size]);
     }
 
     /// Forward Gauss–Seidel from x = 0 and the residual b − A x, in one pass
@@ -544,7 +532,14 @@ impl<T: Scalar> Hierarchy<T> {
             return;
         }
         let level = &self.levels[k];
+        let held = |j: usize| fixed.is_some_and(|f| f.holds(j));
         Self::presmooth(&level.smoother, b, x, &mut work.residual, fixed);
+        if let Some(blocks) = &level.blocks {
+            blocks.forward(x, &mut work.residual, held);
+            if fixed.is_some() {
+                work.residual.iter_mut().enumerate().filter(|&(j, _)| held(j)).for_each(|(_, r)| *r = T::default());
+            }
+        }
         spmv(&level.r, &work.residual, &mut work.coarse_rhs);
         self.vcycle(k + 1, &work.coarse_rhs, &mut work.coarse_x, coarser, None, None);
         spmv(&level.p, &work.coarse_x, &mut work.residual);
@@ -552,6 +547,9 @@ impl<T: Scalar> Hierarchy<T> {
             // The correction P_F e: zero on the fixed nodes, as the restriction Pᴴ P_F is.
             Some(fixed) => x.iter_mut().zip(&work.residual).enumerate().filter(|&(j, _)| !fixed.holds(j)).for_each(|(_, (x, c))| *x += *c),
             None => x.iter_mut().zip(&work.residual).for_each(|(x, c)| *x += *c),
+        }
+        if let Some(blocks) = &level.blocks {
+            blocks.backward(b, x, held);
         }
         Self::postsmooth(&level.smoother, b, x, &mut work.residual, fixed, product);
     }

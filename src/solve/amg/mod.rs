@@ -37,7 +37,9 @@
 //! block hierarchy, at about half the memory traffic per V-cycle.
 
 mod aggregation;
+mod blocks;
 mod cycle;
+mod dense;
 
 use super::Preconditioner;
 use crate::error::SolveError;
@@ -165,7 +167,8 @@ fn build<T: Scalar>(
         }
         let r = adjoint(&p);
         let coarse = multiply(&r, &multiply(&current, &p));
-        levels.push(Level::new(&current, &diag, p, r));
+        let blocks = if levels.is_empty() { block_smoother(&current, &diag, &p0) } else { None };
+        levels.push(Level::new(&current, &diag, p, r, blocks));
         current = coarse;
         // Aggregates too small for the matrix (a strength threshold too high
         // for anisotropic elements) make every Galerkin product denser, and
@@ -176,6 +179,22 @@ fn build<T: Scalar>(
         }
     }
     Hierarchy::new(levels, current)
+}
+
+/// The finest level's block smoother ([`blocks`]) over the aggregates of
+/// the tentative prolongator `p0`, when each of its rows holds at most one
+/// entry (scalar and complex hierarchies; the real 2×2-block one is left to
+/// point smoothing).
+fn block_smoother<T: Scalar>(a: &CsMatI<T, u32>, diag: &[f64], p0: &CsMatI<T, u32>) -> Option<blocks::BlockSmoother<T>> {
+    let aggregate: Option<Vec<u32>> = p0
+        .outer_iterator()
+        .map(|row| match row.indices() {
+            [] => Some(u32::MAX),
+            [g] => Some(*g),
+            _ => None,
+        })
+        .collect();
+    blocks::BlockSmoother::new(a, diag, &aggregate?, p0.cols())
 }
 
 impl Amg {
@@ -248,6 +267,16 @@ impl Amg {
         match &self.cycle {
             Cycle::Real(h) => h.coarsest_is_smoothed(),
             Cycle::Complex(h) => h.coarsest_is_smoothed(),
+        }
+    }
+
+    /// Rows (nodes of a complex hierarchy) of the finest level that are
+    /// smoothed by exact solves on their strongly coupled aggregate (see
+    /// `blocks`): none where no face is elongated.
+    pub fn block_smoothed_rows(&self) -> usize {
+        match &self.cycle {
+            Cycle::Real(h) => h.block_smoothed_rows(),
+            Cycle::Complex(h) => h.block_smoothed_rows(),
         }
     }
 
