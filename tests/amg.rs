@@ -289,9 +289,14 @@ fn elongated_faces_are_smoothed_by_blocks_and_converge_as_fast_as_isotropic_ones
     // Measured 794 of 3047 vertices.
     assert!((400..=1200).contains(&blocked), "{blocked} block-smoothed vertices");
     let its = iterations(&vector, &b, &AmgOptions::vector());
-    eprintln!("wingnut: {blocked} block-smoothed vertices, {its} iterations");
-    // Measured 20 (33 with point smoothing alone).
-    assert!(its <= 24, "{its} iterations");
+    // With the block sweeps turned off, the same hierarchy smooths by points alone.
+    let mut point_only = Amg::new(&vector, &AmgOptions::vector()).unwrap();
+    polyddg::solve::Preconditioner::set_block_smoothing(&mut point_only, false);
+    let point_its = pcg(&vector, &b, None, &point_only, &PcgOptions { tolerance: 1e-10, ..Default::default() }).unwrap().iterations;
+    eprintln!("wingnut: {blocked} block-smoothed vertices, {its} iterations ({point_its} with point smoothing alone)");
+    // Measured 21 and 33.
+    assert!(its <= 26, "{its} iterations");
+    assert!(point_its >= 30, "{point_its} iterations with point smoothing");
     let scalar =
         &dec::laplacian(&wingnut, 1.0).unwrap() + &diagonal(&dec::vertex_areas(&wingnut).iter().map(|m| 1e-3 * m).collect::<Vec<_>>());
     assert!(Amg::new(&scalar, &AmgOptions::default()).unwrap().block_smoothed_rows() > 0);

@@ -352,18 +352,20 @@ impl ComponentSolver {
                 ..EigenOptions::default()
             };
             self.solver.prepare_for(&vec![false; 2 * nv])?;
+            // The eigen-solve on a clustered spectrum gains few iterations
+            // from the multigrid's block sweeps (scan-like mesh: 59 → 54)
+            // while each V-cycle costs up to a third more: point smoothing
+            // only. The constrained solves keep them.
+            self.solver.set_block_smoothing(false);
             // The complex form needs one complex vector where the real form's block needs two.
-            let (mut u, iterations) = match self.solver.hermitian_lower() {
-                Some(lower) => {
-                    let pair = smallest_hermitian_eigenpair(lower, &self.areas, &eigen, self.solver.preconditioner())?;
-                    (pair.vector, pair.iterations)
-                }
-                None => {
-                    let eig =
-                        smallest_eigenpairs_with(self.solver.matrix(), &self.mass, 1, &[], &eigen, Some(self.solver.preconditioner()))?;
-                    (eig.vectors.into_iter().next().unwrap_or_default(), eig.iterations)
-                }
+            let found = match self.solver.hermitian_lower() {
+                Some(lower) => smallest_hermitian_eigenpair(lower, &self.areas, &eigen, self.solver.preconditioner())
+                    .map(|pair| (pair.vector, pair.iterations)),
+                None => smallest_eigenpairs_with(self.solver.matrix(), &self.mass, 1, &[], &eigen, Some(self.solver.preconditioner()))
+                    .map(|eig| (eig.vectors.into_iter().next().unwrap_or_default(), eig.iterations)),
             };
+            self.solver.set_block_smoothing(true);
+            let (mut u, iterations) = found?;
             // ‖u‖_M = 1 from the eigen-solver; scaled to mean |u_v|² = 1, the
             // magnitude constraints have, so that it warm-starts the next solve.
             let total_area: f64 = self.areas.iter().sum();

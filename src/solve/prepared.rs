@@ -253,6 +253,13 @@ impl PreparedSolver {
         self.preconditioner.as_ref()
     }
 
+    /// Turns the multigrid's block sweeps on or off
+    /// ([`Preconditioner::set_block_smoothing`]), e.g. off for an eigen-solve
+    /// whose iterations hardly depend on them.
+    pub fn set_block_smoothing(&mut self, enabled: bool) {
+        self.preconditioner.set_block_smoothing(enabled);
+    }
+
     /// How many times the preconditioner was built (1 + rebuilds for new constraint sets).
     pub fn builds(&self) -> usize {
         self.builds

@@ -180,6 +180,8 @@ pub(super) struct Hierarchy<T: Scalar> {
     upper: Option<UpperPart>,
     /// The coarsest solver of the unpinned hierarchy, kept once a pin replaced it.
     pristine_coarse: Option<CoarseSolver<T>>,
+    /// Whether the finest level's block sweeps run.
+    block_smoothing: bool,
 }
 
 /// The dense lower Cholesky factor of a coarsest matrix (plus `delta`
@@ -275,7 +277,13 @@ impl<T: Scalar> Hierarchy<T> {
             pristine: Vec::new(),
             upper: None,
             pristine_coarse: None,
+            block_smoothing: true,
         })
+    }
+
+    /// Turns the finest level's block sweeps on or off.
+    pub(super) fn set_block_smoothing(&mut self, enabled: bool) {
+        self.block_smoothing = enabled;
     }
 
     /// Finest-level rows in block-smoothed aggregates.
@@ -533,8 +541,9 @@ impl<T: Scalar> Hierarchy<T> {
         }
         let level = &self.levels[k];
         let held = |j: usize| fixed.is_some_and(|f| f.holds(j));
+        let blocks = level.blocks.as_ref().filter(|_| self.block_smoothing);
         Self::presmooth(&level.smoother, b, x, &mut work.residual, fixed);
-        if let Some(blocks) = &level.blocks {
+        if let Some(blocks) = blocks {
             blocks.forward(x, &mut work.residual, held);
             if fixed.is_some() {
                 work.residual.iter_mut().enumerate().filter(|&(j, _)| held(j)).for_each(|(_, r)| *r = T::default());
@@ -548,7 +557,7 @@ impl<T: Scalar> Hierarchy<T> {
             Some(fixed) => x.iter_mut().zip(&work.residual).enumerate().filter(|&(j, _)| !fixed.holds(j)).for_each(|(_, (x, c))| *x += *c),
             None => x.iter_mut().zip(&work.residual).for_each(|(x, c)| *x += *c),
         }
-        if let Some(blocks) = &level.blocks {
+        if let Some(blocks) = blocks {
             blocks.backward(b, x, held);
         }
         Self::postsmooth(&level.smoother, b, x, &mut work.residual, fixed, product);

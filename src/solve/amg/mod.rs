@@ -331,6 +331,13 @@ impl Preconditioner for Amg {
         done
     }
 
+    fn set_block_smoothing(&mut self, enabled: bool) {
+        match &mut self.cycle {
+            Cycle::Real(h) => h.set_block_smoothing(enabled),
+            Cycle::Complex(h) => h.set_block_smoothing(enabled),
+        }
+    }
+
     /// Makes the coarse operators the Galerkin products of the pinned
     /// finest level (see the `cycle` notes): a low-rank update per fixed
     /// vertex instead of a rebuild. With it the re-solve after a constraint
