@@ -314,7 +314,7 @@ fn elongated_faces_are_smoothed_by_blocks_and_converge_as_fast_as_isotropic_ones
     ] {
         let defect = asymmetry(a, &options, fixed);
         eprintln!("asymmetry {defect:.1e}");
-        // Measured 4e-18 to 2e-14.
+        // Measured 4e-18 to 3e-14.
         assert!(defect < 5e-14, "asymmetry {defect:.1e}");
         assert!(check_product(a, &options, fixed));
     }

@@ -44,7 +44,9 @@ pub(super) struct BlockSmoother<T: Scalar> {
     /// Block k's members are `members[offsets[k]..offsets[k + 1]]`.
     offsets: Vec<u32>,
     members: Vec<u32>,
-    /// The full row of each member (all columns, ascending), in member order.
+    /// The entries of each member's row outside its block (columns
+    /// ascending), in member order: the block's own couplings are in its
+    /// inverse.
     row_starts: Vec<u32>,
     columns: Vec<u32>,
     values: Vec<T>,
@@ -74,7 +76,7 @@ impl<T: Scalar> BlockSmoother<T> {
             factor_starts: vec![0],
         };
         let mut position = vec![u32::MAX; a.rows()];
-        for group in groups.iter().filter(|g| (2..=MAX_BLOCK).contains(&g.len())) {
+        for (g, group) in groups.iter().enumerate().filter(|(_, g)| (2..=MAX_BLOCK).contains(&g.len())) {
             for (p, &i) in group.iter().enumerate() {
                 position[i as usize] = p as u32;
             }
@@ -102,8 +104,10 @@ impl<T: Scalar> BlockSmoother<T> {
             let block = inverse_of_factor(&block, m);
             for &i in group {
                 let row = a.outer_view(i as usize).unwrap_or_else(|| unreachable!("a row of a square matrix"));
-                smoother.columns.extend(row.indices());
-                smoother.values.extend(row.data());
+                for (j, &v) in row.iter().filter(|&(j, _)| aggregate[j] as usize != g) {
+                    smoother.columns.push(j as u32);
+                    smoother.values.push(v);
+                }
                 smoother.row_starts.push(smoother.columns.len() as u32);
             }
             smoother.members.extend(group);
@@ -130,7 +134,7 @@ impl<T: Scalar> BlockSmoother<T> {
         (&self.members[start..end], start)
     }
 
-    /// (columns, values) of member row `r` (an index into `members`).
+    /// (columns, values) outside its block of member row `r` (an index into `members`).
     fn row(&self, r: usize) -> (&[u32], &[T]) {
         let (start, end) = (self.row_starts[r] as usize, self.row_starts[r + 1] as usize);
         (&self.columns[start..end], &self.values[start..end])
@@ -149,10 +153,11 @@ impl<T: Scalar> BlockSmoother<T> {
     }
 
     /// The forward sweep over the blocks, after the forward point sweep:
-    /// `residual` is b − A x on entry and is kept so (each correction δ of a
-    /// block subtracts A e_i δ_i, the conjugated row of member i). Blocks
-    /// with a `fixed` member are skipped; the caller zeroes the residual of
-    /// fixed nodes again.
+    /// `residual` is b − A x on entry and is kept so. The correction
+    /// δ = A_BB⁻¹ r_B zeroes the block's own residual, and each member i
+    /// subtracts its column outside the block (its conjugated row) times δ_i
+    /// from the others'. Blocks with a `fixed` member are skipped; the caller
+    /// zeroes the residual of fixed nodes again.
     pub(super) fn forward(&self, x: &mut [T], residual: &mut [T], fixed: impl Fn(usize) -> bool) {
         let mut delta = [T::default(); MAX_BLOCK];
         for k in 0..self.blocks() {
@@ -167,6 +172,7 @@ impl<T: Scalar> BlockSmoother<T> {
             self.solve(k, delta);
             for (p, (&i, &d)) in members.iter().zip(delta.iter()).enumerate() {
                 x[i as usize] += d;
+                residual[i as usize] = T::default();
                 let (columns, values) = self.row(first + p);
                 for (&j, &v) in columns.iter().zip(values) {
                     // SAFETY: the columns come from a square matrix of residual.len() rows (checked in `new`'s caller).
@@ -178,7 +184,8 @@ impl<T: Scalar> BlockSmoother<T> {
 
     /// The backward sweep over the blocks (the adjoint of
     /// [`BlockSmoother::forward`]), before the backward point sweep: each
-    /// block's residual b − A x is gathered from its members' rows.
+    /// block solves A_BB x_B = b_B − A_B,rest x_rest, gathered from its
+    /// members' rows outside the block.
     pub(super) fn backward(&self, b: &[T], x: &mut [T], fixed: impl Fn(usize) -> bool) {
         let mut delta = [T::default(); MAX_BLOCK];
         for k in (0..self.blocks()).rev() {
@@ -194,7 +201,7 @@ impl<T: Scalar> BlockSmoother<T> {
             }
             self.solve(k, delta);
             for (&i, &d) in members.iter().zip(delta.iter()) {
-                x[i as usize] += d;
+                x[i as usize] = d;
             }
         }
     }
