@@ -354,8 +354,8 @@ impl ComponentSolver {
             self.solver.prepare_for(&vec![false; 2 * nv])?;
             // The eigen-solve on a clustered spectrum gains few iterations
             // from the multigrid's block sweeps (scan-like mesh: 59 → 54)
-            // while each V-cycle costs up to a third more: point smoothing
-            // only. The constrained solves keep them.
+            // while each V-cycle there takes a fifth more instructions: point
+            // smoothing only. The constrained solves keep them.
             self.solver.set_block_smoothing(false);
             // The complex form needs one complex vector where the real form's block needs two.
             let found = match self.solver.hermitian_lower() {

@@ -33,12 +33,12 @@ use sprs::CsMatI;
 pub(super) const STRONG_BLOCK_COUPLING: f64 = 0.5;
 
 /// Aggregates larger than this are left to point smoothing (the dense
-/// factor costs m² per sweep); the aggregation's are much smaller.
+/// inverse costs m² per sweep); the aggregation's are much smaller.
 const MAX_BLOCK: usize = 24;
 
 /// Exact solves on the strongly coupled aggregates of one level: for each
-/// block its members, their full rows and the dense Cholesky factor of the
-/// block's principal submatrix.
+/// block its members, their rows' couplings outside the block and the dense
+/// inverse of the block's principal submatrix.
 #[derive(Debug, Clone)]
 pub(super) struct BlockSmoother<T: Scalar> {
     /// Block k's members are `members[offsets[k]..offsets[k + 1]]`.
@@ -175,7 +175,8 @@ impl<T: Scalar> BlockSmoother<T> {
                 residual[i as usize] = T::default();
                 let (columns, values) = self.row(first + p);
                 for (&j, &v) in columns.iter().zip(values) {
-                    // SAFETY: the columns come from a square matrix of residual.len() rows (checked in `new`'s caller).
+                    // SAFETY: the columns are those of the level's n × n matrix, and the
+                    // point sweep before this one asserts that residual has n entries.
                     unsafe { *residual.get_unchecked_mut(j as usize) -= v.conj() * d };
                 }
             }
@@ -196,7 +197,7 @@ impl<T: Scalar> BlockSmoother<T> {
             let delta = &mut delta[..members.len()];
             for (p, (d, &i)) in delta.iter_mut().zip(members).enumerate() {
                 let (start, end) = (self.row_starts[first + p] as usize, self.row_starts[first + p + 1] as usize);
-                // SAFETY: start..end lies within columns and values, whose columns are < x.len() (see `forward`).
+                // SAFETY: start..end lies within columns and values, and x has the level's n entries (see `forward`).
                 *d = b[i as usize] - unsafe { T::sparse_dot(&self.values, &self.columns, x, start, end) };
             }
             self.solve(k, delta);
