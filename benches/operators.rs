@@ -133,7 +133,7 @@ fn cut_cube_sphere(n: usize) -> PolyMesh {
     generate::keep_faces(&sphere, &keep).0
 }
 
-/// Issue 7's table: Poisson editing, ARAP parameterization, contours.
+/// Applications: Poisson editing, ARAP, spectral conformal, symmetric Dirichlet, contours.
 fn application_benchmarks() {
     use polyddg::apps::contours::ContourExtractor;
     use polyddg::apps::editing::{full_jacobians, poisson_editing, EditingOptions};
@@ -213,7 +213,7 @@ fn application_benchmarks() {
     );
 }
 
-/// Issue 4's table: multigrid setup and solve against IC(0), and direction-field re-solves.
+/// Multigrid setup and solve against IC(0), and direction-field re-solves.
 fn solver_benchmarks(wanted: &str) {
     use polyddg::apps::direction_field::{DirectionFieldOptions, DirectionFieldSolver};
     use polyddg::solve::{pcg, Amg, AmgOptions, IncompleteCholesky};

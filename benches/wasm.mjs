@@ -11,12 +11,12 @@ import { cubeSphere, scanLikeObj, toObj } from "../tests/support/generated.mjs";
 
 await init();
 
-/** Median seconds of `runs` calls of f; with `selfTimed`, f returns its own seconds. */
+/** Median seconds of `runs` calls f(0), f(1), …; with `selfTimed`, f returns its own seconds. */
 function median(runs, f, selfTimed = false) {
   const times = [];
   for (let r = 0; r < runs; r++) {
     const t = performance.now();
-    const own = f();
+    const own = f(r);
     times.push(selfTimed ? own : (performance.now() - t) / 1e3);
   }
   times.sort((a, b) => a - b);
@@ -24,6 +24,46 @@ function median(runs, f, selfTimed = false) {
 }
 
 const fmt = (s) => (s < 1 ? `${(s * 1e3).toFixed(1)} ms` : `${s.toFixed(2)} s`);
+
+/**
+ * The constraints of a demo stroke: a walk of `length` vertices from `start`,
+ * each step to the unvisited neighbour most along `heading`, every vertex
+ * constrained along the walk (as the demo constrains each vertex a stroke crosses).
+ */
+function strokeConstraints(mesh, neighbours, start, heading, length) {
+  const p = mesh.positions();
+  const unit = (a, b) => {
+    const d = [0, 1, 2].map((k) => p[3 * b + k] - p[3 * a + k]);
+    const n = Math.hypot(...d) || 1;
+    return d.map((x) => x / n);
+  };
+  const path = [start];
+  while (path.length < length) {
+    const v = path.at(-1);
+    let best = -1;
+    let along = -Infinity;
+    for (const w of neighbours[v]) {
+      if (path.includes(w)) continue;
+      const d = unit(v, w);
+      const a = d[0] * heading[0] + d[1] * heading[1] + d[2] * heading[2];
+      if (a > along) [best, along] = [w, a];
+    }
+    if (best < 0) break;
+    path.push(best);
+  }
+  return path.map((v, i) => ({ vertex: v, direction: unit(path[Math.max(0, i - 1)], path[Math.min(path.length - 1, i + 1)]) }));
+}
+
+/** Each vertex's neighbours along the mesh's edges. */
+function vertexNeighbours(mesh) {
+  const neighbours = Array.from({ length: mesh.vertexCount }, () => []);
+  const e = mesh.edges();
+  for (let k = 0; k < e.length; k += 2) {
+    neighbours[e[k]].push(e[k + 1]);
+    neighbours[e[k + 1]].push(e[k]);
+  }
+  return neighbours;
+}
 
 function quads(n) {
   const positions = new Float64Array(3 * (n + 1) * (n + 1));
@@ -72,7 +112,7 @@ function hexagons(n) {
 const wanted = (process.env.POLYDDG_BENCH_SIZES ?? "10k,100k,1M").split(",");
 const only = process.env.POLYDDG_BENCH_ONLY ?? "";
 
-// Issue 4's table: multigrid setup and solve against IC(0), direction-field re-solves, peak memory.
+// Multigrid setup and solve against IC(0), direction-field re-solves, peak memory.
 if (only === "" || only === "solvers") {
   console.log("| system (wasm) | unknowns | AMG setup | AMG solve | AMG iterations | IC(0) setup + solve | IC(0) iterations | wasm memory after |");
   console.log("|---|---|---|---|---|---|---|---|");
@@ -141,7 +181,7 @@ if (only === "" || only === "solvers") {
 }
 if (only === "solvers") process.exit(0);
 
-// Issue 7's table: Poisson editing, ARAP, contours.
+// Applications: Poisson editing, ARAP, spectral conformal, symmetric Dirichlet, contours.
 if (only === "" || only === "applications") {
   console.log("| application (wasm) | V | time | detail |");
   console.log("|---|---|---|---|");
@@ -219,7 +259,7 @@ if (only === "" || only === "applications") {
 if (only === "applications") process.exit(0);
 if (only === "" || only === "real") {
   // The shared real meshes (meshes/PROVENANCE.md): what an interactive session does on each.
-  console.log("| real mesh (wasm) | V | F | faceCurvatures | smoothest 4-field (unconstrained, first) | re-solve after a stroke, tol 1e-6 | streamlines, 1% of the size apart | geodesic, first query | geodesic, later query |");
+  console.log("| real mesh (wasm) | V | F | faceCurvatures | smoothest 4-field (unconstrained, first) | re-solve after a third 30-vertex stroke, tol 1e-6 | streamlines, 1% of the size apart | geodesic, first query | geodesic, later query |");
   console.log("|---|---|---|---|---|---|---|---|---|");
   // The generated scan-like mesh: Blub subdivided twice, with noise and three holes.
   const scanText = scanLikeObj(Mesh, readFileSync(new URL("../meshes/blub_quadrangulated.obj", import.meta.url), "utf8"));
@@ -240,9 +280,23 @@ if (only === "" || only === "real") {
     const face = first((m) => m.faceCurvatures());
     const field = first((m) => m.smoothestDirectionField({ degree: 4 }));
     const directions = mesh.smoothestDirectionField({ degree: 4 });
-    const resolve = median(5, (j = Math.random()) => {
-      mesh.smoothestDirectionField({ degree: 4, constraints: [{ vertex: Math.floor(j * V), direction: [1, 0.3, 0.2] }], tolerance: 1e-6 });
-    });
+    // Two strokes drawn, then a third: each timed re-solve adds one 30-vertex
+    // stroke to the same two (untimed re-solve of those first).
+    const neighbours = vertexNeighbours(mesh);
+    const headings = [[1, 0.3, 0.2], [-0.2, 1, 0.4], [0.3, -0.5, 1]];
+    const stroke = (j) => strokeConstraints(mesh, neighbours, (j * 7919 * 13 + 17) % V, headings[j % 3], 30);
+    const drawn = [...stroke(0), ...stroke(1)];
+    const resolve = median(
+      5,
+      (j) => {
+        mesh.smoothestDirectionField({ degree: 4, constraints: drawn, tolerance: 1e-6 });
+        const more = [...drawn, ...stroke(2 + j)];
+        const t = performance.now();
+        mesh.smoothestDirectionField({ degree: 4, constraints: more, tolerance: 1e-6 });
+        return (performance.now() - t) / 1e3;
+      },
+      true,
+    );
     const p = mesh.positions();
     let [lo, hi] = [[Infinity, Infinity, Infinity], [-Infinity, -Infinity, -Infinity]];
     for (let i = 0; i < p.length; i++) [lo[i % 3], hi[i % 3]] = [Math.min(lo[i % 3], p[i]), Math.max(hi[i % 3], p[i])];
