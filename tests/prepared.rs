@@ -40,7 +40,7 @@ fn masked_solves_match_the_reduced_system_and_warm_starts_pay_off() {
     let cold = solver.solve_with(&nearby, &options, PreparedSolve { fixed: Some(&fixed), cold: true, ..Default::default() }).unwrap();
     eprintln!("first solve {} iterations, warm re-solve {}, cold re-solve {}", first.iterations, second.iterations, cold.iterations);
     assert!(2 * second.iterations <= first.iterations && second.iterations < cold.iterations);
-    // Moving the constraints needs no rebuild.
+    // Moved constraints (some freed, one more fixed): the solver follows them.
     let mut moved = fixed.clone();
     moved.iter_mut().step_by(3).for_each(|v| *v = None);
     moved[2000] = Some(1.0);
@@ -354,4 +354,31 @@ fn a_shifted_solver_solves_as_one_given_the_shifted_basis() {
         Err(SolveError::NonFinite(_))
     ));
     let _ = nv;
+}
+
+/// A hierarchy rebuilt with constraints pinned has lost their couplings:
+/// freeing some of them (an undone stroke, a moved boundary) rebuilds it,
+/// and the solve converges as a fresh solver's does.
+#[test]
+fn freeing_pinned_entries_rebuilds_the_hierarchy() {
+    let (l, rhs, fixed) = grid_problem();
+    let options = PcgOptions { tolerance: 1e-10, ..Default::default() };
+    let mut solver = PreparedSolver::new(l.clone(), PreconditionerKind::Amg, &AmgOptions::default()).unwrap();
+    // The boundary holds more than one in fifty of the vertices, so the hierarchy is rebuilt with them pinned.
+    let n = l.rows();
+    assert!(fixed.iter().filter(|v| v.is_some()).count() > n / 50);
+    solver.solve_with(&rhs, &options, PreparedSolve { fixed: Some(&fixed), ..Default::default() }).unwrap();
+    assert_eq!(solver.builds(), 2);
+    // Free every seventh of them, fewer than one in fifty of the vertices.
+    let mut fewer = fixed.clone();
+    fewer.iter_mut().filter(|v| v.is_some()).step_by(7).for_each(|v| *v = None);
+    let freed = fixed.iter().zip(&fewer).filter(|(a, b)| a.is_some() && b.is_none()).count();
+    assert!(freed > 0 && freed <= n / 50);
+    let again = solver.solve_with(&rhs, &options, PreparedSolve { fixed: Some(&fewer), cold: true, ..Default::default() }).unwrap();
+    let mut fresh = PreparedSolver::new(l, PreconditionerKind::Amg, &AmgOptions::default()).unwrap();
+    let reference = fresh.solve_with(&rhs, &options, PreparedSolve { fixed: Some(&fewer), ..Default::default() }).unwrap();
+    // Measured: 18 and 18 (26 when the pinned hierarchy was only refitted).
+    eprintln!("{freed} of {n} freed: {} iterations, a fresh solver {}", again.iterations, reference.iterations);
+    assert_eq!(solver.builds(), 3, "freeing pinned entries rebuilds");
+    assert!(again.iterations <= reference.iterations + 1, "{} iterations, a fresh solver {}", again.iterations, reference.iterations);
 }

@@ -28,10 +28,11 @@ use crate::sparse::{
 /// The preconditioner approximates a *basis* matrix: A itself, or A plus a
 /// small shift given to [`PreparedSolver::with_basis`] (which keeps a
 /// multigrid hierarchy away from the kernel of a singular A). When a solve
-/// fixes many more or other entries than the preconditioner was built for
-/// (more than one in fifty), it is rebuilt for the basis with those rows and
-/// columns pinned (replaced by their diagonal), which is what a reduced
-/// system would get; small edits refit it ([`Preconditioner::fit_fixed`]).
+/// fixes many more entries than the preconditioner was built for (more than
+/// one in fifty), it is rebuilt for the basis with those rows and columns
+/// pinned (replaced by their diagonal), which is what a reduced system would
+/// get; so is it when a solve frees an entry it was built with pinned. Other
+/// edits refit it ([`Preconditioner::fit_fixed`]).
 ///
 /// A 2×2-block matrix (AMG block size 2) that is exactly the real form of a
 /// Hermitian complex one (every block αI + βJ, as the vector Laplacian) is
@@ -321,14 +322,19 @@ impl PreparedSolver {
     }
 
     /// Makes the preconditioner fit solves that fix the entries of `mask`:
-    /// rebuilds it for the pinned basis when more than n/50 entries differ
-    /// from the set it was built for (see the type's notes).
+    /// rebuilds it for the basis with `mask` pinned when the mask fixes more
+    /// than n/50 entries the preconditioner was not built with pinned, or
+    /// frees any entry it was built with pinned (such a preconditioner has
+    /// lost that entry's couplings: wingnut's field after a stroke is undone
+    /// took 52–57 iterations instead of 9–20); otherwise it refits (see the
+    /// type's notes).
     pub fn prepare_for(&mut self, mask: &[bool]) -> Result<(), SolveError> {
         if mask.len() != self.a.rows() {
             return Err(SolveError::DimensionMismatch(format!("a mask of length {} for {} unknowns", mask.len(), self.a.rows())));
         }
-        let changed = mask.iter().zip(&self.pinned).filter(|(a, b)| a != b).count();
-        if changed > self.a.rows() / 50 {
+        let added = mask.iter().zip(&self.pinned).filter(|&(&m, &p)| m && !p).count();
+        let freed = mask.iter().zip(&self.pinned).any(|(&m, &p)| p && !m);
+        if freed || added > self.a.rows() / 50 {
             self.preconditioner = build_preconditioner(self.kind, &pin(self.basis(), mask), &self.amg)?;
             self.pinned = mask.to_vec();
             self.fitted.fill(false);
