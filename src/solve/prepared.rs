@@ -386,10 +386,10 @@ impl PreparedSolver {
         }
         let monitor = monitor.map(|m| -> &mut dyn FnMut(Progress) -> bool { m });
         // The preconditioner's matrix is the basis with the rows and columns
-        // of `pinned` left out: on the free entries it is the basis itself
-        // when every pinned entry is fixed now.
-        let product_correction =
-            self.correction.as_deref().filter(|_| self.pinned.iter().zip(&mask).all(|(&pinned, &fixed)| !pinned || fixed));
+        // of `pinned` left out: on the free entries it is the basis itself,
+        // as `prepare_for` keeps every pinned entry fixed.
+        debug_assert!(self.pinned.iter().zip(&mask).all(|(&pinned, &fixed)| !pinned || fixed));
+        let product_correction = self.correction.as_deref();
         let control = PcgControl { fixed: fixed.is_some().then_some(&mask[..]), monitor, monitor_every, product_correction };
         // The matrix was checked when it was set; b is checked for finiteness by CG.
         if b.len() != n {
