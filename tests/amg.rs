@@ -291,7 +291,7 @@ fn elongated_faces_are_smoothed_by_blocks_and_converge_as_fast_as_isotropic_ones
     let its = iterations(&vector, &b, &AmgOptions::vector());
     // With the block sweeps turned off, the same hierarchy smooths by points alone.
     let mut point_only = Amg::new(&vector, &AmgOptions::vector()).unwrap();
-    polyddg::solve::Preconditioner::set_block_smoothing(&mut point_only, false);
+    point_only.set_block_smoothing(false);
     let point_its = pcg(&vector, &b, None, &point_only, &PcgOptions { tolerance: 1e-10, ..Default::default() }).unwrap().iterations;
     eprintln!("wingnut: {blocked} block-smoothed vertices, {its} iterations ({point_its} with point smoothing alone)");
     // Measured 21 and 33.

@@ -49,13 +49,6 @@ pub trait Preconditioner {
         let _ = fixed;
         Ok(())
     }
-
-    /// Turns the multigrid's block sweeps on strongly coupled aggregates on
-    /// or off (on by default; see [`crate::solve::Amg::block_smoothed_rows`]).
-    /// Other preconditioners have none.
-    fn set_block_smoothing(&mut self, enabled: bool) {
-        let _ = enabled;
-    }
 }
 
 /// Sets the entries of `v` that `fixed` marks to zero.

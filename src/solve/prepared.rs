@@ -15,8 +15,7 @@
 //! large change rebuilds it for the pinned matrix.
 
 use super::pcg::pcg_operator;
-use super::Amg;
-use super::{build_preconditioner, AmgOptions, PcgControl, PcgOptions, PcgSolution, Preconditioner, PreconditionerKind, Progress};
+use super::{build_preconditioner, Amg, AmgOptions, PcgControl, PcgOptions, PcgSolution, Preconditioner, PreconditionerKind, Progress};
 use crate::error::SolveError;
 use crate::sparse::{
     as_complex, as_complex_mut, diagonal, exact_hermitian, hermitian_spmv, lower_triangle, spmv, Complex, ComplexCsr, Csr,
@@ -47,7 +46,7 @@ pub struct PreparedSolver {
     basis: Option<Csr>,
     kind: PreconditionerKind,
     amg: AmgOptions,
-    preconditioner: Box<dyn Preconditioner>,
+    preconditioner: Built,
     pinned: Vec<bool>,
     /// The fixed set the preconditioner was last fitted to ([`Preconditioner::fit_fixed`]).
     fitted: Vec<bool>,
@@ -83,6 +82,36 @@ pub struct PreparedSolve<'a> {
     pub monitor: Option<&'a mut dyn FnMut(Progress) -> bool>,
     /// Iterations between monitor calls.
     pub monitor_every: usize,
+}
+
+/// A prepared solver's preconditioner: multigrid kept as itself (its block
+/// smoothing can be switched), any other kind behind the trait.
+enum Built {
+    Multigrid(Box<Amg>),
+    Other(Box<dyn Preconditioner>),
+}
+
+impl Built {
+    fn new(kind: PreconditionerKind, a: &Csr, amg: &AmgOptions) -> Result<Self, SolveError> {
+        Ok(match kind {
+            PreconditionerKind::Amg => Built::Multigrid(Box::new(Amg::new(a, amg)?)),
+            other => Built::Other(build_preconditioner(other, a, amg)?),
+        })
+    }
+
+    fn get(&self) -> &dyn Preconditioner {
+        match self {
+            Built::Multigrid(amg) => amg.as_ref(),
+            Built::Other(other) => other.as_ref(),
+        }
+    }
+
+    fn get_mut(&mut self) -> &mut dyn Preconditioner {
+        match self {
+            Built::Multigrid(amg) => amg.as_mut(),
+            Built::Other(other) => other.as_mut(),
+        }
+    }
 }
 
 /// `m` with the rows and columns of `pinned` entries replaced by their diagonal.
@@ -171,7 +200,7 @@ impl PreparedSolver {
                 a.shape()
             )));
         }
-        let preconditioner = build_preconditioner(kind, &basis, amg)?;
+        let preconditioner = Built::new(kind, &basis, amg)?;
         let correction = diagonal_difference(&a, &basis);
         Ok(Self::from_parts(a, complex, Some(basis), kind, amg, preconditioner, correction))
     }
@@ -188,11 +217,11 @@ impl PreparedSolver {
         let lower = complex.as_ref().map(lower_triangle);
         let paired = shift.chunks_exact(2).all(|pair| pair[0] == pair[1]);
         let complex_basis = complex.filter(|_| kind == PreconditionerKind::Amg && paired).and_then(|full| shifted_diagonal(full, shift));
-        let (preconditioner, basis): (Box<dyn Preconditioner>, Option<Csr>) = match complex_basis {
-            Some(complex_basis) => (Box::new(Amg::from_complex(complex_basis, amg)?), None),
+        let (preconditioner, basis): (Built, Option<Csr>) = match complex_basis {
+            Some(complex_basis) => (Built::Multigrid(Box::new(Amg::from_complex(complex_basis, amg)?)), None),
             None => {
                 let basis = &a + &diagonal(shift);
-                (build_preconditioner(kind, &basis, amg)?, Some(basis))
+                (Built::new(kind, &basis, amg)?, Some(basis))
             }
         };
         Ok(Self::from_parts(a, lower, basis, kind, amg, preconditioner, Some(shift.to_vec())))
@@ -205,7 +234,7 @@ impl PreparedSolver {
         basis: Option<Csr>,
         kind: PreconditionerKind,
         amg: &AmgOptions,
-        preconditioner: Box<dyn Preconditioner>,
+        preconditioner: Built,
         correction: Option<Vec<f64>>,
     ) -> Self {
         let n = a.rows();
@@ -251,14 +280,16 @@ impl PreparedSolver {
     /// The current preconditioner (built for the last pinned set), e.g. for
     /// the eigen-solver.
     pub fn preconditioner(&self) -> &dyn Preconditioner {
-        self.preconditioner.as_ref()
+        self.preconditioner.get()
     }
 
     /// Turns the multigrid's block sweeps on or off
-    /// ([`Preconditioner::set_block_smoothing`]), e.g. off for an eigen-solve
-    /// whose iterations hardly depend on them.
+    /// ([`Amg::set_block_smoothing`]; other preconditioners have none), e.g.
+    /// off for an eigen-solve whose iterations hardly depend on them.
     pub fn set_block_smoothing(&mut self, enabled: bool) {
-        self.preconditioner.set_block_smoothing(enabled);
+        if let Built::Multigrid(amg) = &mut self.preconditioner {
+            amg.set_block_smoothing(enabled);
+        }
     }
 
     /// How many times the preconditioner was built (1 + rebuilds for new constraint sets).
@@ -293,7 +324,7 @@ impl PreparedSolver {
     pub fn rebuild(&mut self) -> Result<(), SolveError> {
         self.basis = Some(self.a.clone());
         self.correction = Some(vec![0.0; self.a.rows()]);
-        self.preconditioner = build_preconditioner(self.kind, &pin(&self.a, &self.pinned), &self.amg)?;
+        self.preconditioner = Built::new(self.kind, &pin(&self.a, &self.pinned), &self.amg)?;
         self.fitted.fill(false);
         self.builds += 1;
         Ok(())
@@ -335,13 +366,13 @@ impl PreparedSolver {
         let added = mask.iter().zip(&self.pinned).filter(|&(&m, &p)| m && !p).count();
         let freed = mask.iter().zip(&self.pinned).any(|(&m, &p)| p && !m);
         if freed || added > self.a.rows() / 50 {
-            self.preconditioner = build_preconditioner(self.kind, &pin(self.basis(), mask), &self.amg)?;
+            self.preconditioner = Built::new(self.kind, &pin(self.basis(), mask), &self.amg)?;
             self.pinned = mask.to_vec();
             self.fitted.fill(false);
             self.builds += 1;
         }
         if mask != self.fitted.as_slice() {
-            self.preconditioner.fit_fixed(mask)?;
+            self.preconditioner.get_mut().fit_fixed(mask)?;
             self.fitted.copy_from_slice(mask);
         }
         Ok(())
@@ -396,7 +427,7 @@ impl PreparedSolver {
             return Err(SolveError::DimensionMismatch(format!("the matrix has {n} rows but the right-hand side has length {}", b.len())));
         }
         let solution =
-            pcg_operator(&|x: &[f64], y: &mut [f64]| self.multiply(x, y), b, Some(&x0), self.preconditioner.as_ref(), options, control)?;
+            pcg_operator(&|x: &[f64], y: &mut [f64]| self.multiply(x, y), b, Some(&x0), self.preconditioner.get(), options, control)?;
         self.last = Some(solution.x.clone());
         Ok(solution)
     }

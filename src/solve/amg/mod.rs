@@ -280,6 +280,16 @@ impl Amg {
         }
     }
 
+    /// Turns the block sweeps of [`Amg::block_smoothed_rows`] on or off (on
+    /// when built), e.g. off for a solve whose iterations hardly depend on
+    /// them, on the same hierarchy.
+    pub fn set_block_smoothing(&mut self, enabled: bool) {
+        match &mut self.cycle {
+            Cycle::Real(h) => h.set_block_smoothing(enabled),
+            Cycle::Complex(h) => h.set_block_smoothing(enabled),
+        }
+    }
+
     /// Whether the hierarchy runs on the complex form of a 2×2-block matrix.
     pub fn is_complex(&self) -> bool {
         matches!(self.cycle, Cycle::Complex(_))
@@ -329,13 +339,6 @@ impl Preconditioner for Amg {
             self.apply_masked(r, z, fixed);
         }
         done
-    }
-
-    fn set_block_smoothing(&mut self, enabled: bool) {
-        match &mut self.cycle {
-            Cycle::Real(h) => h.set_block_smoothing(enabled),
-            Cycle::Complex(h) => h.set_block_smoothing(enabled),
-        }
     }
 
     /// Makes the coarse operators the Galerkin products of the pinned
