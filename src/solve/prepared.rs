@@ -12,7 +12,9 @@
 //! boundary. So small changes of the fixed set refit the multigrid
 //! ([`Preconditioner::fit_fixed`]: smoothing without the fixed unknowns and
 //! Galerkin coarse operators of the pinned matrix, a sparse update), and a
-//! large change rebuilds it for the pinned matrix.
+//! large change rebuilds it for the pinned matrix. A hierarchy built for a
+//! pinned matrix has no couplings of its pinned entries, so freeing any of
+//! them (an undone stroke) rebuilds it too.
 
 use super::pcg::pcg_operator;
 use super::{build_preconditioner, Amg, AmgOptions, PcgControl, PcgOptions, PcgSolution, Preconditioner, PreconditionerKind, Progress};
@@ -46,7 +48,7 @@ pub struct PreparedSolver {
     basis: Option<Csr>,
     kind: PreconditionerKind,
     amg: AmgOptions,
-    preconditioner: Built,
+    preconditioner: PreparedPreconditioner,
     pinned: Vec<bool>,
     /// The fixed set the preconditioner was last fitted to ([`Preconditioner::fit_fixed`]).
     fitted: Vec<bool>,
@@ -86,30 +88,30 @@ pub struct PreparedSolve<'a> {
 
 /// A prepared solver's preconditioner: multigrid kept as itself (its block
 /// smoothing can be switched), any other kind behind the trait.
-enum Built {
+enum PreparedPreconditioner {
     Multigrid(Box<Amg>),
     Other(Box<dyn Preconditioner>),
 }
 
-impl Built {
+impl PreparedPreconditioner {
     fn new(kind: PreconditionerKind, a: &Csr, amg: &AmgOptions) -> Result<Self, SolveError> {
         Ok(match kind {
-            PreconditionerKind::Amg => Built::Multigrid(Box::new(Amg::new(a, amg)?)),
-            other => Built::Other(build_preconditioner(other, a, amg)?),
+            PreconditionerKind::Amg => PreparedPreconditioner::Multigrid(Box::new(Amg::new(a, amg)?)),
+            other => PreparedPreconditioner::Other(build_preconditioner(other, a, amg)?),
         })
     }
 
     fn get(&self) -> &dyn Preconditioner {
         match self {
-            Built::Multigrid(amg) => amg.as_ref(),
-            Built::Other(other) => other.as_ref(),
+            PreparedPreconditioner::Multigrid(amg) => amg.as_ref(),
+            PreparedPreconditioner::Other(other) => other.as_ref(),
         }
     }
 
     fn get_mut(&mut self) -> &mut dyn Preconditioner {
         match self {
-            Built::Multigrid(amg) => amg.as_mut(),
-            Built::Other(other) => other.as_mut(),
+            PreparedPreconditioner::Multigrid(amg) => amg.as_mut(),
+            PreparedPreconditioner::Other(other) => other.as_mut(),
         }
     }
 }
@@ -200,7 +202,7 @@ impl PreparedSolver {
                 a.shape()
             )));
         }
-        let preconditioner = Built::new(kind, &basis, amg)?;
+        let preconditioner = PreparedPreconditioner::new(kind, &basis, amg)?;
         let correction = diagonal_difference(&a, &basis);
         Ok(Self::from_parts(a, complex, Some(basis), kind, amg, preconditioner, correction))
     }
@@ -217,11 +219,11 @@ impl PreparedSolver {
         let lower = complex.as_ref().map(lower_triangle);
         let paired = shift.chunks_exact(2).all(|pair| pair[0] == pair[1]);
         let complex_basis = complex.filter(|_| kind == PreconditionerKind::Amg && paired).and_then(|full| shifted_diagonal(full, shift));
-        let (preconditioner, basis): (Built, Option<Csr>) = match complex_basis {
-            Some(complex_basis) => (Built::Multigrid(Box::new(Amg::from_complex(complex_basis, amg)?)), None),
+        let (preconditioner, basis): (PreparedPreconditioner, Option<Csr>) = match complex_basis {
+            Some(complex_basis) => (PreparedPreconditioner::Multigrid(Box::new(Amg::from_complex(complex_basis, amg)?)), None),
             None => {
                 let basis = &a + &diagonal(shift);
-                (Built::new(kind, &basis, amg)?, Some(basis))
+                (PreparedPreconditioner::new(kind, &basis, amg)?, Some(basis))
             }
         };
         Ok(Self::from_parts(a, lower, basis, kind, amg, preconditioner, Some(shift.to_vec())))
@@ -234,7 +236,7 @@ impl PreparedSolver {
         basis: Option<Csr>,
         kind: PreconditionerKind,
         amg: &AmgOptions,
-        preconditioner: Built,
+        preconditioner: PreparedPreconditioner,
         correction: Option<Vec<f64>>,
     ) -> Self {
         let n = a.rows();
@@ -287,7 +289,7 @@ impl PreparedSolver {
     /// ([`Amg::set_block_smoothing`]; other preconditioners have none), e.g.
     /// off for an eigen-solve whose iterations hardly depend on them.
     pub fn set_block_smoothing(&mut self, enabled: bool) {
-        if let Built::Multigrid(amg) = &mut self.preconditioner {
+        if let PreparedPreconditioner::Multigrid(amg) = &mut self.preconditioner {
             amg.set_block_smoothing(enabled);
         }
     }
@@ -324,7 +326,7 @@ impl PreparedSolver {
     pub fn rebuild(&mut self) -> Result<(), SolveError> {
         self.basis = Some(self.a.clone());
         self.correction = Some(vec![0.0; self.a.rows()]);
-        self.preconditioner = Built::new(self.kind, &pin(&self.a, &self.pinned), &self.amg)?;
+        self.preconditioner = PreparedPreconditioner::new(self.kind, &pin(&self.a, &self.pinned), &self.amg)?;
         self.fitted.fill(false);
         self.builds += 1;
         Ok(())
@@ -357,7 +359,7 @@ impl PreparedSolver {
     /// than n/50 entries the preconditioner was not built with pinned, or
     /// frees any entry it was built with pinned (such a preconditioner has
     /// lost that entry's couplings: wingnut's field after a stroke is undone
-    /// took 52–57 iterations instead of 9–20); otherwise it refits (see the
+    /// took 52–57 iterations instead of 9–12); otherwise it refits (see the
     /// type's notes).
     pub fn prepare_for(&mut self, mask: &[bool]) -> Result<(), SolveError> {
         if mask.len() != self.a.rows() {
@@ -366,7 +368,7 @@ impl PreparedSolver {
         let added = mask.iter().zip(&self.pinned).filter(|&(&m, &p)| m && !p).count();
         let freed = mask.iter().zip(&self.pinned).any(|(&m, &p)| p && !m);
         if freed || added > self.a.rows() / 50 {
-            self.preconditioner = Built::new(self.kind, &pin(self.basis(), mask), &self.amg)?;
+            self.preconditioner = PreparedPreconditioner::new(self.kind, &pin(self.basis(), mask), &self.amg)?;
             self.pinned = mask.to_vec();
             self.fitted.fill(false);
             self.builds += 1;
