@@ -181,7 +181,7 @@ export class PreparedSolver {
   readonly setupMs: number;
   /** Number of unknowns. */
   readonly rows: number;
-  /** Times the preconditioner was built (it is rebuilt when the fixed set changes by more than n/50 entries, and refitted by a sparse Galerkin update of its coarse levels for smaller changes). */
+  /** Times the preconditioner was built: it is rebuilt, with the fixed entries pinned, when a solve fixes more than n/50 entries it was not built with, or frees one it was built with; other changes of the fixed set refit it by a sparse Galerkin update of its coarse levels. */
   readonly builds: number;
   /**
    * Adds `shift` to the diagonal of A, keeping the preconditioner (e.g. a new time step or penalty weights).
