@@ -259,8 +259,8 @@ if (only === "" || only === "applications") {
 if (only === "applications") process.exit(0);
 if (only === "" || only === "real") {
   // The shared real meshes (meshes/PROVENANCE.md): what an interactive session does on each.
-  console.log("| real mesh (wasm) | V | F | faceCurvatures | smoothest 4-field (unconstrained, first) | re-solve after a third 30-vertex stroke, tol 1e-6 | streamlines, 1% of the size apart | geodesic, first query | geodesic, later query |");
-  console.log("|---|---|---|---|---|---|---|---|---|");
+  console.log("| real mesh (wasm) | V | F | faceCurvatures | smoothest 4-field (unconstrained, first) | re-solve after a third 30-vertex stroke, tol 1e-6 | after undoing it | streamlines, 1% of the size apart | geodesic, first query | geodesic, later query |");
+  console.log("|---|---|---|---|---|---|---|---|---|---|");
   // The generated scan-like mesh: Blub subdivided twice, with noise and three holes.
   const scanText = scanLikeObj(Mesh, readFileSync(new URL("../meshes/blub_quadrangulated.obj", import.meta.url), "utf8"));
   const files = ["spot_quadrangulated.obj", "blub_quadrangulated.obj", "quadknot.obj", "wingnut.obj", "mountain.obj", "scan-like (generated)"];
@@ -280,23 +280,28 @@ if (only === "" || only === "real") {
     const face = first((m) => m.faceCurvatures());
     const field = first((m) => m.smoothestDirectionField({ degree: 4 }));
     const directions = mesh.smoothestDirectionField({ degree: 4 });
-    // Two strokes drawn, then a third: each timed re-solve adds one 30-vertex
-    // stroke to the same two (untimed re-solve of those first).
+    // Two strokes drawn, then a third, then undone, five times over: each
+    // re-solve adds one 30-vertex stroke to the same two, and each undo
+    // re-solves with those two again (the first return to the two, from the
+    // unconstrained field, is not an undo).
     const neighbours = vertexNeighbours(mesh);
     const headings = [[1, 0.3, 0.2], [-0.2, 1, 0.4], [0.3, -0.5, 1]];
     const stroke = (j) => strokeConstraints(mesh, neighbours, (j * 7919 * 13 + 17) % V, headings[j % 3], 30);
     const drawn = [...stroke(0), ...stroke(1)];
-    const resolve = median(
-      5,
-      (j) => {
-        mesh.smoothestDirectionField({ degree: 4, constraints: drawn, tolerance: 1e-6 });
-        const more = [...drawn, ...stroke(2 + j)];
-        const t = performance.now();
-        mesh.smoothestDirectionField({ degree: 4, constraints: more, tolerance: 1e-6 });
-        return (performance.now() - t) / 1e3;
-      },
-      true,
-    );
+    const timedField = (constraints) => {
+      const t = performance.now();
+      mesh.smoothestDirectionField({ degree: 4, constraints, tolerance: 1e-6 });
+      return (performance.now() - t) / 1e3;
+    };
+    const [strokes, undos] = [[], []];
+    for (let j = 0; j < 5; j++) {
+      const back = timedField(drawn);
+      if (j > 0) undos.push(back);
+      strokes.push(timedField([...drawn, ...stroke(2 + j)]));
+    }
+    undos.push(timedField(drawn));
+    const middle = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
+    const [resolve, undo] = [middle(strokes), middle(undos)];
     const p = mesh.positions();
     let [lo, hi] = [[Infinity, Infinity, Infinity], [-Infinity, -Infinity, -Infinity]];
     for (let i = 0; i < p.length; i++) [lo[i % 3], hi[i % 3]] = [Math.min(lo[i % 3], p[i]), Math.max(hi[i % 3], p[i])];
@@ -306,7 +311,7 @@ if (only === "" || only === "real") {
     mesh.geodesicDistance([0]);
     let q = 1;
     const geodesicLater = median(5, () => mesh.geodesicDistance([(q++ * 7919) % V]));
-    console.log(`| ${file} | ${V} | ${mesh.faceCount} | ${fmt(face)} | ${fmt(field)} | ${fmt(resolve)} | ${fmt(streamlines)} | ${fmt(geodesicFirst)} | ${fmt(geodesicLater)} |`);
+    console.log(`| ${file} | ${V} | ${mesh.faceCount} | ${fmt(face)} | ${fmt(field)} | ${fmt(resolve)} | ${fmt(undo)} | ${fmt(streamlines)} | ${fmt(geodesicFirst)} | ${fmt(geodesicLater)} |`);
     mesh.free();
   }
   console.log();
