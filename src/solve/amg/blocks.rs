@@ -30,7 +30,7 @@ use sprs::CsMatI;
 /// without converging in fewer iterations (the field on Blub then takes 14%
 /// longer). Uniformly elongated rectangles of aspect ratio 10, whose
 /// couplings across the short edges are 0.45–0.49, stay below it.
-pub(super) const STRONG_BLOCK_COUPLING: f64 = 0.5;
+const STRONG_BLOCK_COUPLING: f64 = 0.5;
 
 /// Aggregates larger than this are left to point smoothing (the dense
 /// inverse costs m² per sweep); the aggregation's are much smaller.
@@ -51,8 +51,8 @@ pub(super) struct BlockSmoother<T: Scalar> {
     columns: Vec<u32>,
     values: Vec<T>,
     /// Row-major inverses A_BB⁻¹ of the blocks, concatenated (m² each).
-    factors: Vec<T>,
-    factor_starts: Vec<u32>,
+    inverses: Vec<T>,
+    inverse_starts: Vec<u32>,
 }
 
 impl<T: Scalar> BlockSmoother<T> {
@@ -72,8 +72,8 @@ impl<T: Scalar> BlockSmoother<T> {
             row_starts: vec![0],
             columns: Vec::new(),
             values: Vec::new(),
-            factors: Vec::new(),
-            factor_starts: vec![0],
+            inverses: Vec::new(),
+            inverse_starts: vec![0],
         };
         let mut position = vec![u32::MAX; a.rows()];
         for (g, group) in groups.iter().enumerate().filter(|(_, g)| (2..=MAX_BLOCK).contains(&g.len())) {
@@ -112,8 +112,8 @@ impl<T: Scalar> BlockSmoother<T> {
             }
             smoother.members.extend(group);
             smoother.offsets.push(smoother.members.len() as u32);
-            smoother.factors.extend(block);
-            smoother.factor_starts.push(smoother.factors.len() as u32);
+            smoother.inverses.extend(block);
+            smoother.inverse_starts.push(smoother.inverses.len() as u32);
         }
         (smoother.blocks() > 0).then_some(smoother)
     }
@@ -144,7 +144,7 @@ impl<T: Scalar> BlockSmoother<T> {
     #[inline(always)]
     fn solve(&self, k: usize, rhs: &mut [T]) {
         let m = rhs.len();
-        let inverse = &self.factors[self.factor_starts[k] as usize..self.factor_starts[k + 1] as usize];
+        let inverse = &self.inverses[self.inverse_starts[k] as usize..self.inverse_starts[k + 1] as usize];
         let mut out = [T::default(); MAX_BLOCK];
         for (o, row) in out.iter_mut().zip(inverse.chunks_exact(m)) {
             *o = row.iter().zip(rhs.iter()).fold(T::default(), |s, (&a, &r)| s + a * r);
@@ -157,7 +157,7 @@ impl<T: Scalar> BlockSmoother<T> {
     /// δ = A_BB⁻¹ r_B zeroes the block's own residual, and each member i
     /// subtracts its column outside the block (its conjugated row) times δ_i
     /// from the others'. Blocks with a `fixed` member are skipped; the caller
-    /// zeroes the residual of fixed nodes again.
+    /// zeroes the residual of fixed nodes.
     pub(super) fn forward(&self, x: &mut [T], residual: &mut [T], fixed: impl Fn(usize) -> bool) {
         let mut delta = [T::default(); MAX_BLOCK];
         for k in 0..self.blocks() {

@@ -439,7 +439,9 @@ impl<T: Scalar> Hierarchy<T> {
     /// over the lower triangle: from a zero start the sweep reads only the
     /// strictly lower part of each row, and the residual of a forward sweep
     /// is −(strictly upper part) · x, whose entries a_ij = conj(a_ji) are the
-    /// lower parts of the later rows, scattered as each x_j is found.
+    /// lower parts of the later rows, scattered as each x_j is found. Fixed
+    /// nodes stay at zero; their residual entries are left for the caller
+    /// (the V-cycle zeroes them once its finest sweeps are done).
     fn presmooth(level: &Smoother<T>, b: &[T], x: &mut [T], residual: &mut [T], fixed: Option<Fixed<'_>>) {
         let n = level.rows();
         let indptr = level.lower.indptr();
@@ -452,9 +454,6 @@ impl<T: Scalar> Hierarchy<T> {
             }
             // SAFETY: j < n; see `relax_row`.
             unsafe { Self::relax_row::<true>(level, j, *b.get_unchecked(j), x, residual) };
-        }
-        if let Some(fixed) = fixed {
-            residual.iter_mut().enumerate().filter(|&(j, _)| fixed.holds(j)).for_each(|(_, r)| *r = T::default());
         }
     }
 
@@ -545,9 +544,10 @@ impl<T: Scalar> Hierarchy<T> {
         Self::presmooth(&level.smoother, b, x, &mut work.residual, fixed);
         if let Some(blocks) = blocks {
             blocks.forward(x, &mut work.residual, held);
-            if fixed.is_some() {
-                work.residual.iter_mut().enumerate().filter(|&(j, _)| held(j)).for_each(|(_, r)| *r = T::default());
-            }
+        }
+        // The restriction reads the residual of the free nodes only.
+        if let Some(fixed) = fixed {
+            work.residual.iter_mut().enumerate().filter(|&(j, _)| fixed.holds(j)).for_each(|(_, r)| *r = T::default());
         }
         spmv(&level.r, &work.residual, &mut work.coarse_rhs);
         self.vcycle(k + 1, &work.coarse_rhs, &mut work.coarse_x, coarser, None, None);
