@@ -11,6 +11,9 @@ import { cubeSphere, scanLikeObj, toObj } from "../tests/support/generated.mjs";
 
 await init();
 
+/** The middle value of `xs` (the upper one of an even count). */
+const middle = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
+
 /** Median seconds of `runs` calls f(0), f(1), …; with `selfTimed`, f returns its own seconds. */
 function median(runs, f, selfTimed = false) {
   const times = [];
@@ -19,8 +22,7 @@ function median(runs, f, selfTimed = false) {
     const own = f(r);
     times.push(selfTimed ? own : (performance.now() - t) / 1e3);
   }
-  times.sort((a, b) => a - b);
-  return times[Math.floor(times.length / 2)];
+  return middle(times);
 }
 
 const fmt = (s) => (s < 1 ? `${(s * 1e3).toFixed(1)} ms` : `${s.toFixed(2)} s`);
@@ -134,7 +136,7 @@ if (only === "" || only === "solvers") {
       iterations = s.iterations;
       solver.free();
     }
-    const mid = (xs) => xs.sort((x, y) => x - y)[Math.floor(xs.length / 2)] / 1e3;
+    const mid = (xs) => middle(xs) / 1e3;
     let ic0 = "—";
     let ic0Iterations = "—";
     if (side < 1000) {
@@ -172,7 +174,7 @@ if (only === "" || only === "solvers") {
         mesh.smoothestDirectionField({ degree: 4, constraints: more, tolerance });
         times.push((performance.now() - t) / 1e3);
       }
-      return times.sort((x, y) => x - y)[2];
+      return middle(times);
     };
     console.log(`| ${label} | ${V} | ${fmt(first)} | ${fmt(resolve(1e-6))} | ${fmt(resolve(1e-9))} |`);
     mesh.free();
@@ -274,7 +276,7 @@ if (only === "" || only === "real") {
       m.free();
       return s;
     };
-    const first = (call) => [0, 1, 2].map(() => timeOn(call)).sort((a, b) => a - b)[1];
+    const first = (call) => middle([0, 1, 2].map(() => timeOn(call)));
     const mesh = Mesh.fromObj(text);
     const V = mesh.vertexCount;
     const face = first((m) => m.faceCurvatures());
@@ -300,7 +302,6 @@ if (only === "" || only === "real") {
       strokes.push(timedField([...drawn, ...stroke(2 + j)]));
     }
     undos.push(timedField(drawn));
-    const middle = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
     const [resolve, undo] = [middle(strokes), middle(undos)];
     const p = mesh.positions();
     let [lo, hi] = [[Infinity, Infinity, Infinity], [-Infinity, -Infinity, -Infinity]];
@@ -336,7 +337,7 @@ for (const [label, n] of [["10k", 41], ["100k", 129], ["1M", 408]].filter(([l]) 
         times.push((performance.now() - t) / 1e3);
         m.free();
       }
-      return times.sort((x, y) => x - y)[Math.floor(times.length / 2)];
+      return middle(times);
     })();
   const face = fresh((m) => m.faceCurvatures());
   const vertex = fresh((m) => m.principalCurvatures());
