@@ -218,7 +218,7 @@ export interface DirectionFieldOptions {
   lambda?: number;
   /** Soft alignment weight (a positive number): the field then minimizes its energy plus weight · Σ a_v |u_v − ĉ_v|², and is returned as solved (at a constrained vertex, its direction nearest the constraint). Omitted: constraints are met exactly. */
   alignmentWeight?: number;
-  /** Convergence tolerance in (0, 1): with constraints the relative residual of the linear solve (default 1e-9; 1e-6 is plenty for display and makes interactive re-solves faster), without them the relative eigen-residual of the smoothest field (default 1e-5), a solve that also stops once the field's energy changed by at most min(1e-8, tolerance) relative over two iterations (any field of the bottom eigenspace is as smooth). */
+  /** Convergence tolerance in (0, 1): with constraints the relative residual of the linear solve (default 1e-9; 1e-6 is plenty for display and makes interactive re-solves faster), without them the relative eigen-residual of the smoothest field (default 1e-5), a solve that also stops once the field's energy changed by at most min(1e-8, tolerance) relative in each of four iterations and the eigen-residual did not grow in the last one (any field of the bottom eigenspace is as smooth). */
   tolerance?: number;
 }
 
