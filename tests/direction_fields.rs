@@ -272,9 +272,9 @@ fn the_unconstrained_field_stops_once_its_energy_has_settled_at_the_bottom() {
     let knot = polyddg::read_obj(&std::fs::read_to_string("meshes/quadknot.obj").unwrap()).unwrap();
     // (mesh, bound on the relative energy error, bound on the iterations); measured in the comments.
     let cases = [
-        ("cube sphere 16", generate::cube_sphere(16), 1e-8, 90), // 1.3e-9 in 52 iterations; 439 for the reference
+        ("cube sphere 16", generate::cube_sphere(16), 1e-8, 90), // 3.7e-9 in 60 iterations; 439 for the reference
         ("icosphere 5", generate::icosphere(5), 5e-8, 45),       // 2.4e-8 in 25 (a plateau 1.0e-5 above at 12)
-        ("quad knot", knot, 2e-6, 40),                           // 8.6e-7 in 22 (a plateau 5.7e-6 above at 12)
+        ("quad knot", knot, 2e-6, 40),                           // 8.5e-7 in 24 (a plateau 6.4e-6 above at 12)
     ];
     for (name, mesh, bound, most) in cases {
         let field = smoothest_direction_field(&mesh, &DirectionFieldOptions { degree: 4, ..Default::default() }).unwrap();
@@ -289,4 +289,20 @@ fn the_unconstrained_field_stops_once_its_energy_has_settled_at_the_bottom() {
         assert!(error <= bound, "{name}: energy {e} against the converged {r} ({error:.1e})");
         assert!(field.iterations <= most, "{name}: {} iterations", field.iterations);
     }
+}
+
+/// Elongated faces: on wingnut (3k vertices, a quarter of them in strongly
+/// coupled aggregates) the eigen-solve keeps the multigrid's block sweeps,
+/// which cut its LOBPCG iterations from 48 to 32, and still ends within
+/// 1e-8 of the fully converged energy.
+#[test]
+fn the_unconstrained_field_on_elongated_faces_uses_block_sweeps() {
+    let wingnut = polyddg::read_obj(&std::fs::read_to_string("meshes/wingnut.obj").unwrap()).unwrap();
+    let field = smoothest_direction_field(&wingnut, &DirectionFieldOptions { degree: 4, ..Default::default() }).unwrap();
+    let e = energy(&wingnut, 4, &field.power);
+    let (r, _) = converged_smallest_energy(&wingnut, 4);
+    let error = (e - r) / r;
+    eprintln!("wingnut: energy {e:.13} in {} iterations; reference {r:.13}; error {error:.1e}", field.iterations);
+    assert!(error > -1e-12 && error <= 1e-8, "energy {e} against the converged {r} ({error:.1e})");
+    assert!(field.iterations <= 40, "{} iterations (48 with point smoothing alone)", field.iterations);
 }

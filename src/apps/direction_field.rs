@@ -41,6 +41,16 @@ pub struct DirectionFieldOptions {
     pub tolerance: Option<f64>,
 }
 
+/// Largest component whose unconstrained (eigen-) solve keeps the
+/// multigrid's block sweeps over strongly coupled aggregates. On a small
+/// mesh with elongated faces they pay: wingnut (3k vertices, a quarter of
+/// them in blocks) takes 32 LOBPCG iterations instead of 48, 13% less time
+/// in wasm. On the 112k-vertex scan-like mesh (30% in blocks) they cut only
+/// 59 iterations to 54 for the same instruction count, and its V-cycle no
+/// longer fits in cache, where the blocks' scattered reads cost more than
+/// their instructions: 6% more time. The mountain (25.6k) is even.
+const EIGEN_BLOCK_SWEEP_VERTICES: usize = 50_000;
+
 /// Default relative residual of the constrained (linear) solve.
 pub const LINEAR_TOLERANCE: f64 = 1e-9;
 
@@ -352,11 +362,9 @@ impl ComponentSolver {
                 ..EigenOptions::default()
             };
             self.solver.prepare_for(&vec![false; 2 * nv])?;
-            // The eigen-solve on a clustered spectrum gains few iterations
-            // from the multigrid's block sweeps (scan-like mesh: 59 → 54)
-            // while each V-cycle there takes a fifth more instructions: point
-            // smoothing only. The constrained solves keep them.
-            self.solver.set_block_smoothing(false);
+            // Block sweeps in the eigen-solve up to EIGEN_BLOCK_SWEEP_VERTICES
+            // (see there); the constrained solves always keep them.
+            self.solver.set_block_smoothing(nv <= EIGEN_BLOCK_SWEEP_VERTICES);
             // The complex form needs one complex vector where the real form's block needs two.
             let found = match self.solver.hermitian_lower() {
                 Some(lower) => smallest_hermitian_eigenpair(lower, &self.areas, &eigen, self.solver.preconditioner())
