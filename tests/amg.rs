@@ -294,7 +294,7 @@ fn elongated_faces_are_smoothed_by_blocks_and_converge_as_fast_as_isotropic_ones
     point_only.set_block_smoothing(false);
     let point_its = pcg(&vector, &b, None, &point_only, &PcgOptions { tolerance: 1e-10, ..Default::default() }).unwrap().iterations;
     eprintln!("wingnut: {blocked} block-smoothed vertices, {its} iterations ({point_its} with point smoothing alone)");
-    // Measured 21 and 33.
+    // Measured 21 and 35.
     assert!(its <= 26, "{its} iterations");
     assert!(point_its >= 30, "{point_its} iterations with point smoothing");
     let scalar =

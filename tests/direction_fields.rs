@@ -223,7 +223,7 @@ fn every_path_warm_starts_the_next_constrained_solve() {
     let soft_field = solver.solve(&mesh, &soft).unwrap();
     let (warm, cold_run) = (solver.solve(&mesh, &along(&soft_field)).unwrap(), cold(&along(&soft_field)));
     eprintln!("after a soft solve: warm {} iterations, cold {}", warm.iterations, cold_run.iterations);
-    // Measured 8 against 14.
+    // Measured 10 against 16.
     assert!(warm.iterations + 4 <= cold_run.iterations, "warm {}, cold {}", warm.iterations, cold_run.iterations);
 }
 

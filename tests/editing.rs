@@ -99,8 +99,8 @@ fn figure_6_identity_jacobians_reproduce_the_rest_shape_and_flattening_or_lambda
     let y = poisson_editing(&mesh, &identity, &[], &EditingOptions { lambda: 0.0, ..Default::default() }).unwrap();
     let d = max_distance(&y, mesh.positions());
     eprintln!("λ = 0 on Spot: max |Y − X| = {d:.2e} (mesh scale {scale:.2e})");
-    // Measured 1.1e-3 of the mesh scale.
-    assert!(d > 5e-4 * scale, "λ = 0 should not reproduce the rest shape: max |Y − X| = {d}");
+    // Measured 1.3e-3, 0.03 mean edges.
+    assert!(d > 0.015 * scale, "λ = 0 should not reproduce the rest shape: max |Y − X| = {d}");
 }
 
 #[test]

@@ -13,8 +13,9 @@
 //! level's smoothing that fails. Solving each strongly coupled aggregate
 //! exactly (multiplicative Schwarz over those aggregates) after the forward
 //! point sweep, and before the backward one, removes them: CG on the vector
-//! Laplacian of the scan-like mesh from 88 to 39 iterations and of wingnut
-//! from 33 to 20 (relative residual 1e-10). Aggregates of isotropic faces,
+//! Laplacian of the scan-like mesh (L^∇ + 10⁻³ M) from 105 to 51 iterations
+//! and of wingnut from 35 to 21 (relative residual 1e-10, the right-hand side
+//! of `tests/amg.rs`). Aggregates of isotropic faces,
 //! whose strongest relative coupling is about 0.25, are left to point
 //! smoothing, so where nothing is elongated nothing changes (no block on
 //! cube spheres, 0.5–3% of the vertices of Spot, Blub and the mountain).
