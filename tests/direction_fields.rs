@@ -294,7 +294,7 @@ fn the_unconstrained_field_stops_once_its_energy_has_settled_at_the_bottom() {
 /// Elongated faces: on wingnut (3k vertices, a quarter of them in strongly
 /// coupled aggregates) the eigen-solve keeps the multigrid's block sweeps,
 /// which cut its LOBPCG iterations from 48 to 32, and still ends within
-/// 1e-8 of the fully converged energy.
+/// 2e-9 of the fully converged energy (measured 8.8e-10).
 #[test]
 fn the_unconstrained_field_on_elongated_faces_uses_block_sweeps() {
     let wingnut = polyddg::read_obj(&std::fs::read_to_string("meshes/wingnut.obj").unwrap()).unwrap();
@@ -303,6 +303,6 @@ fn the_unconstrained_field_on_elongated_faces_uses_block_sweeps() {
     let (r, _) = converged_smallest_energy(&wingnut, 4);
     let error = (e - r) / r;
     eprintln!("wingnut: energy {e:.13} in {} iterations; reference {r:.13}; error {error:.1e}", field.iterations);
-    assert!(error > -1e-12 && error <= 1e-8, "energy {e} against the converged {r} ({error:.1e})");
+    assert!(error > -1e-12 && error <= 2e-9, "energy {e} against the converged {r} ({error:.1e})");
     assert!(field.iterations <= 40, "{} iterations (48 with point smoothing alone)", field.iterations);
 }
