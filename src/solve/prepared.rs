@@ -326,7 +326,15 @@ impl PreparedSolver {
     pub fn rebuild(&mut self) -> Result<(), SolveError> {
         self.basis = Some(self.a.clone());
         self.correction = Some(vec![0.0; self.a.rows()]);
-        self.preconditioner = PreparedPreconditioner::new(self.kind, &pin(&self.a, &self.pinned), &self.amg)?;
+        self.build_pinned(self.pinned.clone())
+    }
+
+    /// Builds the preconditioner for the basis with the entries of `pinned`
+    /// pinned, and takes that set as its own (kept as it was on failure).
+    fn build_pinned(&mut self, pinned: Vec<bool>) -> Result<(), SolveError> {
+        let pinned_basis = pin(self.basis(), &pinned);
+        self.preconditioner = PreparedPreconditioner::new(self.kind, &pinned_basis, &self.amg)?;
+        self.pinned = pinned;
         self.fitted.fill(false);
         self.builds += 1;
         Ok(())
@@ -368,10 +376,7 @@ impl PreparedSolver {
         let added = mask.iter().zip(&self.pinned).filter(|&(&m, &p)| m && !p).count();
         let freed = mask.iter().zip(&self.pinned).any(|(&m, &p)| p && !m);
         if freed || added > self.a.rows() / 50 {
-            self.preconditioner = PreparedPreconditioner::new(self.kind, &pin(self.basis(), mask), &self.amg)?;
-            self.pinned = mask.to_vec();
-            self.fitted.fill(false);
-            self.builds += 1;
+            self.build_pinned(mask.to_vec())?;
         }
         if mask != self.fitted.as_slice() {
             self.preconditioner.get_mut().fit_fixed(mask)?;
