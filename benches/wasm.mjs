@@ -14,12 +14,12 @@ await init();
 /** The middle value of `xs` (the upper one of an even count). */
 const middle = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
 
-/** Median seconds of `runs` calls f(0), f(1), …; with `selfTimed`, f returns its own seconds. */
+/** Median seconds of `runs` calls of f; with `selfTimed`, f returns its own seconds. */
 function median(runs, f, selfTimed = false) {
   const times = [];
   for (let r = 0; r < runs; r++) {
     const t = performance.now();
-    const own = f(r);
+    const own = f();
     times.push(selfTimed ? own : (performance.now() - t) / 1e3);
   }
   return middle(times);
