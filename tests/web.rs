@@ -149,3 +149,29 @@ fn prepared_solver_reuses_its_multigrid_and_reports_progress() {
     assert_eq!(field(&again, "iterations").as_f64(), Some(0.0), "the same problem again starts at its solution");
     assert!(message(solver.solve(&b[1..], JsValue::UNDEFINED).unwrap_err()).contains("right-hand side has length"));
 }
+
+/// The sparse Cholesky factor in WebAssembly, whose real 4 × 4 tiles are
+/// written with SIMD instructions (the native tests run the plain loop):
+/// exact solves of a real and of a complex (Hermitian) mesh matrix.
+#[wasm_bindgen_test]
+fn sparse_cholesky_solves_to_rounding_in_webassembly() {
+    use polyddg::solve::SparseCholesky;
+    use polyddg::sparse::{diagonal, mul_vec};
+    let mesh = polyddg::generate::cube_sphere(24);
+    let areas = polyddg::dec::vertex_areas(&mesh);
+    let heat = &diagonal(&areas) + &(&polyddg::dec::laplacian(&mesh, 1.0).unwrap() * 0.01);
+    let connection = polyddg::vector::Connection::levi_civita(&mesh).unwrap();
+    let doubled: Vec<f64> = areas.iter().flat_map(|&a| [a, a]).collect();
+    let vector = &polyddg::vector::vector_laplacian(&mesh, &connection, 1.0, 4).unwrap() + &diagonal(&doubled);
+    // Measured 4.9e-16 and 1.6e-15.
+    for (name, a, complex, bound) in [("heat operator", heat, false, 1e-15), ("vector Laplacian + M", vector, true, 3e-15)] {
+        let factor = SparseCholesky::new(&a).unwrap();
+        assert_eq!(factor.is_complex(), complex, "{name}");
+        let b: Vec<f64> = (0..a.rows()).map(|i| ((i * 37) % 101) as f64 / 50.0 - 1.0).collect();
+        let x = factor.solve(&b).unwrap();
+        let r = mul_vec(&a, &x);
+        let residual = (r.iter().zip(&b).map(|(r, b)| (r - b) * (r - b)).sum::<f64>() / b.iter().map(|b| b * b).sum::<f64>()).sqrt();
+        web_sys::console::log_1(&format!("{name}: n = {}, residual {residual:.1e}", a.rows()).into());
+        assert!(residual < bound, "{name}: relative residual {residual}");
+    }
+}

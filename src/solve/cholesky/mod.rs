@@ -179,7 +179,7 @@ fn paired_column(error: SolveError) -> SolveError {
     }
 }
 
-impl<T: Scalar> Numeric<T> {
+impl<T: dense::Tile> Numeric<T> {
     /// The symbolic analysis of `pattern`, with room for the factor's values.
     fn analyse(pattern: &Csr) -> Self {
         let symbolic = Symbolic::of(pattern);
@@ -224,9 +224,13 @@ impl<T: Scalar> Numeric<T> {
                 let d_block = &done[sym.value_offsets[d_us]..sym.value_offsets[d_us] + d_height * (dl - df)];
                 let below = dense::Panel { values: d_block, ld: d_height, offset: start, rows: d_height - start, width: dl - df };
                 let targets = &d_rows[start..];
-                dense::lower_products(below, inside, |i, j, v| {
-                    block[(targets[j] as usize - f) * height + local[targets[i] as usize] as usize] -= v;
-                });
+                dense::lower_products(
+                    below,
+                    inside,
+                    block,
+                    |i| local[targets[i] as usize] as usize,
+                    |j| (targets[j] as usize - f) * height,
+                );
                 let after = start + inside;
                 if after < d_height {
                     let t = sym.column_super[d_rows[after] as usize] as usize;
