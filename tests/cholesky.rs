@@ -375,3 +375,19 @@ fn complex_factors_refactor_and_fail_by_name() {
         other => panic!("expected a factorization error, got {other:?}"),
     }
 }
+
+/// Above `MANY_ROOTS_SIZE` a piece is split from several searches: on a
+/// cube sphere the search from the pseudo-peripheral vertex (a corner)
+/// meets the middle in a belt of diagonal steps, one from near a face
+/// centre in the shorter square belt.
+#[test]
+fn large_pieces_are_split_from_several_searches() {
+    use polyddg::solve::ordering::{EXTRA_ROOTS, MANY_ROOTS_SIZE};
+    let mesh = generate::cube_sphere(90);
+    assert!(mesh.vertex_count() > MANY_ROOTS_SIZE && EXTRA_ROOTS > 0);
+    let factor = SparseCholesky::new(&heat(&mesh, 0.01)).unwrap();
+    let per_vertex = factor.flops() / mesh.vertex_count() as f64;
+    println!("cube sphere, {} vertices: {per_vertex:.0} multiply-adds per vertex", mesh.vertex_count());
+    // Measured 9,434 (10,729 from the pseudo-peripheral search alone).
+    assert!(per_vertex < 10_100.0, "{per_vertex} multiply-adds per vertex");
+}
