@@ -3,7 +3,8 @@
 //!
 //! The graph of a mesh matrix is split at a small level of a breadth-first
 //! search from a pseudo-peripheral vertex (the level nearest the middle, in
-//! vertex count, among the smallest ones), the two sides are ordered
+//! vertex count, among the smallest ones; for large pieces the best of
+//! several searches, see [`MANY_ROOTS_SIZE`]), the two sides are ordered
 //! recursively and the separator last; pieces of at most [`LEAF_SIZE`]
 //! vertices are ordered by minimum degree (their neighbours in the
 //! separators counted), pieces too shallow to split by reverse Cuthill–McKee.
