@@ -386,8 +386,8 @@ fn large_pieces_are_split_from_several_searches() {
     let mesh = generate::cube_sphere(90);
     assert!(mesh.vertex_count() > MANY_ROOTS_SIZE && EXTRA_ROOTS > 0);
     let factor = SparseCholesky::new(&heat(&mesh, 0.01)).unwrap();
-    let per_vertex = factor.flops() / mesh.vertex_count() as f64;
+    let per_vertex = factor.multiply_adds() / mesh.vertex_count() as f64;
     println!("cube sphere, {} vertices: {per_vertex:.0} multiply-adds per vertex", mesh.vertex_count());
-    // Measured 9,434 (10,729 from the pseudo-peripheral search alone).
-    assert!(per_vertex < 10_100.0, "{per_vertex} multiply-adds per vertex");
+    // Measured 4,689 (5,336 from the pseudo-peripheral search alone, or with one more search).
+    assert!(per_vertex < 5_000.0, "{per_vertex} multiply-adds per vertex");
 }

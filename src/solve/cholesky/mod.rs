@@ -143,12 +143,14 @@ impl SparseCholesky {
         }
     }
 
-    /// Multiply-adds of one numeric factorization (Σ over columns of its
-    /// entries²): complex ones, four real each, for a complex factor.
-    pub fn flops(&self) -> f64 {
+    /// Multiply-adds of one numeric factorization: a column with c entries
+    /// below its diagonal updates the lower triangles of later columns with
+    /// c (c + 1) / 2 products (explicit zeros of relaxed supernodes counted).
+    /// Complex ones, four real each, for a complex factor.
+    pub fn multiply_adds(&self) -> f64 {
         match &self.factor {
-            Factor::Real(numeric) => numeric.flops(),
-            Factor::Complex(numeric) => numeric.flops(),
+            Factor::Real(numeric) => numeric.multiply_adds(),
+            Factor::Complex(numeric) => numeric.multiply_adds(),
         }
     }
 
@@ -273,12 +275,17 @@ impl<T: dense::Tile> Numeric<T> {
     }
 
     /// Multiply-adds of one numeric factorization.
-    fn flops(&self) -> f64 {
+    fn multiply_adds(&self) -> f64 {
         (0..self.symbolic.supernodes())
             .map(|s| {
                 let (f, l) = self.symbolic.columns(s);
                 let h = self.symbolic.rows_of(s).len();
-                (0..l - f).map(|j| ((h - j) as f64).powi(2)).sum::<f64>()
+                (0..l - f)
+                    .map(|j| {
+                        let below = (h - j - 1) as f64;
+                        below * (below + 1.0) / 2.0
+                    })
+                    .sum::<f64>()
             })
             .sum()
     }
