@@ -115,6 +115,26 @@ fn refactoring_new_values_on_one_pattern() {
     assert!(matches!(factor.refactor(&other), Err(SolveError::DimensionMismatch(_))));
 }
 
+/// A second factor on the first one's analysis: each solves its own matrix,
+/// and a matrix of another pattern is refused.
+#[test]
+fn a_factor_made_on_another_factors_analysis_solves_its_own_matrix() {
+    let mesh = generate::cube_sphere(12);
+    let (a, b) = (heat(&mesh, 0.01), heat(&mesh, 10.0));
+    let first = SparseCholesky::new(&a).unwrap();
+    let second = first.refactored(&b).unwrap();
+    let rhs = rhs(a.rows());
+    for (name, factor, matrix) in [("first", &first, &a), ("second", &second, &b)] {
+        let residual = relative_residual(matrix, &factor.solve(&rhs).unwrap(), &rhs);
+        assert!(residual < 1e-12, "{name}: residual {residual}");
+    }
+    // The two matrices differ enough that either factor fails the other's system.
+    let crossed = relative_residual(&b, &first.solve(&rhs).unwrap(), &rhs);
+    assert!(crossed > 1e-3, "crossed residual {crossed}");
+    let other = heat(&generate::cube_sphere(8), 0.01);
+    assert!(matches!(first.refactored(&other), Err(SolveError::DimensionMismatch(_))));
+}
+
 #[test]
 fn what_cannot_be_factored_is_named() {
     // The Laplacian of a closed mesh is singular: the last pivot vanishes.

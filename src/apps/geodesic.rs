@@ -318,13 +318,7 @@ impl Operators {
         if let Some(entry) = pinned_laplacian.get_mut(pinned, pinned) {
             *entry *= 2.0;
         }
-        let laplacian = if shares_pattern {
-            let mut factor = heat.clone();
-            factor.refactor(&pinned_laplacian)?;
-            factor
-        } else {
-            SparseCholesky::new(&pinned_laplacian)?
-        };
+        let laplacian = if shares_pattern { heat.refactored(&pinned_laplacian)? } else { SparseCholesky::new(&pinned_laplacian)? };
         Ok(PartSolves::Factored { heat: Box::new(heat), laplacian: Box::new(laplacian) })
     }
 

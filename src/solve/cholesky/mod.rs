@@ -51,7 +51,8 @@ enum Factor {
 /// The supernodal factor of a matrix with entries `T`.
 #[derive(Debug, Clone)]
 struct Numeric<T: Scalar> {
-    symbolic: Symbolic,
+    /// Shared by the factors made from one analysis ([`SparseCholesky::refactored`]).
+    symbolic: std::sync::Arc<Symbolic>,
     /// The supernodes' dense blocks, column-major, at `symbolic.value_offsets`.
     values: Vec<T>,
 }
@@ -121,6 +122,20 @@ impl SparseCholesky {
         }
     }
 
+    /// The factor of `a`, a matrix with the pattern this factor was analysed
+    /// for, on this factor's analysis (shared, not copied; nor are the
+    /// values): as a clone followed by [`SparseCholesky::refactor`], without
+    /// copying values that are overwritten.
+    pub fn refactored(&self, a: &Csr) -> Result<Self, SolveError> {
+        let factor = match &self.factor {
+            Factor::Real(numeric) => Factor::Real(Numeric::on(numeric.symbolic.clone())),
+            Factor::Complex(numeric) => Factor::Complex(Numeric::on(numeric.symbolic.clone())),
+        };
+        let mut fresh = Self { indptr: self.indptr.clone(), indices: self.indices.clone(), factor };
+        fresh.refactor(a)?;
+        Ok(fresh)
+    }
+
     /// Number of rows.
     pub fn rows(&self) -> usize {
         match &self.factor {
@@ -184,7 +199,11 @@ fn paired_column(error: SolveError) -> SolveError {
 impl<T: dense::Tile> Numeric<T> {
     /// The symbolic analysis of `pattern`, with room for the factor's values.
     fn analyse(pattern: &Csr) -> Self {
-        let symbolic = Symbolic::of(pattern);
+        Self::on(std::sync::Arc::new(Symbolic::of(pattern)))
+    }
+
+    /// Room for the values of a factor with the analysis `symbolic`.
+    fn on(symbolic: std::sync::Arc<Symbolic>) -> Self {
         let size = symbolic.value_offsets[symbolic.supernodes()];
         Self { symbolic, values: vec![T::default(); size] }
     }
