@@ -24,7 +24,7 @@ pub const LEAF_SIZE: usize = 96;
 /// the square belt around a face is shorter), and the top separators carry
 /// most of the factor's work. Measured: 17% fewer multiply-adds on the 112k
 /// scan-like mesh, 11% on a 100k cube sphere, 9% on a 131k quad torus, for
-/// about 25% more ordering time.
+/// 25–30% more ordering time.
 pub const MANY_ROOTS_SIZE: usize = 20_000;
 
 /// How many more searches split a piece larger than [`MANY_ROOTS_SIZE`].
