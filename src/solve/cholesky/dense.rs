@@ -26,6 +26,17 @@ pub struct Panel<'a, T> {
 /// Rows of C computed together (two two-lane SIMD registers) and columns (broadcasts).
 const TILE: usize = 4;
 
+#[cfg(target_arch = "wasm32")]
+impl<T> Panel<'_, T> {
+    /// Whether rows i..i + 4 and j..j + 4 lie in the panel and every column's
+    /// entries at those rows in `values`: the last read, column width − 1's
+    /// entry max(i, j) + 3, is before (width − 1) ld + offset + max(i, j) + 4.
+    fn holds_tile(&self, i: usize, j: usize) -> bool {
+        let end = self.width.saturating_sub(1) * self.ld + self.offset + i.max(j) + TILE;
+        self.width > 0 && i + TILE <= self.rows && j + TILE <= self.rows && end <= self.values.len()
+    }
+}
+
 /// Entries with a 4 × 4 tile product: c[q][r] = Σ_k a(i + r, k) conj(a(j + q, k)).
 pub trait Tile: Scalar {
     /// The tile of rows i..i + 4 against rows j..j + 4 of `a`, both within `a.rows`.
@@ -60,9 +71,7 @@ impl Tile for Complex {
         use core::arch::wasm32::{
             f64x2_add, f64x2_extract_lane, f64x2_mul, f64x2_splat, i64x2_shuffle, v128, v128_load, v128_load64_splat,
         };
-        // Every read below ends before `last`: column k's entries i..i + 4 and j..j + 4.
-        let last = a.width.saturating_sub(1) * a.ld + a.offset + i.max(j) + TILE;
-        if a.width == 0 || i + TILE > a.rows || j + TILE > a.rows || last > a.values.len() {
+        if !a.holds_tile(i, j) {
             return generic_tile(a, i, j);
         }
         let mut c = [[Complex::default(); TILE]; TILE];
@@ -70,8 +79,8 @@ impl Tile for Complex {
         for (q0, r0) in [(0, 0), (0, 2), (2, 0), (2, 2)] {
             let (mut direct, mut swapped) = ([f64x2_splat(0.0); 4], [f64x2_splat(0.0); 4]);
             for k in 0..a.width {
-                // SAFETY: the reads of column k end before `last` ≤ values.len(), checked
-                // above; a Complex is two f64 (re, im), as one v128 holds them.
+                // SAFETY: the reads of column k lie in `values` (`holds_tile`); a
+                // Complex is two f64 (re, im), as one v128 holds them.
                 unsafe {
                     let col = base.add(k * a.ld + a.offset);
                     let x = [v128_load(col.add(i + r0) as *const v128), v128_load(col.add(i + r0 + 1) as *const v128)];
@@ -107,15 +116,13 @@ impl Tile for f64 {
     fn tile(a: &Panel<f64>, i: usize, j: usize) -> [[f64; TILE]; TILE] {
         use core::arch::wasm32::{f64x2_add, f64x2_extract_lane, f64x2_mul, f64x2_splat, v128, v128_load, v128_load64_splat};
         let mut c = [[0.0; TILE]; TILE];
-        // Every read below ends before `last`: column k's entries i..i + 4 and j..j + 4.
-        let last = a.width.saturating_sub(1) * a.ld + a.offset + i.max(j) + TILE;
-        if a.width == 0 || i + TILE > a.rows || j + TILE > a.rows || last > a.values.len() {
+        if !a.holds_tile(i, j) {
             return generic_tile(a, i, j);
         }
         let mut acc = [f64x2_splat(0.0); 2 * TILE];
         let base = a.values.as_ptr();
         for k in 0..a.width {
-            // SAFETY: the reads of column k end before `last` ≤ values.len(), checked above.
+            // SAFETY: the reads of column k lie in `values` (`holds_tile`).
             unsafe {
                 let col = base.add(k * a.ld + a.offset);
                 let x0 = v128_load(col.add(i) as *const v128);
