@@ -1,14 +1,11 @@
 //! Smoothed-aggregation AMG as a CG preconditioner.
 
+mod common;
+
+use common::relative_residual;
 use polyddg::solve::{pcg, solve_symmetric, Amg, AmgOptions, PcgOptions, PreconditionerKind};
 use polyddg::sparse::{diagonal, mul_vec, Csr};
 use polyddg::{dec, generate, read_obj, PolyMesh};
-
-fn relative_residual(a: &Csr, x: &[f64], b: &[f64]) -> f64 {
-    let ax = mul_vec(a, x);
-    let r: f64 = ax.iter().zip(b).map(|(p, q)| (p - q).powi(2)).sum::<f64>().sqrt();
-    r / b.iter().map(|v| v * v).sum::<f64>().sqrt()
-}
 
 fn closed_solve(mesh: &PolyMesh) -> usize {
     let l = dec::laplacian(mesh, 1.0).unwrap();

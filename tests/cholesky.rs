@@ -3,22 +3,18 @@
 //! Hermitian matrices, refactorization on one pattern, and clear errors for
 //! what it cannot factor.
 
+mod common;
+
+use common::relative_residual;
 use polyddg::error::SolveError;
 use polyddg::solve::{ordering::nested_dissection, SparseCholesky};
-use polyddg::sparse::{csr_from_raw, diagonal, mul_vec, Csr};
+use polyddg::sparse::{csr_from_raw, diagonal, Csr};
 use polyddg::vector::{vector_laplacian, Connection};
 use polyddg::{dec, generate, PolyMesh};
 
 /// M + t L of a mesh: symmetric positive definite, the heat method's matrix.
 fn heat(mesh: &PolyMesh, t: f64) -> Csr {
     &diagonal(&dec::vertex_areas(mesh)) + &(&dec::laplacian(mesh, 1.0).unwrap() * t)
-}
-
-fn relative_residual(a: &Csr, x: &[f64], b: &[f64]) -> f64 {
-    let r = mul_vec(a, x);
-    let num: f64 = r.iter().zip(b).map(|(r, b)| (r - b) * (r - b)).sum();
-    let den: f64 = b.iter().map(|b| b * b).sum();
-    (num / den).sqrt()
 }
 
 fn rhs(n: usize) -> Vec<f64> {

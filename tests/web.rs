@@ -8,6 +8,8 @@ use wasm_bindgen_test::*;
 
 wasm_bindgen_test_configure!(run_in_browser);
 
+mod common;
+
 const SPOT: &str = include_str!("../meshes/spot_control_mesh.obj");
 
 fn field(object: &JsValue, key: &str) -> JsValue {
@@ -156,7 +158,7 @@ fn prepared_solver_reuses_its_multigrid_and_reports_progress() {
 #[wasm_bindgen_test]
 fn sparse_cholesky_solves_to_rounding_in_webassembly() {
     use polyddg::solve::SparseCholesky;
-    use polyddg::sparse::{diagonal, mul_vec};
+    use polyddg::sparse::diagonal;
     let mesh = polyddg::generate::cube_sphere(24);
     let areas = polyddg::dec::vertex_areas(&mesh);
     let heat = &diagonal(&areas) + &(&polyddg::dec::laplacian(&mesh, 1.0).unwrap() * 0.01);
@@ -169,8 +171,7 @@ fn sparse_cholesky_solves_to_rounding_in_webassembly() {
         assert_eq!(factor.is_complex(), complex, "{name}");
         let b: Vec<f64> = (0..a.rows()).map(|i| ((i * 37) % 101) as f64 / 50.0 - 1.0).collect();
         let x = factor.solve(&b).unwrap();
-        let r = mul_vec(&a, &x);
-        let residual = (r.iter().zip(&b).map(|(r, b)| (r - b) * (r - b)).sum::<f64>() / b.iter().map(|b| b * b).sum::<f64>()).sqrt();
+        let residual = common::relative_residual(&a, &x, &b);
         web_sys::console::log_1(&format!("{name}: n = {}, residual {residual:.1e}", a.rows()).into());
         assert!(residual < bound, "{name}: relative residual {residual}");
     }

@@ -1,5 +1,5 @@
 //! Shared helpers of the integration tests: a seeded RNG, random polygons,
-//! norms and log-log slopes.
+//! norms, residuals and log-log slopes.
 #![allow(dead_code)]
 
 use nalgebra::{DMatrix, Rotation3, Vector3};
@@ -75,4 +75,11 @@ pub fn rank(m: &DMatrix<f64>, tolerance: f64) -> usize {
 
 pub fn shared_mesh_dir() -> std::path::PathBuf {
     std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("meshes")
+}
+
+/// ‖A x − b‖ / ‖b‖.
+pub fn relative_residual(a: &polyddg::Csr, x: &[f64], b: &[f64]) -> f64 {
+    let ax = polyddg::sparse::mul_vec(a, x);
+    let r: f64 = ax.iter().zip(b).map(|(p, q)| (p - q).powi(2)).sum::<f64>().sqrt();
+    r / b.iter().map(|v| v * v).sum::<f64>().sqrt()
 }
