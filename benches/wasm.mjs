@@ -8,6 +8,7 @@
 import { readFileSync } from "node:fs";
 import { init, Mesh, prepareSolver, solveSymmetric, wasmMemoryBytes } from "../index.js";
 import { cubeSphere, scanLikeObj, toObj } from "../tests/support/generated.mjs";
+import { strokeTimes } from "./support.mjs";
 
 await init();
 
@@ -26,46 +27,6 @@ function median(runs, f, selfTimed = false) {
 }
 
 const fmt = (s) => (s < 1 ? `${(s * 1e3).toFixed(1)} ms` : `${s.toFixed(2)} s`);
-
-/**
- * The constraints of a demo stroke: a walk of `length` vertices from `start`,
- * each step to the unvisited neighbour most along `heading`, every vertex
- * constrained along the walk (as the demo constrains each vertex a stroke crosses).
- */
-function strokeConstraints(mesh, neighbours, start, heading, length) {
-  const p = mesh.positions();
-  const unit = (a, b) => {
-    const d = [0, 1, 2].map((k) => p[3 * b + k] - p[3 * a + k]);
-    const n = Math.hypot(...d) || 1;
-    return d.map((x) => x / n);
-  };
-  const path = [start];
-  while (path.length < length) {
-    const v = path.at(-1);
-    let best = -1;
-    let along = -Infinity;
-    for (const w of neighbours[v]) {
-      if (path.includes(w)) continue;
-      const d = unit(v, w);
-      const a = d[0] * heading[0] + d[1] * heading[1] + d[2] * heading[2];
-      if (a > along) [best, along] = [w, a];
-    }
-    if (best < 0) break;
-    path.push(best);
-  }
-  return path.map((v, i) => ({ vertex: v, direction: unit(path[Math.max(0, i - 1)], path[Math.min(path.length - 1, i + 1)]) }));
-}
-
-/** Each vertex's neighbours along the mesh's edges. */
-function vertexNeighbours(mesh) {
-  const neighbours = Array.from({ length: mesh.vertexCount }, () => []);
-  const e = mesh.edges();
-  for (let k = 0; k < e.length; k += 2) {
-    neighbours[e[k]].push(e[k + 1]);
-    neighbours[e[k + 1]].push(e[k]);
-  }
-  return neighbours;
-}
 
 function quads(n) {
   const positions = new Float64Array(3 * (n + 1) * (n + 1));
@@ -282,26 +243,7 @@ if (only === "" || only === "real") {
     const face = first((m) => m.faceCurvatures());
     const field = first((m) => m.smoothestDirectionField({ degree: 4 }));
     const directions = mesh.smoothestDirectionField({ degree: 4 });
-    // Two strokes drawn, then a third, then undone, five times over: each
-    // re-solve adds one 30-vertex stroke to the same two, and each undo
-    // re-solves with those two again (the first return to the two, from the
-    // unconstrained field, is not an undo).
-    const neighbours = vertexNeighbours(mesh);
-    const headings = [[1, 0.3, 0.2], [-0.2, 1, 0.4], [0.3, -0.5, 1]];
-    const stroke = (j) => strokeConstraints(mesh, neighbours, (j * 7919 * 13 + 17) % V, headings[j % 3], 30);
-    const drawn = [...stroke(0), ...stroke(1)];
-    const timedField = (constraints) => {
-      const t = performance.now();
-      mesh.smoothestDirectionField({ degree: 4, constraints, tolerance: 1e-6 });
-      return (performance.now() - t) / 1e3;
-    };
-    const [strokes, undos] = [[], []];
-    for (let j = 0; j < 5; j++) {
-      const back = timedField(drawn);
-      if (j > 0) undos.push(back);
-      strokes.push(timedField([...drawn, ...stroke(2 + j)]));
-    }
-    undos.push(timedField(drawn));
+    const { strokes, undos } = strokeTimes(mesh);
     const [resolve, undo] = [middle(strokes), middle(undos)];
     const p = mesh.positions();
     let [lo, hi] = [[Infinity, Infinity, Infinity], [-Infinity, -Infinity, -Infinity]];
