@@ -421,16 +421,39 @@ pub fn asymmetry(a: &Csr) -> f64 {
 /// setup's Galerkin products, which dominate it.
 pub fn multiply<T: Scalar>(a: &CsMatI<T, u32>, b: &CsMatI<T, u32>) -> CsMatI<T, u32> {
     assert!(a.cols() == b.rows(), "multiply: dimension mismatch");
+    let RowParts { indptr, indices, values } = gustavson(a, (&b.proper_indptr(), b.indices(), b.data()), b.cols(), true);
+    csr_from_parts((a.rows(), b.cols()), indptr, indices, values)
+}
+
+/// The Galerkin product Pᴴ A P given R = Pᴴ: the rows of the intermediate
+/// A P are left unsorted (the second product reads them in any order), which
+/// saves a sort of its longer rows; C's rows come out sorted.
+pub(crate) fn galerkin<T: Scalar>(r: &CsMatI<T, u32>, a: &CsMatI<T, u32>, p: &CsMatI<T, u32>) -> CsMatI<T, u32> {
+    assert!(r.cols() == a.rows() && a.cols() == p.rows(), "galerkin: dimension mismatch");
+    let ap = gustavson(a, (&p.proper_indptr(), p.indices(), p.data()), p.cols(), false);
+    let RowParts { indptr, indices, values } = gustavson(r, (&ap.indptr, &ap.indices, &ap.values), p.cols(), true);
+    csr_from_parts((r.rows(), p.cols()), indptr, indices, values)
+}
+
+/// The rows of a sparse matrix whose column indices need not be sorted.
+struct RowParts<T> {
+    indptr: Vec<u32>,
+    indices: Vec<u32>,
+    values: Vec<T>,
+}
+
+/// Gustavson's product A B with B given by its rows (row pointers, column
+/// indices in any order within a row, values; `cols` columns), each row of
+/// the result sorted when `sorted`.
+fn gustavson<T: Scalar>(a: &CsMatI<T, u32>, (b_ptr, b_idx, b_val): (&[u32], &[u32], &[T]), cols: usize, sorted: bool) -> RowParts<T> {
     let (a_idx, a_val) = (a.indices(), a.data());
-    let (b_idx, b_val) = (b.indices(), b.data());
-    let (a_ptr, b_ptr) = (a.proper_indptr(), b.proper_indptr());
-    let cols = b.cols();
+    let a_ptr = a.proper_indptr();
     let mut marker = vec![u32::MAX; cols];
     let mut accumulator = vec![T::default(); cols];
     let mut indptr = Vec::with_capacity(a.rows() + 1);
     indptr.push(0u32);
-    let mut indices: Vec<u32> = Vec::with_capacity(a.nnz() + b.nnz());
-    let mut values: Vec<T> = Vec::with_capacity(a.nnz() + b.nnz());
+    let mut indices: Vec<u32> = Vec::with_capacity(a.nnz() + b_idx.len());
+    let mut values: Vec<T> = Vec::with_capacity(a.nnz() + b_idx.len());
     for i in 0..a.rows() {
         let start = indices.len();
         for k in a_ptr[i] as usize..a_ptr[i + 1] as usize {
@@ -446,11 +469,13 @@ pub fn multiply<T: Scalar>(a: &CsMatI<T, u32>, b: &CsMatI<T, u32>) -> CsMatI<T, 
                 }
             }
         }
-        indices[start..].sort_unstable();
+        if sorted {
+            indices[start..].sort_unstable();
+        }
         values.extend(indices[start..].iter().map(|&j| accumulator[j as usize]));
         indptr.push(indices.len() as u32);
     }
-    csr_from_parts((a.rows(), cols), indptr, indices, values)
+    RowParts { indptr, indices, values }
 }
 
 /// Aᴴ, the conjugate transpose.
@@ -554,4 +579,60 @@ pub fn exact_hermitian_lower(a: &Csr) -> Option<ComplexCsr> {
 /// without a transpose.
 pub fn is_hermitian<T: Scalar>(a: &CsMatI<T, u32>) -> bool {
     a.rows() == a.cols() && all_mirrored_pairs(a, |x, y| matches!((x, y), (Some(x), Some(y)) if y == x.conj()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An n × m matrix with `per_row` entries per row at scattered columns,
+    /// each row's columns given out of order.
+    fn scattered(n: usize, m: usize, per_row: usize, seed: usize) -> CsMatI<Complex, u32> {
+        let mut triplets = sprs::TriMatI::<Complex, u32>::new((n, m));
+        for i in 0..n {
+            for k in 0..per_row {
+                let j = (i * 7 + k * 13 + seed) % m;
+                let x = ((i * 31 + k * 17 + seed) % 23) as f64 / 23.0 - 0.5;
+                triplets.add_triplet(i, j, Complex::new(x, 0.3 * x + 0.1 * k as f64));
+            }
+        }
+        triplets.to_csr()
+    }
+
+    /// The Galerkin product equals the two products it replaces (to
+    /// rounding: the intermediate's rows are summed in another order), with
+    /// the same pattern and sorted rows (which `csr_from_parts` checks), and
+    /// both equal the product of the dense matrices.
+    #[test]
+    fn the_galerkin_product_is_the_two_products() {
+        let a = scattered(60, 60, 5, 1);
+        let p = scattered(60, 17, 3, 2);
+        let r = adjoint(&p);
+        let fused = galerkin(&r, &a, &p);
+        let chained = multiply(&r, &multiply(&a, &p));
+        assert_eq!(fused.indptr().raw_storage(), chained.indptr().raw_storage());
+        assert_eq!(fused.indices(), chained.indices());
+        let largest = chained.data().iter().fold(0.0f64, |m, z| m.max(z.norm()));
+        for (x, y) in fused.data().iter().zip(chained.data()) {
+            assert!((x - y).norm() <= 1e-14 * largest, "{x} against {y}");
+        }
+        assert!(largest > 0.1, "a product that vanished tests nothing");
+        // Both against the product of the dense matrices.
+        let dense = |m: &CsMatI<Complex, u32>| {
+            let mut d = vec![vec![Complex::new(0.0, 0.0); m.cols()]; m.rows()];
+            for (i, row) in m.outer_iterator().enumerate() {
+                row.iter().for_each(|(j, &v)| d[i][j] = v);
+            }
+            d
+        };
+        let (dr, da, dp) = (dense(&r), dense(&a), dense(&p));
+        let df = dense(&fused);
+        for (i, row) in df.iter().enumerate() {
+            for (j, &got) in row.iter().enumerate() {
+                let expected: Complex =
+                    (0..60).flat_map(|k| (0..60).map(move |l| (k, l))).map(|(k, l)| dr[i][k] * da[k][l] * dp[l][j]).sum();
+                assert!((got - expected).norm() <= 1e-14 * largest, "({i}, {j}): {got} against {expected}");
+            }
+        }
+    }
 }

@@ -7,7 +7,7 @@
 
 use super::blocks::BlockSmoother;
 use crate::error::SolveError;
-use crate::sparse::{lower_triangle, multiply, spmv, Scalar};
+use crate::sparse::{galerkin, lower_triangle, spmv, Scalar};
 use sprs::CsMatI;
 
 /// Largest coarsest level factored densely (m³/3 flops, m² values); a
@@ -369,7 +369,7 @@ impl<T: Scalar> Hierarchy<T> {
         for k in 1..self.levels.len() {
             let level = &mut self.levels[k];
             level.smoother.subtract(&delta, &self.pristine[k - 1].1);
-            delta = multiply(&level.r, &multiply(&delta, &level.p));
+            delta = galerkin(&level.r, &delta, &level.p);
         }
         let unpinned = self.pristine_coarse.get_or_insert_with(|| self.coarse.clone());
         self.coarse = match unpinned {

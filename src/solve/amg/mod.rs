@@ -43,7 +43,7 @@ mod dense;
 
 use super::Preconditioner;
 use crate::error::SolveError;
-use crate::sparse::{adjoint, as_complex, as_complex_mut, complex_form, diagonal_of, multiply, spmv, ComplexCsr, Csr, Scalar};
+use crate::sparse::{adjoint, as_complex, as_complex_mut, complex_form, diagonal_of, galerkin, multiply, spmv, ComplexCsr, Csr, Scalar};
 use cycle::{Hierarchy, Level};
 use sprs::CsMatI;
 
@@ -166,7 +166,7 @@ fn build<T: Scalar>(
             }
         }
         let r = adjoint(&p);
-        let coarse = multiply(&r, &multiply(&current, &p));
+        let coarse = galerkin(&r, &current, &p);
         let blocks = if levels.is_empty() { block_smoother(&current, &diag, &p0) } else { None };
         levels.push(Level::new(&current, &diag, p, r, blocks));
         current = coarse;
