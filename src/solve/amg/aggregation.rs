@@ -261,18 +261,31 @@ fn transport_aggregates(graph: &BlockGraph, theta: f64) -> Option<TransportAggre
             if placed[j] == g {
                 continue;
             }
+            // One pass over j's row: the transport from its placed
+            // neighbours, and the queueing of the unplaced ones (pushed
+            // after the last member too, where the walk then ends unread).
             let mut m = [0.0; 4];
             let mut any = false;
             let row = indptr[j] as usize..indptr[j + 1] as usize;
             for (e, &k) in row.clone().zip(&indices[row]) {
                 let k = k as usize;
-                if k != j && placed[k] == g {
+                if k == j {
+                    continue;
+                }
+                if placed[k] == g {
                     let (b, (c, s)) = (graph.block(e), local[k]);
                     m[0] -= b[0] * c + b[1] * s;
                     m[1] -= -b[0] * s + b[1] * c;
                     m[2] -= b[2] * c + b[3] * s;
                     m[3] -= -b[2] * s + b[3] * c;
                     any = true;
+                } else if region[k] == g {
+                    // Only a stronger coupling than k already has in the heap changes when k is placed.
+                    let strength = graph.block(e).iter().map(|x| x * x).sum::<f64>();
+                    if queued[k].0 != g || strength > queued[k].1 {
+                        queued[k] = (g, strength);
+                        heap.push((Strength(strength), k));
+                    }
                 }
             }
             local[j] = if any { closest_rotation(m) } else { (1.0, 0.0) };
@@ -281,18 +294,6 @@ fn transport_aggregates(graph: &BlockGraph, theta: f64) -> Option<TransportAggre
                 unplaced -= 1;
                 if unplaced == 0 {
                     break;
-                }
-            }
-            let row = indptr[j] as usize..indptr[j + 1] as usize;
-            for (e, &k) in row.clone().zip(&indices[row]) {
-                let k = k as usize;
-                if region[k] == g && placed[k] != g {
-                    // Only a stronger coupling than k already has in the heap changes when k is placed.
-                    let strength = graph.block(e).iter().map(|x| x * x).sum::<f64>();
-                    if queued[k].0 != g || strength > queued[k].1 {
-                        queued[k] = (g, strength);
-                        heap.push((Strength(strength), k));
-                    }
                 }
             }
         }
