@@ -90,6 +90,7 @@ pub mod experiments;
 pub mod generate;
 pub mod local;
 pub mod mesh;
+mod numeric;
 pub mod shape;
 pub mod solve;
 pub mod sparse;

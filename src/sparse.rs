@@ -537,12 +537,15 @@ pub(crate) fn block_rows(a: &Csr) -> BlockRows {
 /// change when every vector turns by the same angle in its frame).
 pub fn complex_form(a: &Csr) -> (ComplexCsr, f64) {
     let BlockRows { indptr, indices, blocks } = block_rows(a);
-    let largest = a.data().iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    // Comparisons rather than f64::max, which wasm builds call libm's fmax
+    // for (its NaN rule is not wasm's f64.max); NaN is skipped alike.
+    let larger = |m: f64, x: f64| if x > m { x } else { m };
+    let largest = a.data().iter().fold(0.0f64, |m, v| larger(m, v.abs()));
     let mut defect = 0.0f64;
     let values = blocks
         .iter()
         .map(|&[b00, b01, b10, b11]| {
-            defect = defect.max(0.5 * (b00 - b11).abs()).max(0.5 * (b10 + b01).abs());
+            defect = larger(larger(defect, 0.5 * (b00 - b11).abs()), 0.5 * (b10 + b01).abs());
             Complex::new(0.5 * (b00 + b11), 0.5 * (b10 - b01))
         })
         .collect();

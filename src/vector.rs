@@ -67,7 +67,7 @@ pub fn rotation_angle(r: &Matrix2<f64>) -> f64 {
 /// exact form [[c, −s], [s, c]].
 pub fn rotation_power(r: &Matrix2<f64>, n: i32) -> Matrix2<f64> {
     let column = nalgebra::Complex::new(r[(0, 0)], r[(1, 0)]);
-    let length = column.norm();
+    let length = crate::numeric::length_2d(column.re, column.im);
     if !(length > 0.0 && length.is_finite()) {
         return rotation2(rotation_angle(r) * n as f64);
     }

@@ -126,9 +126,7 @@ pub fn power_of(u: &Vector2<f64>, n: u32) -> Vector2<f64> {
 /// two it takes principal square roots instead of atan2, cos and sin, which
 /// dominate an interactive re-solve's time outside CG.
 fn root_of(u: &Vector2<f64>, n: u32) -> Vector2<f64> {
-    // hypot only when |u|² under- or overflows.
-    let squared = u.norm_squared();
-    let length = if squared.is_normal() { squared.sqrt() } else { u.x.hypot(u.y) };
+    let length = crate::numeric::length_2d(u.x, u.y);
     if !(length > 0.0) {
         return Vector2::new(1.0, 0.0);
     }

@@ -110,7 +110,7 @@ pub(super) fn constant_prolongator(a: &Csr, diag: &[f64], theta: f64) -> Option<
 /// The rotation closest to a 2×2 matrix `m` (row-major), as (cos, sin).
 fn closest_rotation(m: [f64; 4]) -> (f64, f64) {
     let (c, s) = (m[0] + m[3], m[2] - m[1]);
-    let r = c.hypot(s);
+    let r = crate::numeric::length_2d(c, s);
     if r > 0.0 {
         (c / r, s / r)
     } else {
