@@ -48,11 +48,16 @@ if (!(Number.isInteger(runs) && runs >= 1)) {
   process.exit(2);
 }
 
-/** The package at `root`, initialized. */
+/** The package at `root`, initialized; exits naming the root when it cannot be loaded. */
 async function load(root) {
-  const lib = await import(pathToFileURL(resolve(root, "index.js")).href);
-  await lib.init();
-  return lib;
+  try {
+    const lib = await import(pathToFileURL(resolve(root, "index.js")).href);
+    await lib.init();
+    return lib;
+  } catch (error) {
+    console.error(`cannot load the package at ${resolve(root)} (index.js and a built pkg/ are needed): ${error.message}`);
+    process.exit(2);
+  }
 }
 const builds = [await load(baselineRoot), await load(candidateRoot)];
 
