@@ -14,8 +14,12 @@
 // Why: on these shared machines one build timed in two processes can differ
 // by a third, and timing each build's whole stroke sequence in turn let a
 // copy of a build differ from itself by up to 80%. Interleaved like this, a
-// build and its copy agree within 5% on every row (most within 2%); compare
-// a build with a copy of itself to see the floor on your machine.
+// build and a copy of it agreed within 5% on every row on the shared real
+// meshes (most within 2%). Not always on the 112k-vertex scan-like mesh:
+// there one instance of the two sometimes ran the field 30% slower for a
+// whole process, whichever root it was (placement in memory, not code).
+// Compare a build with a copy of itself to see the floor, and run rows on
+// large meshes in two or three processes with the roots swapped.
 //
 // Workloads (all by default): `field`, the unconstrained smoothest 4-field on
 // a fresh mesh; `strokes`, the benchmarks' stroke re-solves and undos
