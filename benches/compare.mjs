@@ -32,7 +32,7 @@ import { readFileSync } from "node:fs";
 import { resolve } from "node:path";
 import { pathToFileURL } from "node:url";
 import { scanLikeObj } from "../tests/support/generated.mjs";
-import { strokeSteps, timeStrokeStep } from "./support.mjs";
+import { fmt, middle, strokeSteps, timeStrokeStep } from "./support.mjs";
 
 const [baselineRoot, candidateRoot, ...chosen] = process.argv.slice(2);
 if (!baselineRoot || !candidateRoot) {
@@ -73,9 +73,6 @@ const meshes = [
   { name: "scan-like (generated)", text: () => scanLikeObj(builds[0].Mesh, readFileSync(new URL("blub_quadrangulated.obj", meshDir), "utf8")) },
 ].filter(({ name }) => !wantedMeshes || wantedMeshes.some((w) => name.startsWith(w)));
 
-/** The middle value of `xs` (the upper one of an even count). */
-const middle = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
-const fmt = (s) => (s < 1 ? `${(s * 1e3).toFixed(1)} ms` : `${s.toFixed(2)} s`);
 
 /** Seconds of `call(mesh)` on a fresh mesh of `text` from `build`. */
 function onFreshMesh(build, text, call) {
@@ -89,26 +86,34 @@ function onFreshMesh(build, text, call) {
   }
 }
 
-/**
- * Runs `sample(k)` for build k `runs` times per build, the two builds
- * alternating which goes first, after one unmeasured round (compiling and
- * warming both), and prints one table row per label. `sample` returns one
- * list of seconds per label.
- */
-function rows(labels, sample) {
-  builds.forEach((_, k) => sample(k));
-  const times = labels.map(() => [[], []]);
-  for (let r = 0; r < runs; r++) {
-    for (const k of r % 2 === 0 ? [0, 1] : [1, 0]) sample(k).forEach((seconds, i) => times[i][k].push(...seconds));
-  }
-  labels.forEach((label, i) => printRow(label, times[i]));
-}
-
 /** One table row: the medians of the baseline's and the candidate's seconds, and their ratio. */
 function printRow(label, [baseline, candidate]) {
   const [b, c] = [middle(baseline), middle(candidate)];
   console.log(`| ${label} | ${fmt(b)} | ${fmt(c)} | ${(c / b).toFixed(3)} |`);
 }
+
+/**
+ * `time(subject, step)` for every step on both builds' subjects (their
+ * packages, or their warm meshes), the builds alternating which goes first
+ * at every step, `runs` rounds after an unmeasured one (compiling and
+ * warming both): the machine's slow swings then reach both alike. Returns,
+ * per build, `{ step, seconds }` of each measured step.
+ */
+function alternatingSteps(subjects, steps, time) {
+  const times = [[], []];
+  for (let r = 0; r <= runs; r++) {
+    steps.forEach((step, s) => {
+      for (const k of (r + s) % 2 === 0 ? [0, 1] : [1, 0]) {
+        const seconds = time(subjects[k], step);
+        if (r > 0) times[k].push({ step, seconds });
+      }
+    });
+  }
+  return times;
+}
+
+/** The seconds of [`alternatingSteps`]' results, per build, of the steps `keep` accepts. */
+const secondsOf = (times, keep = () => true) => times.map((build) => build.filter(({ step }) => keep(step)).map(({ seconds }) => seconds));
 
 /** One mesh of `text` per build, each prepared by `warm(mesh)`. */
 function warmMeshes(text, warm) {
@@ -125,42 +130,30 @@ console.log("| workload | baseline | candidate | candidate / baseline |");
 console.log("|---|---|---|---|");
 for (const { name, text: read } of meshes) {
   const text = read();
+  /** Each build's seconds of `call(mesh)`, each time on a fresh mesh. */
+  const onFreshMeshes = (call) => secondsOf(alternatingSteps(builds, [call], (build) => onFreshMesh(build, text, call)));
   if (workloads.includes("field")) {
-    rows([`unconstrained 4-field, ${name}`], (k) => [[onFreshMesh(builds[k], text, (m) => m.smoothestDirectionField({ degree: 4 }))]]);
+    printRow(`unconstrained 4-field, ${name}`, onFreshMeshes((m) => m.smoothestDirectionField({ degree: 4 })));
   }
   if (workloads.includes("strokes")) {
-    // One warm field solver per build, the builds alternating at every step
-    // of the protocol: the machine's slow swings then reach both alike.
+    // One warm field solver per build, alternating at every step of the protocol.
     const warm = warmMeshes(text, (m) => m.smoothestDirectionField({ degree: 4 }));
-    const steps = strokeSteps(warm[0]);
-    const times = { stroke: [[], []], undo: [[], []] };
-    for (let r = 0; r <= runs; r++) {
-      steps.forEach((step, s) => {
-        for (const k of (r + s) % 2 === 0 ? [0, 1] : [1, 0]) {
-          const seconds = timeStrokeStep(warm[k], step);
-          // The first round compiles and warms both.
-          if (r > 0 && step.kind in times) times[step.kind][k].push(seconds);
-        }
-      });
-    }
-    printRow(`stroke re-solve, ${name}`, times.stroke);
-    printRow(`stroke undo, ${name}`, times.undo);
+    const times = alternatingSteps(warm, strokeSteps(warm[0]), timeStrokeStep);
+    printRow(`stroke re-solve, ${name}`, secondsOf(times, (step) => step.kind === "stroke"));
+    printRow(`stroke undo, ${name}`, secondsOf(times, (step) => step.kind === "undo"));
     warm.forEach((mesh) => mesh.free());
   }
   if (workloads.includes("geodesic")) {
-    rows([`geodesic, first query, ${name}`], (k) => [[onFreshMesh(builds[k], text, (m) => m.geodesicDistance([0]))]]);
-    // Later queries on one warm solver per build, alternating at every query.
+    printRow(`geodesic, first query, ${name}`, onFreshMeshes((m) => m.geodesicDistance([0])));
+    // Five later queries on one warm solver per build, alternating at every query.
     const warm = warmMeshes(text, (m) => m.geodesicDistance([0]));
-    const later = [[], []];
-    for (let q = 0; q <= 5 * runs; q++) {
-      const source = ((q + 1) * 7919) % warm[0].vertexCount;
-      for (const k of q % 2 === 0 ? [0, 1] : [1, 0]) {
-        const t = performance.now();
-        warm[k].geodesicDistance([source]);
-        if (q > 0) later[k].push((performance.now() - t) / 1e3);
-      }
-    }
-    printRow(`geodesic, later query, ${name}`, later);
+    const sources = [1, 2, 3, 4, 5].map((q) => (q * 7919) % warm[0].vertexCount);
+    const times = alternatingSteps(warm, sources, (mesh, source) => {
+      const t = performance.now();
+      mesh.geodesicDistance([source]);
+      return (performance.now() - t) / 1e3;
+    });
+    printRow(`geodesic, later query, ${name}`, secondsOf(times));
     warm.forEach((mesh) => mesh.free());
   }
 }

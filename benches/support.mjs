@@ -1,5 +1,12 @@
-// Workloads shared by the benchmarks (benches/wasm.mjs) and the build
-// comparison (benches/compare.mjs): the demo's strokes, drawn and undone.
+// What the benchmarks (benches/wasm.mjs) and the build comparison
+// (benches/compare.mjs) share: medians, durations as text, and the demo's
+// strokes, drawn and undone.
+
+/** The middle value of `xs` (the upper one of an even count). */
+export const middle = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
+
+/** Seconds as text: milliseconds below one second. */
+export const fmt = (s) => (s < 1 ? `${(s * 1e3).toFixed(1)} ms` : `${s.toFixed(2)} s`);
 
 /**
  * The constraints of a demo stroke: a walk of `length` vertices from `start`,

@@ -8,12 +8,10 @@
 import { readFileSync } from "node:fs";
 import { init, Mesh, prepareSolver, solveSymmetric, wasmMemoryBytes } from "../index.js";
 import { cubeSphere, scanLikeObj, toObj } from "../tests/support/generated.mjs";
-import { strokeTimes } from "./support.mjs";
+import { fmt, middle, strokeTimes } from "./support.mjs";
 
 await init();
 
-/** The middle value of `xs` (the upper one of an even count). */
-const middle = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
 
 /** Median seconds of `runs` calls of f; with `selfTimed`, f returns its own seconds. */
 function median(runs, f, selfTimed = false) {
@@ -26,7 +24,6 @@ function median(runs, f, selfTimed = false) {
   return middle(times);
 }
 
-const fmt = (s) => (s < 1 ? `${(s * 1e3).toFixed(1)} ms` : `${s.toFixed(2)} s`);
 
 function quads(n) {
   const positions = new Float64Array(3 * (n + 1) * (n + 1));
