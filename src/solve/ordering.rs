@@ -57,12 +57,18 @@ impl Graph {
     }
 }
 
-/// Scratch space shared by the recursion: which piece each vertex is in
-/// (`piece[v] == id` while the piece `id` is processed), BFS levels and a queue.
+/// A vertex's piece and breadth-first level, side by side: a search reads both for every neighbour.
+#[derive(Clone, Copy)]
+struct Mark {
+    piece: u32,
+    level: u32,
+}
+
+/// Scratch space shared by the recursion: each vertex's piece
+/// (`mark[v].piece == id` while the piece `id` is processed) and BFS level.
 struct Work<'g> {
     graph: &'g Graph,
-    piece: Vec<u32>,
-    level: Vec<u32>,
+    mark: Vec<Mark>,
     next_piece: u32,
     order: Vec<u32>,
 }
@@ -106,7 +112,7 @@ fn paired_rows(a: &Csr) -> Option<Graph> {
 /// Nested dissection of a graph.
 fn dissect(graph: &Graph) -> Vec<u32> {
     let n = graph.offsets.len() - 1;
-    let mut work = Work { graph, piece: vec![0; n], level: vec![u32::MAX; n], next_piece: 1, order: Vec::with_capacity(n) };
+    let mut work = Work { graph, mark: vec![Mark { piece: 0, level: u32::MAX }; n], next_piece: 1, order: Vec::with_capacity(n) };
     let all: Vec<u32> = (0..n as u32).collect();
     work.dissect(all, 0);
     work.order
@@ -163,7 +169,7 @@ impl Work<'_> {
         let id = self.next_piece;
         self.next_piece += 1;
         for &v in vertices {
-            self.piece[v as usize] = id;
+            self.mark[v as usize].piece = id;
         }
         id
     }
@@ -172,15 +178,15 @@ impl Work<'_> {
     fn levels(&mut self, start: u32, id: u32) -> (Vec<u32>, Vec<usize>) {
         let mut visited = vec![start];
         let mut starts = vec![0];
-        self.level[start as usize] = 0;
+        self.mark[start as usize].level = 0;
         let mut head = 0;
         while head < visited.len() {
             let v = visited[head];
-            let l = self.level[v as usize];
+            let l = self.mark[v as usize].level;
             head += 1;
             for &w in self.graph.neighbours(v as usize) {
-                if self.piece[w as usize] == id && self.level[w as usize] == u32::MAX {
-                    self.level[w as usize] = l + 1;
+                if self.mark[w as usize].piece == id && self.mark[w as usize].level == u32::MAX {
+                    self.mark[w as usize].level = l + 1;
                     if starts.len() as u32 == l + 1 {
                         starts.push(visited.len());
                     }
@@ -194,7 +200,7 @@ impl Work<'_> {
 
     fn clear_levels(&mut self, visited: &[u32]) {
         for &v in visited {
-            self.level[v as usize] = u32::MAX;
+            self.mark[v as usize].level = u32::MAX;
         }
     }
 
@@ -204,7 +210,7 @@ impl Work<'_> {
         let mut seen = first.len();
         let mut out = vec![first];
         for &v in vertices {
-            if self.level[v as usize] != u32::MAX {
+            if self.mark[v as usize].level != u32::MAX {
                 continue;
             }
             let (visited, _) = self.levels(v, id);
@@ -233,7 +239,7 @@ impl Work<'_> {
         let (mut visited, mut starts) = first;
         for _ in 0..8 {
             let last = &visited[starts[starts.len() - 2]..];
-            let degree = |v: u32| self.graph.neighbours(v as usize).iter().filter(|&&w| self.piece[w as usize] == id).count();
+            let degree = |v: u32| self.graph.neighbours(v as usize).iter().filter(|&&w| self.mark[w as usize].piece == id).count();
             let Some(&candidate) = last.iter().min_by_key(|&&v| degree(v)) else { break };
             self.clear_levels(&visited);
             let (deeper, deeper_starts) = self.levels(candidate, id);
@@ -284,7 +290,10 @@ impl Work<'_> {
             return None;
         }
         let separating = |work: &Self, k: usize, v: u32| {
-            work.graph.neighbours(v as usize).iter().any(|&w| work.piece[w as usize] == id && work.level[w as usize] == k as u32 + 1)
+            work.graph
+                .neighbours(v as usize)
+                .iter()
+                .any(|&w| work.mark[w as usize].piece == id && work.mark[w as usize].level == k as u32 + 1)
         };
         let trimmed = |work: &Self, k: usize| visited[starts[k]..starts[k + 1]].iter().filter(|&&v| separating(work, k, v)).count();
         // Among levels whose start lies in the middle 40% of the vertices, the smallest.
@@ -322,12 +331,12 @@ impl Work<'_> {
         // Local indices in `level`: the piece's vertices 0..k, then its outside neighbours.
         let mut local: Vec<u32> = vertices.to_vec();
         for (i, &v) in vertices.iter().enumerate() {
-            self.level[v as usize] = i as u32;
+            self.mark[v as usize].level = i as u32;
         }
         for &v in vertices {
             for &w in self.graph.neighbours(v as usize) {
-                if self.level[w as usize] == u32::MAX {
-                    self.level[w as usize] = local.len() as u32;
+                if self.mark[w as usize].level == u32::MAX {
+                    self.mark[w as usize].level = local.len() as u32;
                     local.push(w);
                 }
             }
@@ -336,7 +345,7 @@ impl Work<'_> {
         let mut rows = vec![0u64; k * words];
         for (i, &v) in vertices.iter().enumerate() {
             for &w in self.graph.neighbours(v as usize) {
-                let j = self.level[w as usize] as usize;
+                let j = self.mark[w as usize].level as usize;
                 rows[i * words + j / 64] |= 1 << (j % 64);
             }
         }
@@ -362,7 +371,7 @@ impl Work<'_> {
         }
         // Retire the piece so that later pieces' searches never enter it.
         for &v in vertices {
-            self.piece[v as usize] = u32::MAX;
+            self.mark[v as usize].piece = u32::MAX;
         }
     }
 
@@ -370,7 +379,7 @@ impl Work<'_> {
     fn reverse_cuthill_mckee(&mut self, vertices: &[u32], id: u32) {
         let mut piece_order = Vec::with_capacity(vertices.len());
         for &v in vertices {
-            if self.level[v as usize] != u32::MAX {
+            if self.mark[v as usize].level != u32::MAX {
                 continue;
             }
             let (visited, _) = self.pseudo_peripheral(v, id);
@@ -382,7 +391,7 @@ impl Work<'_> {
         self.clear_levels(&piece_order);
         // Retire the piece so that later pieces' searches never enter it.
         for &v in vertices {
-            self.piece[v as usize] = u32::MAX;
+            self.mark[v as usize].piece = u32::MAX;
         }
         self.order.extend(piece_order.into_iter().rev());
     }
