@@ -46,7 +46,7 @@ impl Symbolic {
         let post = postorder(&parent);
         let perm: Vec<u32> = post.iter().map(|&k| order[k as usize]).collect();
         let inverse = inverse_of(&perm);
-        let parent = elimination_tree(a, &perm, &inverse);
+        let parent = postordered_tree(&parent, &post);
         let counts = column_counts(a, &perm, &inverse, &parent);
         let first = relaxed_supernodes(&parent, &counts);
         let mut column_super = vec![0u32; n];
@@ -164,6 +164,15 @@ fn elimination_tree(a: &Csr, perm: &[u32], inverse: &[u32]) -> Vec<u32> {
         }
     }
     parent
+}
+
+/// The elimination tree after the postorder `post` of the tree `parent`
+/// (new index → old): a postorder is an equivalent ordering (Liu 1990), so
+/// the tree of the postordered matrix is the same tree, relabelled, and need
+/// not be computed again.
+fn postordered_tree(parent: &[u32], post: &[u32]) -> Vec<u32> {
+    let relabel = inverse_of(post);
+    post.iter().map(|&k| parent[k as usize]).map(|p| if p == NONE { NONE } else { relabel[p as usize] }).collect()
 }
 
 /// A postorder of the forest `parent` (children before parents, each subtree contiguous).
@@ -290,4 +299,55 @@ fn lower_triangle(a: &Csr, perm: &[u32], inverse: &[u32]) -> (Vec<u32>, Vec<u32>
         offsets.push(rows.len() as u32);
     }
     (offsets, rows, source)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The pattern of a k × k grid with its diagonals (a quad mesh's
+    /// Laplacian), a few long-range couplings and one isolated vertex (a
+    /// forest of two trees).
+    fn grid_pattern(k: usize) -> Csr {
+        let n = k * k + 1;
+        let mut triplets = Vec::new();
+        for i in 0..k {
+            for j in 0..k {
+                let v = i * k + j;
+                for (di, dj) in [(0, 1), (1, -1), (1, 0), (1, 1)] {
+                    let (a, b) = (i as i64 + di, j as i64 + dj);
+                    if a >= 0 && b >= 0 && (a as usize) < k && (b as usize) < k {
+                        let w = a as usize * k + b as usize;
+                        triplets.extend([(v, w, -1.0), (w, v, -1.0)]);
+                    }
+                }
+            }
+        }
+        for (v, w) in [(0, k * k - 1), (3, 5 * k + 7), (k + 2, 3 * k)] {
+            let (v, w) = (v % (k * k), w % (k * k));
+            triplets.extend([(v, w, -0.5), (w, v, -0.5)]);
+        }
+        triplets.extend((0..n).map(|v| (v, v, 20.0)));
+        let mut matrix = sprs::TriMatI::<f64, u32>::new((n, n));
+        for (i, j, v) in triplets {
+            matrix.add_triplet(i, j, v);
+        }
+        matrix.to_csr()
+    }
+
+    #[test]
+    fn the_postordered_tree_is_the_elimination_tree_of_the_postordered_matrix() {
+        for k in [3, 12, 30] {
+            let a = grid_pattern(k);
+            let order = nested_dissection(&a);
+            let parent = elimination_tree(&a, &order, &inverse_of(&order));
+            let post = postorder(&parent);
+            let perm: Vec<u32> = post.iter().map(|&q| order[q as usize]).collect();
+            let recomputed = elimination_tree(&a, &perm, &inverse_of(&perm));
+            assert_eq!(postordered_tree(&parent, &post), recomputed, "{k} × {k} grid");
+            // A postorder numbers every parent after its children.
+            assert!(recomputed.iter().enumerate().all(|(j, &p)| p == NONE || p as usize > j));
+            assert_eq!(recomputed.iter().filter(|&&p| p == NONE).count(), 2, "two trees: the grid and the isolated vertex");
+        }
+    }
 }
