@@ -109,6 +109,15 @@ fn refactoring_new_values_on_one_pattern() {
     }
     let other = heat(&generate::cube_sphere(8), 0.01);
     assert!(matches!(factor.refactor(&other), Err(SolveError::DimensionMismatch(_))));
+    // A refactorization that fails at a pivot leaves a factor that still
+    // answers (with values of no use) and factors the next matrix exactly.
+    let a = heat(&mesh, 1.0);
+    assert!(matches!(factor.refactor(&(&a * -1.0)), Err(SolveError::Factorization { .. })));
+    assert_eq!(factor.solve(&rhs(a.rows())).unwrap().len(), a.rows());
+    factor.refactor(&a).unwrap();
+    let b = rhs(a.rows());
+    let residual = relative_residual(&a, &factor.solve(&b).unwrap(), &b);
+    assert!(residual < 1e-12, "after a failed refactorization: residual {residual}");
 }
 
 /// A second factor on the first one's analysis: each solves its own matrix,

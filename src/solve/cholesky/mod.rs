@@ -205,11 +205,27 @@ impl<T: dense::Tile> Numeric<T> {
     /// Room for the values of a factor with the analysis `symbolic`.
     fn on(symbolic: std::sync::Arc<Symbolic>) -> Self {
         let size = symbolic.value_offsets[symbolic.supernodes()];
-        Self { symbolic, values: vec![T::default(); size] }
+        // Zeroed block by block as the factorization reaches them (`factor_values`).
+        Self { symbolic, values: Vec::with_capacity(size) }
     }
 
-    /// The left-looking supernodal factorization of the matrix whose stored values are `values`.
+    /// The left-looking supernodal factorization of the matrix whose stored
+    /// values are `values`. The factor has its full size afterwards, also
+    /// after a failed pivot (zeros from there on).
     fn factor_values(&mut self, values: &[T]) -> Result<(), SolveError> {
+        let result = self.factor_blocks(values);
+        if result.is_err() {
+            let size = self.symbolic.value_offsets[self.symbolic.supernodes()];
+            self.values.resize(size, T::default());
+        }
+        result
+    }
+
+    /// [`Numeric::factor_values`] up to the first failed pivot. Each
+    /// supernode's block is zeroed just before its entries are assembled into
+    /// it, while it is about to be read anyway, rather than in a pass of its
+    /// own over the whole factor.
+    fn factor_blocks(&mut self, values: &[T]) -> Result<(), SolveError> {
         let sym = &self.symbolic;
         let ns = sym.supernodes();
         // Local row of each global row in the supernode being factored.
@@ -217,7 +233,7 @@ impl<T: dense::Tile> Numeric<T> {
         // Descendants waiting to update supernode s: a linked list from head[s]
         // through next[]; next_row[d] is where d's rows of that update start.
         let (mut head, mut next, mut next_row) = (vec![NONE; ns], vec![NONE; ns], vec![0usize; ns]);
-        self.values.fill(T::default());
+        self.values.clear();
         for s in 0..ns {
             let (f, l) = sym.columns(s);
             let rows = sym.rows_of(s);
@@ -225,6 +241,7 @@ impl<T: dense::Tile> Numeric<T> {
             for (q, &g) in rows.iter().enumerate() {
                 local[g as usize] = q as u32;
             }
+            self.values.resize(sym.value_offsets[s + 1], T::default());
             let (done, rest) = self.values.split_at_mut(sym.value_offsets[s]);
             let block = &mut rest[..height * (l - f)];
             for j in f..l {
