@@ -26,12 +26,13 @@
 // (benches/support.mjs) on a warm field solver; `geodesic`, the first query
 // on a fresh mesh and later queries on a warm one. Meshes: the shared real
 // meshes and the generated scan-like one (POLYDDG_COMPARE_MESHES=spot,wingnut
-// picks those whose file name starts so; POLYDDG_COMPARE_RUNS sets the
-// repetitions, default 7).
+// picks those whose file name starts so, and `cube` the 100k cube sphere,
+// which runs only when named; POLYDDG_COMPARE_RUNS sets the repetitions,
+// default 7).
 import { readFileSync } from "node:fs";
 import { resolve } from "node:path";
 import { pathToFileURL } from "node:url";
-import { scanLikeObj } from "../tests/support/generated.mjs";
+import { cubeSphere, scanLikeObj, toObj } from "../tests/support/generated.mjs";
 import { fmt, middle, strokeSteps, timeStrokeStep } from "./support.mjs";
 
 const [baselineRoot, candidateRoot, ...chosen] = process.argv.slice(2);
@@ -71,7 +72,9 @@ const wantedMeshes = process.env.POLYDDG_COMPARE_MESHES?.split(",");
 const meshes = [
   ...real.map((file) => ({ name: file, text: () => readFileSync(new URL(file, meshDir), "utf8") })),
   { name: "scan-like (generated)", text: () => scanLikeObj(builds[0].Mesh, readFileSync(new URL("blub_quadrangulated.obj", meshDir), "utf8")) },
-].filter(({ name }) => !wantedMeshes || wantedMeshes.some((w) => name.startsWith(w)));
+  // Only when asked for by name: a symmetric mesh (clustered spectra) at the benchmarks' 100k size.
+  { name: "cube-sphere 100k (generated)", text: () => toObj(cubeSphere(129)), onRequest: true },
+].filter(({ name, onRequest }) => (wantedMeshes ? wantedMeshes.some((w) => name.startsWith(w)) : !onRequest));
 
 
 /** Seconds of `call(mesh)` on a fresh mesh of `text` from `build`. */
