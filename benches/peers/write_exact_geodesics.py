@@ -16,7 +16,7 @@ import numpy as np
 
 from time_peers import error, fan, read_polygons, root
 
-MESHES = ["spot_quadrangulated.obj", "quadknot.obj", "wingnut.obj", "blub_quadrangulated.obj"]
+MESHES = ["spot_quadrangulated.obj", "quadknot.obj", "wingnut.obj", "blub_quadrangulated.obj", "mountain.obj"]
 
 
 def main():

@@ -17,9 +17,10 @@ pub struct GeodesicOptions {
     /// of the component (the length scale of Crane et al. 2013, §3.2.4).
     /// Default 0.5.
     pub time_factor: f64,
-    /// Double the heat time while the heat of a query is negative somewhere,
-    /// at most [`MAX_HEAT_LENGTHENINGS`] times. The polygon Laplacian is not
-    /// an M-matrix, so (M + t L)⁻¹ δ oscillates in the far field below some
+    /// Double the heat time while the heat of a query is negative on more
+    /// than [`NEGATIVE_HEAT_AREA`] of the component's area, at most
+    /// [`MAX_HEAT_LENGTHENINGS`] times. The polygon Laplacian is not an
+    /// M-matrix, so (M + t L)⁻¹ δ oscillates in the far field below some
     /// time, which grows with the mesh's extent in edge lengths, and where
     /// the heat is negative its normalized gradient points the wrong way. A
     /// solver's time only grows: a query that lengthens it answers later
@@ -46,6 +47,20 @@ impl Default for GeodesicOptions {
 /// How many times a solver may double its heat time (up to 64 times the
 /// shortest time).
 pub const MAX_HEAT_LENGTHENINGS: u32 = 6;
+
+/// The share of a component's area (vertex areas) on which a query's heat
+/// may be negative before [`GeodesicOptions::adapt_time`] doubles the time:
+/// 0.5%. A few wrongly turned gradients far from the sources cost less
+/// accuracy than the smoothing of a doubled time. Measured from vertex 0
+/// against exact polyhedral geodesics (mean, 99th percentile and largest
+/// error, of the largest distance): wingnut, negative on 0.2% of its area at
+/// time factor 2, has errors 0.0164, 0.034, 0.041 there and 0.0196, 0.056,
+/// 0.067 at 4; the mountain (0.3% at 2) 0.0024, 0.012, 0.020 against
+/// 0.0040, 0.016, 0.020. Where more is negative the distance is worse than
+/// at the doubled time: Blub at time factor 1 (1.4%) 0.0086, 0.135, 0.165
+/// against 0.0060, 0.020, 0.026 at 2; the scan-like mesh at 2 (1.0%)
+/// 0.0045, 0.047, 0.100 against 0.0032, 0.012, 0.013 at 4.
+pub const NEGATIVE_HEAT_AREA: f64 = 0.005;
 
 /// A factored heat step is negative where any value is below zero: its far
 /// field, however small, is what orients the distant faces. An iterative heat
@@ -218,9 +233,9 @@ impl PartSolver {
         Ok(Self { operators, shortest_time, lengthenings: 0, solves })
     }
 
-    /// Heat step (M + t L) u = δ (t lengthened while u is negative, when
-    /// adapting), normalized face gradients X = −∇u/|∇u|, then L φ = Gᵗ A X
-    /// with φ = 0 at the sources.
+    /// Heat step (M + t L) u = δ (t lengthened while u is negative on more
+    /// than [`NEGATIVE_HEAT_AREA`] of the area, when adapting), normalized
+    /// face gradients X = −∇u/|∇u|, then L φ = Gᵗ A X with φ = 0 at the sources.
     fn distance(&mut self, sources: &[usize], options: &GeodesicOptions) -> Result<Vec<f64>> {
         let nv = self.operators.masses.len();
         let pcg = PcgOptions { tolerance: options.tolerance, ..PcgOptions::default() };
@@ -238,7 +253,10 @@ impl PartSolver {
                 }
             };
             let largest = u.iter().fold(0.0f64, |m, &x| m.max(x));
-            if !options.adapt_time || self.lengthenings >= MAX_HEAT_LENGTHENINGS || u.iter().all(|&x| x >= -negative * largest) {
+            let masses = &self.operators.masses;
+            let negative_area: f64 = u.iter().zip(masses).filter(|&(&x, _)| x < -negative * largest).map(|(_, &a)| a).sum();
+            let area: f64 = masses.iter().sum();
+            if !options.adapt_time || self.lengthenings >= MAX_HEAT_LENGTHENINGS || negative_area <= NEGATIVE_HEAT_AREA * area {
                 break u;
             }
             let lengthenings = self.lengthenings + 1;
