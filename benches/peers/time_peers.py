@@ -56,6 +56,10 @@ def seconds(f):
     return time.perf_counter() - t, result
 
 
+# Rounds of timings per mesh (see main).
+ROUNDS = 3
+
+
 def median(f, runs=5):
     return sorted(seconds(f)[0] for _ in range(runs))[runs // 2]
 
@@ -73,39 +77,61 @@ def main():
     subprocess.run(["node", str(here / "write-scan-like.mjs"), str(scan)], check=True)
     meshes = [root / "meshes" / m for m in ["spot_quadrangulated.obj", "blub_quadrangulated.obj", "quadknot.obj", "wingnut.obj", "mountain.obj"]]
     meshes.append(scan)
-    # polyddg first, for every mesh: the peers' native thread pools may still
-    # hold a core after their calls return, which slowed the Node process
-    # timed after them by up to 2× (the mountain's field: 439 against 220 ms).
-    timings = {
-        path: json.loads(subprocess.run(["node", str(here / "time-ours.mjs"), str(path)], check=True, capture_output=True, text=True).stdout)
-        for path in meshes
-    }
     fields, geodesics, accuracy = [], [], []
     for path in meshes:
-        ours = timings[path]
         V, polygons = read_polygons(path)
         F = fan(polygons)
         name = path.name
-        # Lagrange: a fresh mesh per run (the call adds attributes to it).
-        lagrange_field = sorted(
-            seconds(lambda: lagrange.polyddg.compute_smooth_direction_field(lagrange.io.load_mesh(str(path)), nrosy=4))[0] for _ in range(3)
-        )[1]
-        load = sorted(seconds(lambda: lagrange.io.load_mesh(str(path)))[0] for _ in range(3))[1]
-        lagrange_field = max(lagrange_field - load, 0.0)
-        fields.append((name, len(V), ours["field"], lagrange_field))
-        # libigl heat method on the fan triangulation: precomputation, then queries.
+        source = np.array([7919 % len(V)], dtype=np.int64)
+        # Rounds that alternate polyddg and each peer, keeping each one's least
+        # time: this machine's speed swings by up to 2× over minutes, for Node
+        # and native code alike, and the rounds spread both over the same minutes.
+        rounds = []
+        for _ in range(ROUNDS):
+            ours = json.loads(subprocess.run(["node", str(here / "time-ours.mjs"), str(path)], check=True, capture_output=True, text=True).stdout)
+            # Lagrange: a fresh mesh per run (the call adds attributes to it), less the loading.
+            load, _ = seconds(lambda: lagrange.io.load_mesh(str(path)))
+            field, _ = seconds(lambda: lagrange.polyddg.compute_smooth_direction_field(lagrange.io.load_mesh(str(path)), nrosy=4))
+            # libigl's heat method on the fan triangulation, potpourri3d's polygon and triangle heat solvers.
+            data = igl.HeatGeodesicsData()
+            igl_pre, _ = seconds(lambda: igl.heat_geodesics_precompute(V, F, data))
+            poly_pre, poly = seconds(lambda: pp3d.PolygonMeshHeatSolver(V, polygons))
+            tri_pre, tri = seconds(lambda: pp3d.MeshHeatMethodDistanceSolver(V, F))
+            rounds.append(
+                dict(
+                    ours=ours,
+                    lagrange=max(field - load, 0.0),
+                    igl_pre=igl_pre,
+                    igl_query=median(lambda: igl.heat_geodesics_solve(data, source)),
+                    poly_pre=poly_pre,
+                    poly_query=median(lambda: poly.compute_distance([int(source[0])])),
+                    tri_pre=tri_pre,
+                    tri_query=median(lambda: tri.compute_distance(int(source[0]))),
+                )
+            )
+        least = lambda key: min(r[key] for r in rounds)
+        ours_least = lambda key: min(r["ours"][key] for r in rounds)
+        fields.append((name, len(V), ours_least("field"), least("lagrange")))
+        geodesics.append(
+            (
+                name,
+                len(V),
+                ours_least("geodesicFirst"),
+                ours_least("geodesicLater"),
+                least("igl_pre"),
+                least("igl_query"),
+                least("poly_pre"),
+                least("poly_query"),
+                least("tri_pre"),
+                least("tri_query"),
+            )
+        )
+        ours = rounds[0]["ours"]
         data = igl.HeatGeodesicsData()
-        igl_pre, _ = seconds(lambda: igl.heat_geodesics_precompute(V, F, data))
-        igl_query = median(lambda: igl.heat_geodesics_solve(data, np.array([7919 % len(V)], dtype=np.int64)))
+        igl.heat_geodesics_precompute(V, F, data)
         d_igl = igl.heat_geodesics_solve(data, np.array([0], dtype=np.int64))
-        # potpourri3d: the polygon heat solver and the triangle one.
-        poly_pre, poly = seconds(lambda: pp3d.PolygonMeshHeatSolver(V, polygons))
-        poly_query = median(lambda: poly.compute_distance([7919 % len(V)]))
-        d_poly = poly.compute_distance([0])
-        tri_pre, tri = seconds(lambda: pp3d.MeshHeatMethodDistanceSolver(V, F))
-        tri_query = median(lambda: tri.compute_distance(7919 % len(V)))
-        d_tri = tri.compute_distance(0)
-        geodesics.append((name, len(V), ours["geodesicFirst"], ours["geodesicLater"], igl_pre, igl_query, poly_pre, poly_query, tri_pre, tri_query))
+        d_poly = pp3d.PolygonMeshHeatSolver(V, polygons).compute_distance([0])
+        d_tri = pp3d.MeshHeatMethodDistanceSolver(V, F).compute_distance(0)
         exact_time, exact = seconds(lambda: igl.exact_geodesic(V, F, VS=np.array([0], dtype=np.int64), VT=np.arange(len(V), dtype=np.int64)))
         accuracy.append((name, len(V), error(ours["distances"], exact), error(d_igl, exact), error(d_poly, exact), error(d_tri, exact), exact_time))
         print(f"{name}: done", file=sys.stderr)
@@ -119,7 +145,7 @@ def main():
     dirty = subprocess.run(["git", "diff", "--quiet", "HEAD", "--", "src", "benches", "index.js"], cwd=root).returncode != 0
     print(f"{versions}; {time.strftime('%Y-%m-%d', time.gmtime())}, commit {commit}{' with uncommitted changes' if dirty else ''}; every number from one run.")
     print("polyddg runs as WebAssembly in Node, after warm-up calls on a small sphere (V8 optimizes wasm lazily); the peers run natively.")
-    print("Medians of 3 (fields, first queries) or 5 (later queries).")
+    print(f"Each time is the least of {ROUNDS} rounds that alternate polyddg (a fresh Node process per round, timing the median of 3 fresh calls, or of 5 later queries) and each peer (one call per round; queries the median of 5).")
     print("The scan-like mesh is generated (tests/support/generated.mjs: Blub subdivided twice, noise, three holes).\n")
     print("## Smoothest 4-direction field, unconstrained\n")
     print("| mesh | V | polyddg (wasm) | Lagrange (native) | Lagrange / polyddg |")
