@@ -243,6 +243,7 @@ impl PartSolver {
         for &s in sources {
             delta[s] = 1.0;
         }
+        let area: f64 = self.operators.masses.iter().sum();
         // Each query starts cold: the previous source's solution is no better a guess than zero.
         let cold = || PreparedSolve { cold: true, ..Default::default() };
         let u = loop {
@@ -255,7 +256,6 @@ impl PartSolver {
             let largest = u.iter().fold(0.0f64, |m, &x| m.max(x));
             let masses = &self.operators.masses;
             let negative_area: f64 = u.iter().zip(masses).filter(|&(&x, _)| x < -negative * largest).map(|(_, &a)| a).sum();
-            let area: f64 = masses.iter().sum();
             if !options.adapt_time || self.lengthenings >= MAX_HEAT_LENGTHENINGS || negative_area <= NEGATIVE_HEAT_AREA * area {
                 break u;
             }
