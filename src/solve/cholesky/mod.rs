@@ -204,9 +204,9 @@ impl<T: dense::Tile> Numeric<T> {
 
     /// Room for the values of a factor with the analysis `symbolic`.
     fn on(symbolic: std::sync::Arc<Symbolic>) -> Self {
-        let size = symbolic.value_offsets[symbolic.supernodes()];
         // Zeroed block by block as the factorization reaches them (`factor_values`).
-        Self { symbolic, values: Vec::with_capacity(size) }
+        let values = Vec::with_capacity(symbolic.value_count());
+        Self { symbolic, values }
     }
 
     /// The left-looking supernodal factorization of the matrix whose stored
@@ -215,8 +215,7 @@ impl<T: dense::Tile> Numeric<T> {
     fn factor_values(&mut self, values: &[T]) -> Result<(), SolveError> {
         let result = self.factor_blocks(values);
         if result.is_err() {
-            let size = self.symbolic.value_offsets[self.symbolic.supernodes()];
-            self.values.resize(size, T::default());
+            self.values.resize(self.symbolic.value_count(), T::default());
         }
         result
     }

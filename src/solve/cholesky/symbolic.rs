@@ -76,6 +76,11 @@ impl Symbolic {
         self.first.len() - 1
     }
 
+    /// Stored values of a factor on this analysis: all supernodes' blocks.
+    pub fn value_count(&self) -> usize {
+        self.value_offsets[self.supernodes()]
+    }
+
     pub fn columns(&self, s: usize) -> (usize, usize) {
         (self.first[s] as usize, self.first[s + 1] as usize)
     }
