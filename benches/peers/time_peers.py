@@ -126,12 +126,11 @@ def main():
                 least("tri_query"),
             )
         )
-        ours = rounds[0]["ours"]
-        data = igl.HeatGeodesicsData()
-        igl.heat_geodesics_precompute(V, F, data)
+        # Distances from vertex 0, from the last round's solvers.
+        ours = rounds[-1]["ours"]
         d_igl = igl.heat_geodesics_solve(data, np.array([0], dtype=np.int64))
-        d_poly = pp3d.PolygonMeshHeatSolver(V, polygons).compute_distance([0])
-        d_tri = pp3d.MeshHeatMethodDistanceSolver(V, F).compute_distance(0)
+        d_poly = poly.compute_distance([0])
+        d_tri = tri.compute_distance(0)
         exact_time, exact = seconds(lambda: igl.exact_geodesic(V, F, VS=np.array([0], dtype=np.int64), VT=np.arange(len(V), dtype=np.int64)))
         accuracy.append((name, len(V), error(ours["distances"], exact), error(d_igl, exact), error(d_poly, exact), error(d_tri, exact), exact_time))
         print(f"{name}: done", file=sys.stderr)
