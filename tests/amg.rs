@@ -316,3 +316,23 @@ fn elongated_faces_are_smoothed_by_blocks_and_converge_as_fast_as_isotropic_ones
         assert!(check_product(a, &options, fixed));
     }
 }
+
+/// The vector threshold θ = 0.25 leaves most of a triangle mesh's edges
+/// weak (cotangent weights vary widely): aggregated at θ, the mountain's
+/// finest level makes aggregates of 2.8 nodes and a second level with more
+/// entries than the first (201k against 178k), which every V-cycle then
+/// pays for. A level below three nodes per aggregate is aggregated again
+/// at θ/4.
+#[test]
+fn a_triangle_mesh_vector_hierarchy_coarsens_to_fewer_entries() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("meshes");
+    let mountain = read_obj(&std::fs::read_to_string(dir.join("mountain.obj")).unwrap()).unwrap();
+    let (a, b) = vector_system(&mountain, 4);
+    let amg = Amg::new(&a, &AmgOptions::vector()).unwrap();
+    let (sizes, entries) = (amg.level_sizes(), amg.level_entries());
+    let its = iterations(&a, &b, &AmgOptions::vector());
+    eprintln!("levels (real unknowns) {sizes:?}, entries {entries:?}, {its} iterations");
+    assert!(2 * entries[1] < entries[0], "entries {entries:?}");
+    assert!(4 * sizes[1] < sizes[0], "sizes {sizes:?}");
+    assert!(its < 40, "{its} iterations");
+}

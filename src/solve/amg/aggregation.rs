@@ -198,6 +198,20 @@ impl<'a> BlockGraph<'a> {
     }
 }
 
+/// Nodes per aggregate below which a level of a 2×2-block matrix is
+/// aggregated again at a quarter of the strength threshold. Coarse levels
+/// with few strong couplings left stall below 2. On the finest level of a
+/// triangle mesh, whose cotangent weights vary widely, the vector threshold
+/// of 0.25 leaves most edges weak: the mountain (25.6k vertices) made
+/// aggregates of 2.8 nodes, and its second level held more entries than its
+/// first (201k against 178k). Aggregated again at 0.0625 its second level
+/// holds 56k: the smoothest field's multigrid setup takes half the time
+/// (76 → 40 ms natively), LOBPCG 27 iterations instead of 26, and the
+/// field 0.77× the time in wasm. Wingnut (3.2 nodes per aggregate) would
+/// take 46 iterations instead of 32 there, as long in all; the quad meshes
+/// make 4 to 6.
+const MIN_NODES_PER_AGGREGATE: f64 = 3.0;
+
 /// Aggregates with a parallel field on each.
 struct TransportAggregates {
     /// The aggregate of every node.
@@ -216,9 +230,8 @@ fn transport_aggregates(graph: &BlockGraph, theta: f64) -> Option<TransportAggre
     let strength = graph.strength_graph();
     let strength_diagonal = diagonal_of(&strength);
     let (mut agg, mut count) = aggregate(&strength, &strength_diagonal, theta);
-    if 2 * count > nodes {
-        // Coarsening stalls (few strong couplings left on coarse levels):
-        // aggregate again with a weaker notion of strength.
+    if (count as f64) * MIN_NODES_PER_AGGREGATE > nodes as f64 {
+        // Coarsening too slowly: aggregate again with a weaker notion of strength.
         (agg, count) = aggregate(&strength, &strength_diagonal, theta / 4.0);
     }
     if !coarsens(count, nodes) {

@@ -76,8 +76,10 @@ impl AmgOptions {
     /// The options for the 2V×2V vector Laplacian (block size 2). Its
     /// strength threshold is higher, 0.25: at 0.08 the quad stabilization's
     /// diagonal couplings count as strong and aggregates straddle them, which
-    /// triples the iterations; a level that then coarsens by less than half is
-    /// aggregated again at θ/4.
+    /// triples the iterations; a level whose aggregates then hold fewer than
+    /// three nodes on average is aggregated again at θ/4 (triangle meshes,
+    /// whose cotangent weights leave most edges weak at 0.25, and coarse
+    /// levels).
     pub fn vector() -> Self {
         Self { block_size: 2, strength_threshold: 0.25, ..Self::default() }
     }
