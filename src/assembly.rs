@@ -8,7 +8,8 @@
 //! single pass of additions.
 
 use crate::mesh::bucket;
-use crate::sparse::{csr_from_parts, Csr};
+use crate::sparse::{csr_from_parts, Csr, Scalar};
+use sprs::CsMatI;
 
 /// The CSR pattern and per-face scatter slots for blocks indexed by `items`.
 #[derive(Debug, Clone)]
@@ -135,14 +136,20 @@ impl BlockPattern {
 
     /// Σ_f block_f scattered into a `size × size` CSR matrix. `block(f, out)`
     /// writes face f's row-major n_f × n_f block into `out`.
-    pub fn assemble(&self, face_offsets: &[u32], mut block: impl FnMut(usize, &mut [f64])) -> Csr {
-        let mut values = vec![0.0; self.indices.len()];
+    pub fn assemble(&self, face_offsets: &[u32], block: impl FnMut(usize, &mut [f64])) -> Csr {
+        self.assemble_entries(face_offsets, block)
+    }
+
+    /// [`BlockPattern::assemble`] with entries of any scalar type (complex
+    /// ones for operators in complex form).
+    pub fn assemble_entries<T: Scalar>(&self, face_offsets: &[u32], mut block: impl FnMut(usize, &mut [T])) -> CsMatI<T, u32> {
+        let mut values = vec![T::default(); self.indices.len()];
         let mut local = Vec::new();
         let mut cursor = 0usize;
         for (f, w) in face_offsets.windows(2).enumerate() {
             let n = (w[1] - w[0]) as usize;
             local.clear();
-            local.resize(n * n, 0.0);
+            local.resize(n * n, T::default());
             block(f, &mut local);
             let slots = &self.slots[cursor..cursor + n * n];
             for (&slot, &v) in slots.iter().zip(&local) {

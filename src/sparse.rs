@@ -556,6 +556,58 @@ pub fn complex_form(a: &Csr) -> (ComplexCsr, f64) {
     (csr_from_parts((nodes, nodes), indptr, indices, values), relative)
 }
 
+/// The real 2n×2n form of a complex n×n matrix, the inverse of
+/// [`complex_form`]: entry α + iβ becomes the block αI + βJ at unknowns
+/// 2i, 2i+1 and 2j, 2j+1 (every stored entry four real ones, its zeros
+/// included, so that the pattern is the one a 2×2-block assembly gives).
+pub fn real_form(a: &ComplexCsr) -> Csr {
+    let indptr_a = a.proper_indptr();
+    let (columns, values) = (a.indices(), a.data());
+    let mut indptr = Vec::with_capacity(2 * a.rows() + 1);
+    indptr.push(0u32);
+    let mut indices = Vec::with_capacity(4 * a.nnz());
+    let mut data = Vec::with_capacity(4 * a.nnz());
+    for i in 0..a.rows() {
+        let row = indptr_a[i] as usize..indptr_a[i + 1] as usize;
+        for half in 0..2 {
+            for (&j, z) in columns[row.clone()].iter().zip(&values[row.clone()]) {
+                indices.extend_from_slice(&[2 * j, 2 * j + 1]);
+                data.extend_from_slice(&if half == 0 { [z.re, -z.im] } else { [z.im, z.re] });
+            }
+            indptr.push(indices.len() as u32);
+        }
+    }
+    csr_from_parts((2 * a.rows(), 2 * a.cols()), indptr, indices, data)
+}
+
+/// The whole Hermitian matrix whose lower triangle (diagonal included) is
+/// `lower`, the entries above the diagonal the conjugates of those below
+/// (explicit zeros kept).
+pub fn hermitian_from_lower(lower: &ComplexCsr) -> ComplexCsr {
+    let upper = adjoint(lower);
+    let (lower_ptr, upper_ptr) = (lower.proper_indptr(), upper.proper_indptr());
+    let mut indptr = Vec::with_capacity(lower.rows() + 1);
+    indptr.push(0u32);
+    let mut indices = Vec::with_capacity(2 * lower.nnz());
+    let mut values = Vec::with_capacity(2 * lower.nnz());
+    for i in 0..lower.rows() {
+        // Row i of the lower triangle holds columns up to i; row i of its
+        // adjoint columns from i on, the diagonal again first.
+        let below = lower_ptr[i] as usize..lower_ptr[i + 1] as usize;
+        indices.extend_from_slice(&lower.indices()[below.clone()]);
+        values.extend_from_slice(&lower.data()[below]);
+        let above = upper_ptr[i] as usize..upper_ptr[i + 1] as usize;
+        for (&j, &z) in upper.indices()[above.clone()].iter().zip(&upper.data()[above]) {
+            if j as usize > i {
+                indices.push(j);
+                values.push(z);
+            }
+        }
+        indptr.push(indices.len() as u32);
+    }
+    csr_from_parts(lower.shape(), indptr, indices, values)
+}
+
 /// The complex form of `a` when `a` is exactly the real form of a Hermitian
 /// matrix (square of even size, 2×2 blocks αI + βJ with defect 0,
 /// Hermitian). `None` otherwise. The first diagonal block is looked at

@@ -11,7 +11,7 @@ use crate::dec::{self, check_lambda};
 use crate::error::{Error, Result};
 use crate::local::{self, FaceFrame, Scratch};
 use crate::mesh::PolyMesh;
-use crate::sparse::Csr;
+use crate::sparse::{Complex, ComplexCsr, Csr};
 use nalgebra::{Matrix2, Matrix3, Matrix3x2, Vector2, Vector3};
 
 /// An orthonormal tangent frame: columns t₁, t₂ with t₁ × t₂ = n.
@@ -242,14 +242,26 @@ pub(crate) fn vector_block_pattern(mesh: &PolyMesh) -> (Vec<u32>, BlockPattern) 
 /// vector fields): 2V×2V, symmetric positive semi-definite, assembled from
 /// L_f^∇ whose 2×2 block (j, k) is (L_f)_jk (R_j)ᵗ R_k with R = (R_f^v)ⁿ,
 /// since a_f ‖G_f^∇ u‖²_F + λ ‖P_f^∇ u‖²_F = Σ_jk (L_f)_jk (R_j u_j)·(R_k u_k).
+/// The real form ([`crate::sparse::real_form`]) of
+/// [`vector_laplacian_complex`].
 pub fn vector_laplacian(mesh: &PolyMesh, connection: &Connection, lambda: f64, degree: i32) -> Result<Csr> {
+    Ok(crate::sparse::real_form(&vector_laplacian_complex(mesh, connection, lambda, degree)?))
+}
+
+/// The vector Laplacian of Eq. 20 in complex form, V×V Hermitian positive
+/// semi-definite: each 2×2 block (L_f)_jk (R_j)ᵗ R_k is a scaled rotation
+/// αI + βJ (a product of rotations), stored as α + iβ
+/// ([`crate::sparse::complex_form`]). Exactly Hermitian: the face blocks
+/// L_f are symmetric entry for entry, and (R_k)ᵗ R_j is the transpose of
+/// (R_j)ᵗ R_k. Assembled on the vertex pattern, a quarter of the entries
+/// and indices of the real form; the smoothest-field solver works on it.
+pub fn vector_laplacian_complex(mesh: &PolyMesh, connection: &Connection, lambda: f64, degree: i32) -> Result<ComplexCsr> {
     check_lambda(lambda)?;
     mesh.require_assemblable("the vector Laplacian", 2)?;
-    let (doubled_offsets, pattern) = vector_block_pattern(mesh);
     let offsets = mesh.face_offsets();
     let (mut x, mut scalar, mut rotations) = (Vec::new(), Vec::new(), Vec::new());
     let mut scratch = Scratch::default();
-    Ok(pattern.assemble(&doubled_offsets, |f, block| {
+    Ok(mesh.vertex_block_pattern().assemble_entries(offsets, |f, block: &mut [Complex]| {
         mesh.face_positions_into(f, &mut x);
         let n = x.len();
         scalar.clear();
@@ -260,9 +272,7 @@ pub fn vector_laplacian(mesh: &PolyMesh, connection: &Connection, lambda: f64, d
         for j in 0..n {
             for k in 0..n {
                 let b = rotations[j].transpose() * rotations[k] * scalar[j * n + k];
-                for (a, c) in [(0, 0), (0, 1), (1, 0), (1, 1)] {
-                    block[(2 * j + a) * 2 * n + 2 * k + c] = b[(a, c)];
-                }
+                block[j * n + k] = Complex::new(b[(0, 0)], b[(1, 0)]);
             }
         }
     }))

@@ -382,3 +382,50 @@ fn freeing_pinned_entries_rebuilds_the_hierarchy() {
     assert_eq!(solver.builds(), 3, "freeing pinned entries rebuilds");
     assert!(again.iterations <= reference.iterations + 1, "{} iterations, a fresh solver {}", again.iterations, reference.iterations);
 }
+
+/// PreparedSolver::shifted_hermitian takes the complex form (the smoothest
+/// field's solver) and forms the real one only when a call needs it: the
+/// matrix itself, a rebuild with many pinned entries, a diagonal shift. It
+/// must solve bit for bit as `shifted` given the real form: the same
+/// hierarchy, products and iterations.
+#[test]
+fn a_solver_from_the_complex_form_solves_as_one_from_the_real_form_bit_for_bit() {
+    let mesh = generate::cube_sphere(24);
+    let connection = polyddg::vector::Connection::levi_civita(&mesh).unwrap();
+    let complex = polyddg::vector::vector_laplacian_complex(&mesh, &connection, 1.0, 4).unwrap();
+    let real = polyddg::vector::vector_laplacian(&mesh, &connection, 1.0, 4).unwrap();
+    let mass: Vec<f64> = dec::vertex_areas(&mesh).iter().flat_map(|&m| [m, m]).collect();
+    let paired: Vec<f64> = mass.iter().map(|m| 1e-3 * m).collect();
+    let unpaired: Vec<f64> = paired.iter().enumerate().map(|(i, s)| if i % 2 == 0 { *s } else { 0.5 * s }).collect();
+    let options = PcgOptions { tolerance: 1e-10, ..Default::default() };
+    let n = real.rows();
+    let b: Vec<f64> = (0..n).map(|i| ((i % 7) as f64 - 3.0) * 1e-3).collect();
+    let few: Vec<Option<f64>> = (0..n).map(|i| (i % 997 == 0).then_some(0.5)).collect();
+    let many: Vec<Option<f64>> = (0..n).map(|i| (i % 9 < 2).then(|| (i as f64).sin())).collect();
+    for (name, shift) in [("paired", &paired), ("unpaired", &unpaired)] {
+        let mut from_complex = PreparedSolver::shifted_hermitian(complex.clone(), shift, &AmgOptions::vector()).unwrap();
+        let mut from_real = PreparedSolver::shifted(real.clone(), shift, PreconditionerKind::Amg, &AmgOptions::vector()).unwrap();
+        assert_eq!(from_complex.hermitian_lower(), from_real.hermitian_lower(), "{name}");
+        // "many" rebuilds the hierarchy with pinned entries, from the real form.
+        for (label, fixed) in [("none", None), ("few", Some(&few[..])), ("many", Some(&many[..])), ("none again", None)] {
+            let request = || PreparedSolve { fixed, cold: true, ..Default::default() };
+            let x = from_complex.solve_with(&b, &options, request()).unwrap();
+            let y = from_real.solve_with(&b, &options, request()).unwrap();
+            assert_eq!((x.iterations, &x.x), (y.iterations, &y.x), "{name}, {label} fixed");
+        }
+        assert_eq!(from_complex.builds(), from_real.builds(), "{name}");
+        assert!(from_complex.builds() > 1, "{name}: the many fixed entries rebuilt the hierarchy");
+        assert_eq!(from_complex.matrix(), &real, "{name}");
+        from_complex.shift_diagonal(shift).unwrap();
+        from_real.shift_diagonal(shift).unwrap();
+        let x = from_complex.solve_with(&b, &options, PreparedSolve { cold: true, ..Default::default() }).unwrap();
+        let y = from_real.solve_with(&b, &options, PreparedSolve { cold: true, ..Default::default() }).unwrap();
+        assert_eq!((x.iterations, &x.x), (y.iterations, &y.x), "{name}, shifted again");
+    }
+    // Its input is checked as the real form's is.
+    let mut nan = complex.clone();
+    nan.data_mut()[5] = polyddg::sparse::Complex::new(f64::NAN, 0.0);
+    assert!(matches!(PreparedSolver::shifted_hermitian(nan, &paired, &AmgOptions::vector()), Err(SolveError::NonFinite(_))));
+    let short = PreparedSolver::shifted_hermitian(complex.clone(), &paired[1..], &AmgOptions::vector());
+    assert!(matches!(short, Err(SolveError::DimensionMismatch(m)) if m.contains("shift")));
+}

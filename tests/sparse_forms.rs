@@ -163,3 +163,35 @@ fn the_one_pass_symmetry_tests_agree_with_the_dense_transpose() {
     // Both kinds occur often enough to matter.
     assert!(symmetric > 100 && asymmetric > 100, "{symmetric} symmetric, {asymmetric} not");
 }
+
+#[test]
+fn the_real_form_writes_every_complex_entry_as_its_block() {
+    let mut rng = Rng::new(5);
+    for n in [1, 3, 40] {
+        let z = random_hermitian(&mut rng, n);
+        let real = polyddg::sparse::real_form(&z);
+        assert_eq!((real.rows(), real.cols(), real.nnz()), (2 * n, 2 * n, 4 * z.nnz()));
+        for (v, (i, j)) in z.iter() {
+            let (i, j) = (i as usize, j as usize);
+            let block = [[v.re, -v.im], [v.im, v.re]];
+            for (r, row) in block.iter().enumerate() {
+                for (c, &x) in row.iter().enumerate() {
+                    assert_eq!(real.get(2 * i + r, 2 * j + c), Some(&x), "entry ({i}, {j}), block ({r}, {c})");
+                }
+            }
+        }
+        // And the complex form reads it back exactly.
+        assert_eq!(complex_form(&real), (z, 0.0));
+    }
+}
+
+#[test]
+fn the_whole_hermitian_matrix_comes_back_from_its_lower_triangle() {
+    let mut rng = Rng::new(13);
+    for n in [1, 2, 9, 60] {
+        let a = random_hermitian(&mut rng, n);
+        let lower = polyddg::sparse::lower_triangle(&a);
+        assert!(lower.nnz() < a.nnz() || n == 1);
+        assert_eq!(polyddg::sparse::hermitian_from_lower(&lower), a, "{n} rows");
+    }
+}

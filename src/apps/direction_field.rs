@@ -11,11 +11,11 @@ use crate::dec;
 use crate::error::{Error, Result};
 use crate::mesh::{Components, PolyMesh};
 use crate::solve::{
-    pcg_with, smallest_eigenpairs_with, smallest_hermitian_eigenpair, AmgOptions, EigenOptions, PcgControl, PcgOptions, PreconditionerKind,
-    PreparedSolve, PreparedSolver,
+    pcg_with, smallest_eigenpairs_with, smallest_hermitian_eigenpair, AmgOptions, EigenOptions, PcgControl, PcgOptions, PreparedSolve,
+    PreparedSolver,
 };
 use crate::sparse::diagonal;
-use crate::vector::{minimal_rotation, rotation_angle, vector_laplacian, Connection};
+use crate::vector::{minimal_rotation, rotation_angle, vector_laplacian_complex, Connection};
 use nalgebra::{Vector2, Vector3};
 use std::f64::consts::{PI, TAU};
 
@@ -317,10 +317,12 @@ impl ComponentSolver {
         let rescaled = rescaled_if_extreme(mesh)?;
         let mesh = rescaled.as_ref().unwrap_or(mesh);
         let connection = Connection::levi_civita(mesh)?;
-        let laplacian = vector_laplacian(mesh, &connection, lambda, degree as i32)?;
+        // The complex form: the solver forms the real one only if a soft
+        // constraint or a rebuild for pinned entries needs it.
+        let laplacian = vector_laplacian_complex(mesh, &connection, lambda, degree as i32)?;
         let areas = dec::vertex_areas(mesh);
         let mass: Vec<f64> = areas.iter().flat_map(|&a| [a, a]).collect();
-        let diag = crate::sparse::diagonal_of(&laplacian);
+        let diag: Vec<f64> = crate::sparse::diagonal_of(&laplacian).into_iter().flat_map(|d| [d, d]).collect();
         // The eigen-solver's default shift: regularizes the kernel (parallel
         // fields on flat or toroidal meshes) without changing smooth modes.
         // Vertices with (almost) no mass, whose faces are all degenerate, are
@@ -328,7 +330,7 @@ impl ComponentSolver {
         let mean_mass = mass.iter().sum::<f64>() / mass.len() as f64;
         let shift = 1e-6 * diag.iter().zip(&mass).filter(|(_, &m)| m > 1e-8 * mean_mass).map(|(d, m)| d / m).fold(0.0, f64::max);
         let basis_shift: Vec<f64> = mass.iter().map(|m| shift * m).collect();
-        let solver = PreparedSolver::shifted(laplacian, &basis_shift, PreconditionerKind::Amg, &AmgOptions::vector())?;
+        let solver = PreparedSolver::shifted_hermitian(laplacian, &basis_shift, &AmgOptions::vector())?;
         let transport = EdgeTransport::new(mesh, &connection);
         Ok(Self { degree, vertex_count: mesh.vertex_count(), connection, areas, mass, shift, solver, transport, rescaled })
     }

@@ -40,7 +40,10 @@ use crate::sparse::{
 /// multiplied in that form, from its lower triangle: the same products,
 /// reading an eighth of the indices and half the values.
 pub struct PreparedSolver {
-    a: Csr,
+    /// A, formed from `complex` on first use by a solver built from a complex matrix.
+    a: std::sync::OnceLock<Csr>,
+    /// Rows of A (real unknowns).
+    rows: usize,
     /// Lower triangle of the complex form of `a`, when it has one.
     complex: Option<ComplexCsr>,
     /// The matrix the preconditioner approximates; `None` for A + diag(c),
@@ -63,7 +66,7 @@ pub struct PreparedSolver {
 impl std::fmt::Debug for PreparedSolver {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("PreparedSolver")
-            .field("rows", &self.a.rows())
+            .field("rows", &self.rows)
             .field("kind", &self.kind)
             .field("builds", &self.builds)
             .field("warm", &self.last.is_some())
@@ -204,7 +207,8 @@ impl PreparedSolver {
         }
         let preconditioner = PreparedPreconditioner::new(kind, &basis, amg)?;
         let correction = diagonal_difference(&a, &basis);
-        Ok(Self::from_parts(a, complex, Some(basis), kind, amg, preconditioner, correction))
+        let rows = a.rows();
+        Ok(Self::from_parts(Some(a), rows, complex, Some(basis), kind, amg, preconditioner, correction))
     }
 
     /// Solves with `a` and builds the preconditioner from A + diag(`shift`)
@@ -226,12 +230,63 @@ impl PreparedSolver {
                 (PreparedPreconditioner::new(kind, &basis, amg)?, Some(basis))
             }
         };
-        Ok(Self::from_parts(a, lower, basis, kind, amg, preconditioner, Some(shift.to_vec())))
+        let rows = a.rows();
+        Ok(Self::from_parts(Some(a), rows, lower, basis, kind, amg, preconditioner, Some(shift.to_vec())))
     }
 
-    /// A solver not used yet, from its checked parts.
+    /// [`PreparedSolver::shifted`] with multigrid for the real form of
+    /// `full`, a complex Hermitian matrix (entry α + iβ for the block αI + βJ,
+    /// [`crate::sparse::real_form`]), given in that form: the real form is
+    /// only formed if a later call needs it ([`PreparedSolver::matrix`], a
+    /// rebuild for pinned entries, a diagonal shift), so a solver that never
+    /// needs it keeps a quarter of the entries. `shift` is the real form's
+    /// (two equal entries per complex unknown for the complex multigrid).
+    pub fn shifted_hermitian(full: ComplexCsr, shift: &[f64], amg: &AmgOptions) -> Result<Self, SolveError> {
+        let n = full.rows();
+        if full.cols() != n {
+            return Err(SolveError::DimensionMismatch(format!("the matrix is {n}x{}, not square", full.cols())));
+        }
+        if full.data().iter().any(|z| !(z.re.is_finite() && z.im.is_finite())) {
+            return Err(SolveError::NonFinite("matrix"));
+        }
+        let indptr = full.proper_indptr();
+        // The real form's rows hold twice the entries of the complex rows.
+        if let Some(i) = (0..n).find(|&i| 2 * (indptr[i + 1] - indptr[i]) as usize > super::MAX_ROW_ENTRIES) {
+            let entries = 2 * (indptr[i + 1] - indptr[i]) as usize;
+            return Err(SolveError::DenseRow { row: 2 * i, entries, limit: super::MAX_ROW_ENTRIES });
+        }
+        check_shift(shift, 2 * n)?;
+        let paired = shift.chunks_exact(2).all(|pair| pair[0] == pair[1]);
+        if !(paired && crate::sparse::is_hermitian(&full)) {
+            return Self::shifted(crate::sparse::real_form(&full), shift, PreconditionerKind::Amg, amg);
+        }
+        let lower = lower_triangle(&full);
+        let Some(basis) = shifted_diagonal(full, shift) else {
+            return Self::shifted(
+                crate::sparse::real_form(&crate::sparse::hermitian_from_lower(&lower)),
+                shift,
+                PreconditionerKind::Amg,
+                amg,
+            );
+        };
+        let preconditioner = PreparedPreconditioner::Multigrid(Box::new(Amg::from_complex(basis, amg)?));
+        Ok(Self::from_parts(None, 2 * n, Some(lower), None, PreconditionerKind::Amg, amg, preconditioner, Some(shift.to_vec())))
+    }
+
+    /// A, formed from the complex form on first use when the solver was built from it.
+    fn real(&self) -> &Csr {
+        self.a.get_or_init(|| match &self.complex {
+            Some(lower) => crate::sparse::real_form(&crate::sparse::hermitian_from_lower(lower)),
+            None => Csr::zero((self.rows, self.rows)),
+        })
+    }
+
+    /// A solver not used yet, from its checked parts (`a` may be left to
+    /// [`PreparedSolver::real`] when `complex` is given).
+    #[allow(clippy::too_many_arguments)]
     fn from_parts(
-        a: Csr,
+        a: Option<Csr>,
+        rows: usize,
         complex: Option<ComplexCsr>,
         basis: Option<Csr>,
         kind: PreconditionerKind,
@@ -239,9 +294,10 @@ impl PreparedSolver {
         preconditioner: PreparedPreconditioner,
         correction: Option<Vec<f64>>,
     ) -> Self {
-        let n = a.rows();
+        let n = rows;
         Self {
-            a,
+            a: a.map(std::sync::OnceLock::from).unwrap_or_default(),
+            rows,
             complex,
             basis,
             kind,
@@ -259,13 +315,13 @@ impl PreparedSolver {
     fn multiply(&self, x: &[f64], y: &mut [f64]) {
         match &self.complex {
             Some(lower) => hermitian_spmv(lower, as_complex(x), as_complex_mut(y)),
-            None => spmv(&self.a, x, y),
+            None => spmv(self.real(), x, y),
         }
     }
 
     /// The matrix.
     pub fn matrix(&self) -> &Csr {
-        &self.a
+        self.real()
     }
 
     /// The lower triangle of the complex Hermitian form of the matrix, when
@@ -311,21 +367,21 @@ impl PreparedSolver {
     /// needing a few more iterations the further the shift moves A. Call
     /// [`PreparedSolver::rebuild`] when it has moved far.
     pub fn shift_diagonal(&mut self, shift: &[f64]) -> Result<(), SolveError> {
-        check_shift(shift, self.a.rows())?;
-        let shifted = &self.a + &crate::sparse::diagonal(shift);
-        self.a = shifted;
+        check_shift(shift, self.rows)?;
+        let shifted = self.real() + &crate::sparse::diagonal(shift);
+        self.a = std::sync::OnceLock::from(shifted);
         // basis = A + diag(c) before, so A + diag(shift) + diag(c − shift) now.
         if let Some(correction) = &mut self.correction {
             correction.iter_mut().zip(shift).for_each(|(c, s)| *c -= s);
         }
-        self.complex = block_complex_form(&self.a, &self.amg).map(|full| lower_triangle(&full));
+        self.complex = block_complex_form(self.real(), &self.amg).map(|full| lower_triangle(&full));
         Ok(())
     }
 
     /// Rebuilds the preconditioner for the current matrix (after large shifts).
     pub fn rebuild(&mut self) -> Result<(), SolveError> {
-        self.basis = Some(self.a.clone());
-        self.correction = Some(vec![0.0; self.a.rows()]);
+        self.basis = Some(self.real().clone());
+        self.correction = Some(vec![0.0; self.rows]);
         self.build_pinned(self.pinned.clone())
     }
 
@@ -342,17 +398,20 @@ impl PreparedSolver {
 
     /// The matrix the preconditioner approximates, formed on first use.
     fn basis(&mut self) -> &Csr {
-        let (a, correction) = (&self.a, &self.correction);
-        self.basis.get_or_insert_with(|| match correction {
-            Some(c) => a + &diagonal(c),
-            None => a.clone(),
-        })
+        let basis = match self.basis.take() {
+            Some(basis) => basis,
+            None => match &self.correction {
+                Some(c) => self.real() + &diagonal(c),
+                None => self.real().clone(),
+            },
+        };
+        self.basis.insert(basis)
     }
 
     /// Makes `x` the last solution, the next solve's initial guess (e.g. a
     /// solution found by another method with this matrix).
     pub fn remember(&mut self, x: Vec<f64>) {
-        if x.len() == self.a.rows() && x.iter().all(|v| v.is_finite()) {
+        if x.len() == self.rows && x.iter().all(|v| v.is_finite()) {
             self.last = Some(x);
         }
     }
@@ -370,12 +429,12 @@ impl PreparedSolver {
     /// took 52–57 iterations instead of 9–12); otherwise it refits (see the
     /// type's notes).
     pub fn prepare_for(&mut self, mask: &[bool]) -> Result<(), SolveError> {
-        if mask.len() != self.a.rows() {
-            return Err(SolveError::DimensionMismatch(format!("a mask of length {} for {} unknowns", mask.len(), self.a.rows())));
+        if mask.len() != self.rows {
+            return Err(SolveError::DimensionMismatch(format!("a mask of length {} for {} unknowns", mask.len(), self.rows)));
         }
         let added = mask.iter().zip(&self.pinned).filter(|&(&m, &p)| m && !p).count();
         let freed = mask.iter().zip(&self.pinned).any(|(&m, &p)| p && !m);
-        if freed || added > self.a.rows() / 50 {
+        if freed || added > self.rows / 50 {
             self.build_pinned(mask.to_vec())?;
         }
         if mask != self.fitted.as_slice() {
@@ -392,7 +451,7 @@ impl PreparedSolver {
 
     /// Solves A x = b with optional fixed values, initial guess and monitor.
     pub fn solve_with(&mut self, b: &[f64], options: &PcgOptions, request: PreparedSolve<'_>) -> Result<PcgSolution, SolveError> {
-        let n = self.a.rows();
+        let n = self.rows;
         let PreparedSolve { fixed, initial_guess, cold, monitor, monitor_every } = request;
         if let Some(fixed) = fixed {
             if fixed.len() != n {
