@@ -428,4 +428,10 @@ fn a_solver_from_the_complex_form_solves_as_one_from_the_real_form_bit_for_bit()
     assert!(matches!(PreparedSolver::shifted_hermitian(nan, &paired, &AmgOptions::vector()), Err(SolveError::NonFinite(_))));
     let short = PreparedSolver::shifted_hermitian(complex.clone(), &paired[1..], &AmgOptions::vector());
     assert!(matches!(short, Err(SolveError::DimensionMismatch(m)) if m.contains("shift")));
+    // A matrix that is not Hermitian is refused as its real form would be.
+    let mut skew = complex.clone();
+    let off = skew.indices().iter().position(|&j| j != 0).unwrap();
+    skew.data_mut()[off] += polyddg::sparse::Complex::new(0.25, 0.0);
+    let refused = PreparedSolver::shifted_hermitian(skew, &paired, &AmgOptions::vector());
+    assert!(matches!(refused, Err(SolveError::NotSymmetric { .. })), "{:?}", refused.err());
 }
