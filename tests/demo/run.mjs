@@ -330,10 +330,21 @@ try {
     await page.locator('[data-testid="mode"]').selectOption("param");
     await idle();
     await page.locator("#param-method").selectOption("dirichlet");
-    await page.waitForFunction(() => document.querySelector('[data-testid="status"]').dataset.busy === "true");
-    assert.equal(await page.locator('[data-testid="cancel"]').isEnabled(), true);
-    await page.waitForTimeout(300);
-    await page.locator('[data-testid="cancel"]').click();
+    // Cancel once the Newton iteration is under way, checked and clicked in
+    // one step in the page: a round trip per step would leave the iteration
+    // (3 s in Chromium here) time to finish on a loaded machine first.
+    await page.waitForFunction(
+      () => {
+        const cancel = document.querySelector('[data-testid="cancel"]');
+        const running = document.querySelector('[data-testid="status"]').dataset.busy === "true" &&
+          /projected Newton/.test(document.querySelector("#status-text").textContent);
+        if (!running || cancel.disabled) return false;
+        cancel.click();
+        return true;
+      },
+      null,
+      { timeout: 30_000, polling: 20 },
+    );
     await page.waitForFunction(() => /cancelled/.test(document.querySelector("#timing").textContent), null, { timeout: 30_000 });
     await idle();
     assert.equal(await page.locator('[data-testid="error"]').isVisible(), false);
