@@ -428,6 +428,22 @@ fn a_solver_from_the_complex_form_solves_as_one_from_the_real_form_bit_for_bit()
     assert!(matches!(PreparedSolver::shifted_hermitian(nan, &paired, &AmgOptions::vector()), Err(SolveError::NonFinite(_))));
     let short = PreparedSolver::shifted_hermitian(complex.clone(), &paired[1..], &AmgOptions::vector());
     assert!(matches!(short, Err(SolveError::DimensionMismatch(m)) if m.contains("shift")));
+    // A row too dense for the solvers, named as in the real form (its rows 2i, 2i + 1 hold 2 × 129 entries).
+    let hub = 129;
+    let mut t = sprs::TriMatI::<polyddg::sparse::Complex, u32>::new((hub, hub));
+    for j in 0..hub {
+        t.add_triplet(j, j, polyddg::sparse::Complex::new(hub as f64, 0.0));
+        if j > 0 {
+            t.add_triplet(0, j, polyddg::sparse::Complex::new(-0.5, 0.25));
+            t.add_triplet(j, 0, polyddg::sparse::Complex::new(-0.5, -0.25));
+        }
+    }
+    let dense: polyddg::sparse::ComplexCsr = t.to_csr();
+    let ones = vec![1.0; 2 * hub];
+    let expected = PreparedSolver::shifted(polyddg::sparse::real_form(&dense), &ones, PreconditionerKind::Amg, &AmgOptions::vector());
+    assert!(matches!(expected, Err(SolveError::DenseRow { row: 0, entries: 258, .. })), "{:?}", expected.err());
+    let refused = PreparedSolver::shifted_hermitian(dense, &ones, &AmgOptions::vector());
+    assert!(matches!(refused, Err(SolveError::DenseRow { row: 0, entries: 258, .. })), "{:?}", refused.err());
     // A matrix that is not Hermitian is refused as its real form would be.
     let mut skew = complex.clone();
     let off = skew.indices().iter().position(|&j| j != 0).unwrap();

@@ -64,9 +64,23 @@ pub const MAX_ROW_ENTRIES: usize = 256;
 /// Fails with [`SolveError::DenseRow`] when a row of `a` has more than
 /// [`MAX_ROW_ENTRIES`] entries.
 pub fn check_row_lengths(a: &Csr) -> Result<(), SolveError> {
-    let indptr = a.proper_indptr();
-    match (0..a.rows()).map(|i| (i, (indptr[i + 1] - indptr[i]) as usize)).find(|&(_, k)| k > MAX_ROW_ENTRIES) {
-        Some((row, entries)) => Err(SolveError::DenseRow { row, entries, limit: MAX_ROW_ENTRIES }),
+    check_lengths(&a.proper_indptr(), 1)
+}
+
+/// [`check_row_lengths`] of the real form ([`crate::sparse::real_form`]) of
+/// a complex matrix, without forming it: complex row i is real rows 2i and
+/// 2i + 1, each with two real entries per complex one.
+pub(crate) fn check_complex_row_lengths(a: &crate::sparse::ComplexCsr) -> Result<(), SolveError> {
+    check_lengths(&a.proper_indptr(), 2)
+}
+
+/// The first row of `indptr` whose entries, each `reals` real entries in
+/// `reals` real rows, exceed [`MAX_ROW_ENTRIES`], as an error on the first
+/// of those real rows.
+fn check_lengths(indptr: &[u32], reals: usize) -> Result<(), SolveError> {
+    let rows = indptr.len().saturating_sub(1);
+    match (0..rows).map(|i| (i, reals * (indptr[i + 1] - indptr[i]) as usize)).find(|&(_, k)| k > MAX_ROW_ENTRIES) {
+        Some((row, entries)) => Err(SolveError::DenseRow { row: reals * row, entries, limit: MAX_ROW_ENTRIES }),
         None => Ok(()),
     }
 }

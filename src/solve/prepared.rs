@@ -249,12 +249,7 @@ impl PreparedSolver {
         if full.data().iter().any(|z| !(z.re.is_finite() && z.im.is_finite())) {
             return Err(SolveError::NonFinite("matrix"));
         }
-        let indptr = full.proper_indptr();
-        // The real form's rows hold twice the entries of the complex rows.
-        if let Some(i) = (0..n).find(|&i| 2 * (indptr[i + 1] - indptr[i]) as usize > super::MAX_ROW_ENTRIES) {
-            let entries = 2 * (indptr[i + 1] - indptr[i]) as usize;
-            return Err(SolveError::DenseRow { row: 2 * i, entries, limit: super::MAX_ROW_ENTRIES });
-        }
+        super::pcg::check_complex_row_lengths(&full)?;
         check_shift(shift, 2 * n)?;
         let paired = shift.chunks_exact(2).all(|pair| pair[0] == pair[1]);
         if !(paired && crate::sparse::is_hermitian(&full)) {
