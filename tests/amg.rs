@@ -21,7 +21,7 @@ fn closed_solve(mesh: &PolyMesh) -> usize {
 
 #[test]
 fn converges_on_closed_laplacians_of_every_tessellation() {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("meshes");
+    let dir = common::shared_mesh_dir();
     let mut meshes = vec![
         ("cube sphere", generate::cube_sphere(30)),
         ("hex sphere", generate::hexagon_sphere(4)),
@@ -39,7 +39,7 @@ fn converges_on_closed_laplacians_of_every_tessellation() {
 
 #[test]
 fn converges_with_dirichlet_boundaries_and_shifted_operators() {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("meshes");
+    let dir = common::shared_mesh_dir();
     for mesh in [read_obj(&std::fs::read_to_string(dir.join("mixedFaring.obj")).unwrap()).unwrap(), generate::grid_zigzag(60, 60, 0.3)] {
         let boundary = mesh.topology().boundary_vertices(mesh.vertex_count());
         let fixed: Vec<(usize, f64)> = (0..mesh.vertex_count()).filter(|&v| boundary[v]).map(|v| (v, mesh.positions()[v].x)).collect();
@@ -87,7 +87,7 @@ fn iterations(a: &Csr, b: &[f64], options: &AmgOptions) -> usize {
 
 #[test]
 fn block_amg_converges_on_vector_laplacians() {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("meshes");
+    let dir = common::shared_mesh_dir();
     let mut meshes = vec![
         ("cube sphere", generate::cube_sphere(30)),
         ("icosphere", generate::icosphere(4)),
@@ -148,7 +148,7 @@ fn vector_laplacians_run_on_their_complex_form() {
 /// it coarsens once more, and converges almost as fast.
 #[test]
 fn a_complex_hierarchy_counts_real_unknowns_towards_its_coarsest_size() {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("meshes");
+    let dir = common::shared_mesh_dir();
     let knot = read_obj(&std::fs::read_to_string(dir.join("quadknot.obj")).unwrap()).unwrap();
     let (a, b) = vector_system(&knot, 4);
     let options = AmgOptions::vector();
@@ -277,7 +277,7 @@ fn elongated_faces_are_smoothed_by_blocks_and_converge_as_fast_as_isotropic_ones
     // Wingnut's thin faces (aspect ratios up to ~10) leave point smoothing
     // slow modes; block solves on their strongly coupled aggregates remove
     // them. A cube sphere has no such aggregate, so nothing changes there.
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("meshes");
+    let dir = common::shared_mesh_dir();
     let wingnut = read_obj(&std::fs::read_to_string(dir.join("wingnut.obj")).unwrap()).unwrap();
     let (vector, b) = vector_system(&wingnut, 4);
     let amg = Amg::new(&vector, &AmgOptions::vector()).unwrap();
@@ -325,7 +325,7 @@ fn elongated_faces_are_smoothed_by_blocks_and_converge_as_fast_as_isotropic_ones
 /// at θ/4.
 #[test]
 fn a_triangle_mesh_vector_hierarchy_coarsens_to_fewer_entries() {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("meshes");
+    let dir = common::shared_mesh_dir();
     let mountain = read_obj(&std::fs::read_to_string(dir.join("mountain.obj")).unwrap()).unwrap();
     let (a, b) = vector_system(&mountain, 4);
     let amg = Amg::new(&a, &AmgOptions::vector()).unwrap();
