@@ -426,6 +426,11 @@ fn a_solver_from_the_complex_form_solves_as_one_from_the_real_form_bit_for_bit()
     let mut nan = complex.clone();
     nan.data_mut()[5] = polyddg::sparse::Complex::new(f64::NAN, 0.0);
     assert!(matches!(PreparedSolver::shifted_hermitian(nan, &paired, &AmgOptions::vector()), Err(SolveError::NonFinite(_))));
+    // An infinite diagonal entry is its own conjugate, so only the finiteness check catches it.
+    let mut infinite = complex.clone();
+    *infinite.get_mut(0, 0).unwrap() = polyddg::sparse::Complex::new(f64::INFINITY, 0.0);
+    let refused = PreparedSolver::shifted_hermitian(infinite, &paired, &AmgOptions::vector());
+    assert!(matches!(refused, Err(SolveError::NonFinite(_))), "{:?}", refused.err());
     let short = PreparedSolver::shifted_hermitian(complex.clone(), &paired[1..], &AmgOptions::vector());
     assert!(matches!(short, Err(SolveError::DimensionMismatch(m)) if m.contains("shift")));
     // A row too dense for the solvers, named as in the real form (its rows 2i, 2i + 1 hold 2 × 129 entries).
