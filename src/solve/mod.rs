@@ -16,7 +16,7 @@ mod precond;
 mod prepared;
 
 pub use amg::{Amg, AmgOptions};
-pub use cholesky::SparseCholesky;
+pub use cholesky::{PinnedCholesky, SparseCholesky};
 pub use eigen::{
     factored_inverse_subspace_iteration, inverse_subspace_iteration, smallest_eigenpairs, smallest_eigenpairs_with, EigenOptions,
     Eigenpairs, InverseIteration,

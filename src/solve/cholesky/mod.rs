@@ -23,7 +23,10 @@
 //! real solve of interleaved (re, im) unknowns is the complex solve.
 
 mod dense;
+mod pinned;
 mod symbolic;
+
+pub use pinned::PinnedCholesky;
 
 use super::{check_symmetric, SolveError, SYMMETRY_TOLERANCE};
 use crate::sparse::{as_complex, exact_hermitian, Complex, ComplexCsr, Csr, Scalar};
