@@ -702,17 +702,35 @@ export class Mesh {
   geodesicDistance(sources: Uint32Array | number[], options?: GeodesicOptions): Float64Array;
   /**
    * Harmonic interpolation (L u = 0, Eq. 15, Fig. 1) of values given at some vertices, V. NaN on components
-   * without a given value and at vertices in no face (unless given).
+   * without a given value and at vertices in no face (unless given). A vertex given twice takes its last value.
+   *
+   * The mesh keeps the interpolator of the last λ and solver: calling again with new values at the same
+   * vertices (a value being dragged) costs two triangular solves, and other vertices one refactorization.
    * @param lambda Stabilization λ. Default 1.
+   * @param solver `"direct"` factors L with the given vertices pinned (sparse Cholesky, nested dissection);
+   *   `"amg"` solves by multigrid-preconditioned CG to a relative residual of 1e-10, warm-started from the
+   *   last result; `"auto"` (default) factors components of up to 150,000 vertices.
    */
-  interpolateScalars(vertices: Uint32Array | number[], values: Float64Array | number[], lambda?: number): Float64Array;
+  interpolateScalars(
+    vertices: Uint32Array | number[],
+    values: Float64Array | number[],
+    lambda?: number,
+    solver?: LinearSolverName,
+  ): Float64Array;
   /**
    * Vector Poisson interpolation (L^∇ u = 0, Eq. 20, Fig. 1) of tangent vectors given at some vertices, 3V.
-   * NaN on components without a given vector and at vertices in no face.
+   * NaN on components without a given vector and at vertices in no face. A vertex given twice takes its
+   * last vector. The mesh keeps the interpolator as {@link Mesh.interpolateScalars} does.
    * @param vectors 3 per given vertex.
    * @param lambda Stabilization λ. Default 1.
+   * @param solver As for {@link Mesh.interpolateScalars}; the factor is the complex one of L^∇.
    */
-  interpolateVectors(vertices: Uint32Array | number[], vectors: Float64Array | number[], lambda?: number): Float64Array;
+  interpolateVectors(
+    vertices: Uint32Array | number[],
+    vectors: Float64Array | number[],
+    lambda?: number,
+    solver?: LinearSolverName,
+  ): Float64Array;
   /** Counts, topology and problems of the mesh, with examples. */
   diagnostics(): Diagnostics;
   /**

@@ -445,4 +445,51 @@ fn real_mesh_benchmarks() {
             factor.factor_nnz() as f64 / heat.rows() as f64
         );
     }
+    interpolation_benchmarks(&meshes);
+}
+
+/// Interpolation (Fig. 1) from 8 spread vertices on the real meshes: the
+/// first call, then new values at the same vertices, through both solvers.
+fn interpolation_benchmarks(meshes: &[(String, PolyMesh)]) {
+    use nalgebra::Vector3;
+    use polyddg::apps::interpolation::{ScalarInterpolator, VectorInterpolator};
+    use polyddg::solve::LinearSolver;
+    println!("\n| real mesh (native) | V | scalars, first call | new values | vectors, first call | new vectors | multigrid: scalars, first call | new values | vectors, first call | new vectors |");
+    println!("|---|---|---|---|---|---|---|---|---|---|");
+    for (name, mesh) in meshes {
+        let n = mesh.vertex_count();
+        let runs = if n > 50_000 { 3 } else { 5 };
+        let vertices: Vec<usize> = (0..8).map(|k| (k * 7919 * 13 + 17) % n).collect();
+        let values = |step: usize| -> Vec<(usize, f64)> {
+            vertices.iter().enumerate().map(|(k, &v)| (v, (k as f64 * 0.7).sin() + if k == 0 { 0.1 * step as f64 } else { 0.0 })).collect()
+        };
+        let vectors = |step: usize| -> Vec<(usize, Vector3<f64>)> {
+            let turn = |k: usize| if k == 0 { 0.1 * step as f64 } else { 0.0 };
+            vertices.iter().enumerate().map(|(k, &v)| (v, Vector3::new((k as f64 + turn(k)).cos(), (1.3 * k as f64).sin(), 0.4))).collect()
+        };
+        let mut cells = Vec::new();
+        for solver in [LinearSolver::Auto, LinearSolver::Multigrid] {
+            let first = median(runs, || {
+                black_box(ScalarInterpolator::new(mesh, 1.0, solver).unwrap().interpolate(mesh, &values(0)).unwrap());
+            });
+            let mut scalars = ScalarInterpolator::new(mesh, 1.0, solver).unwrap();
+            scalars.interpolate(mesh, &values(0)).unwrap();
+            let mut step = 0;
+            let again = median(runs, || {
+                step += 1;
+                black_box(scalars.interpolate(mesh, &values(step)).unwrap());
+            });
+            let first_vectors = median(runs, || {
+                black_box(VectorInterpolator::new(mesh, 1.0, solver).unwrap().interpolate(mesh, &vectors(0)).unwrap());
+            });
+            let mut field = VectorInterpolator::new(mesh, 1.0, solver).unwrap();
+            field.interpolate(mesh, &vectors(0)).unwrap();
+            let again_vectors = median(runs, || {
+                step += 1;
+                black_box(field.interpolate(mesh, &vectors(step)).unwrap());
+            });
+            cells.extend([first, again, first_vectors, again_vectors].map(ms));
+        }
+        println!("| {name} | {n} | {} |", cells.join(" | "));
+    }
 }

@@ -255,6 +255,45 @@ if (only === "" || only === "real") {
     mesh.free();
   }
   console.log();
+  // Interpolation (Fig. 1) from 8 spread vertices: the first call builds the
+  // mesh's interpolator; then one value (or vector) is dragged, the vertices kept.
+  console.log('| real mesh (wasm) | V | interpolateScalars, first call | same vertices, new values | interpolateVectors, first call | same vertices, new vectors | "amg": new values | "amg": new vectors |');
+  console.log("|---|---|---|---|---|---|---|---|");
+  for (const file of files) {
+    const text = file.endsWith(".obj") ? readFileSync(new URL(`../meshes/${file}`, import.meta.url), "utf8") : scanText;
+    const probe = Mesh.fromObj(text);
+    const V = probe.vertexCount;
+    probe.free();
+    const vertices = Array.from({ length: 8 }, (_, k) => (k * 7919 * 13 + 17) % V);
+    const values = (step) => vertices.map((_, k) => Math.sin(k * 0.7) + (k === 0 ? 0.1 * step : 0));
+    const vectors = (step) => vertices.flatMap((_, k) => [Math.cos(k + 0.1 * (k === 0 ? step : 0)), Math.sin(1.3 * k), 0.4]);
+    const session = (solver) => {
+      const times = { scalarsFirst: [], scalars: [], vectorsFirst: [], vectors: [] };
+      for (let r = 0; r < 3; r++) {
+        const m = Mesh.fromObj(text);
+        let t = performance.now();
+        m.interpolateScalars(vertices, values(0), 1, solver);
+        times.scalarsFirst.push((performance.now() - t) / 1e3);
+        t = performance.now();
+        m.interpolateVectors(vertices, vectors(0), 1, solver);
+        times.vectorsFirst.push((performance.now() - t) / 1e3);
+        for (let step = 1; step <= 2; step++) {
+          t = performance.now();
+          m.interpolateScalars(vertices, values(step + 2 * r), 1, solver);
+          times.scalars.push((performance.now() - t) / 1e3);
+          t = performance.now();
+          m.interpolateVectors(vertices, vectors(step + 2 * r), 1, solver);
+          times.vectors.push((performance.now() - t) / 1e3);
+        }
+        m.free();
+      }
+      return Object.fromEntries(Object.entries(times).map(([k, v]) => [k, middle(v)]));
+    };
+    const auto = session("auto");
+    const amg = session("amg");
+    console.log(`| ${file} | ${V} | ${fmt(auto.scalarsFirst)} | ${fmt(auto.scalars)} | ${fmt(auto.vectorsFirst)} | ${fmt(auto.vectors)} | ${fmt(amg.scalars)} | ${fmt(amg.vectors)} |`);
+  }
+  console.log();
 }
 if (only === "real") process.exit(0);
 if (only === "" || only === "directional") {

@@ -38,7 +38,7 @@
 //! | §7.1, Figs. 2–4, 8, 10 | the paper's numerical experiments | [`experiments`] |
 //! | §7.1, Fig. 2 | vertex mean curvature | [`apps::curvature::mean_curvature`] |
 //! | §7.1, Fig. 4 | Poisson problems | [`apps::poisson::solve_poisson`] |
-//! | §7.2, Fig. 1 | scalar and vector interpolation | [`apps::interpolation::interpolate_scalars`], [`apps::interpolation::interpolate_vectors`] |
+//! | §7.2, Fig. 1 | scalar and vector interpolation | [`apps::interpolation::interpolate_scalars`], [`apps::interpolation::interpolate_vectors`]; prepared: [`apps::interpolation::ScalarInterpolator`], [`apps::interpolation::VectorInterpolator`] |
 //! | §7.2, Eq. 21, Figs. 6 and 9 | Poisson editing | [`apps::editing::poisson_editing`], [`apps::editing::PoissonEditor`] |
 //! | §7.2, Eq. 22, Figs. 7 and 10 | Tutte, ARAP, spectral conformal and projected Newton parameterizations | [`apps::parameterization::tutte`], [`apps::parameterization::arap`], [`apps::parameterization::spectral_conformal`], [`apps::parameterization::minimize_distortion`] |
 //! | §7.2 | heat geodesics, suggestive contours (Fig. 11) | [`apps::geodesic::geodesic_distance`], [`apps::contours::contours`] |

@@ -2,71 +2,297 @@
 //! Fig. 1): values or tangent vectors given at some vertices, extended to the
 //! whole mesh as the minimizers of the Dirichlet energy (Eq. 15) and of the
 //! vector Dirichlet energy (Eq. 20).
+//!
+//! Commentary: an interpolator keeps, per face-connected component, the
+//! Laplacian (L, or L^∇) prepared for solves with held values, built when
+//! the component first gets a value. Up to [`DIRECT_INTERPOLATION_VERTICES`]
+//! it is factored with the given vertices pinned ([`PinnedCholesky`]): new
+//! values at the same vertices (a value being dragged) cost two triangular
+//! solves, new vertices one numeric refactorization. Beyond, or when asked,
+//! multigrid-preconditioned CG holds the values by masking
+//! ([`PreparedSolver`]), warm-started from the previous result, and new
+//! vertices refit the hierarchy. The one-call functions build an
+//! interpolator and use it once.
 
-use super::poisson::{solve_poisson, solve_with_fixed};
+use crate::dec;
 use crate::error::{Error, Result};
-use crate::mesh::PolyMesh;
-use crate::solve::{PcgOptions, PreconditionerKind};
-use crate::vector::{vector_laplacian, Connection};
+use crate::mesh::{Components, PolyMesh};
+use crate::solve::{AmgOptions, LinearSolver, PcgOptions, PinnedCholesky, PreconditionerKind, PreparedSolve, PreparedSolver};
+use crate::vector::{vector_laplacian, vector_laplacian_complex, Connection};
 use nalgebra::{Vector2, Vector3};
 
 /// Harmonic interpolation of `(vertex, value)` pairs: L u = 0 elsewhere, per
 /// face-connected component. `NaN` on components without a given value
 /// (nothing to interpolate there) and at vertices in no face (except where
-/// a value is given).
+/// a value is given). A vertex given twice takes its last value.
 pub fn interpolate_scalars(mesh: &PolyMesh, values: &[(usize, f64)], lambda: f64) -> Result<Vec<f64>> {
-    mesh.require_solvable("scalar interpolation", 1)?;
-    if values.is_empty() {
-        return Err(Error::InvalidArgument("interpolation needs at least one given value".into()));
-    }
-    let mut u = solve_poisson(mesh, &vec![0.0; mesh.vertex_count()], values, lambda, &PcgOptions::default())?.x;
-    blank_components_without_data(mesh, values.iter().map(|&(v, _)| v), |v| u[v] = f64::NAN);
-    Ok(u)
-}
-
-/// Calls `blank(v)` for every vertex of a component that holds none of `given`.
-fn blank_components_without_data(mesh: &PolyMesh, given: impl Iterator<Item = usize>, mut blank: impl FnMut(usize)) {
-    let components = mesh.components();
-    let (per_part, _) = components.distribute(given.map(|v| (v, ())));
-    for (c, _) in components.parts().iter().zip(&per_part).filter(|(_, given)| given.is_empty()) {
-        c.vertices.iter().for_each(|&v| blank(v as usize));
-    }
+    ScalarInterpolator::new(mesh, lambda, LinearSolver::Auto)?.interpolate(mesh, values)
 }
 
 /// Vector Poisson interpolation of tangent vectors `(vertex, world vector)`
 /// (projected to the tangent planes): L^∇ u = 0 elsewhere, per face-connected
 /// component. Returns world vectors; `NaN` on components without a given
-/// vector and at vertices in no face.
+/// vector and at vertices in no face. A vertex given twice takes its last vector.
 pub fn interpolate_vectors(mesh: &PolyMesh, vectors: &[(usize, Vector3<f64>)], lambda: f64) -> Result<Vec<Vector3<f64>>> {
-    mesh.require_solvable("vector interpolation", 2)?;
-    if vectors.is_empty() {
-        return Err(Error::InvalidArgument("interpolation needs at least one given vector".into()));
-    }
-    let nv = mesh.vertex_count();
-    if let Some(&(v, _)) = vectors.iter().find(|(v, d)| *v >= nv || !d.iter().all(|c| c.is_finite())) {
-        return Err(Error::InvalidArgument(format!("vector at vertex {v} is out of range or not finite")));
-    }
-    let components = mesh.components();
-    let (per_part, outside) = components.distribute(vectors.iter().copied());
-    if let Some(&(v, _)) = outside.first() {
-        return Err(Error::InvalidArgument(format!("vector at vertex {v}: it belongs to no face, so it has no tangent plane")));
-    }
-    let nan = Vector3::repeat(f64::NAN);
-    components.solve_each(mesh, &per_part, nan, nan, |part, given| connected_vectors(part, given, lambda))
+    VectorInterpolator::new(mesh, lambda, LinearSolver::Auto)?.interpolate(mesh, vectors)
 }
 
-/// [`interpolate_vectors`] on a connected mesh without isolated vertices.
-fn connected_vectors(mesh: &PolyMesh, vectors: &[(usize, Vector3<f64>)], lambda: f64) -> Result<Vec<Vector3<f64>>> {
-    let connection = Connection::levi_civita(mesh)?;
-    let nv = mesh.vertex_count();
-    let mut fixed = vec![None; 2 * nv];
-    for &(v, d) in vectors {
-        let local = connection.vertex_frames[v].transpose() * d;
-        fixed[2 * v] = Some(local.x);
-        fixed[2 * v + 1] = Some(local.y);
+/// Largest component (vertices) that [`LinearSolver::Auto`] factors. Both
+/// paths give the interpolant to the same digits; the factor answers new
+/// values in two triangular solves where warm-started CG needs dozens of
+/// cycles, and its first call is faster too, up to meshes whose factor
+/// (about 60 entries per vertex for L, twice that memory for L^∇) would
+/// crowd the memory. The limit is the geodesic distance's.
+pub const DIRECT_INTERPOLATION_VERTICES: usize = 150_000;
+
+/// Relative residual of the multigrid path's solves.
+const TOLERANCE: f64 = 1e-10;
+
+/// A component's operator prepared for solves with held values.
+#[derive(Debug)]
+enum Prepared {
+    Direct(Box<PinnedCholesky>),
+    Multigrid(Box<PreparedSolver>),
+}
+
+impl Prepared {
+    /// The solution of A x = 0 with the `Some` entries of `fixed` held.
+    fn solve(&mut self, fixed: &[Option<f64>]) -> Result<Vec<f64>> {
+        let zeros = vec![0.0; fixed.len()];
+        Ok(match self {
+            Prepared::Direct(factor) => factor.solve(&zeros, fixed)?,
+            Prepared::Multigrid(solver) => {
+                // Warm-started from the previous result.
+                let options = PcgOptions { tolerance: TOLERANCE, ..PcgOptions::default() };
+                solver.solve_with(&zeros, &options, PreparedSolve { fixed: Some(fixed), ..PreparedSolve::default() })?.x
+            }
+        })
     }
-    let l = vector_laplacian(mesh, &connection, lambda, 1)?;
-    let x = solve_with_fixed(&l, &vec![0.0; 2 * nv], &fixed, PreconditionerKind::IncompleteCholesky, &PcgOptions::default())?.x;
-    let local: Vec<Vector2<f64>> = x.chunks_exact(2).map(|c| Vector2::new(c[0], c[1])).collect();
-    Ok(connection.to_world(&local))
+
+    /// Numeric factorizations so far (0 on the multigrid path).
+    fn factorizations(&self) -> usize {
+        match self {
+            Prepared::Direct(factor) => factor.factorizations(),
+            Prepared::Multigrid(_) => 0,
+        }
+    }
+}
+
+/// [`interpolate_scalars`] prepared for repeated calls on one mesh: the
+/// Laplacian of Eq. 15 and its multigrid hierarchy are kept per component,
+/// and each call warm-starts from the previous result.
+#[derive(Debug)]
+pub struct ScalarInterpolator {
+    setup: Setup,
+    /// Per component, its prepared Laplacian once it has had a value.
+    parts: Vec<Option<Prepared>>,
+}
+
+impl ScalarInterpolator {
+    /// An interpolator for `mesh` with stabilization λ (Eq. 13) whose
+    /// components are solved by `solver` (`Auto` factors up to
+    /// [`DIRECT_INTERPOLATION_VERTICES`]); the operators are built by the
+    /// first call that gives a component a value.
+    pub fn new(mesh: &PolyMesh, lambda: f64, solver: LinearSolver) -> Result<Self> {
+        let setup = Setup::new(mesh, lambda, solver, "scalar interpolation", 1)?;
+        let parts = setup.components.parts().iter().map(|_| None).collect();
+        Ok(Self { setup, parts })
+    }
+
+    /// The linear solver it was built with.
+    pub fn solver(&self) -> LinearSolver {
+        self.setup.solver
+    }
+
+    /// Numeric factorizations so far, over all components: one per
+    /// component and set of given vertices on the direct path, none on the
+    /// multigrid path (new values alone factor nothing).
+    pub fn factorizations(&self) -> usize {
+        self.parts.iter().flatten().map(Prepared::factorizations).sum()
+    }
+
+    /// The stabilization λ.
+    pub fn lambda(&self) -> f64 {
+        self.setup.lambda
+    }
+
+    /// The harmonic interpolant of `values` on `mesh` (the mesh this
+    /// interpolator was built for), as [`interpolate_scalars`] returns it.
+    pub fn interpolate(&mut self, mesh: &PolyMesh, values: &[(usize, f64)]) -> Result<Vec<f64>> {
+        self.setup.check(mesh)?;
+        if values.is_empty() {
+            return Err(Error::InvalidArgument("interpolation needs at least one given value".into()));
+        }
+        let n = self.setup.vertex_count;
+        if let Some(&(v, _)) = values.iter().find(|(v, x)| *v >= n || !x.is_finite()) {
+            return Err(match v >= n {
+                true => Error::InvalidArgument(format!("value at vertex {v}: the mesh has {n} vertices")),
+                false => Error::InvalidArgument(format!("value at vertex {v} is not finite")),
+            });
+        }
+        let Setup { lambda, solver, ref components, .. } = self.setup;
+        let (per_part, isolated) = components.distribute(values.iter().copied());
+        let mut solved = Vec::with_capacity(per_part.len());
+        for ((slot, component), given) in self.parts.iter_mut().zip(components.parts()).zip(&per_part) {
+            let part = component.mesh(mesh);
+            if given.is_empty() {
+                solved.push(vec![f64::NAN; part.vertex_count()]);
+                continue;
+            }
+            let prepared = match slot {
+                Some(prepared) => prepared,
+                None => {
+                    let laplacian = dec::laplacian(part, lambda)?;
+                    slot.insert(match solver.factors(part.vertex_count(), DIRECT_INTERPOLATION_VERTICES) {
+                        true => Prepared::Direct(Box::new(PinnedCholesky::new(laplacian)?)),
+                        false => {
+                            Prepared::Multigrid(Box::new(PreparedSolver::new(laplacian, PreconditionerKind::Amg, &AmgOptions::default())?))
+                        }
+                    })
+                }
+            };
+            let mut fixed = vec![None; part.vertex_count()];
+            for &(v, x) in given {
+                fixed[v] = Some(x);
+            }
+            solved.push(prepared.solve(&fixed)?);
+        }
+        let mut u = components.scatter_vertices(&solved, f64::NAN);
+        for (v, x) in isolated {
+            u[v] = x;
+        }
+        Ok(u)
+    }
+}
+
+/// [`interpolate_vectors`] prepared for repeated calls on one mesh: the
+/// connection, the vector Laplacian of Eq. 20 (complex form) and its
+/// multigrid hierarchy are kept per component, and each call warm-starts
+/// from the previous result.
+#[derive(Debug)]
+pub struct VectorInterpolator {
+    setup: Setup,
+    /// Per component, its connection and prepared L^∇ once it has had a vector.
+    parts: Vec<Option<(Connection, Prepared)>>,
+}
+
+impl VectorInterpolator {
+    /// An interpolator for `mesh` with stabilization λ (Eq. 20) whose
+    /// components are solved by `solver` (`Auto` factors up to
+    /// [`DIRECT_INTERPOLATION_VERTICES`]); the operators are built by the
+    /// first call that gives a component a vector.
+    pub fn new(mesh: &PolyMesh, lambda: f64, solver: LinearSolver) -> Result<Self> {
+        let setup = Setup::new(mesh, lambda, solver, "vector interpolation", 2)?;
+        let parts = setup.components.parts().iter().map(|_| None).collect();
+        Ok(Self { setup, parts })
+    }
+
+    /// The linear solver it was built with.
+    pub fn solver(&self) -> LinearSolver {
+        self.setup.solver
+    }
+
+    /// Numeric factorizations so far, as [`ScalarInterpolator::factorizations`] counts them.
+    pub fn factorizations(&self) -> usize {
+        self.parts.iter().flatten().map(|(_, prepared)| prepared.factorizations()).sum()
+    }
+
+    /// The stabilization λ.
+    pub fn lambda(&self) -> f64 {
+        self.setup.lambda
+    }
+
+    /// The vector Poisson interpolant of `vectors` on `mesh` (the mesh this
+    /// interpolator was built for), as [`interpolate_vectors`] returns it.
+    pub fn interpolate(&mut self, mesh: &PolyMesh, vectors: &[(usize, Vector3<f64>)]) -> Result<Vec<Vector3<f64>>> {
+        self.setup.check(mesh)?;
+        if vectors.is_empty() {
+            return Err(Error::InvalidArgument("interpolation needs at least one given vector".into()));
+        }
+        let nv = self.setup.vertex_count;
+        if let Some(&(v, _)) = vectors.iter().find(|(v, d)| *v >= nv || !d.iter().all(|c| c.is_finite())) {
+            return Err(Error::InvalidArgument(format!("vector at vertex {v} is out of range or not finite")));
+        }
+        let Setup { lambda, solver, ref components, .. } = self.setup;
+        let (per_part, outside) = components.distribute(vectors.iter().copied());
+        if let Some(&(v, _)) = outside.first() {
+            return Err(Error::InvalidArgument(format!("vector at vertex {v}: it belongs to no face, so it has no tangent plane")));
+        }
+        let nan = Vector3::repeat(f64::NAN);
+        let mut solved = Vec::with_capacity(per_part.len());
+        for ((slot, component), given) in self.parts.iter_mut().zip(components.parts()).zip(&per_part) {
+            let part = component.mesh(mesh);
+            if given.is_empty() {
+                solved.push(vec![nan; part.vertex_count()]);
+                continue;
+            }
+            let (connection, prepared) = match slot {
+                Some(prepared) => prepared,
+                None => slot.insert(prepare_vector_laplacian(part, lambda, solver)?),
+            };
+            let mut fixed = vec![None; 2 * part.vertex_count()];
+            for &(v, d) in given {
+                let local = connection.vertex_frames[v].transpose() * d;
+                fixed[2 * v] = Some(local.x);
+                fixed[2 * v + 1] = Some(local.y);
+            }
+            let x = prepared.solve(&fixed)?;
+            let local: Vec<Vector2<f64>> = x.chunks_exact(2).map(|c| Vector2::new(c[0], c[1])).collect();
+            solved.push(connection.to_world(&local));
+        }
+        Ok(components.scatter_vertices(&solved, nan))
+    }
+}
+
+/// The connection of a connected mesh and its vector Laplacian (degree 1),
+/// factored, or prepared with the complex multigrid of L^∇ + s M,
+/// s = 10⁻⁶ max_v L_vv / a_v (as the smoothest field's): the shift keeps the
+/// hierarchy away from the parallel fields of flat and toroidal pieces,
+/// which are L^∇'s kernel there.
+fn prepare_vector_laplacian(mesh: &PolyMesh, lambda: f64, solver: LinearSolver) -> Result<(Connection, Prepared)> {
+    let connection = Connection::levi_civita(mesh)?;
+    if solver.factors(mesh.vertex_count(), DIRECT_INTERPOLATION_VERTICES) {
+        // The real form; the factorization finds and factors its complex form.
+        let factor = PinnedCholesky::new(vector_laplacian(mesh, &connection, lambda, 1)?)?;
+        return Ok((connection, Prepared::Direct(Box::new(factor))));
+    }
+    let laplacian = vector_laplacian_complex(mesh, &connection, lambda, 1)?;
+    let areas = dec::vertex_areas(mesh);
+    let diagonal = crate::sparse::diagonal_of(&laplacian);
+    let mean_area = areas.iter().sum::<f64>() / areas.len().max(1) as f64;
+    // Vertices whose faces all have (almost) no area are left out of the maximum.
+    let scale = diagonal.iter().zip(&areas).filter(|(_, &a)| a > 1e-8 * mean_area).map(|(d, a)| d / a).fold(0.0, f64::max);
+    let shift: Vec<f64> = areas.iter().flat_map(|&a| [1e-6 * scale * a; 2]).collect();
+    let solver = PreparedSolver::shifted_hermitian(laplacian, &shift, &AmgOptions::vector())?;
+    Ok((connection, Prepared::Multigrid(Box::new(solver))))
+}
+
+/// What both interpolators are built with: λ, the solver, the mesh's size and components.
+#[derive(Debug)]
+struct Setup {
+    lambda: f64,
+    solver: LinearSolver,
+    vertex_count: usize,
+    components: Components,
+}
+
+impl Setup {
+    /// Checks that `operation`'s systems (`unknowns` per corner) fit the solvers and that λ is valid.
+    fn new(mesh: &PolyMesh, lambda: f64, solver: LinearSolver, operation: &str, unknowns: usize) -> Result<Self> {
+        mesh.require_solvable(operation, unknowns)?;
+        dec::check_lambda(lambda)?;
+        Ok(Self { lambda, solver, vertex_count: mesh.vertex_count(), components: mesh.components() })
+    }
+
+    /// Refuses a mesh other than the one the interpolator was built for (by its vertex count).
+    fn check(&self, mesh: &PolyMesh) -> Result<()> {
+        if mesh.vertex_count() != self.vertex_count {
+            return Err(Error::InvalidArgument(format!(
+                "this interpolator was built for {} vertices, not {}",
+                self.vertex_count,
+                mesh.vertex_count()
+            )));
+        }
+        Ok(())
+    }
 }

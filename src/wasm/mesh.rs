@@ -33,6 +33,10 @@ pub struct Mesh {
     /// The last geodesic solver (its time factor and λ), kept so that later
     /// queries reuse its operators, factor and multigrid hierarchy.
     geodesic: std::cell::RefCell<Option<geodesic::GeodesicSolver>>,
+    /// The last scalar and vector interpolators (their λ and solver), kept
+    /// so that new values at the same vertices cost a solve.
+    scalar_interpolator: std::cell::RefCell<Option<interpolation::ScalarInterpolator>>,
+    vector_interpolator: std::cell::RefCell<Option<interpolation::VectorInterpolator>>,
 }
 
 /// A mutable borrow of one of the mesh's caches, or an `Error` (never a
@@ -51,6 +55,8 @@ impl Mesh {
             contours: Default::default(),
             editor: Default::default(),
             geodesic: Default::default(),
+            scalar_interpolator: Default::default(),
+            vector_interpolator: Default::default(),
         }
     }
 
@@ -326,22 +332,52 @@ impl Mesh {
     }
 
     /// Harmonic interpolation (L u = 0) of values given at some vertices.
+    /// `solver`: "auto" (default; factors components up to 150,000
+    /// vertices), "direct" or "amg". The mesh keeps the interpolator of the
+    /// last λ and solver, so new values at the same vertices cost a solve.
     #[wasm_bindgen(js_name = interpolateScalars)]
-    pub fn interpolate_scalars(&self, vertices: &[u32], values: &[f64], lambda: Option<f64>) -> Result<Vec<f64>, JsError> {
+    pub fn interpolate_scalars(
+        &self,
+        vertices: &[u32],
+        values: &[f64],
+        lambda: Option<f64>,
+        solver: Option<String>,
+    ) -> Result<Vec<f64>, JsError> {
         if vertices.len() != values.len() {
             return Err(JsError::new(&format!("{} vertices but {} values", vertices.len(), values.len())));
         }
+        let (lambda, solver) = (lambda.unwrap_or(DEFAULT_LAMBDA), linear_solver(solver.as_deref())?);
         let given: Vec<(usize, f64)> = vertices.iter().zip(values).map(|(&v, &x)| (v as usize, x)).collect();
-        interpolation::interpolate_scalars(&self.inner, &given, lambda.unwrap_or(DEFAULT_LAMBDA)).map_err(js_error)
+        let mut cache = borrow(&self.scalar_interpolator)?;
+        if cache.as_ref().is_none_or(|i| i.lambda() != lambda || i.solver() != solver) {
+            *cache = None;
+            *cache = Some(interpolation::ScalarInterpolator::new(&self.inner, lambda, solver).map_err(js_error)?);
+        }
+        let interpolator = cache.as_mut().ok_or_else(|| JsError::new("internal: no interpolator"))?;
+        interpolator.interpolate(&self.inner, &given).map_err(js_error)
     }
 
     /// Vector Poisson interpolation (L^∇ u = 0, Eq. 20) of tangent vectors given
-    /// at some vertices (3 values each); returns 3V world vectors.
+    /// at some vertices (3 values each); returns 3V world vectors. `solver` and
+    /// the kept interpolator as for `interpolateScalars`.
     #[wasm_bindgen(js_name = interpolateVectors)]
-    pub fn interpolate_vectors(&self, vertices: &[u32], vectors: &[f64], lambda: Option<f64>) -> Result<Vec<f64>, JsError> {
+    pub fn interpolate_vectors(
+        &self,
+        vertices: &[u32],
+        vectors: &[f64],
+        lambda: Option<f64>,
+        solver: Option<String>,
+    ) -> Result<Vec<f64>, JsError> {
         let given = vectors_from(vectors, vertices.len(), "vectors")?;
+        let (lambda, solver) = (lambda.unwrap_or(DEFAULT_LAMBDA), linear_solver(solver.as_deref())?);
         let pairs: Vec<(usize, Vector3<f64>)> = vertices.iter().map(|&v| v as usize).zip(given).collect();
-        interpolation::interpolate_vectors(&self.inner, &pairs, lambda.unwrap_or(DEFAULT_LAMBDA)).map(|w| flatten(&w)).map_err(js_error)
+        let mut cache = borrow(&self.vector_interpolator)?;
+        if cache.as_ref().is_none_or(|i| i.lambda() != lambda || i.solver() != solver) {
+            *cache = None;
+            *cache = Some(interpolation::VectorInterpolator::new(&self.inner, lambda, solver).map_err(js_error)?);
+        }
+        let interpolator = cache.as_mut().ok_or_else(|| JsError::new("internal: no interpolator"))?;
+        interpolator.interpolate(&self.inner, &pairs).map(|w| flatten(&w)).map_err(js_error)
     }
 
     /// Statistics and problems (non-manifold edges, isolated vertices, …) as a plain object.

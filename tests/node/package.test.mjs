@@ -257,6 +257,16 @@ test("direction fields, singularities, geodesics and interpolation", () => {
   const w = mesh.interpolateVectors([0], [normals[1], -normals[0], 0]);
   assert.equal(w.length, 3 * V);
   assert.throws(() => mesh.interpolateScalars([0, 1], [1]), /2 vertices but 1 values/);
+  // The kept interpolator answers new values as a fresh mesh does; both solvers agree.
+  const moved = mesh.interpolateScalars([0, 1], [2, 0.5]);
+  const fresh = Mesh.fromObj(mesh.toObj());
+  assert.deepEqual(moved, fresh.interpolateScalars([0, 1], [2, 0.5]));
+  const amg = fresh.interpolateScalars([0, 1], [2, 0.5], 1, "amg");
+  assert.ok(amg.every((x, i) => Math.abs(x - moved[i]) < 1e-9));
+  assert.deepEqual(mesh.interpolateVectors([0], [0, 1, 1]), fresh.interpolateVectors([0], [0, 1, 1], 1, "direct"));
+  assert.throws(() => mesh.interpolateScalars([0], [1], 1, "lu"), /unknown solver 'lu'/);
+  assert.equal(mesh.interpolateScalars([0, 1], [2, 0.5])[1], 0.5);
+  fresh.free();
   mesh.free();
 });
 

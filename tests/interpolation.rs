@@ -1,0 +1,147 @@
+//! Scalar and vector interpolation (Fig. 1) through both solvers: harmonic
+//! where free, exact where given, on a real non-planar quad mesh; prepared
+//! interpolators answer new values as a fresh call does without
+//! refactoring; components without values stay NaN and cost nothing.
+
+mod common;
+
+use nalgebra::Vector3;
+use polyddg::apps::interpolation::{interpolate_scalars, interpolate_vectors, ScalarInterpolator, VectorInterpolator};
+use polyddg::solve::LinearSolver;
+use polyddg::sparse::spmv;
+use polyddg::vector::{vector_laplacian, Connection};
+use polyddg::{dec, generate, PolyMesh};
+
+fn spot() -> PolyMesh {
+    let text = std::fs::read_to_string(common::shared_mesh_dir().join("spot_quadrangulated.obj")).unwrap();
+    polyddg::read_obj(&text).unwrap()
+}
+
+/// Eight spread vertices with values that depend on `seed`.
+fn given_values(n: usize, seed: f64) -> Vec<(usize, f64)> {
+    (0..8).map(|k| ((k * 7919 * 13 + 17) % n, (k as f64 * 0.7 + seed).sin())).collect()
+}
+
+fn given_vectors(mesh: &PolyMesh, seed: f64) -> Vec<(usize, Vector3<f64>)> {
+    let n = mesh.vertex_count();
+    (0..5).map(|k| ((k * 7919 * 13 + 17) % n, Vector3::new((k as f64 + seed).cos(), (k as f64 * 1.3).sin(), 0.4 + seed))).collect()
+}
+
+/// ‖(A x)_F‖ / ‖(A x_C)_F‖ over the free unknowns, x_C the given ones (zero elsewhere).
+fn free_residual(a: &polyddg::Csr, x: &[f64], given: &[bool]) -> f64 {
+    let n = a.rows();
+    let (mut ax, mut ac) = (vec![0.0; n], vec![0.0; n]);
+    spmv(a, x, &mut ax);
+    let held: Vec<f64> = (0..n).map(|i| if given[i] { x[i] } else { 0.0 }).collect();
+    spmv(a, &held, &mut ac);
+    let norm = |v: &[f64]| (0..n).filter(|&i| !given[i]).map(|i| v[i] * v[i]).sum::<f64>().sqrt();
+    norm(&ax) / norm(&ac)
+}
+
+fn largest_difference<T: Copy>(a: &[T], b: &[T], d: impl Fn(T, T) -> f64) -> f64 {
+    a.iter().zip(b).fold(0.0f64, |m, (&x, &y)| m.max(d(x, y)))
+}
+
+#[test]
+fn interpolants_are_harmonic_where_free_and_exact_where_given() {
+    let mesh = spot();
+    let n = mesh.vertex_count();
+    let l = dec::laplacian(&mesh, 1.0).unwrap();
+    let values = given_values(n, 0.0);
+    let mut given = vec![false; n];
+    values.iter().for_each(|&(v, _)| given[v] = true);
+    let connection = Connection::levi_civita(&mesh).unwrap();
+    let lv = vector_laplacian(&mesh, &connection, 1.0, 1).unwrap();
+    let vectors = given_vectors(&mesh, 0.0);
+    let mut given_pairs = vec![false; 2 * n];
+    vectors.iter().for_each(|&(v, _)| (given_pairs[2 * v], given_pairs[2 * v + 1]) = (true, true));
+    // Measured: direct 3.2e-15 (scalars) and 1.9e-15 (vectors), multigrid
+    // 5.8e-11 and 7.4e-11 (CG to a relative residual of 1e-10).
+    for (solver, bound) in [(LinearSolver::Direct, 8e-15), (LinearSolver::Multigrid, 1.5e-10)] {
+        let u = ScalarInterpolator::new(&mesh, 1.0, solver).unwrap().interpolate(&mesh, &values).unwrap();
+        assert!(values.iter().all(|&(v, x)| u[v] == x), "{solver:?}: a given value changed");
+        let residual = free_residual(&l, &u, &given);
+        assert!(residual < bound, "{solver:?}: scalar residual {residual:.1e}");
+        let w = VectorInterpolator::new(&mesh, 1.0, solver).unwrap().interpolate(&mesh, &vectors).unwrap();
+        for &(v, d) in &vectors {
+            let frame = connection.vertex_frames[v];
+            let tangent = frame * (frame.transpose() * d);
+            assert!((w[v] - tangent).norm() < 1e-14 * d.norm(), "{solver:?}: vector at {v} is not its tangent part");
+        }
+        let local: Vec<f64> = connection.to_vertex_coordinates(&w).iter().flat_map(|u| [u.x, u.y]).collect();
+        let residual = free_residual(&lv, &local, &given_pairs);
+        assert!(residual < bound, "{solver:?}: vector residual {residual:.1e}");
+    }
+}
+
+#[test]
+fn an_interpolator_answers_new_values_as_a_fresh_call_without_refactoring() {
+    let mesh = spot();
+    let n = mesh.vertex_count();
+    let mut scalars = ScalarInterpolator::new(&mesh, 1.0, LinearSolver::Auto).unwrap();
+    let mut vectors = VectorInterpolator::new(&mesh, 1.0, LinearSolver::Auto).unwrap();
+    let mut amg = ScalarInterpolator::new(&mesh, 1.0, LinearSolver::Multigrid).unwrap();
+    for seed in [0.0, 0.3, 1.1] {
+        let values = given_values(n, seed);
+        let u = scalars.interpolate(&mesh, &values).unwrap();
+        // The same factor and right-hand side as a fresh call's: the same bits.
+        assert_eq!(u, interpolate_scalars(&mesh, &values, 1.0).unwrap(), "seed {seed}: scalars differ from a fresh call");
+        // The warm-started multigrid reaches the same interpolant.
+        let v = amg.interpolate(&mesh, &values).unwrap();
+        let difference = largest_difference(&u, &v, |a, b| (a - b).abs());
+        // Measured 3.6e-11 to 8.1e-11 (values of order 1).
+        assert!(difference < 1.6e-10, "seed {seed}: multigrid differs by {difference:.1e}");
+        let d = given_vectors(&mesh, seed);
+        let w = vectors.interpolate(&mesh, &d).unwrap();
+        assert_eq!(w, interpolate_vectors(&mesh, &d, 1.0).unwrap(), "seed {seed}: vectors differ from a fresh call");
+    }
+    assert_eq!((scalars.factorizations(), vectors.factorizations(), amg.factorizations()), (1, 1, 0));
+    // Another vertex: one refactorization each.
+    let mut values = given_values(n, 0.0);
+    values.push((n - 1, 3.0));
+    let u = scalars.interpolate(&mesh, &values).unwrap();
+    assert_eq!(u[n - 1], 3.0);
+    // Refactored on the first analysis, as a fresh call analyses the same pattern.
+    assert_eq!(u, interpolate_scalars(&mesh, &values, 1.0).unwrap());
+    let mut d = given_vectors(&mesh, 0.0);
+    d.push((n - 1, Vector3::new(0.0, 1.0, 1.0)));
+    let w = vectors.interpolate(&mesh, &d).unwrap();
+    assert_eq!(w, interpolate_vectors(&mesh, &d, 1.0).unwrap());
+    assert_eq!((scalars.factorizations(), vectors.factorizations()), (2, 2));
+}
+
+#[test]
+fn components_without_values_are_nan_and_build_nothing() {
+    let (cube, torus) = (generate::cube_sphere(6), generate::torus(1.0, 0.4, 16, 8, generate::TorusTiling::Quads));
+    let mut positions = cube.positions().to_vec();
+    positions.extend(torus.positions().iter().map(|p| p + Vector3::new(5.0, 0.0, 0.0)));
+    let offset = cube.vertex_count();
+    let faces: Vec<Vec<usize>> = cube
+        .faces()
+        .map(|f| f.iter().map(|&v| v as usize).collect())
+        .chain(torus.faces().map(|f| f.iter().map(|&v| v as usize + offset).collect()))
+        .collect();
+    let mesh = PolyMesh::new(positions, &faces).unwrap();
+    let mut interpolator = ScalarInterpolator::new(&mesh, 1.0, LinearSolver::Direct).unwrap();
+    let u = interpolator.interpolate(&mesh, &[(0, 1.0), (5, -1.0)]).unwrap();
+    assert!(u[..offset].iter().all(|x| x.is_finite()) && u[offset..].iter().all(|x| x.is_nan()));
+    assert_eq!(interpolator.factorizations(), 1, "the torus has no value, so no factor");
+    // The cube's interpolant is its own: the same as on the cube alone.
+    let alone = interpolate_scalars(&cube, &[(0, 1.0), (5, -1.0)], 1.0).unwrap();
+    let difference = largest_difference(&u[..offset], &alone, |a, b| (a - b).abs());
+    // Measured 5.8e-16: rounding (the component is a copy, its vertices in another order).
+    assert!(difference < 1.5e-15, "the cube's values differ from the cube alone's by {difference:.1e}");
+    let u = interpolator.interpolate(&mesh, &[(0, 1.0), (offset + 3, 2.0)]).unwrap();
+    assert!(u.iter().all(|x| x.is_finite()));
+    // A constant on the cube (one value), 2 on the torus.
+    assert!(u[..offset].iter().all(|x| (x - 1.0).abs() < 1e-12) && u[offset..].iter().all(|x| (x - 2.0).abs() < 1e-12));
+    assert_eq!(interpolator.factorizations(), 3);
+    // Another mesh, no values, a bad λ: named errors.
+    let message = |e: polyddg::Error| e.to_string();
+    assert!(message(interpolator.interpolate(&cube, &[(0, 1.0)]).unwrap_err()).contains("built for"));
+    assert!(message(interpolator.interpolate(&mesh, &[]).unwrap_err()).contains("at least one"));
+    assert!(message(interpolator.interpolate(&mesh, &[(0, f64::NAN)]).unwrap_err()).contains("not finite"));
+    assert!(ScalarInterpolator::new(&mesh, -1.0, LinearSolver::Auto).is_err());
+    // It keeps working after the errors.
+    assert_eq!(interpolator.interpolate(&mesh, &[(0, 1.0), (offset + 3, 2.0)]).unwrap(), u);
+}
