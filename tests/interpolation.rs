@@ -145,3 +145,30 @@ fn components_without_values_are_nan_and_build_nothing() {
     // It keeps working after the errors.
     assert_eq!(interpolator.interpolate(&mesh, &[(0, 1.0), (offset + 3, 2.0)]).unwrap(), u);
 }
+
+#[test]
+fn a_laplacian_singular_on_the_free_vertices_is_left_to_multigrid_by_auto_and_refused_by_direct() {
+    // λ = 0 on a grid of squares: the checkerboard joins the constants in
+    // L's kernel, so one given value leaves A_FF singular.
+    let mesh = generate::grid_quads(10, 10);
+    let n = mesh.vertex_count();
+    let values = [(0usize, 1.0)];
+    match ScalarInterpolator::new(&mesh, 0.0, LinearSolver::Direct).unwrap().interpolate(&mesh, &values) {
+        Err(polyddg::Error::Solve(polyddg::error::SolveError::Factorization { column, .. })) => assert!(column < n),
+        other => panic!("a singular system must fail by name on the direct path, got {:?}", other.map(|u| u.len())),
+    }
+    let mut auto = ScalarInterpolator::new(&mesh, 0.0, LinearSolver::Auto).unwrap();
+    let u = auto.interpolate(&mesh, &values).unwrap();
+    assert_eq!(u[0], 1.0);
+    let mut given = vec![false; n];
+    given[0] = true;
+    let residual = free_residual(&dec::laplacian(&mesh, 0.0).unwrap(), &u, &given);
+    // Measured 3.2e-15: the right-hand side lies in the range, and CG stays there.
+    assert!(residual < 1e-12, "residual {residual:.1e}");
+    // The component stays on multigrid: new values factor nothing.
+    auto.interpolate(&mesh, &[(0, 2.0)]).unwrap();
+    assert_eq!(auto.factorizations(), 0, "the component is left to multigrid");
+    // With λ = 1 the same value factors and is the constant.
+    let u = interpolate_scalars(&mesh, &values, 1.0).unwrap();
+    assert!(u.iter().all(|x| (x - 1.0).abs() < 1e-12));
+}

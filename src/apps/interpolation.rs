@@ -9,6 +9,7 @@
 //! it is factored with the given vertices pinned ([`PinnedCholesky`]): new
 //! values at the same vertices (a value being dragged) cost two triangular
 //! solves, new vertices one numeric refactorization. Beyond, or when asked,
+//! or when the factorization finds L not definite on the free vertices,
 //! multigrid-preconditioned CG holds the values by masking
 //! ([`PreparedSolver`]), warm-started from the previous result, and new
 //! vertices refit the hierarchy. The one-call functions build an
@@ -155,7 +156,16 @@ impl ScalarInterpolator {
             for &(v, x) in given {
                 fixed[v] = Some(x);
             }
-            solved.push(prepared.solve(&fixed)?);
+            let u = match prepared.solve(&fixed) {
+                Err(error) if falls_back(solver, &error) => {
+                    let laplacian = dec::laplacian(part, lambda)?;
+                    *prepared =
+                        Prepared::Multigrid(Box::new(PreparedSolver::new(laplacian, PreconditionerKind::Amg, &AmgOptions::default())?));
+                    prepared.solve(&fixed)?
+                }
+                result => result?,
+            };
+            solved.push(u);
         }
         let mut u = components.scatter_vertices(&solved, f64::NAN);
         for (v, x) in isolated {
@@ -236,12 +246,26 @@ impl VectorInterpolator {
                 fixed[2 * v] = Some(local.x);
                 fixed[2 * v + 1] = Some(local.y);
             }
-            let x = prepared.solve(&fixed)?;
+            let x = match prepared.solve(&fixed) {
+                Err(error) if falls_back(solver, &error) => {
+                    *prepared = prepare_vector_laplacian(part, lambda, LinearSolver::Multigrid)?.1;
+                    prepared.solve(&fixed)?
+                }
+                result => result?,
+            };
             let local: Vec<Vector2<f64>> = x.chunks_exact(2).map(|c| Vector2::new(c[0], c[1])).collect();
             solved.push(connection.to_world(&local));
         }
         Ok(components.scatter_vertices(&solved, nan))
     }
+}
+
+/// Whether `Auto` leaves a failed factorization for multigrid CG: a matrix
+/// that is not definite on the free vertices (λ = 0 on quads, whose
+/// Laplacian then has hourglass modes besides the constants) has
+/// interpolants, none unique, and CG finds one.
+fn falls_back(solver: LinearSolver, error: &Error) -> bool {
+    solver == LinearSolver::Auto && matches!(error, Error::Solve(crate::error::SolveError::Factorization { .. }))
 }
 
 /// The connection of a connected mesh and its vector Laplacian (degree 1),
