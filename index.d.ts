@@ -242,6 +242,13 @@ export interface EditingOptions {
   lambda?: number;
   /** `"rest"` (default) keeps the rest points in the stabilization; `"flatten"` drops them (Fig. 6, centre). */
   stabilization?: "rest" | "flatten";
+  /**
+   * `"direct"` factors L once per set of fixed vertices (sparse Cholesky), so a drag frame is three pairs of
+   * triangular solves; `"amg"` solves by multigrid CG warm-started from the last result (relative residual
+   * 1e-10); `"auto"` (default) factors meshes of up to 150,000 vertices, and leaves to CG a Laplacian that is
+   * not definite on the free vertices (λ = 0 on quads), which `"direct"` refuses.
+   */
+  solver?: LinearSolverName;
 }
 
 /** How a parameterization solves its repeated linear systems: `"auto"`, `"direct"` (sparse Cholesky) or `"amg"` (multigrid CG). */
@@ -709,7 +716,8 @@ export class Mesh {
    * @param lambda Stabilization λ. Default 1.
    * @param solver `"direct"` factors L with the given vertices pinned (sparse Cholesky, nested dissection);
    *   `"amg"` solves by multigrid-preconditioned CG to a relative residual of 1e-10, warm-started from the
-   *   last result; `"auto"` (default) factors components of up to 150,000 vertices.
+   *   last result; `"auto"` (default) factors components of up to 150,000 vertices, and leaves to CG one whose
+   *   L is not definite on the free vertices (λ = 0 on quads: hourglass modes), which `"direct"` refuses.
    */
   interpolateScalars(
     vertices: Uint32Array | number[],
@@ -742,8 +750,8 @@ export class Mesh {
   /**
    * Poisson editing (Eq. 21, Figs. 6 and 9): new positions (3V) minimizing Σ_f a_f ‖G_f(Y − X J_f)‖² + λ‖P_f D_f(Y − X J_f)‖².
    * A face-connected component without fixed vertices keeps its centroid; vertices in no face stay where they are.
-   * The mesh keeps the editor for the next call with the same λ and stabilization, which warm-starts from this
-   * result, so a drag re-solves only.
+   * The mesh keeps the editor for the next call with the same λ, stabilization and solver: with the same fixed
+   * vertices a drag frame re-solves with the kept factor (or warm-starts the multigrid from this result).
    * @param jacobians Per-face targets J_f, 9F, row-major.
    */
   poissonEditing(jacobians: Float64Array | number[], options?: EditingOptions): Float64Array;

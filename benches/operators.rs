@@ -140,27 +140,41 @@ fn application_benchmarks() {
     use polyddg::apps::parameterization::{
         arap, mean_conformal_distortion, minimize_distortion, spectral_conformal, ArapOptions, NewtonOptions, SpectralOptions,
     };
+    use polyddg::solve::LinearSolver;
     println!("\n| application (native) | V | time | detail |");
     println!("|---|---|---|---|");
-    let face = generate::cube_sphere(29);
-    let pose: Vec<nalgebra::Vector3<f64>> = face.positions().iter().map(|p| nalgebra::Vector3::new(p.x * 1.2, p.y, p.z * 0.9)).collect();
-    let targets = full_jacobians(&face, &pose).unwrap();
-    let t = median(5, || {
-        black_box(poisson_editing(&face, &targets, &[(0, pose[0])], &EditingOptions::default()).unwrap());
-    });
-    println!("| Poisson editing (Eq. 21), cube sphere | {} | {} | Laplacian + AMG setup + 3 solves to 1e-10 |", face.vertex_count(), ms(t));
-    let mut editor = polyddg::apps::editing::PoissonEditor::new(&face, &EditingOptions::default()).unwrap();
-    editor.solve(&face, &targets, &[(0, pose[0])]).unwrap();
-    let mut step = 0.0;
-    let t = median(9, || {
-        // The next frame of a drag: a slightly different stretch.
-        step += 0.01;
-        let next: Vec<nalgebra::Vector3<f64>> =
-            face.positions().iter().map(|p| nalgebra::Vector3::new(p.x * (1.2 + step), p.y, p.z * 0.9)).collect();
-        let targets = full_jacobians(&face, &next).unwrap();
-        black_box(editor.solve(&face, &targets, &[(0, next[0])]).unwrap());
-    });
-    println!("| Poisson editing re-solve (prepared, warm start), cube sphere | {} | {} | targets of the next drag frame (incl. their deformation gradients) + 3 warm solves |", face.vertex_count(), ms(t));
+    for (n, solver) in [(29, LinearSolver::Auto), (29, LinearSolver::Multigrid), (129, LinearSolver::Auto), (129, LinearSolver::Multigrid)]
+    {
+        let face = generate::cube_sphere(n);
+        let pose: Vec<nalgebra::Vector3<f64>> =
+            face.positions().iter().map(|p| nalgebra::Vector3::new(p.x * 1.2, p.y, p.z * 0.9)).collect();
+        let targets = full_jacobians(&face, &pose).unwrap();
+        let options = EditingOptions { solver, ..EditingOptions::default() };
+        let t = median(3, || {
+            black_box(poisson_editing(&face, &targets, &[(0, pose[0])], &options).unwrap());
+        });
+        let (how, solves) = match solver {
+            LinearSolver::Multigrid => ("multigrid setup + 3 CG solves to 1e-10", "3 warm-started CG solves"),
+            _ => ("factor of L + 3 solves", "3 pairs of triangular solves"),
+        };
+        println!("| Poisson editing (Eq. 21), cube sphere, {solver:?} | {} | {} | Laplacian + {how} |", face.vertex_count(), ms(t));
+        let mut editor = polyddg::apps::editing::PoissonEditor::new(&face, &options).unwrap();
+        editor.solve(&face, &targets, &[(0, pose[0])]).unwrap();
+        let mut step = 0.0;
+        let t = median(9, || {
+            // The next frame of a drag: a slightly different stretch.
+            step += 0.01;
+            let next: Vec<nalgebra::Vector3<f64>> =
+                face.positions().iter().map(|p| nalgebra::Vector3::new(p.x * (1.2 + step), p.y, p.z * 0.9)).collect();
+            let targets = full_jacobians(&face, &next).unwrap();
+            black_box(editor.solve(&face, &targets, &[(0, next[0])]).unwrap());
+        });
+        println!(
+            "| Poisson editing re-solve (prepared), cube sphere, {solver:?} | {} | {} | targets of the next drag frame (incl. their deformation gradients) + {solves} |",
+            face.vertex_count(),
+            ms(t)
+        );
+    }
     for n in [36, 110] {
         let disk = cut_cube_sphere(n);
         let mut result = None;

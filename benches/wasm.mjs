@@ -145,30 +145,45 @@ if (only === "solvers") process.exit(0);
 if (only === "" || only === "applications") {
   console.log("| application (wasm) | V | time | detail |");
   console.log("|---|---|---|---|");
-  const face = cubeSphere(29);
-  const mesh = Mesh.fromArrays(face.positions, face.sizes, face.faces);
-  const pose = face.positions.map((x, i) => (i % 3 === 0 ? 1.2 * x : i % 3 === 2 ? 0.9 * x : x));
-  const J = mesh.deformationGradients(pose, { complete: true });
-  // First call on fresh meshes (editor built), then the frames of a drag (editor kept, warm starts).
-  const edit = median(3, () => {
-    const fresh = Mesh.fromArrays(face.positions, face.sizes, face.faces);
-    const t = performance.now();
-    fresh.poissonEditing(J, { fixedVertices: [0], fixedPositions: pose.subarray(0, 3) });
-    const seconds = (performance.now() - t) / 1e3;
-    fresh.free();
-    return seconds;
-  }, true);
-  console.log(`| Poisson editing (Eq. 21), cube sphere | ${mesh.vertexCount} | ${fmt(edit)} | first call: Laplacian + AMG setup + 3 solves to 1e-10 |`);
-  mesh.poissonEditing(J, { fixedVertices: [0], fixedPositions: pose.subarray(0, 3) });
-  let step = 0;
-  const frame = median(9, () => {
-    step += 0.01;
-    const next = face.positions.map((x, i) => (i % 3 === 0 ? (1.2 + step) * x : i % 3 === 2 ? 0.9 * x : x));
-    const targets = mesh.deformationGradients(next, { complete: true });
-    mesh.poissonEditing(targets, { fixedVertices: [0], fixedPositions: next.subarray(0, 3) });
-  });
-  console.log(`| Poisson editing re-solve (editor kept, warm start), cube sphere | ${mesh.vertexCount} | ${fmt(frame)} | next drag frame: its deformation gradients + 3 warm solves |`);
-  mesh.free();
+  // First call on fresh meshes (editor built), then the frames of a drag
+  // (editor kept): factored (the default) and by multigrid CG. V8 compiles
+  // wasm lazily: one edit per solver on a small sphere first, so that the
+  // first table row does not time the compilation.
+  {
+    const small = cubeSphere(8);
+    const warm = Mesh.fromArrays(small.positions, small.sizes, small.faces);
+    const identity = warm.deformationGradients(small.positions, { complete: true });
+    for (const solver of ["auto", "amg"]) warm.poissonEditing(identity, { fixedVertices: [0], fixedPositions: small.positions.subarray(0, 3), solver });
+    warm.free();
+  }
+  for (const [n, solver] of [[29, "auto"], [29, "amg"], [129, "auto"], [129, "amg"]]) {
+    const face = cubeSphere(n);
+    const pose = face.positions.map((x, i) => (i % 3 === 0 ? 1.2 * x : i % 3 === 2 ? 0.9 * x : x));
+    const mesh = Mesh.fromArrays(face.positions, face.sizes, face.faces);
+    const J = mesh.deformationGradients(pose, { complete: true });
+    const options = (positions) => ({ fixedVertices: [0], fixedPositions: positions.subarray(0, 3), solver });
+    const edit = median(3, () => {
+      const fresh = Mesh.fromArrays(face.positions, face.sizes, face.faces);
+      const t = performance.now();
+      fresh.poissonEditing(J, options(pose));
+      const seconds = (performance.now() - t) / 1e3;
+      fresh.free();
+      return seconds;
+    }, true);
+    const how = solver === "amg" ? "multigrid setup + 3 CG solves to 1e-10" : "factor of L + 3 solves";
+    console.log(`| Poisson editing (Eq. 21), cube sphere, solver "${solver}" | ${mesh.vertexCount} | ${fmt(edit)} | first call: Laplacian + ${how} |`);
+    mesh.poissonEditing(J, options(pose));
+    let step = 0;
+    const frame = median(9, () => {
+      step += 0.01;
+      const next = face.positions.map((x, i) => (i % 3 === 0 ? (1.2 + step) * x : i % 3 === 2 ? 0.9 * x : x));
+      const targets = mesh.deformationGradients(next, { complete: true });
+      mesh.poissonEditing(targets, options(next));
+    });
+    const solves = solver === "amg" ? "3 warm-started CG solves" : "3 pairs of triangular solves";
+    console.log(`| Poisson editing re-solve (editor kept), cube sphere, solver "${solver}" | ${mesh.vertexCount} | ${fmt(frame)} | next drag frame: its deformation gradients + ${solves} |`);
+    mesh.free();
+  }
   for (const n of [36, 110]) {
     const sphere = cubeSphere(n);
     // Keep the faces whose centre has z < 0.6: a disk-like quad mesh.

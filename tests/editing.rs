@@ -5,6 +5,7 @@ use polyddg::apps::editing::{
     blend_poses, deformation_gradients, full_jacobians, poisson_editing, EditingOptions, PoissonEditor, Stabilization,
 };
 use polyddg::local::Face;
+use polyddg::solve::LinearSolver;
 use polyddg::{dec, generate, read_obj, PolyMesh};
 
 fn spot() -> PolyMesh {
@@ -139,9 +140,35 @@ fn a_prepared_editor_re_solves_to_the_one_shot_result() {
         let d = max_distance(&again, &once);
         assert!(d < 1e-7, "step {step}: re-solve differs from the one-shot solve by {d}");
     }
+    // One fixed set over the drag: one factorization.
+    assert_eq!(editor.factorizations(), 1);
     // Closed editing (no fixed vertices) keeps the centroid in both paths.
     let targets = vec![Matrix3::identity(); mesh.face_count()];
     let again = editor.solve(&mesh, &targets, &[]).unwrap();
     assert!(max_distance(&again, mesh.positions()) < 1e-6);
     assert!(editor.solve(&mesh, &targets[1..], &[]).is_err());
+}
+
+#[test]
+fn the_factored_and_the_multigrid_editor_agree_pinned_and_closed() {
+    let mesh = spot();
+    let direct = EditingOptions { solver: LinearSolver::Direct, ..EditingOptions::default() };
+    let multigrid = EditingOptions { solver: LinearSolver::Multigrid, ..EditingOptions::default() };
+    let (mut factored, mut iterative) = (PoissonEditor::new(&mesh, &direct).unwrap(), PoissonEditor::new(&mesh, &multigrid).unwrap());
+    let pose: Vec<Vector3<f64>> = mesh.positions().iter().map(|p| Vector3::new(p.x * 1.2 + 0.1 * p.y, p.y, p.z / 1.2)).collect();
+    let targets = full_jacobians(&mesh, &pose).unwrap();
+    let size = mesh.positions().iter().map(|p| p.norm()).fold(0.0, f64::max);
+    let handles = [(0usize, pose[0]), (500, pose[500] + Vector3::new(0.0, 0.05, 0.0))];
+    for fixed in [&handles[..], &[]] {
+        let a = factored.solve(&mesh, &targets, fixed).unwrap();
+        let b = iterative.solve(&mesh, &targets, fixed).unwrap();
+        let d = max_distance(&a, &b) / size;
+        // Measured: 1.7e-11 with handles, 5.2e-12 closed (CG to 1e-10).
+        assert!(d < 3.5e-11, "{} fixed: the two solvers differ by {d:.1e} of the size", fixed.len());
+        for &(v, p) in fixed {
+            assert_eq!(a[v], p, "a handle moved");
+        }
+    }
+    // With handles, then closed (vertex 0 pinned internally): two sets, two factorizations.
+    assert_eq!((factored.factorizations(), iterative.factorizations()), (2, 0));
 }

@@ -13,14 +13,18 @@
 //! Commentary: targets J_f built from deformation gradients alone lose the
 //! rest polygons' heights (nᵗ G_f = 0), so [`full_jacobians`] completes them
 //! with the normal map n_f ↦ n_f(Y); with J_f = I the rest shape comes back
-//! exactly, which is the point of Fig. 6.
+//! exactly, which is the point of Fig. 6. The editor factors L once per set
+//! of fixed vertices ([`PinnedCholesky`], up to [`DIRECT_EDITING_VERTICES`]),
+//! so a drag frame is three pairs of triangular solves; beyond, or when
+//! asked, warm-started multigrid CG.
 
 use crate::dec;
+use crate::error::SolveError;
 use crate::error::{Error, Result};
 use crate::local::Face;
 use crate::mesh::PolyMesh;
 use crate::solve::AmgOptions;
-use crate::solve::{PcgOptions, PreconditionerKind, PreparedSolve, PreparedSolver};
+use crate::solve::{LinearSolver, PcgOptions, PinnedCholesky, PreconditionerKind, PreparedSolve, PreparedSolver};
 use nalgebra::{DMatrix, Matrix3, Vector3};
 
 fn face_points(positions: &[Vector3<f64>], face: &[u32]) -> Vec<Vector3<f64>> {
@@ -85,14 +89,30 @@ pub struct EditingOptions {
     pub lambda: f64,
     /// Default [`Stabilization::RestPoints`].
     pub stabilization: Stabilization,
-    /// Relative residual of the three solves. Default 1e-10.
+    /// Relative residual of the three solves on the multigrid path. Default 1e-10.
     pub tolerance: f64,
+    /// `Auto` (default) factors L up to [`DIRECT_EDITING_VERTICES`] vertices.
+    pub solver: LinearSolver,
 }
 
 impl Default for EditingOptions {
     fn default() -> Self {
-        Self { lambda: 1.0, stabilization: Stabilization::RestPoints, tolerance: 1e-10 }
+        Self { lambda: 1.0, stabilization: Stabilization::RestPoints, tolerance: 1e-10, solver: LinearSolver::Auto }
     }
+}
+
+/// Largest mesh (vertices) whose Laplacian [`LinearSolver::Auto`] factors
+/// for editing, as for interpolation
+/// ([`super::interpolation::DIRECT_INTERPOLATION_VERTICES`]): a drag frame is
+/// then three pairs of triangular solves instead of three warm-started CG
+/// solves, and a new set of fixed vertices one refactorization.
+pub const DIRECT_EDITING_VERTICES: usize = 150_000;
+
+/// The editor's solves of L: a factor pinned at the fixed vertices, or
+/// multigrid CG holding them by masking.
+enum EditorSolver {
+    Direct(Box<PinnedCholesky>),
+    Multigrid(Box<PreparedSolver>),
 }
 
 /// Minimizes Eq. 21 for per-face targets J_f: L Y = Σ_f L_f X_f J_f, with the
@@ -109,15 +129,17 @@ pub fn poisson_editing(
     PoissonEditor::new(mesh, options)?.solve(mesh, jacobians, fixed)
 }
 
-/// Eq. 21 prepared for interactive editing: the Laplacian's multigrid
-/// hierarchy and each face's right-hand-side block are built once for the
-/// rest shape; every [`PoissonEditor::solve`] then assembles Σ_f B_f X_f J_f
-/// and warm-starts the three solves from the previous result.
+/// Eq. 21 prepared for interactive editing: the Laplacian (factored per
+/// set of fixed vertices, or its multigrid hierarchy) and each face's
+/// right-hand-side block are built once for the rest shape; every
+/// [`PoissonEditor::solve`] then assembles Σ_f B_f X_f J_f and solves for
+/// the three coordinates (warm-started from the previous result on the
+/// multigrid path).
 pub struct PoissonEditor {
     options: EditingOptions,
     /// Per face, B_f X_f (n_f × 3): L_f X_f, or a_f G_fᵗG_f X_f when flattening.
     rest_blocks: Vec<DMatrix<f64>>,
-    solver: PreparedSolver,
+    solver: EditorSolver,
     vertex_areas: Vec<f64>,
     /// Face-connected component of each vertex (topology labels).
     labels: Vec<u32>,
@@ -166,12 +188,16 @@ impl PoissonEditor {
             let x = DMatrix::from_fn(face.len(), 3, |i, c| mesh.positions()[face[i] as usize][c]);
             rest_blocks.push(block * x);
         }
+        let solver = match options.solver.factors(mesh.vertex_count(), DIRECT_EDITING_VERTICES) {
+            true => EditorSolver::Direct(Box::new(PinnedCholesky::new(l)?)),
+            // Several components pinned one vertex each can leave a coarse
+            // aggregate without energy; incomplete Cholesky has no levels.
+            false => EditorSolver::Multigrid(Box::new(PreparedSolver::new(l, preconditioner, &AmgOptions::default())?)),
+        };
         Ok(Self {
             options: options.clone(),
             rest_blocks,
-            // Several components pinned one vertex each can leave a coarse
-            // aggregate without energy; incomplete Cholesky has no levels.
-            solver: PreparedSolver::new(l, preconditioner, &AmgOptions::default())?,
+            solver,
             vertex_areas: dec::vertex_areas(mesh),
             labels: mesh.topology().vertex_components().to_vec(),
             label_count: mesh.topology().component_count(),
@@ -183,6 +209,15 @@ impl PoissonEditor {
     /// The options it was prepared with.
     pub fn options(&self) -> &EditingOptions {
         &self.options
+    }
+
+    /// Numeric factorizations so far: one per set of fixed vertices on the
+    /// direct path, none on the multigrid path.
+    pub fn factorizations(&self) -> usize {
+        match &self.solver {
+            EditorSolver::Direct(factor) => factor.factorizations(),
+            EditorSolver::Multigrid(_) => 0,
+        }
     }
 
     /// Solves Eq. 21 for `jacobians` (one per face) with `fixed` vertices, warm-started.
@@ -207,7 +242,13 @@ impl PoissonEditor {
         // one vertex and re-centred afterwards.
         let closed = fixed.is_empty() && self.label_count == 1 && !self.held.iter().any(|&h| h);
         let mut floating = Vec::new();
-        if !closed {
+        if closed && matches!(self.solver, EditorSolver::Direct(_)) {
+            // A factor needs a definite matrix: one vertex held at rest fixes
+            // the translation, which the centroid below replaces. L's range
+            // holds the right-hand side (every L_f and G_fᵗG_f annihilates
+            // constants), so the rest of the solution is the same.
+            fixed_slots[0] = Some(mesh.positions()[0]);
+        } else if !closed {
             let mut anchored = vec![false; self.label_count];
             for (v, slot) in fixed_slots.iter_mut().enumerate() {
                 if self.held[v] && slot.is_none() {
@@ -239,6 +280,27 @@ impl PoissonEditor {
         for (c, column) in columns.iter_mut().enumerate() {
             let b: Vec<f64> = rhs.iter().map(|r| r[c]).collect();
             let slots: Vec<Option<f64>> = fixed_slots.iter().map(|p| p.map(|p: Vector3<f64>| p[c])).collect();
+            if let EditorSolver::Direct(factor) = &mut self.solver {
+                // The first column factors for a new fixed set, the others reuse it.
+                match factor.solve(&b, &slots) {
+                    Ok(x) => {
+                        *column = x;
+                        continue;
+                    }
+                    // `Auto` leaves a matrix that is not definite on the free
+                    // vertices (λ = 0 on quads: hourglass modes) to CG, which
+                    // finds one of its many minimizers.
+                    Err(SolveError::Factorization { .. }) if c == 0 && self.options.solver == LinearSolver::Auto => {
+                        let kind = if self.label_count == 1 { PreconditionerKind::Amg } else { PreconditionerKind::IncompleteCholesky };
+                        let solver = PreparedSolver::new(factor.matrix().clone(), kind, &AmgOptions::default())?;
+                        self.solver = EditorSolver::Multigrid(Box::new(solver));
+                    }
+                    Err(error) => return Err(error.into()),
+                }
+            }
+            let EditorSolver::Multigrid(solver) = &mut self.solver else {
+                return Err(Error::InvalidArgument("internal: the editor's factor neither solved nor failed".into()));
+            };
             let guess = self.previous.as_ref().map(|p| &p[c][..]);
             let request = PreparedSolve {
                 fixed: (!closed).then_some(&slots[..]),
@@ -246,7 +308,7 @@ impl PoissonEditor {
                 cold: guess.is_none(),
                 ..PreparedSolve::default()
             };
-            *column = self.solver.solve_with(&b, &pcg, request)?.x;
+            *column = solver.solve_with(&b, &pcg, request)?.x;
         }
         let mut out: Vec<Vector3<f64>> = (0..nv).map(|v| Vector3::new(columns[0][v], columns[1][v], columns[2][v])).collect();
         self.previous = Some(columns);

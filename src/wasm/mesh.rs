@@ -437,10 +437,11 @@ impl Mesh {
     /// X J_f)‖² + λ ‖P_f D_f (Y − X J_f)‖² for per-face targets J_f (9F,
     /// row-major, e.g. blended `deformationGradients(pose, { complete: true })`).
     /// Options `{ fixedVertices, fixedPositions (3 per vertex), lambda = 1,
-    /// stabilization: "rest" | "flatten" }`; without fixed vertices the
-    /// centroid is kept. The editor (Laplacian hierarchy, per-face blocks) is
-    /// kept for the next call with the same options, which warm-starts from
-    /// this result: interactive edits re-solve only.
+    /// stabilization: "rest" | "flatten", solver: "auto" | "direct" | "amg" }`;
+    /// without fixed vertices the centroid is kept. The editor (the factor of
+    /// L for the fixed vertices, or its multigrid hierarchy; per-face blocks)
+    /// is kept for the next call with the same options: interactive edits
+    /// re-solve only.
     #[wasm_bindgen(js_name = poissonEditing)]
     pub fn poisson_editing(&self, jacobians: &[f64], options: JsValue) -> Result<Vec<f64>, JsError> {
         let input: EditingInput = parse_options(options, "editing options")?;
@@ -467,7 +468,12 @@ impl Mesh {
             Some("flatten") => editing::Stabilization::Flatten,
             Some(other) => return Err(JsError::new(&format!("stabilization must be \"rest\" or \"flatten\", got '{other}'"))),
         };
-        let options = editing::EditingOptions { lambda: input.lambda.unwrap_or(DEFAULT_LAMBDA), stabilization, ..Default::default() };
+        let options = editing::EditingOptions {
+            lambda: input.lambda.unwrap_or(DEFAULT_LAMBDA),
+            stabilization,
+            solver: linear_solver(input.solver.as_deref())?,
+            ..Default::default()
+        };
         let mut cached = borrow(&self.editor)?;
         if cached.as_ref().is_none_or(|e| e.options() != &options) {
             *cached = None;
@@ -793,6 +799,7 @@ struct EditingInput {
     fixed_positions: Vec<f64>,
     lambda: Option<f64>,
     stabilization: Option<String>,
+    solver: Option<String>,
 }
 
 /// `{ uv, iterations, energies, gradientNorm, linearIterations }` of an iterative parameterization.

@@ -41,6 +41,11 @@ impl PinnedCholesky {
         Ok(Self { a, factor: None, held: vec![false; n], factorizations: 0 })
     }
 
+    /// The matrix A (unpinned).
+    pub fn matrix(&self) -> &Csr {
+        &self.a
+    }
+
     /// Number of rows.
     pub fn rows(&self) -> usize {
         self.a.rows()
