@@ -336,8 +336,8 @@ const handlers = {
   },
 
   // Poisson editing (Eq. 21) of the rest shape `rest` towards per-face targets, handles and anchors
-  // fixed; the rest mesh (and with it the library's editor and its multigrid) is kept while its
-  // version stays, so each drag step re-solves warm-started.
+  // fixed; the rest mesh (and with it the library's editor and its factor of L) is kept while its
+  // version stays, so each drag step with the same fixed vertices is a few triangular solves.
   edit({ jacobians, fixedVertices, fixedPositions, rest, restVersion }, id) {
     requireMesh();
     if (editMesh === null || editVersion !== restVersion) {

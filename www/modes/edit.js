@@ -3,7 +3,7 @@
 // the anchor distance stay fixed; dragging the handle moves it in the view
 // plane (Shift-drag turns it about the view axis). Each face's target J_f is
 // the handle's rotation scaled by a smooth falloff of the geodesic distance,
-// and the worker's poissonEditing (editor kept, warm-started) re-solves the
+// and the worker's poissonEditing (editor and its factor kept) re-solves the
 // shape for every drag step.
 import * as THREE from "three";
 
