@@ -19,8 +19,7 @@
 //! asked, warm-started multigrid CG.
 
 use crate::dec;
-use crate::error::SolveError;
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, SolveError};
 use crate::local::Face;
 use crate::mesh::PolyMesh;
 use crate::solve::AmgOptions;
@@ -108,8 +107,17 @@ impl Default for EditingOptions {
 /// solves, and a new set of fixed vertices one refactorization.
 pub const DIRECT_EDITING_VERTICES: usize = 150_000;
 
+/// The prepared CG solver of the editor's L on a mesh of `components`
+/// face-connected components: several components pinned one vertex each can
+/// leave a coarse aggregate without energy, so they get incomplete Cholesky,
+/// which has no levels.
+fn multigrid(l: crate::sparse::Csr, components: usize) -> Result<PreparedSolver> {
+    let kind = if components == 1 { PreconditionerKind::Amg } else { PreconditionerKind::IncompleteCholesky };
+    Ok(PreparedSolver::new(l, kind, &AmgOptions::default())?)
+}
+
 /// The editor's solves of L: a factor pinned at the fixed vertices, or
-/// multigrid CG holding them by masking.
+/// CG holding them by masking.
 enum EditorSolver {
     Direct(Box<PinnedCholesky>),
     Multigrid(Box<PreparedSolver>),
@@ -165,8 +173,6 @@ impl PoissonEditor {
         if held.iter().any(|&h| h) {
             l = &l + &crate::sparse::diagonal(&held.iter().map(|&h| if h { 1.0 } else { 0.0 }).collect::<Vec<_>>());
         }
-        let preconditioner =
-            if mesh.topology().component_count() == 1 { PreconditionerKind::Amg } else { PreconditionerKind::IncompleteCholesky };
         let mut rest_blocks = Vec::with_capacity(mesh.face_count());
         let mut scratch = crate::local::Scratch::default();
         for face in mesh.faces() {
@@ -190,9 +196,7 @@ impl PoissonEditor {
         }
         let solver = match options.solver.factors(mesh.vertex_count(), DIRECT_EDITING_VERTICES) {
             true => EditorSolver::Direct(Box::new(PinnedCholesky::new(l)?)),
-            // Several components pinned one vertex each can leave a coarse
-            // aggregate without energy; incomplete Cholesky has no levels.
-            false => EditorSolver::Multigrid(Box::new(PreparedSolver::new(l, preconditioner, &AmgOptions::default())?)),
+            false => EditorSolver::Multigrid(Box::new(multigrid(l, mesh.topology().component_count())?)),
         };
         Ok(Self {
             options: options.clone(),
@@ -291,9 +295,7 @@ impl PoissonEditor {
                     // vertices (λ = 0 on quads: hourglass modes) to CG, which
                     // finds one of its many minimizers.
                     Err(SolveError::Factorization { .. }) if c == 0 && self.options.solver == LinearSolver::Auto => {
-                        let kind = if self.label_count == 1 { PreconditionerKind::Amg } else { PreconditionerKind::IncompleteCholesky };
-                        let solver = PreparedSolver::new(factor.matrix().clone(), kind, &AmgOptions::default())?;
-                        self.solver = EditorSolver::Multigrid(Box::new(solver));
+                        self.solver = EditorSolver::Multigrid(Box::new(multigrid(factor.matrix().clone(), self.label_count)?));
                     }
                     Err(error) => return Err(error.into()),
                 }
