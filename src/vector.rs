@@ -248,6 +248,18 @@ pub fn vector_laplacian(mesh: &PolyMesh, connection: &Connection, lambda: f64, d
     Ok(crate::sparse::real_form(&vector_laplacian_complex(mesh, connection, lambda, degree)?))
 }
 
+/// The shift s with which L^∇ + s M preconditions the solves of the vector
+/// Laplacian (Eq. 20) in complex form `laplacian`, M = diag(`areas`):
+/// s = 10⁻⁶ max_v L_vv / a_v. It regularizes the kernel (parallel fields on
+/// flat or toroidal meshes) without changing smooth modes. Vertices with
+/// (almost) no area, whose faces are all degenerate, are left out of the
+/// maximum.
+pub(crate) fn kernel_shift(laplacian: &ComplexCsr, areas: &[f64]) -> f64 {
+    let diagonal = crate::sparse::diagonal_of(laplacian);
+    let mean_area = areas.iter().sum::<f64>() / areas.len().max(1) as f64;
+    1e-6 * diagonal.iter().zip(areas).filter(|(_, &a)| a > 1e-8 * mean_area).map(|(d, a)| d / a).fold(0.0, f64::max)
+}
+
 /// The vector Laplacian of Eq. 20 in complex form, V×V Hermitian positive
 /// semi-definite: each 2×2 block (L_f)_jk (R_j)ᵗ R_k is a scaled rotation
 /// αI + βJ (a product of rotations), stored as α + iβ

@@ -322,14 +322,8 @@ impl ComponentSolver {
         let laplacian = vector_laplacian_complex(mesh, &connection, lambda, degree as i32)?;
         let areas = dec::vertex_areas(mesh);
         let mass: Vec<f64> = areas.iter().flat_map(|&a| [a, a]).collect();
-        let diag = crate::sparse::diagonal_of(&laplacian);
-        // The eigen-solver's default shift: regularizes the kernel (parallel
-        // fields on flat or toroidal meshes) without changing smooth modes.
-        // Vertices with (almost) no mass, whose faces are all degenerate, are
-        // left out of the maximum.
-        let mean_mass = mass.iter().sum::<f64>() / mass.len() as f64;
-        // One diagonal entry per vertex (complex form), for both of its unknowns (mass a_v each).
-        let shift = 1e-6 * diag.iter().zip(&areas).filter(|(_, &m)| m > 1e-8 * mean_mass).map(|(d, m)| d / m).fold(0.0, f64::max);
+        // The eigen-solver's default shift, and the multigrid's.
+        let shift = crate::vector::kernel_shift(&laplacian, &areas);
         let basis_shift: Vec<f64> = mass.iter().map(|m| shift * m).collect();
         let solver = PreparedSolver::shifted_hermitian(laplacian, &basis_shift, &AmgOptions::vector())?;
         let transport = EdgeTransport::new(mesh, &connection);

@@ -146,9 +146,7 @@ impl ScalarInterpolator {
                     let laplacian = dec::laplacian(part, lambda)?;
                     slot.insert(match solver.factors(part.vertex_count(), DIRECT_INTERPOLATION_VERTICES) {
                         true => Prepared::Direct(Box::new(PinnedCholesky::new(laplacian)?)),
-                        false => {
-                            Prepared::Multigrid(Box::new(PreparedSolver::new(laplacian, PreconditionerKind::Amg, &AmgOptions::default())?))
-                        }
+                        false => scalar_multigrid(laplacian)?,
                     })
                 }
             };
@@ -158,9 +156,9 @@ impl ScalarInterpolator {
             }
             let u = match prepared.solve(&fixed) {
                 Err(error) if falls_back(solver, &error) => {
-                    let laplacian = dec::laplacian(part, lambda)?;
-                    *prepared =
-                        Prepared::Multigrid(Box::new(PreparedSolver::new(laplacian, PreconditionerKind::Amg, &AmgOptions::default())?));
+                    // The factor's own L, not assembled again.
+                    let Prepared::Direct(factor) = prepared else { return Err(error) };
+                    *prepared = scalar_multigrid(factor.matrix().clone())?;
                     prepared.solve(&fixed)?
                 }
                 result => result?,
@@ -248,7 +246,8 @@ impl VectorInterpolator {
             }
             let x = match prepared.solve(&fixed) {
                 Err(error) if falls_back(solver, &error) => {
-                    *prepared = prepare_vector_laplacian(part, lambda, LinearSolver::Multigrid)?.1;
+                    // The kept connection, not built again.
+                    *prepared = vector_multigrid(part, connection, lambda)?;
                     prepared.solve(&fixed)?
                 }
                 result => result?,
@@ -280,15 +279,24 @@ fn prepare_vector_laplacian(mesh: &PolyMesh, lambda: f64, solver: LinearSolver) 
         let factor = PinnedCholesky::new(vector_laplacian(mesh, &connection, lambda, 1)?)?;
         return Ok((connection, Prepared::Direct(Box::new(factor))));
     }
-    let laplacian = vector_laplacian_complex(mesh, &connection, lambda, 1)?;
+    let multigrid = vector_multigrid(mesh, &connection, lambda)?;
+    Ok((connection, multigrid))
+}
+
+/// L^∇ (degree 1) in complex form with the complex multigrid of L^∇ + s M
+/// ([`crate::vector::kernel_shift`]).
+fn vector_multigrid(mesh: &PolyMesh, connection: &Connection, lambda: f64) -> Result<Prepared> {
+    let laplacian = vector_laplacian_complex(mesh, connection, lambda, 1)?;
     let areas = dec::vertex_areas(mesh);
-    let diagonal = crate::sparse::diagonal_of(&laplacian);
-    let mean_area = areas.iter().sum::<f64>() / areas.len().max(1) as f64;
-    // Vertices whose faces all have (almost) no area are left out of the maximum.
-    let scale = diagonal.iter().zip(&areas).filter(|(_, &a)| a > 1e-8 * mean_area).map(|(d, a)| d / a).fold(0.0, f64::max);
-    let shift: Vec<f64> = areas.iter().flat_map(|&a| [1e-6 * scale * a; 2]).collect();
+    let s = crate::vector::kernel_shift(&laplacian, &areas);
+    let shift: Vec<f64> = areas.iter().flat_map(|&a| [s * a; 2]).collect();
     let solver = PreparedSolver::shifted_hermitian(laplacian, &shift, &AmgOptions::vector())?;
-    Ok((connection, Prepared::Multigrid(Box::new(solver))))
+    Ok(Prepared::Multigrid(Box::new(solver)))
+}
+
+/// L with multigrid-preconditioned CG that holds the given values by masking.
+fn scalar_multigrid(laplacian: crate::sparse::Csr) -> Result<Prepared> {
+    Ok(Prepared::Multigrid(Box::new(PreparedSolver::new(laplacian, PreconditionerKind::Amg, &AmgOptions::default())?)))
 }
 
 /// What both interpolators are built with: λ, the solver, the mesh's size and components.
