@@ -243,8 +243,9 @@ export interface EditingOptions {
   /** `"rest"` (default) keeps the rest points in the stabilization; `"flatten"` drops them (Fig. 6, centre). */
   stabilization?: "rest" | "flatten";
   /**
-   * `"direct"` factors L once per set of fixed vertices (sparse Cholesky), so a drag frame is three pairs of
-   * triangular solves; `"amg"` solves by multigrid CG warm-started from the last result (relative residual
+   * `"direct"` factors L with the fixed vertices pinned (sparse Cholesky), so a drag frame is three pairs of
+   * triangular solves, and a handle added or removed the same solves with a small dense border on that factor
+   * (a refactorization when the border would cost more); `"amg"` solves by multigrid CG warm-started from the last result (relative residual
    * 1e-10); `"auto"` (default) factors meshes of up to 150,000 vertices, and leaves to CG a Laplacian that is
    * not definite on the free vertices (λ = 0 on quads), which `"direct"` refuses.
    */
@@ -712,7 +713,8 @@ export class Mesh {
    * without a given value and at vertices in no face (unless given). A vertex given twice takes its last value.
    *
    * The mesh keeps the interpolator of the last λ and solver: calling again with new values at the same
-   * vertices (a value being dragged) costs two triangular solves, and other vertices one refactorization.
+   * vertices (a value being dragged) costs two triangular solves; a few vertices added or removed, the same
+   * solves with a small dense border on that factor; many, one refactorization.
    * @param lambda Stabilization λ. Default 1.
    * @param solver `"direct"` factors L with the given vertices pinned (sparse Cholesky, nested dissection);
    *   `"amg"` solves by multigrid-preconditioned CG to a relative residual of 1e-10, warm-started from the

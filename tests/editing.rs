@@ -169,6 +169,7 @@ fn the_factored_and_the_multigrid_editor_agree_pinned_and_closed() {
             assert_eq!(a[v], p, "a handle moved");
         }
     }
-    // With handles, then closed (vertex 0 pinned internally): two sets, two factorizations.
-    assert_eq!((factored.factorizations(), iterative.factorizations()), (2, 0));
+    // With handles, then closed (vertex 0 pinned internally): the second set
+    // frees vertex 500, a border on the first factor.
+    assert_eq!((factored.factorizations(), iterative.factorizations()), (1, 0));
 }

@@ -96,18 +96,23 @@ fn an_interpolator_answers_new_values_as_a_fresh_call_without_refactoring() {
         assert_eq!(w, interpolate_vectors(&mesh, &d, 1.0).unwrap(), "seed {seed}: vectors differ from a fresh call");
     }
     assert_eq!((scalars.factorizations(), vectors.factorizations(), amg.factorizations()), (1, 1, 0));
-    // Another vertex: one refactorization each.
+    // Another vertex: solved with a border on the same factors, as a fresh call would.
     let mut values = given_values(n, 0.0);
     values.push((n - 1, 3.0));
     let u = scalars.interpolate(&mesh, &values).unwrap();
     assert_eq!(u[n - 1], 3.0);
-    // Refactored on the first analysis, as a fresh call analyses the same pattern.
-    assert_eq!(u, interpolate_scalars(&mesh, &values, 1.0).unwrap());
+    let fresh = interpolate_scalars(&mesh, &values, 1.0).unwrap();
+    let difference = largest_difference(&u, &fresh, |a, b| (a - b).abs());
+    // Measured 2.9e-15 (values of order 1).
+    assert!(difference < 6e-15, "scalars with one more vertex differ from a fresh call by {difference:.1e}");
     let mut d = given_vectors(&mesh, 0.0);
     d.push((n - 1, Vector3::new(0.0, 1.0, 1.0)));
     let w = vectors.interpolate(&mesh, &d).unwrap();
-    assert_eq!(w, interpolate_vectors(&mesh, &d, 1.0).unwrap());
-    assert_eq!((scalars.factorizations(), vectors.factorizations()), (2, 2));
+    let fresh = interpolate_vectors(&mesh, &d, 1.0).unwrap();
+    let difference = largest_difference(&w, &fresh, |a, b| (a - b).norm());
+    // Measured 8.9e-16.
+    assert!(difference < 2e-15, "vectors with one more vertex differ from a fresh call by {difference:.1e}");
+    assert_eq!((scalars.factorizations(), vectors.factorizations()), (1, 1));
 }
 
 #[test]
@@ -135,7 +140,8 @@ fn components_without_values_are_nan_and_build_nothing() {
     assert!(u.iter().all(|x| x.is_finite()));
     // A constant on the cube (one value), 2 on the torus.
     assert!(u[..offset].iter().all(|x| (x - 1.0).abs() < 1e-12) && u[offset..].iter().all(|x| (x - 2.0).abs() < 1e-12));
-    assert_eq!(interpolator.factorizations(), 3);
+    // The cube freed vertex 5 (a border on its factor); the torus factored once.
+    assert_eq!(interpolator.factorizations(), 2);
     // Another mesh, no values, a bad λ: named errors.
     let message = |e: polyddg::Error| e.to_string();
     assert!(message(interpolator.interpolate(&cube, &[(0, 1.0)]).unwrap_err()).contains("built for"));

@@ -1,7 +1,9 @@
 //! Direct solves with held entries (`PinnedCholesky`): the held values come
 //! back exactly and the free rows are solved to rounding; new values factor
-//! nothing, a new held set refactors once; the complex form is kept where
-//! whole nodes are held; failures are named and the next solve recovers.
+//! nothing, a held set near the factored one is solved with a border on
+//! that factor and agrees with a fresh factorization, a distant one
+//! refactors once; the complex form is kept where whole nodes are held;
+//! failures are named and the next solve recovers.
 
 use polyddg::error::SolveError;
 use polyddg::solve::PinnedCholesky;
@@ -64,15 +66,96 @@ fn new_values_factor_nothing_and_a_new_held_set_refactors_once() {
     let difference = x.iter().zip(&fresh).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
     assert!(difference < 1e-13, "differs from a fresh factor by {difference:.1e}");
     assert!(free_residual(&a, &x, &zeros, &moved) < 1e-13);
-    // Another held set: one refactorization, and the new system solved.
-    let mut other = moved.clone();
-    other[n - 1] = Some(2.0);
-    other[3] = None;
+    // A distant held set (every other vertex): one refactorization, and the new system solved.
+    let other: Vec<Option<f64>> = (0..n).map(|i| (i % 2 == 0).then_some(i as f64 / n as f64)).collect();
     let y = solver.solve(&zeros, &other).unwrap();
     assert_eq!(solver.factorizations(), 2);
     let residual = free_residual(&a, &y, &zeros, &other);
     assert!(residual < 1e-13, "after the new set: {residual:.1e}");
-    assert_eq!(y[n - 1], 2.0);
+    assert_eq!(y[n - 2], (n - 2) as f64 / n as f64);
+}
+
+/// max |x − y| / max |y|.
+fn relative_difference(x: &[f64], y: &[f64]) -> f64 {
+    let largest = y.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    x.iter().zip(y).fold(0.0f64, |m, (x, y)| m.max((x - y).abs())) / largest
+}
+
+/// `fixed` with the entries of `add` held at `value` and those of `free` freed.
+fn edited(fixed: &[Option<f64>], add: &[usize], free: &[usize], value: f64) -> Vec<Option<f64>> {
+    let mut out = fixed.to_vec();
+    add.iter().for_each(|&i| out[i] = Some(value + i as f64 / fixed.len() as f64));
+    free.iter().for_each(|&i| out[i] = None);
+    out
+}
+
+#[test]
+fn a_held_set_near_the_factored_one_is_solved_on_that_factor() {
+    let mesh = generate::grid_zigzag(24, 20, 0.3);
+    let a = dec::laplacian(&mesh, 1.0).unwrap();
+    let n = a.rows();
+    let b = values(n, 5);
+    let base = held(n, 0);
+    let mut solver = PinnedCholesky::new(a.clone()).unwrap();
+    solver.solve(&b, &base).unwrap();
+    // Entries added to the held set (a stroke), base entries freed (an undo), and both.
+    let (free_now, held_base): (Vec<usize>, Vec<usize>) = (0..n).partition(|&i| base[i].is_none());
+    let added: Vec<usize> = free_now.iter().copied().step_by(40).collect();
+    let freed: Vec<usize> = held_base.iter().copied().skip(2).step_by(9).collect();
+    for (add, free) in [(&added[..], &[][..]), (&[][..], &freed[..]), (&added[..], &freed[..]), (&added[..3], &freed[..1])] {
+        let fixed = edited(&base, add, free, 0.7);
+        let x = solver.solve(&b, &fixed).unwrap();
+        let fresh = PinnedCholesky::new(a.clone()).unwrap().solve(&b, &fixed).unwrap();
+        let difference = relative_difference(&x, &fresh);
+        // Measured 4e-16 to 3e-15.
+        assert!(difference < 1e-14, "{} added, {} freed: {difference:.1e} from a fresh factor", add.len(), free.len());
+        assert!(x.iter().zip(&fixed).all(|(x, f)| f.is_none_or(|f| *x == f)), "held values changed");
+    }
+    assert_eq!(solver.factorizations(), 1, "each set was solved on the first factor");
+}
+
+#[test]
+fn a_complex_factor_takes_whole_vertices_added_and_freed_as_a_border() {
+    let mesh = generate::torus(1.0, 0.4, 24, 12, generate::TorusTiling::Hexagons);
+    let connection = Connection::levi_civita(&mesh).unwrap();
+    let a = vector_laplacian(&mesh, &connection, 1.0, 4).unwrap();
+    let n = a.rows();
+    let v = values(n, 3);
+    let b = values(n, 8);
+    let whole = |vertices: &dyn Fn(usize) -> bool| -> Vec<Option<f64>> { (0..n).map(|i| vertices(i / 2).then_some(v[i])).collect() };
+    let base = whole(&|vertex| vertex % 11 == 0);
+    let mut solver = PinnedCholesky::new(a.clone()).unwrap();
+    solver.solve(&b, &base).unwrap();
+    // Vertices 5, 6, 7 (a stroke) added, vertices 0 and 11 freed.
+    let fixed = whole(&|vertex| (vertex % 11 == 0 && vertex > 11) || (5..8).contains(&vertex));
+    let x = solver.solve(&b, &fixed).unwrap();
+    assert!(solver.is_complex());
+    assert_eq!(solver.factorizations(), 1);
+    let fresh = PinnedCholesky::new(a.clone()).unwrap().solve(&b, &fixed).unwrap();
+    let difference = relative_difference(&x, &fresh);
+    // Measured 9e-16.
+    assert!(difference < 1e-14, "{difference:.1e} from a fresh factor");
+    // Back to the base set: the factor itself.
+    let y = solver.solve(&b, &base).unwrap();
+    assert!(free_residual(&a, &y, &b, &base) < 1e-13);
+    assert_eq!(solver.factorizations(), 1);
+}
+
+#[test]
+fn freeing_every_held_vertex_of_a_closed_laplacian_is_refused_by_name() {
+    // L is singular without held vertices: the border's Schur complement
+    // vanishes, and the refactorization names the failed pivot.
+    let mesh = generate::cube_sphere(8);
+    let a = dec::laplacian(&mesh, 1.0).unwrap();
+    let n = a.rows();
+    let zeros = vec![0.0; n];
+    let mut solver = PinnedCholesky::new(a.clone()).unwrap();
+    let two: Vec<Option<f64>> = (0..n).map(|i| (i == 0 || i == n / 2).then_some(1.0)).collect();
+    solver.solve(&zeros, &two).unwrap();
+    assert!(matches!(solver.solve(&zeros, &vec![None; n]), Err(SolveError::Factorization { .. })));
+    // And the next solve factors again.
+    let x = solver.solve(&zeros, &two).unwrap();
+    assert!(free_residual(&a, &x, &zeros, &two) < 1e-13);
 }
 
 #[test]

@@ -104,7 +104,8 @@ impl Default for EditingOptions {
 /// for editing, as for interpolation
 /// ([`super::interpolation::DIRECT_INTERPOLATION_VERTICES`]): a drag frame is
 /// then three pairs of triangular solves instead of three warm-started CG
-/// solves, and a new set of fixed vertices one refactorization.
+/// solves; a few fixed vertices added or removed, a border on that factor
+/// ([`crate::solve::PinnedCholesky::solve`]); more, one refactorization.
 pub const DIRECT_EDITING_VERTICES: usize = 150_000;
 
 /// The prepared CG solver of the editor's L on a mesh of `components`
@@ -215,8 +216,9 @@ impl PoissonEditor {
         &self.options
     }
 
-    /// Numeric factorizations so far: one per set of fixed vertices on the
-    /// direct path, none on the multigrid path.
+    /// Numeric factorizations so far: on the direct path one, and one per
+    /// later set of fixed vertices that a border on the factor would not
+    /// solve more cheaply; none on the multigrid path.
     pub fn factorizations(&self) -> usize {
         match &self.solver {
             EditorSolver::Direct(factor) => factor.factorizations(),

@@ -8,7 +8,8 @@
 //! the component first gets a value. Up to [`DIRECT_INTERPOLATION_VERTICES`]
 //! it is factored with the given vertices pinned ([`PinnedCholesky`]): new
 //! values at the same vertices (a value being dragged) cost two triangular
-//! solves, new vertices one numeric refactorization. Beyond, or when asked,
+//! solves; a few vertices added or removed, a border on that factor
+//! ([`PinnedCholesky::solve`]); more, one numeric refactorization. Beyond, or when asked,
 //! or when the factorization finds L not definite on the free vertices,
 //! multigrid-preconditioned CG holds the values by masking
 //! ([`PreparedSolver`]), warm-started from the previous result, and new
@@ -105,8 +106,9 @@ impl ScalarInterpolator {
         self.setup.solver
     }
 
-    /// Numeric factorizations so far, over all components: one per
-    /// component and set of given vertices on the direct path, none on the
+    /// Numeric factorizations so far, over all components: on the direct
+    /// path one per component, and one per later set of given vertices that
+    /// a border on its factor would not solve more cheaply; none on the
     /// multigrid path (new values alone factor nothing).
     pub fn factorizations(&self) -> usize {
         self.parts.iter().flatten().map(Prepared::factorizations).sum()

@@ -22,6 +22,7 @@
 //! memory and about half the multiply-adds of factoring the real form, and a
 //! real solve of interleaved (re, im) unknowns is the complex solve.
 
+mod bordered;
 mod dense;
 mod pinned;
 mod symbolic;
@@ -330,28 +331,45 @@ impl<T: dense::Tile> Numeric<T> {
 
     /// x with P A Pᵀ (P x) = P b, by forward substitution with L and backward with Lᴴ.
     fn solve(&self, b: &[T]) -> Vec<T> {
+        self.backward(self.forward(b))
+    }
+
+    /// y = L⁻¹ P b, in the factor's (new) order.
+    fn forward(&self, b: &[T]) -> Vec<T> {
         let sym = &self.symbolic;
         let mut y: Vec<T> = sym.perm.iter().map(|&old| b[old as usize]).collect();
         for s in 0..sym.supernodes() {
-            let (f, l) = sym.columns(s);
-            let rows = sym.rows_of(s);
-            let h = rows.len();
-            let block = &self.values[sym.value_offsets[s]..sym.value_offsets[s] + h * (l - f)];
-            for j in 0..l - f {
-                let column = &block[j * h..(j + 1) * h];
-                let yj = y[f + j] * (1.0 / column[j].real());
-                y[f + j] = yj;
-                // A zero stays zero and updates nothing: with a sparse
-                // right-hand side (a heat source, a unit reaction) the forward
-                // pass only works along the source's path up the elimination tree.
-                if yj == T::default() {
-                    continue;
-                }
-                for (&r, &v) in rows[j + 1..].iter().zip(&column[j + 1..]) {
-                    y[r as usize] -= v * yj;
-                }
+            self.forward_supernode(s, &mut y);
+        }
+        y
+    }
+
+    /// The forward substitution of supernode s's columns into `y` (new order).
+    fn forward_supernode(&self, s: usize, y: &mut [T]) {
+        let sym = &self.symbolic;
+        let (f, l) = sym.columns(s);
+        let rows = sym.rows_of(s);
+        let h = rows.len();
+        let block = &self.values[sym.value_offsets[s]..sym.value_offsets[s] + h * (l - f)];
+        for j in 0..l - f {
+            let column = &block[j * h..(j + 1) * h];
+            let yj = y[f + j] * (1.0 / column[j].real());
+            y[f + j] = yj;
+            // A zero stays zero and updates nothing: with a sparse
+            // right-hand side (a heat source, a unit reaction) the forward
+            // pass only works along the source's path up the elimination tree.
+            if yj == T::default() {
+                continue;
+            }
+            for (&r, &v) in rows[j + 1..].iter().zip(&column[j + 1..]) {
+                y[r as usize] -= v * yj;
             }
         }
+    }
+
+    /// x = Pᵀ L⁻ᴴ y, in the matrix's (old) order.
+    fn backward(&self, mut y: Vec<T>) -> Vec<T> {
+        let sym = &self.symbolic;
         for s in (0..sym.supernodes()).rev() {
             let (f, l) = sym.columns(s);
             let rows = sym.rows_of(s);

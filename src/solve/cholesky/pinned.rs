@@ -1,7 +1,9 @@
 //! Direct solves of A x = b with some entries of x held at given values
 //! (Dirichlet conditions), for sequences of solves in which the values
 //! change more often than the set of held entries: new values cost two
-//! triangular solves, a new set one numeric refactorization on the same
+//! triangular solves; a set that differs from the factored one by a few
+//! nodes is solved with a border on that factor ([`super::bordered`]), and
+//! one that differs by more, one numeric refactorization on the same
 //! symbolic analysis.
 //!
 //! Commentary: the held rows and columns of A are replaced by the
@@ -11,9 +13,10 @@
 //! connected Laplacian with at least one held vertex). The right-hand side
 //! becomes b_F − A_FC x_C on the free entries and x_C on the held ones.
 
-use super::SparseCholesky;
+use super::bordered::{Border, BorderedSystem, Key, Node};
+use super::{Factor, Numeric, SparseCholesky};
 use crate::error::SolveError;
-use crate::sparse::{spmv, with_identity_rows, Csr};
+use crate::sparse::{spmv, with_identity_rows, Complex, Csr};
 
 /// A sparse Cholesky factorization of a symmetric positive semi-definite
 /// matrix A for solves with held entries; see the module notes.
@@ -24,6 +27,9 @@ pub struct PinnedCholesky {
     factor: Option<SparseCholesky>,
     held: Vec<bool>,
     factorizations: usize,
+    /// The kept border of the factor (real or complex), once a solve has needed one.
+    real_border: Option<Border<f64>>,
+    complex_border: Option<Border<Complex>>,
 }
 
 impl PinnedCholesky {
@@ -38,7 +44,7 @@ impl PinnedCholesky {
             )));
         }
         let n = a.rows();
-        Ok(Self { a, factor: None, held: vec![false; n], factorizations: 0 })
+        Ok(Self { a, factor: None, held: vec![false; n], factorizations: 0, real_border: None, complex_border: None })
     }
 
     /// The matrix A (unpinned).
@@ -58,14 +64,19 @@ impl PinnedCholesky {
         self.factor.as_ref().is_some_and(SparseCholesky::is_complex)
     }
 
-    /// Numeric factorizations done so far: one per change of the held set.
+    /// Numeric factorizations done so far: one for the first solve, and one
+    /// per change of the held set that a border on the factor would not
+    /// have solved for fewer multiply-adds.
     pub fn factorizations(&self) -> usize {
         self.factorizations
     }
 
     /// Solves A x = `b` on the entries that `fixed` leaves `None`, with the
-    /// others held at their values (which x returns exactly). Factors when
-    /// the held set differs from the last solve's. After a failure (a
+    /// others held at their values (which x returns exactly). A held set that
+    /// differs from the factored one is solved with a border on that factor
+    /// when that costs fewer multiply-adds than factoring again (counted
+    /// from the factor's structure: the border's new forward substitutions,
+    /// their products and its dense LU), else factored. After a failure (a
     /// non-finite value, a matrix not definite on the free entries) the next
     /// solve factors again.
     pub fn solve(&mut self, b: &[f64], fixed: &[Option<f64>]) -> Result<Vec<f64>, SolveError> {
@@ -84,6 +95,11 @@ impl PinnedCholesky {
             return Err(SolveError::DimensionMismatch(format!("the fixed value of entry {i} is not finite")));
         }
         let held: Vec<bool> = fixed.iter().map(Option::is_some).collect();
+        if self.factor.is_some() && held != self.held {
+            if let Some(x) = self.bordered(b, fixed, &held) {
+                return Ok(x);
+            }
+        }
         if self.factor.is_none() || held != self.held {
             self.factor_held(held)?;
         }
@@ -98,9 +114,28 @@ impl PinnedCholesky {
         Ok(x)
     }
 
+    /// The solution with the factor of the base held set and a border for
+    /// `held` (see [`super::bordered`]), or `None` when the factor should be
+    /// made again: the border costs more, its system is singular, or a
+    /// complex factor meets a set that holds one unknown of a node.
+    fn bordered(&mut self, b: &[f64], fixed: &[Option<f64>], held: &[bool]) -> Option<Vec<f64>> {
+        let (a, base) = (&self.a, &self.held);
+        match &self.factor.as_ref()?.factor {
+            Factor::Real(numeric) => {
+                let border = self.real_border.get_or_insert_with(|| Border::new(numeric));
+                bordered_with(a, numeric, border, base, b, fixed, held)
+            }
+            Factor::Complex(numeric) => {
+                let border = self.complex_border.get_or_insert_with(|| Border::new(numeric));
+                bordered_with(a, numeric, border, base, b, fixed, held)
+            }
+        }
+    }
+
     /// Factors A pinned at `held`: a refactorization on the last analysis
     /// when there is one, else an analysis; on failure nothing is kept.
     fn factor_held(&mut self, held: Vec<bool>) -> Result<(), SolveError> {
+        (self.real_border, self.complex_border) = (None, None);
         let pinned = with_identity_rows(&self.a, &held);
         let result = match self.factor.take() {
             Some(mut factor) => factor.refactor(&pinned).map(|()| factor),
@@ -111,4 +146,67 @@ impl PinnedCholesky {
         self.held = held;
         Ok(())
     }
+}
+
+/// [`PinnedCholesky::bordered`] for a factor with nodes `T`: the border keys
+/// and the right-hand sides of the module notes of [`super::bordered`].
+fn bordered_with<T: Node>(
+    a: &Csr,
+    numeric: &Numeric<T>,
+    border: &mut Border<T>,
+    base_held: &[bool],
+    b: &[f64],
+    fixed: &[Option<f64>],
+    held: &[bool],
+) -> Option<Vec<f64>> {
+    let width = T::WIDTH;
+    let nodes = a.rows() / width;
+    let node_held = |mask: &[bool], v: usize| -> Option<bool> {
+        let first = mask[width * v];
+        mask[width * v..width * (v + 1)].iter().all(|&m| m == first).then_some(first)
+    };
+    let mut base_nodes = vec![false; nodes];
+    let mut keys = Vec::new();
+    for (v, base) in base_nodes.iter_mut().enumerate() {
+        let (before, now) = (node_held(base_held, v)?, node_held(held, v)?);
+        *base = before;
+        match (before, now) {
+            (true, false) => keys.push(Key::Freed(v as u32)),
+            (false, true) => keys.push(Key::Held(v as u32)),
+            _ => {}
+        }
+    }
+    keys.sort_unstable();
+    // g on the entries held in both sets; b − A g on every row.
+    let kept: Vec<f64> = (0..a.rows()).map(|i| if base_held[i] { fixed[i].unwrap_or(0.0) } else { 0.0 }).collect();
+    let mut product = vec![0.0; a.rows()];
+    spmv(a, &kept, &mut product);
+    let reduced: Vec<f64> = b.iter().zip(&product).map(|(b, p)| b - p).collect();
+    let c: Vec<T> = (0..nodes)
+        .map(|v| match (base_nodes[v], node_held(held, v)) {
+            (false, _) => T::gather(&reduced, v),
+            (true, Some(true)) => T::gather(&kept, v),
+            (true, _) => T::default(),
+        })
+        .collect();
+    let values: Vec<f64> = fixed.iter().map(|v| v.unwrap_or(0.0)).collect();
+    let border_values = keys
+        .iter()
+        .map(|&key| match key {
+            Key::Freed(v) => T::gather(&reduced, v as usize),
+            Key::Held(v) => T::gather(&values, v as usize),
+        })
+        .collect();
+    let system = BorderedSystem { a, base_held: &base_nodes, keys, c, border_values };
+    let (x_nodes, freed_values) = border.solve(numeric, system)?;
+    let mut x = vec![0.0; a.rows()];
+    for (v, z) in x_nodes.into_iter().enumerate() {
+        z.scatter(&mut x, v);
+    }
+    let freed = (0..nodes).filter(|&v| base_nodes[v] && node_held(held, v) == Some(false));
+    for (v, z) in freed.zip(freed_values) {
+        z.scatter(&mut x, v);
+    }
+    x.iter_mut().zip(fixed).for_each(|(x, v)| *x = v.unwrap_or(*x));
+    Some(x)
 }

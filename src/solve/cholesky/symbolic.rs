@@ -89,6 +89,13 @@ impl Symbolic {
         &self.rows[self.row_offsets[s]..self.row_offsets[s + 1]]
     }
 
+    /// The supernode holding the first row below supernode s's columns (its
+    /// parent in the supernodal elimination tree), `None` at a root.
+    pub fn parent_of(&self, s: usize) -> Option<usize> {
+        let (f, l) = self.columns(s);
+        self.rows_of(s).get(l - f).map(|&r| self.column_super[r as usize] as usize)
+    }
+
     /// The row structure of each supernode: its columns, the rows below of
     /// its columns of C, and the rows below of its children.
     fn row_structures(&mut self, parent: &[u32]) {
