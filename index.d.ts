@@ -220,6 +220,15 @@ export interface DirectionFieldOptions {
   alignmentWeight?: number;
   /** Convergence tolerance in (0, 1): with constraints the relative residual of the linear solve (default 1e-9; 1e-6 is plenty for display and makes interactive re-solves faster), without them the relative eigen-residual of the smoothest field (default 1e-5), a solve that also stops once the field's energy changed by at most min(1e-8, tolerance) relative in each of four iterations and the eigen-residual did not grow in the last one (any field of the bottom eigenspace is as smooth). */
   tolerance?: number;
+  /**
+   * How exact constraints are solved. `"direct"`: a sparse Cholesky factor of L^∇ with the constrained vertices
+   * pinned, kept by the mesh, so that a stroke drawn or undone costs two triangular solves and a small dense
+   * border on that factor (exact; `tolerance` does not apply). `"amg"`: multigrid CG warm-started from the last
+   * field. `"auto"` (default): CG for the mesh's first constrained solve (a single call), the factor from the
+   * second on (an editor), for components of up to 150,000 vertices; so the second constrained solve pays for
+   * the factorization. Soft constraints and the unconstrained field always use multigrid.
+   */
+  solver?: LinearSolverName;
 }
 
 /** Options of {@link Mesh.geodesicDistance}. */
@@ -665,8 +674,8 @@ export class Mesh {
    * connection): one unit tangent representative per vertex (3V). Without constraints, the smallest eigenvector
    * by LOBPCG; with them, a linear solve in which constrained vertices take the projected direction exactly
    * (or, with `alignmentWeight`, are pulled towards it). The mesh keeps the solver of the last degree and λ:
-   * calling again with new constraints reuses its multigrid hierarchy, and a constrained solve warm-starts from
-   * the previous field of any call. Each face-connected component is solved by itself: through its constraints,
+   * calling again with new constraints reuses its multigrid hierarchy or its factor (see `solver`), and a
+   * constrained CG solve warm-starts from the previous field of any call. Each face-connected component is solved by itself: through its constraints,
    * or as its own smoothest field when it has none. NaN at vertices in no face.
    * @throws Error for a constraint at a vertex in no face, unknown option names, polygons of more than 128 vertices, or non-convergence.
    */

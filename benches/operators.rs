@@ -230,7 +230,7 @@ fn application_benchmarks() {
 /// Multigrid setup and solve against IC(0), and direction-field re-solves.
 fn solver_benchmarks(wanted: &str) {
     use polyddg::apps::direction_field::{DirectionFieldOptions, DirectionFieldSolver};
-    use polyddg::solve::{pcg, Amg, AmgOptions, IncompleteCholesky};
+    use polyddg::solve::{pcg, Amg, AmgOptions, IncompleteCholesky, LinearSolver};
     use polyddg::vector::{vector_laplacian, Connection};
     let chosen = |label: &str| wanted.split(',').any(|w| w == label);
     println!("\n| system (native) | unknowns | AMG setup | AMG solve | AMG iterations | IC(0) setup + solve | IC(0) iterations |");
@@ -272,8 +272,12 @@ fn solver_benchmarks(wanted: &str) {
             println!("| {name} | {} | {} | {} | {iterations} | {ic0} | {ic0_iterations} |", a.rows(), ms(setup), ms(solve));
         }
     }
-    println!("\n| 4-direction field (native), cube sphere | V | first solve (setup + solve) | re-solve after one more constraint, tol 1e-6 | same, tol 1e-9 |");
-    println!("|---|---|---|---|---|");
+    // Auto factors L^∇ at a solver's second constrained solve (the first
+    // re-solve, one of the median's five) and solves later ones with a border.
+    println!(
+        "\n| 4-direction field (native), cube sphere | V | first solve (setup + solve) | re-solve after one more constraint (Auto) | Multigrid, tol 1e-6 | Multigrid, tol 1e-9 |"
+    );
+    println!("|---|---|---|---|---|---|");
     for (label, n) in [("10k", 41), ("100k", 129)] {
         if !chosen(label) {
             continue;
@@ -281,34 +285,38 @@ fn solver_benchmarks(wanted: &str) {
         let mesh = generate::cube_sphere(n);
         let nv = mesh.vertex_count();
         let base = vec![(0, nalgebra::Vector3::x()), (nv / 3, nalgebra::Vector3::y()), (nv / 2, nalgebra::Vector3::z())];
-        let options = |constraints: &[(usize, nalgebra::Vector3<f64>)], tolerance: f64| DirectionFieldOptions {
+        let options = |constraints: &[(usize, nalgebra::Vector3<f64>)], tolerance: f64, solver: LinearSolver| DirectionFieldOptions {
             degree: 4,
             constraints: constraints.to_vec(),
             tolerance: Some(tolerance),
+            solver,
             ..Default::default()
         };
         let first = median(3, || {
             let mut solver = DirectionFieldSolver::new(&mesh, 4, 1.0).unwrap();
-            black_box(solver.solve(&mesh, &options(&base, 1e-9)).unwrap());
+            black_box(solver.solve(&mesh, &options(&base, 1e-9, LinearSolver::Auto)).unwrap());
         });
-        let mut solver = DirectionFieldSolver::new(&mesh, 4, 1.0).unwrap();
         // Median of five: reset to the base constraints, then time the re-solve with one more.
-        let mut resolve = |tolerance: f64| {
+        let resolve = |solver: &mut DirectionFieldSolver, tolerance: f64, kind: LinearSolver| {
             let mut times: Vec<f64> = (0..5)
                 .map(|j| {
-                    solver.solve(&mesh, &options(&base, tolerance)).unwrap();
+                    solver.solve(&mesh, &options(&base, tolerance, kind)).unwrap();
                     let mut more = base.clone();
                     more.push(((nv / 7 + 131 * j) % nv, nalgebra::Vector3::new(0.0, 1.0, 1.0)));
                     let t = Instant::now();
-                    black_box(solver.solve(&mesh, &options(&more, tolerance)).unwrap());
+                    black_box(solver.solve(&mesh, &options(&more, tolerance, kind)).unwrap());
                     t.elapsed().as_secs_f64()
                 })
                 .collect();
             times.sort_by(f64::total_cmp);
             times[2]
         };
-        let (loose, tight) = (resolve(1e-6), resolve(1e-9));
-        println!("| {label} | {nv} | {} | {} | {} |", ms(first), ms(loose), ms(tight));
+        let mut factored = DirectionFieldSolver::new(&mesh, 4, 1.0).unwrap();
+        let auto = resolve(&mut factored, 1e-6, LinearSolver::Auto);
+        let mut multigrid = DirectionFieldSolver::new(&mesh, 4, 1.0).unwrap();
+        let (loose, tight) =
+            (resolve(&mut multigrid, 1e-6, LinearSolver::Multigrid), resolve(&mut multigrid, 1e-9, LinearSolver::Multigrid));
+        println!("| {label} | {nv} | {} | {} | {} | {} |", ms(first), ms(auto), ms(loose), ms(tight));
     }
 }
 

@@ -71,21 +71,22 @@ export function strokeSteps(mesh) {
   return steps;
 }
 
-/** Seconds of one step of [`strokeSteps`] on `mesh`: its field re-solve. */
-export function timeStrokeStep(mesh, { constraints }) {
+/** Seconds of one step of [`strokeSteps`] on `mesh`: its field re-solve with `solver`. */
+export function timeStrokeStep(mesh, { constraints }, solver = "auto") {
   const t = performance.now();
-  mesh.smoothestDirectionField({ degree: 4, constraints, tolerance: 1e-6 });
+  // "auto" is left to the default (a build from before the option refuses the name).
+  mesh.smoothestDirectionField({ degree: 4, constraints, tolerance: 1e-6, ...(solver === "auto" ? {} : { solver }) });
   return (performance.now() - t) / 1e3;
 }
 
 /**
- * [`strokeSteps`] on `mesh` (its field solver warm): the seconds of each
- * re-solve and of each undo.
+ * [`strokeSteps`] on `mesh` (its field solver warm) with `solver`: the
+ * seconds of each re-solve and of each undo.
  */
-export function strokeTimes(mesh) {
+export function strokeTimes(mesh, solver = "auto") {
   const [strokes, undos] = [[], []];
   for (const step of strokeSteps(mesh)) {
-    const seconds = timeStrokeStep(mesh, step);
+    const seconds = timeStrokeStep(mesh, step, solver);
     if (step.kind === "stroke") strokes.push(seconds);
     if (step.kind === "undo") undos.push(seconds);
   }

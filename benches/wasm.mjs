@@ -107,8 +107,10 @@ if (only === "" || only === "solvers") {
     mesh.free();
   }
   console.log();
-  console.log("| 4-direction field (wasm), cube sphere | V | first solve (setup + solve) | re-solve after one more constraint, tol 1e-6 | same, tol 1e-9 |");
-  console.log("|---|---|---|---|---|");
+  // "auto" factors L^∇ at a mesh's second constrained solve (the first
+  // re-solve, inside the median's five) and solves later ones with a border.
+  console.log('| 4-direction field (wasm), cube sphere | V | first solve (setup + solve) | re-solve after one more constraint ("auto") | "amg", tol 1e-6 | "amg", tol 1e-9 |');
+  console.log("|---|---|---|---|---|---|");
   for (const [label, n] of [["10k", 41], ["100k", 129]].filter(([l]) => wanted.includes(l))) {
     const data = cubeSphere(n);
     const V = data.positions.length / 3;
@@ -122,20 +124,23 @@ if (only === "" || only === "solvers") {
       mesh.smoothestDirectionField({ degree: 4, constraints: base });
       mesh.free();
     });
-    const mesh = Mesh.fromArrays(data.positions, data.sizes, data.faces);
-    const resolve = (tolerance) => {
+    const resolve = (mesh, tolerance, solver) => {
       const times = [];
       for (let j = 0; j < 5; j++) {
-        mesh.smoothestDirectionField({ degree: 4, constraints: base, tolerance });
+        mesh.smoothestDirectionField({ degree: 4, constraints: base, tolerance, solver });
         const more = [...base, { vertex: (Math.floor(V / 7) + 131 * j) % V, direction: [0, 1, 1] }];
         const t = performance.now();
-        mesh.smoothestDirectionField({ degree: 4, constraints: more, tolerance });
+        mesh.smoothestDirectionField({ degree: 4, constraints: more, tolerance, solver });
         times.push((performance.now() - t) / 1e3);
       }
       return middle(times);
     };
-    console.log(`| ${label} | ${V} | ${fmt(first)} | ${fmt(resolve(1e-6))} | ${fmt(resolve(1e-9))} |`);
-    mesh.free();
+    const [factored, multigrid] = [0, 1].map(() => Mesh.fromArrays(data.positions, data.sizes, data.faces));
+    const auto = resolve(factored, 1e-6, "auto");
+    const [cg6, cg9] = [resolve(multigrid, 1e-6, "amg"), resolve(multigrid, 1e-9, "amg")];
+    console.log(`| ${label} | ${V} | ${fmt(first)} | ${fmt(auto)} | ${fmt(cg6)} | ${fmt(cg9)} |`);
+    factored.free();
+    multigrid.free();
   }
   console.log();
 }
@@ -234,8 +239,11 @@ if (only === "" || only === "applications") {
 if (only === "applications") process.exit(0);
 if (only === "" || only === "real") {
   // The shared real meshes (meshes/PROVENANCE.md): what an interactive session does on each.
-  console.log("| real mesh (wasm) | V | F | faceCurvatures | smoothest 4-field (unconstrained, first) | re-solve after a third 30-vertex stroke, tol 1e-6 | after undoing it | streamlines, 1% of the size apart | geodesic, first query | geodesic, later query |");
-  console.log("|---|---|---|---|---|---|---|---|---|---|");
+  // Strokes: "auto" runs CG for the first constrained solve and factors L^∇
+  // at the second (the first stroke), later strokes and undos are borders on
+  // that factor; "amg" (the same protocol on a fresh mesh) re-solves by CG.
+  console.log('| real mesh (wasm) | V | F | faceCurvatures | smoothest 4-field (unconstrained, first) | first stroke (factors L^∇) | re-solve after a third 30-vertex stroke | after undoing it | "amg", tol 1e-6: re-solve after the stroke | after undoing it | streamlines, 1% of the size apart | geodesic, first query | geodesic, later query |');
+  console.log("|---|---|---|---|---|---|---|---|---|---|---|---|---|");
   // The generated scan-like mesh: Blub subdivided twice, with noise and three holes.
   const scanText = scanLikeObj(Mesh, readFileSync(new URL("../meshes/blub_quadrangulated.obj", import.meta.url), "utf8"));
   const files = ["spot_quadrangulated.obj", "blub_quadrangulated.obj", "quadknot.obj", "wingnut.obj", "mountain.obj", "scan-like (generated)"];
@@ -256,7 +264,12 @@ if (only === "" || only === "real") {
     const field = first((m) => m.smoothestDirectionField({ degree: 4 }));
     const directions = mesh.smoothestDirectionField({ degree: 4 });
     const { strokes, undos } = strokeTimes(mesh);
-    const [resolve, undo] = [middle(strokes), middle(undos)];
+    const [factoring, resolve, undo] = [strokes[0], middle(strokes.slice(1)), middle(undos)];
+    const cg = Mesh.fromObj(text);
+    cg.smoothestDirectionField({ degree: 4 });
+    const multigrid = strokeTimes(cg, "amg");
+    const [cgResolve, cgUndo] = [middle(multigrid.strokes), middle(multigrid.undos)];
+    cg.free();
     const p = mesh.positions();
     let [lo, hi] = [[Infinity, Infinity, Infinity], [-Infinity, -Infinity, -Infinity]];
     for (let i = 0; i < p.length; i++) [lo[i % 3], hi[i % 3]] = [Math.min(lo[i % 3], p[i]), Math.max(hi[i % 3], p[i])];
@@ -266,7 +279,7 @@ if (only === "" || only === "real") {
     mesh.geodesicDistance([0]);
     let q = 1;
     const geodesicLater = median(5, () => mesh.geodesicDistance([(q++ * 7919) % V]));
-    console.log(`| ${file} | ${V} | ${mesh.faceCount} | ${fmt(face)} | ${fmt(field)} | ${fmt(resolve)} | ${fmt(undo)} | ${fmt(streamlines)} | ${fmt(geodesicFirst)} | ${fmt(geodesicLater)} |`);
+    console.log(`| ${file} | ${V} | ${mesh.faceCount} | ${fmt(face)} | ${fmt(field)} | ${fmt(factoring)} | ${fmt(resolve)} | ${fmt(undo)} | ${fmt(cgResolve)} | ${fmt(cgUndo)} | ${fmt(streamlines)} | ${fmt(geodesicFirst)} | ${fmt(geodesicLater)} |`);
     mesh.free();
   }
   console.log();

@@ -9,7 +9,7 @@ use common::Rng;
 use nalgebra::{Vector2, Vector3};
 use polyddg::apps::direction_field::{power_of, smoothest_direction_field, DirectionField, DirectionFieldOptions, DirectionFieldSolver};
 use polyddg::generate::{self, TorusTiling};
-use polyddg::solve::{smallest_eigenpairs, EigenOptions};
+use polyddg::solve::{smallest_eigenpairs, EigenOptions, LinearSolver};
 use polyddg::sparse::mul_vec;
 use polyddg::vector::{vector_laplacian, Connection};
 use polyddg::{dec, PolyMesh};
@@ -305,4 +305,47 @@ fn the_unconstrained_field_on_elongated_faces_uses_block_sweeps() {
     eprintln!("wingnut: energy {e:.13} in {} iterations; reference {r:.13}; error {error:.1e}", field.iterations);
     assert!(error > -1e-12 && error <= 2e-9, "energy {e} against the converged {r} ({error:.1e})");
     assert!(field.iterations <= 40, "{} iterations (48 with point smoothing alone)", field.iterations);
+}
+
+#[test]
+fn an_edited_field_is_factored_from_its_second_constrained_solve() {
+    // Spot with a hole: a real quad mesh with a boundary.
+    let spot = polyddg::read_obj(&std::fs::read_to_string("meshes/spot_quadrangulated.obj").unwrap()).unwrap();
+    let (mesh, _, _) = generate::cut_hole(&spot, 0, 60);
+    let nv = mesh.vertex_count();
+    let stroke = |start: usize| -> Vec<(usize, Vector3<f64>)> {
+        (0..12).map(|k| ((start + 37 * k) % nv, Vector3::new(1.0, 0.2 * k as f64, 0.3))).collect()
+    };
+    let drawn = [stroke(0), stroke(1000)].concat();
+    let with = |constraints: &[(usize, Vector3<f64>)], solver: LinearSolver| DirectionFieldOptions {
+        degree: 4,
+        constraints: constraints.to_vec(),
+        tolerance: Some(1e-12),
+        solver,
+        ..Default::default()
+    };
+    let mut editor = DirectionFieldSolver::new(&mesh, 4, 1.0).unwrap();
+    let first = editor.solve(&mesh, &with(&drawn, LinearSolver::Auto)).unwrap();
+    assert!(first.iterations > 0, "a solver's first constrained solve runs CG");
+    // A stroke drawn, undone, another drawn, the first of the two erased.
+    let edits = [[&drawn[..], &stroke(2000)].concat(), drawn.clone(), [&drawn[..], &stroke(500)].concat(), stroke(1000)];
+    for constraints in &edits {
+        let factored = editor.solve(&mesh, &with(constraints, LinearSolver::Auto)).unwrap();
+        assert_eq!(factored.iterations, 0, "later constrained solves use the factor");
+        let reference = smoothest_direction_field(&mesh, &with(constraints, LinearSolver::Multigrid)).unwrap();
+        assert!(reference.iterations > 0);
+        let largest = reference.power.iter().fold(0.0f64, |m, p| m.max(p.norm()));
+        let difference = factored.power.iter().zip(&reference.power).fold(0.0f64, |m, (a, b)| m.max((a - b).norm())) / largest;
+        // Measured 4e-13 to 1.6e-12 (CG to a relative residual of 1e-12).
+        assert!(difference < 3e-12, "{} constraints: the factored field differs from CG's by {difference:.1e}", constraints.len());
+        let faces = |f: &DirectionField| f.singularities.iter().map(|s| (s.face, s.winding)).collect::<Vec<_>>();
+        assert_eq!(faces(&factored), faces(&reference));
+    }
+    // Direct factors from the first solve; Multigrid never does.
+    let direct = smoothest_direction_field(&mesh, &with(&drawn, LinearSolver::Direct)).unwrap();
+    assert_eq!(direct.iterations, 0);
+    let mut cg = DirectionFieldSolver::new(&mesh, 4, 1.0).unwrap();
+    for constraints in [&drawn, &edits[0]] {
+        assert!(cg.solve(&mesh, &with(constraints, LinearSolver::Multigrid)).unwrap().iterations > 0);
+    }
 }

@@ -6,7 +6,8 @@ use nalgebra::Vector3;
 use polyddg::apps::direction_field::{DirectionFieldOptions, DirectionFieldSolver};
 use polyddg::apps::poisson::solve_with_fixed;
 use polyddg::solve::{
-    smallest_eigenpairs_with, Amg, AmgOptions, EigenOptions, PcgOptions, PreconditionerKind, PreparedSolve, PreparedSolver, Progress,
+    smallest_eigenpairs_with, Amg, AmgOptions, EigenOptions, LinearSolver, PcgOptions, PreconditionerKind, PreparedSolve, PreparedSolver,
+    Progress,
 };
 use polyddg::{dec, generate, SolveError};
 
@@ -114,6 +115,8 @@ fn direction_field_re_solves_reuse_the_hierarchy() {
         degree: 4,
         constraints: c.to_vec(),
         tolerance: Some(1e-8),
+        // The multigrid path (Auto factors from the second constrained solve on).
+        solver: LinearSolver::Multigrid,
         ..Default::default()
     };
     let first = solver.solve(&mesh, &options(&constraints)).unwrap();

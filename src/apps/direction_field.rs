@@ -6,15 +6,25 @@
 //! power of any of its n unit directions. Globally smoothest fields are the
 //! smallest eigenvector of L^∇ u = σ M u; with constraints, constrained
 //! vertices take the given direction exactly and the rest minimizes uᵗ L^∇ u.
+//!
+//! Commentary: a kept [`DirectionFieldSolver`] is an editor's, whose hard
+//! constraints change by a stroke at a time. Its first constrained solve
+//! runs multigrid CG, as a single call should; from the second on (the
+//! solver is being edited with) a component of up to [`DIRECT_FIELD_VERTICES`]
+//! is solved with a sparse Cholesky factor of L^∇ with the constrained
+//! vertices pinned ([`PinnedCholesky`]), made once: a stroke drawn or undone
+//! is a border of a few dozen vertices on that factor, two triangular
+//! solves and a small dense system, where warm-started CG needs a few dozen
+//! V-cycles.
 
 use crate::dec;
 use crate::error::{Error, Result};
 use crate::mesh::{Components, PolyMesh};
 use crate::solve::{
-    pcg_with, smallest_eigenpairs_with, smallest_hermitian_eigenpair, AmgOptions, EigenOptions, PcgControl, PcgOptions, PreparedSolve,
-    PreparedSolver,
+    pcg_with, smallest_eigenpairs_with, smallest_hermitian_eigenpair, AmgOptions, EigenOptions, LinearSolver, PcgControl, PcgOptions,
+    PinnedCholesky, PreparedSolve, PreparedSolver,
 };
-use crate::sparse::diagonal;
+use crate::sparse::{diagonal, hermitian_from_lower, real_form};
 use crate::vector::{minimal_rotation, rotation_angle, vector_laplacian_complex, Connection};
 use nalgebra::{Vector2, Vector3};
 use std::f64::consts::{PI, TAU};
@@ -37,9 +47,23 @@ pub struct DirectionFieldOptions {
     /// [`EIGEN_TOLERANCE`]; that solve also stops once the energy changed by
     /// at most min(1e-8, tolerance) relative in each of four iterations and
     /// the residual stopped growing, see [`EigenOptions::energy_tolerance`]). `None`
-    /// takes the default of the path.
+    /// takes the default of the path. A factored solve is exact and ignores it.
     pub tolerance: Option<f64>,
+    /// How hard constraints are solved: `Direct` by a sparse Cholesky factor
+    /// of L^∇ with the constrained vertices pinned, kept for the next solves;
+    /// `Multigrid` by warm-started multigrid CG; `Auto` (default) by CG for a
+    /// solver's first constrained solve and by the factor from its second on,
+    /// for components of up to [`DIRECT_FIELD_VERTICES`] vertices (see the
+    /// module notes). Soft constraints and the unconstrained field always
+    /// use multigrid.
+    pub solver: LinearSolver,
 }
+
+/// Largest component (vertices) whose hard-constrained re-solves
+/// [`LinearSolver::Auto`] factors: the limit of the other factored
+/// applications, whose factor of L^∇ (about 60 complex entries per vertex)
+/// would crowd the memory beyond.
+pub const DIRECT_FIELD_VERTICES: usize = 150_000;
 
 /// Largest component whose unconstrained (eigen-) solve keeps the
 /// multigrid's block sweeps over strongly coupled aggregates. On a small
@@ -74,7 +98,7 @@ pub const EIGEN_TOLERANCE: f64 = 1e-5;
 
 impl Default for DirectionFieldOptions {
     fn default() -> Self {
-        Self { degree: 1, lambda: 1.0, constraints: Vec::new(), alignment_weight: None, tolerance: None }
+        Self { degree: 1, lambda: 1.0, constraints: Vec::new(), alignment_weight: None, tolerance: None, solver: LinearSolver::Auto }
     }
 }
 
@@ -103,7 +127,7 @@ pub struct DirectionField {
     pub power: Vec<Vector2<f64>>,
     /// Faces with non-zero index.
     pub singularities: Vec<Singularity>,
-    /// Iterations of the solve (CG with constraints, LOBPCG without).
+    /// Iterations of the solve (CG with constraints, LOBPCG without; 0 for a factored solve).
     pub iterations: usize,
 }
 
@@ -288,6 +312,12 @@ struct ComponentSolver {
     mass: Vec<f64>,
     shift: f64,
     solver: PreparedSolver,
+    /// L^∇ factored with the hard-constrained vertices pinned, once a solve has used it.
+    factor: Option<Box<PinnedCholesky>>,
+    /// Hard-constrained solves so far (the second one factors, see the module notes).
+    hard_solves: usize,
+    /// Whether the factorization found L^∇ not definite on the free vertices (Auto then stays with CG).
+    indefinite: bool,
     transport: EdgeTransport,
     /// The component at unit mean edge length when its own scale is so
     /// extreme that areas and their products would under- or overflow.
@@ -327,7 +357,48 @@ impl ComponentSolver {
         let basis_shift: Vec<f64> = mass.iter().map(|m| shift * m).collect();
         let solver = PreparedSolver::shifted_hermitian(laplacian, &basis_shift, &AmgOptions::vector())?;
         let transport = EdgeTransport::new(mesh, &connection);
-        Ok(Self { degree, vertex_count: mesh.vertex_count(), connection, areas, mass, shift, solver, transport, rescaled })
+        Ok(Self {
+            degree,
+            vertex_count: mesh.vertex_count(),
+            connection,
+            areas,
+            mass,
+            shift,
+            solver,
+            factor: None,
+            hard_solves: 0,
+            indefinite: false,
+            transport,
+            rescaled,
+        })
+    }
+
+    /// Whether this hard-constrained solve (counted) uses the factor.
+    fn factors(&mut self, solver: LinearSolver) -> bool {
+        self.hard_solves += 1;
+        match solver {
+            LinearSolver::Direct => true,
+            LinearSolver::Multigrid => false,
+            LinearSolver::Auto => {
+                !self.indefinite && self.vertex_count <= DIRECT_FIELD_VERTICES && (self.factor.is_some() || self.hard_solves >= 2)
+            }
+        }
+    }
+
+    /// The solution through `fixed` by the kept factor (made on first use).
+    fn factored(&mut self, rhs: &[f64], fixed: &[Option<f64>]) -> std::result::Result<Vec<f64>, crate::error::SolveError> {
+        let factor = match &mut self.factor {
+            Some(factor) => factor,
+            None => {
+                // The real form from the complex one, not kept by the CG solver.
+                let laplacian = match self.solver.hermitian_lower() {
+                    Some(lower) => real_form(&hermitian_from_lower(lower)),
+                    None => self.solver.matrix().clone(),
+                };
+                self.factor.insert(Box::new(PinnedCholesky::new(laplacian)?))
+            }
+        };
+        factor.solve(rhs, fixed)
     }
 
     fn solve(&mut self, mesh: &PolyMesh, options: &DirectionFieldOptions) -> Result<DirectionField> {
@@ -395,17 +466,32 @@ impl ComponentSolver {
                     }
                 }
             }
-            let solution = if soft.is_some() {
+            let hard_cg = |solver: &mut PreparedSolver| -> Result<(Vec<f64>, usize)> {
+                let solution = solver.solve_with(&rhs, &pcg, PreparedSolve { fixed: Some(&fixed), ..PreparedSolve::default() })?;
+                Ok((solution.x, solution.iterations))
+            };
+            if soft.is_none() && self.factors(options.solver) {
+                match self.factored(&rhs, &fixed) {
+                    Ok(x) => (x, 0),
+                    // Not definite on the free vertices (λ = 0 on quads): Auto leaves the component to CG.
+                    Err(crate::error::SolveError::Factorization { .. }) if options.solver == LinearSolver::Auto => {
+                        self.indefinite = true;
+                        self.factor = None;
+                        hard_cg(&mut self.solver)?
+                    }
+                    Err(error) => return Err(error.into()),
+                }
+            } else if soft.is_some() {
                 // The penalty only stiffens a few rows: the unconstrained
                 // hierarchy still preconditions L + W well.
                 self.solver.prepare_for(&vec![false; 2 * nv])?;
                 let a = self.solver.matrix() + &diagonal(&penalty);
                 let x0 = self.solver.last_solution().map(<[f64]>::to_vec);
-                pcg_with(&a, &rhs, x0.as_deref(), self.solver.preconditioner(), &pcg, PcgControl::default())?
+                let solution = pcg_with(&a, &rhs, x0.as_deref(), self.solver.preconditioner(), &pcg, PcgControl::default())?;
+                (solution.x, solution.iterations)
             } else {
-                self.solver.solve_with(&rhs, &pcg, PreparedSolve { fixed: Some(&fixed), ..PreparedSolve::default() })?
-            };
-            (solution.x, solution.iterations)
+                hard_cg(&mut self.solver)?
+            }
         };
         // Every path warm-starts the next constrained solve.
         self.solver.remember(solution.clone());

@@ -231,10 +231,12 @@ impl Mesh {
     /// The smoothest n-direction field (Knöppel et al. 2013 with the vector
     /// Laplacian of Eq. 20): options `{ degree = 1 (1, 2, 4, 6, …), constraints:
     /// [{ vertex, direction: [x, y, z] }], lambda = 1, alignmentWeight,
-    /// tolerance = 1e-9 }`. Returns one unit tangent representative vector per
-    /// vertex (3V). The mesh keeps the solver of the last degree and λ, so
-    /// calling again with other constraints (an editor) reuses its multigrid
-    /// hierarchy and warm-starts from the previous field.
+    /// tolerance = 1e-9, solver = "auto" }`. Returns one unit tangent
+    /// representative vector per vertex (3V). The mesh keeps the solver of
+    /// the last degree and λ, so calling again with other constraints (an
+    /// editor) reuses its multigrid hierarchy, warm-started from the previous
+    /// field, or from the second constrained call on its factor of L^∇
+    /// ([`DirectionFieldOptions::solver`]).
     #[wasm_bindgen(js_name = smoothestDirectionField)]
     pub fn smoothest_direction_field(&self, options: JsValue) -> Result<Vec<f64>, JsError> {
         let options = DirectionFieldInput::parse(options)?;
@@ -744,6 +746,7 @@ struct DirectionFieldInput {
     constraints: Vec<ConstraintInput>,
     alignment_weight: Option<f64>,
     tolerance: Option<f64>,
+    solver: Option<String>,
 }
 
 impl DirectionFieldInput {
@@ -758,6 +761,7 @@ impl DirectionFieldInput {
             constraints: input.constraints.iter().map(|c| (c.vertex, Vector3::from(c.direction))).collect(),
             alignment_weight: input.alignment_weight,
             tolerance: input.tolerance,
+            solver: linear_solver(input.solver.as_deref())?,
         })
     }
 }

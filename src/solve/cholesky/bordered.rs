@@ -27,6 +27,7 @@
 //! with partial pivoting.
 
 use super::dense::Tile;
+use super::symbolic::Symbolic;
 use super::Numeric;
 use crate::sparse::{Complex, Csr, Scalar};
 
@@ -43,6 +44,27 @@ pub(super) enum Key {
 struct SparseColumn<T> {
     rows: Vec<u32>,
     values: Vec<T>,
+}
+
+impl<T: Scalar> SparseColumn<T> {
+    /// wᴴ y for a dense y. (Not inlined: one loop serves the Gram matrix and
+    /// the right-hand side, which keeps the wasm small.)
+    #[inline(never)]
+    fn dot(&self, y: &[T]) -> T {
+        let mut sum = T::default();
+        for (&r, &v) in self.rows.iter().zip(&self.values) {
+            sum += v.conj() * y[r as usize];
+        }
+        sum
+    }
+
+    /// y ← y − weight w.
+    #[inline(never)]
+    fn subtract_from(&self, y: &mut [T], weight: T) {
+        for (&r, &v) in self.rows.iter().zip(&self.values) {
+            y[r as usize] -= v * weight;
+        }
+    }
 }
 
 /// The unknowns of a factor: real entries, or (re, im) pairs of a complex factor.
@@ -143,41 +165,23 @@ impl<T: Node> Border<T> {
     /// Node x (old order) and the freed nodes' values (in the order of the
     /// freed keys) of the bordered system, or `None` when bordering would
     /// cost more multiply-adds than factoring again, or its matrix is singular.
+    #[inline(never)]
     pub(super) fn solve(&mut self, numeric: &Numeric<T>, system: BorderedSystem<T>) -> Option<(Vec<T>, Vec<T>)> {
         let BorderedSystem { a, base_held, keys, c, border_values } = system;
         let sym = &numeric.symbolic;
         let k = keys.len();
         // The cost of this call beyond a plain solve: new columns, their
         // products with the others, the dense LU, and W's products with c.
-        let cached = |key: &Key| self.keys.binary_search(key).is_ok();
-        let mut marks = vec![false; sym.supernodes()];
-        let mut cost = (k as f64).powi(3) / 3.0;
-        let mut new_columns = 0;
         let entries_of = |key: Key| -> Vec<(usize, T)> {
             match key {
                 Key::Held(s) => vec![(s as usize, T::from_real(1.0))],
                 Key::Freed(r) => T::column(a, r as usize).into_iter().filter(|&(j, _)| !base_held[j]).collect(),
             }
         };
-        let mut reach_total = 0.0;
-        for &key in &keys {
-            let entries = entries_of(key);
-            let reach = self.reach(numeric, &entries, &mut marks);
-            let (work, length) = reach.iter().fold((0.0, 0.0), |(w, n), &s| {
-                let (f, l) = sym.columns(s);
-                let h = sym.rows_of(s).len();
-                (w + ((l - f) * h) as f64, n + (l - f) as f64)
-            });
-            reach.iter().for_each(|&s| marks[s] = false);
-            reach_total += length;
-            if !cached(&key) {
-                cost += work;
-                new_columns += 1;
-            }
-        }
-        let mean_reach = reach_total / k.max(1) as f64;
-        cost += mean_reach * (new_columns * k + 2 * k) as f64;
-        if cost > self.factorization {
+        let mut marks = vec![false; sym.supernodes()];
+        let starts: Vec<Vec<usize>> = keys.iter().map(|&key| entries_of(key).into_iter().map(|(j, _)| j).collect()).collect();
+        let cached: Vec<bool> = keys.iter().map(|key| self.keys.binary_search(key).is_ok()).collect();
+        if border_cost(sym, &self.inverse, &starts, &cached, &mut marks) > self.factorization {
             return None;
         }
         // The kept columns and products of this border, the new ones computed.
@@ -213,7 +217,7 @@ impl<T: Node> Border<T> {
                             }
                             scattered = true;
                         }
-                        columns[i].rows.iter().zip(&columns[i].values).fold(T::default(), |s, (&r, &v)| s + v.conj() * work[r as usize])
+                        columns[i].dot(&work)
                     }
                 };
                 gram[i * k + j] = value;
@@ -240,46 +244,23 @@ impl<T: Node> Border<T> {
             }
         }
         let y0 = numeric.forward(&c);
-        let mut rhs: Vec<T> = self
-            .columns
-            .iter()
-            .zip(&border_values)
-            .map(|(w, &f)| w.rows.iter().zip(&w.values).fold(T::default(), |s, (&r, &v)| s + v.conj() * y0[r as usize]) - f)
-            .collect();
+        let mut rhs: Vec<T> = self.columns.iter().zip(&border_values).map(|(w, &f)| w.dot(&y0) - f).collect();
         lu_solve(&mut matrix, &mut rhs, k)?;
         let mut y = y0;
         for (w, &weight) in self.columns.iter().zip(&rhs) {
-            for (&r, &v) in w.rows.iter().zip(&w.values) {
-                y[r as usize] -= v * weight;
-            }
+            w.subtract_from(&mut y, weight);
         }
         let x = numeric.backward(y);
         let freed_values = freed.iter().map(|&(i, _)| rhs[i]).collect();
         Some((x, freed_values))
     }
 
-    /// The supernodes on the paths from the entries' columns to the roots,
-    /// ascending; marks them in `marks` (the caller clears them).
-    fn reach(&self, numeric: &Numeric<T>, entries: &[(usize, T)], marks: &mut [bool]) -> Vec<usize> {
-        let sym = &numeric.symbolic;
-        let mut reached = Vec::new();
-        for &(old, _) in entries {
-            let mut s = Some(sym.column_super[self.inverse[old] as usize] as usize);
-            while let Some(t) = s.filter(|&t| !marks[t]) {
-                marks[t] = true;
-                reached.push(t);
-                s = sym.parent_of(t);
-            }
-        }
-        reached.sort_unstable();
-        reached
-    }
-
     /// L⁻¹ P b for the sparse b of `entries`, over its reach only. `work` is
     /// zero before and after.
+    #[inline(never)]
     fn forward_sparse(&self, numeric: &Numeric<T>, entries: &[(usize, T)], marks: &mut [bool], work: &mut [T]) -> SparseColumn<T> {
         let sym = &numeric.symbolic;
-        let reach = self.reach(numeric, entries, marks);
+        let reach = reach(sym, &self.inverse, entries.iter().map(|&(old, _)| old), marks);
         for &(old, v) in entries {
             work[self.inverse[old] as usize] += v;
         }
@@ -301,6 +282,46 @@ impl<T: Node> Border<T> {
     }
 }
 
+/// The supernodes on the paths from the columns of the nodes `starts` (old
+/// order) to the roots, ascending; marks them in `marks` (the caller clears them).
+fn reach(sym: &Symbolic, inverse: &[u32], starts: impl Iterator<Item = usize>, marks: &mut [bool]) -> Vec<usize> {
+    let mut reached = Vec::new();
+    for old in starts {
+        let mut s = Some(sym.column_super[inverse[old] as usize] as usize);
+        while let Some(t) = s.filter(|&t| !marks[t]) {
+            marks[t] = true;
+            reached.push(t);
+            s = sym.parent_of(t);
+        }
+    }
+    reached.sort_unstable();
+    reached
+}
+
+/// Multiply-adds of a bordered solve beyond the plain one, for border
+/// columns starting at the nodes `starts` (those `cached` are kept from
+/// the last call): the new columns' forward substitutions (a supernode's
+/// block per supernode reached), their products with every column, the
+/// products with c and the dense LU.
+#[inline(never)]
+fn border_cost(sym: &Symbolic, inverse: &[u32], starts: &[Vec<usize>], cached: &[bool], marks: &mut [bool]) -> f64 {
+    let k = starts.len() as f64;
+    let (mut cost, mut reach_total, mut new_columns) = (k.powi(3) / 3.0, 0.0, 0.0);
+    for (nodes, &kept) in starts.iter().zip(cached) {
+        let reached = reach(sym, inverse, nodes.iter().copied(), marks);
+        for &s in &reached {
+            marks[s] = false;
+            let (f, l) = sym.columns(s);
+            reach_total += (l - f) as f64;
+            if !kept {
+                cost += ((l - f) * sym.rows_of(s).len()) as f64;
+            }
+        }
+        new_columns += if kept { 0.0 } else { 1.0 };
+    }
+    cost + reach_total / k.max(1.0) * (new_columns * k + 2.0 * k)
+}
+
 fn key_node(key: Key) -> u32 {
     match key {
         Key::Freed(v) | Key::Held(v) => v,
@@ -317,6 +338,7 @@ const SMALLEST_PIVOT: f64 = 1e-10;
 /// Solves the k × k system `matrix` (row-major) x = `rhs` in place by LU
 /// with partial pivoting; `None` if a pivot is below [`SMALLEST_PIVOT`] of
 /// the matrix's largest entry.
+#[inline(never)]
 fn lu_solve<T: Scalar>(matrix: &mut [T], rhs: &mut [T], k: usize) -> Option<()> {
     let scale = matrix.iter().fold(0.0f64, |m, v| m.max(v.norm_sqr())).sqrt();
     for p in 0..k {

@@ -148,8 +148,52 @@ impl PinnedCholesky {
     }
 }
 
-/// [`PinnedCholesky::bordered`] for a factor with nodes `T`: the border keys
-/// and the right-hand sides of the module notes of [`super::bordered`].
+/// What a bordered solve reads off the two held sets, at node level (`width`
+/// real unknowns per node): the keys, the base's held nodes, and b − A g,
+/// g the values held in both sets.
+struct Request {
+    keys: Vec<Key>,
+    base_nodes: Vec<bool>,
+    /// The nodes freed, ascending (the freed keys' nodes).
+    freed: Vec<usize>,
+    kept: Vec<f64>,
+    reduced: Vec<f64>,
+    values: Vec<f64>,
+}
+
+impl Request {
+    /// `None` when a node of either set is held at only some of its unknowns.
+    #[inline(never)]
+    fn new(a: &Csr, width: usize, base_held: &[bool], b: &[f64], fixed: &[Option<f64>], held: &[bool]) -> Option<Self> {
+        let nodes = a.rows() / width;
+        let node_held = |mask: &[bool], v: usize| -> Option<bool> {
+            let first = mask[width * v];
+            mask[width * v..width * (v + 1)].iter().all(|&m| m == first).then_some(first)
+        };
+        let mut base_nodes = vec![false; nodes];
+        // Freed nodes, then held ones, each ascending: the order of `Key`.
+        let (mut freed, mut added) = (Vec::new(), Vec::new());
+        for (v, base) in base_nodes.iter_mut().enumerate() {
+            let (before, now) = (node_held(base_held, v)?, node_held(held, v)?);
+            *base = before;
+            match (before, now) {
+                (true, false) => freed.push(v),
+                (false, true) => added.push(Key::Held(v as u32)),
+                _ => {}
+            }
+        }
+        let keys = freed.iter().map(|&v| Key::Freed(v as u32)).chain(added).collect();
+        let kept: Vec<f64> = (0..a.rows()).map(|i| if base_held[i] { fixed[i].unwrap_or(0.0) } else { 0.0 }).collect();
+        let mut product = vec![0.0; a.rows()];
+        spmv(a, &kept, &mut product);
+        let reduced = b.iter().zip(&product).map(|(b, p)| b - p).collect();
+        let values = fixed.iter().map(|v| v.unwrap_or(0.0)).collect();
+        Some(Self { keys, base_nodes, freed, kept, reduced, values })
+    }
+}
+
+/// [`PinnedCholesky::bordered`] for a factor with nodes `T`: the right-hand
+/// sides of the module notes of [`super::bordered`] from the [`Request`].
 fn bordered_with<T: Node>(
     a: &Csr,
     numeric: &Numeric<T>,
@@ -159,37 +203,11 @@ fn bordered_with<T: Node>(
     fixed: &[Option<f64>],
     held: &[bool],
 ) -> Option<Vec<f64>> {
-    let width = T::WIDTH;
-    let nodes = a.rows() / width;
-    let node_held = |mask: &[bool], v: usize| -> Option<bool> {
-        let first = mask[width * v];
-        mask[width * v..width * (v + 1)].iter().all(|&m| m == first).then_some(first)
-    };
-    let mut base_nodes = vec![false; nodes];
-    let mut keys = Vec::new();
-    for (v, base) in base_nodes.iter_mut().enumerate() {
-        let (before, now) = (node_held(base_held, v)?, node_held(held, v)?);
-        *base = before;
-        match (before, now) {
-            (true, false) => keys.push(Key::Freed(v as u32)),
-            (false, true) => keys.push(Key::Held(v as u32)),
-            _ => {}
-        }
-    }
-    keys.sort_unstable();
-    // g on the entries held in both sets; b − A g on every row.
-    let kept: Vec<f64> = (0..a.rows()).map(|i| if base_held[i] { fixed[i].unwrap_or(0.0) } else { 0.0 }).collect();
-    let mut product = vec![0.0; a.rows()];
-    spmv(a, &kept, &mut product);
-    let reduced: Vec<f64> = b.iter().zip(&product).map(|(b, p)| b - p).collect();
-    let c: Vec<T> = (0..nodes)
-        .map(|v| match (base_nodes[v], node_held(held, v)) {
-            (false, _) => T::gather(&reduced, v),
-            (true, Some(true)) => T::gather(&kept, v),
-            (true, _) => T::default(),
-        })
-        .collect();
-    let values: Vec<f64> = fixed.iter().map(|v| v.unwrap_or(0.0)).collect();
+    let request = Request::new(a, T::WIDTH, base_held, b, fixed, held)?;
+    let Request { keys, base_nodes, freed, kept, reduced, values } = request;
+    // c: b − A g on the base's free nodes, g on the nodes held in both sets
+    // (any value on the freed ones, whose identity rows are decoupled).
+    let c: Vec<T> = base_nodes.iter().enumerate().map(|(v, &base)| T::gather(if base { &kept } else { &reduced }, v)).collect();
     let border_values = keys
         .iter()
         .map(|&key| match key {
@@ -203,8 +221,7 @@ fn bordered_with<T: Node>(
     for (v, z) in x_nodes.into_iter().enumerate() {
         z.scatter(&mut x, v);
     }
-    let freed = (0..nodes).filter(|&v| base_nodes[v] && node_held(held, v) == Some(false));
-    for (v, z) in freed.zip(freed_values) {
+    for (&v, z) in freed.iter().zip(freed_values) {
         z.scatter(&mut x, v);
     }
     x.iter_mut().zip(fixed).for_each(|(x, v)| *x = v.unwrap_or(*x));
