@@ -206,13 +206,14 @@ if (only === "" || only === "applications") {
     used.forEach((v, i) => positions.set(sphere.positions.subarray(3 * v, 3 * v + 3), 3 * i));
     disk.free();
     const cut = Mesh.fromArrays(positions, new Uint32Array(keep.length / 4).fill(4), Uint32Array.from(keep, (v) => id.get(v)));
-    const t = performance.now();
-    const r = cut.arapParameterization();
-    const seconds = (performance.now() - t) / 1e3;
+    // Medians of three calls: the first also pays for growing the wasm
+    // memory after the editing rows (measured 0.95 s against 0.61 s at 57k).
+    let r;
+    const seconds = median(3, () => (r = cut.arapParameterization()));
     console.log(`| ARAP parameterization, cut cube sphere (quads) | ${cut.vertexCount} | ${fmt(seconds)} | ${r.iterations} iterations to ‖∇E‖∞ < 1e-4, ${fmt(seconds / Math.max(1, r.iterations))} per iteration |`);
-    const ts = performance.now();
-    const s = cut.spectralConformal();
-    console.log(`| spectral conformal, cut cube sphere (quads) | ${cut.vertexCount} | ${fmt((performance.now() - ts) / 1e3)} | ${s.iterations} block iterations, ${s.linearIterations} CG iterations |`);
+    let s;
+    const spectral = median(3, () => (s = cut.spectralConformal()));
+    console.log(`| spectral conformal, cut cube sphere (quads) | ${cut.vertexCount} | ${fmt(spectral)} | ${s.iterations} block iterations, ${s.linearIterations} CG iterations |`);
     cut.free();
   }
   {
