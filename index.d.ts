@@ -225,8 +225,8 @@ export interface DirectionFieldOptions {
    * pinned, kept by the mesh, so that a stroke drawn or undone costs two triangular solves and a small dense
    * border on that factor (exact; `tolerance` does not apply). `"amg"`: multigrid CG warm-started from the last
    * field. `"auto"` (default): CG for the mesh's first constrained solve (a single call), the factor from the
-   * second on (an editor), for components of up to 150,000 vertices; so the second constrained solve pays for
-   * the factorization. Soft constraints and the unconstrained field always use multigrid.
+   * second on (an editor), for components of 20,000 to 150,000 vertices (smaller ones re-solve by CG in a few
+   * milliseconds); so the second constrained solve pays for the factorization. Soft constraints and the unconstrained field always use multigrid.
    */
   solver?: LinearSolverName;
 }

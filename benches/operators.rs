@@ -272,8 +272,9 @@ fn solver_benchmarks(wanted: &str) {
             println!("| {name} | {} | {} | {} | {iterations} | {ic0} | {ic0_iterations} |", a.rows(), ms(setup), ms(solve));
         }
     }
-    // Auto factors L^∇ at a solver's second constrained solve (the first
-    // re-solve, one of the median's five) and solves later ones with a border.
+    // Auto (tol 1e-6 where it runs CG) factors L^∇ of 20k vertices or more at
+    // a solver's second constrained solve (the first re-solve, one of the
+    // median's five) and solves later ones with a border; the 10k sphere stays with CG.
     println!(
         "\n| 4-direction field (native), cube sphere | V | first solve (setup + solve) | re-solve after one more constraint (Auto) | Multigrid, tol 1e-6 | Multigrid, tol 1e-9 |"
     );

@@ -107,8 +107,9 @@ if (only === "" || only === "solvers") {
     mesh.free();
   }
   console.log();
-  // "auto" factors L^∇ at a mesh's second constrained solve (the first
-  // re-solve, inside the median's five) and solves later ones with a border.
+  // "auto" (tol 1e-6 where it runs CG) factors L^∇ of 20k vertices or more
+  // at a mesh's second constrained solve (the first re-solve, inside the
+  // median's five) and solves later ones with a border; the 10k sphere stays with CG.
   console.log('| 4-direction field (wasm), cube sphere | V | first solve (setup + solve) | re-solve after one more constraint ("auto") | "amg", tol 1e-6 | "amg", tol 1e-9 |');
   console.log("|---|---|---|---|---|---|");
   for (const [label, n] of [["10k", 41], ["100k", 129]].filter(([l]) => wanted.includes(l))) {
@@ -240,10 +241,12 @@ if (only === "" || only === "applications") {
 if (only === "applications") process.exit(0);
 if (only === "" || only === "real") {
   // The shared real meshes (meshes/PROVENANCE.md): what an interactive session does on each.
-  // Strokes: "auto" runs CG for the first constrained solve and factors L^∇
-  // at the second (the first stroke), later strokes and undos are borders on
-  // that factor; "amg" (the same protocol on a fresh mesh) re-solves by CG.
-  console.log('| real mesh (wasm) | V | F | faceCurvatures | smoothest 4-field (unconstrained, first) | first stroke (factors L^∇) | re-solve after a third 30-vertex stroke | after undoing it | "amg", tol 1e-6: re-solve after the stroke | after undoing it | streamlines, 1% of the size apart | geodesic, first query | geodesic, later query |');
+  // Strokes at tolerance 1e-6: "auto" runs CG for the first constrained
+  // solve and, on meshes of 20k vertices or more, factors L^∇ at the second
+  // (the first stroke), later strokes and undos being borders on that factor
+  // (smaller meshes stay with CG); "amg" (the same protocol on a fresh mesh)
+  // re-solves by CG throughout.
+  console.log('| real mesh (wasm) | V | F | faceCurvatures | smoothest 4-field (unconstrained, first) | "auto": first stroke (factors L^∇ from 20k vertices) | re-solve after a third 30-vertex stroke | after undoing it | "amg", tol 1e-6: re-solve after the stroke | after undoing it | streamlines, 1% of the size apart | geodesic, first query | geodesic, later query |');
   console.log("|---|---|---|---|---|---|---|---|---|---|---|---|---|");
   // The generated scan-like mesh: Blub subdivided twice, with noise and three holes.
   const scanText = scanLikeObj(Mesh, readFileSync(new URL("../meshes/blub_quadrangulated.obj", import.meta.url), "utf8"));

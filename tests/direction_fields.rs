@@ -307,11 +307,10 @@ fn the_unconstrained_field_on_elongated_faces_uses_block_sweeps() {
     assert!(field.iterations <= 40, "{} iterations (48 with point smoothing alone)", field.iterations);
 }
 
-#[test]
-fn an_edited_field_is_factored_from_its_second_constrained_solve() {
-    // Spot with a hole: a real quad mesh with a boundary.
-    let spot = polyddg::read_obj(&std::fs::read_to_string("meshes/spot_quadrangulated.obj").unwrap()).unwrap();
-    let (mesh, _, _) = generate::cut_hole(&spot, 0, 60);
+/// Strokes of 12 spread vertices drawn, undone and erased on `mesh` with
+/// `solver` (a kept solver): the iterations of each solve, after checking
+/// each field against a fresh CG solve to 1e-12.
+fn edit_session(mesh: &PolyMesh, solver: LinearSolver) -> Vec<usize> {
     let nv = mesh.vertex_count();
     let stroke = |start: usize| -> Vec<(usize, Vector3<f64>)> {
         (0..12).map(|k| ((start + 37 * k) % nv, Vector3::new(1.0, 0.2 * k as f64, 0.3))).collect()
@@ -324,28 +323,42 @@ fn an_edited_field_is_factored_from_its_second_constrained_solve() {
         solver,
         ..Default::default()
     };
-    let mut editor = DirectionFieldSolver::new(&mesh, 4, 1.0).unwrap();
-    let first = editor.solve(&mesh, &with(&drawn, LinearSolver::Auto)).unwrap();
-    assert!(first.iterations > 0, "a solver's first constrained solve runs CG");
-    // A stroke drawn, undone, another drawn, the first of the two erased.
-    let edits = [[&drawn[..], &stroke(2000)].concat(), drawn.clone(), [&drawn[..], &stroke(500)].concat(), stroke(1000)];
+    let mut editor = DirectionFieldSolver::new(mesh, 4, 1.0).unwrap();
+    // Drawn, a stroke added, undone, another added, the first of the two erased.
+    let edits = [drawn.clone(), [&drawn[..], &stroke(2000)].concat(), drawn.clone(), [&drawn[..], &stroke(500)].concat(), stroke(1000)];
+    let mut iterations = Vec::new();
     for constraints in &edits {
-        let factored = editor.solve(&mesh, &with(constraints, LinearSolver::Auto)).unwrap();
-        assert_eq!(factored.iterations, 0, "later constrained solves use the factor");
-        let reference = smoothest_direction_field(&mesh, &with(constraints, LinearSolver::Multigrid)).unwrap();
+        let field = editor.solve(mesh, &with(constraints, solver)).unwrap();
+        iterations.push(field.iterations);
+        let reference = smoothest_direction_field(mesh, &with(constraints, LinearSolver::Multigrid)).unwrap();
         assert!(reference.iterations > 0);
         let largest = reference.power.iter().fold(0.0f64, |m, p| m.max(p.norm()));
-        let difference = factored.power.iter().zip(&reference.power).fold(0.0f64, |m, (a, b)| m.max((a - b).norm())) / largest;
-        // Measured 4e-13 to 1.6e-12 (CG to a relative residual of 1e-12).
-        assert!(difference < 3e-12, "{} constraints: the factored field differs from CG's by {difference:.1e}", constraints.len());
+        let difference = field.power.iter().zip(&reference.power).fold(0.0f64, |m, (a, b)| m.max((a - b).norm())) / largest;
+        // Measured up to 1.8e-12 on Spot with a hole, 1.2e-12 on the mountain (CG to a relative residual of 1e-12).
+        assert!(difference < 3.5e-12, "{} constraints: the field differs from a fresh CG solve by {difference:.1e}", constraints.len());
         let faces = |f: &DirectionField| f.singularities.iter().map(|s| (s.face, s.winding)).collect::<Vec<_>>();
-        assert_eq!(faces(&factored), faces(&reference));
+        assert_eq!(faces(&field), faces(&reference));
     }
-    // Direct factors from the first solve; Multigrid never does.
-    let direct = smoothest_direction_field(&mesh, &with(&drawn, LinearSolver::Direct)).unwrap();
-    assert_eq!(direct.iterations, 0);
-    let mut cg = DirectionFieldSolver::new(&mesh, 4, 1.0).unwrap();
-    for constraints in [&drawn, &edits[0]] {
-        assert!(cg.solve(&mesh, &with(constraints, LinearSolver::Multigrid)).unwrap().iterations > 0);
-    }
+    iterations
+}
+
+#[test]
+fn a_factored_field_editor_solves_strokes_exactly() {
+    // Spot with a hole: a real quad mesh with a boundary. Direct factors at
+    // the first solve; strokes and undos are borders on that factor.
+    let spot = polyddg::read_obj(&std::fs::read_to_string("meshes/spot_quadrangulated.obj").unwrap()).unwrap();
+    let (mesh, _, _) = generate::cut_hole(&spot, 0, 60);
+    assert!(edit_session(&mesh, LinearSolver::Direct).iter().all(|&i| i == 0));
+    // Auto leaves a mesh this small to CG, and Multigrid never factors.
+    assert!(edit_session(&mesh, LinearSolver::Auto).iter().all(|&i| i > 0));
+    assert!(edit_session(&mesh, LinearSolver::Multigrid).iter().all(|&i| i > 0));
+}
+
+#[test]
+fn auto_factors_a_large_field_editor_from_its_second_constrained_solve() {
+    // The mountain (25.6k vertices, a terrain with a boundary).
+    let mountain = polyddg::read_obj(&std::fs::read_to_string("meshes/mountain.obj").unwrap()).unwrap();
+    let iterations = edit_session(&mountain, LinearSolver::Auto);
+    assert!(iterations[0] > 0, "the first constrained solve runs CG");
+    assert!(iterations[1..].iter().all(|&i| i == 0), "later ones use the factor: {iterations:?}");
 }

@@ -10,7 +10,7 @@
 //! Commentary: a kept [`DirectionFieldSolver`] is an editor's, whose hard
 //! constraints change by a stroke at a time. Its first constrained solve
 //! runs multigrid CG, as a single call should; from the second on (the
-//! solver is being edited with) a component of up to [`DIRECT_FIELD_VERTICES`]
+//! solver is being edited with) a component of [`AUTO_FACTORED_FIELD_VERTICES`]
 //! is solved with a sparse Cholesky factor of L^∇ with the constrained
 //! vertices pinned ([`PinnedCholesky`]), made once: a stroke drawn or undone
 //! is a border of a few dozen vertices on that factor, two triangular
@@ -53,17 +53,24 @@ pub struct DirectionFieldOptions {
     /// of L^∇ with the constrained vertices pinned, kept for the next solves;
     /// `Multigrid` by warm-started multigrid CG; `Auto` (default) by CG for a
     /// solver's first constrained solve and by the factor from its second on,
-    /// for components of up to [`DIRECT_FIELD_VERTICES`] vertices (see the
-    /// module notes). Soft constraints and the unconstrained field always
-    /// use multigrid.
+    /// for components of [`AUTO_FACTORED_FIELD_VERTICES`] vertices (see the
+    /// module notes), by CG otherwise. Soft constraints and the unconstrained
+    /// field always use multigrid.
     pub solver: LinearSolver,
 }
 
-/// Largest component (vertices) whose hard-constrained re-solves
-/// [`LinearSolver::Auto`] factors: the limit of the other factored
-/// applications, whose factor of L^∇ (about 60 complex entries per vertex)
-/// would crowd the memory beyond.
-pub const DIRECT_FIELD_VERTICES: usize = 150_000;
+/// Components (vertices) whose hard-constrained re-solves
+/// [`LinearSolver::Auto`] factors. The upper end is the other factored
+/// applications' limit, beyond which a factor of L^∇ (about 60 complex
+/// entries per vertex) would crowd the memory. Below the lower end,
+/// warm-started CG re-solves a stroke in a few milliseconds (in wasm, 11 ms
+/// on Blub's 7k vertices, 12 ms on a 10k cube sphere) and the factor would
+/// save less per stroke than its one-time cost over a session of a few
+/// strokes (Blub: 32 ms to factor, 5 ms a stroke after); above it the
+/// factor pays after a few strokes (the mountain's 25.6k: 101 ms, then 14
+/// ms a stroke against CG's 27 ms) or after one (the 112k scan-like mesh:
+/// 1.05 s, then 78 ms against 643 ms).
+pub const AUTO_FACTORED_FIELD_VERTICES: std::ops::RangeInclusive<usize> = 20_000..=150_000;
 
 /// Largest component whose unconstrained (eigen-) solve keeps the
 /// multigrid's block sweeps over strongly coupled aggregates. On a small
@@ -380,7 +387,9 @@ impl ComponentSolver {
             LinearSolver::Direct => true,
             LinearSolver::Multigrid => false,
             LinearSolver::Auto => {
-                !self.indefinite && self.vertex_count <= DIRECT_FIELD_VERTICES && (self.factor.is_some() || self.hard_solves >= 2)
+                !self.indefinite
+                    && AUTO_FACTORED_FIELD_VERTICES.contains(&self.vertex_count)
+                    && (self.factor.is_some() || self.hard_solves >= 2)
             }
         }
     }

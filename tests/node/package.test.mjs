@@ -187,17 +187,18 @@ test("solves report progress and can be cancelled; prepared solvers reuse and wa
   const t = [0 - nv[0] * nv[1], 1 - nv[1] * nv[1], 0 - nv[2] * nv[1]]; // (0,1,0) projected
   const tn = Math.hypot(...t);
   assert.ok(Math.abs(d[0] * t[0] + d[1] * t[1] + d[2] * t[2] - tn) < 1e-9 * tn, "the new constraint holds exactly");
-  // That second constrained solve factored L^∇ ("auto"): CG on a fresh mesh, and "direct" there, reach the same field.
+  // "direct" factors L^∇ with the constrained vertices pinned; a stroke more is a border on that
+  // factor. CG to 1e-12 on a fresh mesh reaches the same fields.
   const largestDifference = (x, y) => x.reduce((m, v, i) => Math.max(m, Math.abs(v - y[i])), 0);
-  const fresh = () => Mesh.fromObj(readFileSync(new URL("./meshes/spot_quadrangulated.obj", import.meta.url), "utf8"));
-  const [a, b2] = [fresh(), fresh()];
-  const cg = a.smoothestDirectionField({ degree: 4, constraints, tolerance: 1e-12, solver: "amg" });
-  const direct = b2.smoothestDirectionField({ degree: 4, constraints, solver: "direct" });
-  // Measured 1.4e-9 (unit directions; CG to 1e-12, the root amplifies it near singular faces).
-  assert.ok(largestDifference(field, cg) < 3e-9, `factored and CG fields differ by ${largestDifference(field, cg)}`);
-  assert.deepEqual(direct, field, "a fresh direct solve factors the same matrix the same way");
-  a.free();
-  b2.free();
+  const reference = Mesh.fromObj(readFileSync(new URL("./meshes/spot_quadrangulated.obj", import.meta.url), "utf8"));
+  for (const more of [[], [{ vertex: 2000, direction: [0, 0, 1] }, { vertex: 2001, direction: [0, 0, 1] }]]) {
+    const all = [...constraints, ...more];
+    const direct = mesh.smoothestDirectionField({ degree: 4, constraints: all, solver: "direct" });
+    const cg = reference.smoothestDirectionField({ degree: 4, constraints: all, tolerance: 1e-12, solver: "amg" });
+    // Measured 1.4e-9 and 1.8e-10 (unit directions: the n-th root amplifies CG's error near singular faces).
+    assert.ok(largestDifference(direct, cg) < 3e-9, `factored and CG fields differ by ${largestDifference(direct, cg)}`);
+  }
+  reference.free();
   assert.throws(() => mesh.smoothestDirectionField({ degree: 4, constraints, solver: "lu" }), /solver/);
   assert.throws(() => mesh.smoothestDirectionField({ degree: 4, tolerance: 2 }), /tolerance must be in/);
   mesh.free();
