@@ -63,13 +63,13 @@ pub struct DirectionFieldOptions {
 /// [`LinearSolver::Auto`] factors. The upper end is the other factored
 /// applications' limit, beyond which a factor of L^∇ (about 60 complex
 /// entries per vertex) would crowd the memory. Below the lower end,
-/// warm-started CG re-solves a stroke in a few milliseconds (in wasm, 11 ms
-/// on Blub's 7k vertices, 12 ms on a 10k cube sphere) and the factor would
-/// save less per stroke than its one-time cost over a session of a few
-/// strokes (Blub: 32 ms to factor, 5 ms a stroke after); above it the
-/// factor pays after a few strokes (the mountain's 25.6k: 101 ms, then 14
-/// ms a stroke against CG's 27 ms) or after one (the 112k scan-like mesh:
-/// 1.05 s, then 78 ms against 643 ms).
+/// warm-started CG re-solves a stroke in a few milliseconds (in wasm,
+/// 11–19 ms on Blub's 7k vertices, 13 ms on a 10k cube sphere) and the
+/// factor would save less per stroke than its one-time cost over a session
+/// of a few strokes (Blub: 32 ms to factor, 5 ms a stroke after); above it
+/// the factor pays after a few strokes (the mountain's 25.6k: 105 ms, then
+/// 15 ms a stroke against CG's 26 ms) or after one (the 112k scan-like
+/// mesh: 1.25 s, then 79 ms against 431 ms).
 pub const AUTO_FACTORED_FIELD_VERTICES: std::ops::RangeInclusive<usize> = 20_000..=150_000;
 
 /// Largest component whose unconstrained (eigen-) solve keeps the
