@@ -208,10 +208,13 @@ pub fn smoothest_direction_field(mesh: &PolyMesh, options: &DirectionFieldOption
 /// Everything about a smoothest-field problem that does not depend on the
 /// constraints, per face-connected component: the connection, the
 /// n-direction vector Laplacian L^∇ (Eq. 20 with R^n), the lumped mass, and
-/// a 2×2-block multigrid hierarchy of L^∇ + s M that preconditions every
-/// solve (hard constraints by masking, soft ones with the penalty added,
-/// none by LOBPCG). The last solution warm-starts the next, so re-solving
-/// after a constraint edit costs a few V-cycles.
+/// a 2×2-block multigrid hierarchy of L^∇ + s M that preconditions the CG
+/// and LOBPCG solves (hard constraints by masking, soft ones with the
+/// penalty added, none by LOBPCG). The last solution warm-starts the next,
+/// so re-solving after a constraint edit costs a few V-cycles; or, with
+/// [`DirectionFieldOptions::solver`] (Auto from the second constrained solve
+/// on components of [`AUTO_FACTORED_FIELD_VERTICES`]), hard constraints are
+/// solved on a kept factor of L^∇ (see the module notes).
 ///
 /// Each component is solved by itself: through its constraints when it has
 /// some, else as the smoothest field of that component (the smallest
