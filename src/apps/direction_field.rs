@@ -486,7 +486,7 @@ impl ComponentSolver {
                 match self.factored(&rhs, &fixed) {
                     Ok(x) => (x, 0),
                     // Not definite on the free vertices (λ = 0 on quads): Auto leaves the component to CG.
-                    Err(crate::error::SolveError::Factorization { .. }) if options.solver == LinearSolver::Auto => {
+                    Err(error) if options.solver.falls_back_on(&error) => {
                         self.indefinite = true;
                         self.factor = None;
                         hard_cg(&mut self.solver)?

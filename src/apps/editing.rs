@@ -19,7 +19,7 @@
 //! asked, warm-started multigrid CG.
 
 use crate::dec;
-use crate::error::{Error, Result, SolveError};
+use crate::error::{Error, Result};
 use crate::local::Face;
 use crate::mesh::PolyMesh;
 use crate::solve::AmgOptions;
@@ -296,7 +296,7 @@ impl PoissonEditor {
                     // `Auto` leaves a matrix that is not definite on the free
                     // vertices (λ = 0 on quads: hourglass modes) to CG, which
                     // finds one of its many minimizers.
-                    Err(SolveError::Factorization { .. }) if c == 0 && self.options.solver == LinearSolver::Auto => {
+                    Err(error) if c == 0 && self.options.solver.falls_back_on(&error) => {
                         self.solver = EditorSolver::Multigrid(Box::new(multigrid(factor.matrix().clone(), self.label_count)?));
                     }
                     Err(error) => return Err(error.into()),

@@ -261,12 +261,9 @@ impl VectorInterpolator {
     }
 }
 
-/// Whether `Auto` leaves a failed factorization for multigrid CG: a matrix
-/// that is not definite on the free vertices (λ = 0 on quads, whose
-/// Laplacian then has hourglass modes besides the constants) has
-/// interpolants, none unique, and CG finds one.
+/// Whether `solver` leaves the failure `error` to multigrid CG ([`LinearSolver::falls_back_on`]).
 fn falls_back(solver: LinearSolver, error: &Error) -> bool {
-    solver == LinearSolver::Auto && matches!(error, Error::Solve(crate::error::SolveError::Factorization { .. }))
+    matches!(error, Error::Solve(inner) if solver.falls_back_on(inner))
 }
 
 /// The connection of a connected mesh and its vector Laplacian (degree 1),

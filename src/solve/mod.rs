@@ -56,6 +56,15 @@ impl LinearSolver {
         }
     }
 
+    /// Whether a failed factorization is left to multigrid CG: `Auto` does so
+    /// for a matrix that is not definite on the free unknowns (λ = 0 on
+    /// quads, whose Laplacian then has hourglass modes besides the
+    /// constants), whose solutions (none unique) CG still finds; `Direct`
+    /// reports the failure.
+    pub fn falls_back_on(self, error: &SolveError) -> bool {
+        self == LinearSolver::Auto && matches!(error, SolveError::Factorization { .. })
+    }
+
     /// Parses "auto", "direct" or "amg".
     pub fn parse(name: &str) -> Option<Self> {
         match name {

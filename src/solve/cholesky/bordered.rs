@@ -178,8 +178,9 @@ impl<T: Node> Border<T> {
                 Key::Freed(r) => T::column(a, r as usize).into_iter().filter(|&(j, _)| !base_held[j]).collect(),
             }
         };
+        let entries: Vec<Vec<(usize, T)>> = keys.iter().map(|&key| entries_of(key)).collect();
         let mut marks = vec![false; sym.supernodes()];
-        let starts: Vec<Vec<usize>> = keys.iter().map(|&key| entries_of(key).into_iter().map(|(j, _)| j).collect()).collect();
+        let starts: Vec<Vec<usize>> = entries.iter().map(|column| column.iter().map(|&(j, _)| j).collect()).collect();
         let cached: Vec<bool> = keys.iter().map(|key| self.keys.binary_search(key).is_ok()).collect();
         if border_cost(sym, &self.inverse, &starts, &cached, &mut marks) > self.factorization {
             return None;
@@ -192,7 +193,7 @@ impl<T: Node> Border<T> {
         let old_k = old_keys.len();
         let mut origin = Vec::with_capacity(k);
         let mut columns = Vec::with_capacity(k);
-        for &key in &keys {
+        for (&key, entries) in keys.iter().zip(&entries) {
             match old_keys.binary_search(&key) {
                 Ok(i) => {
                     origin.push(Some(i));
@@ -200,7 +201,7 @@ impl<T: Node> Border<T> {
                 }
                 Err(_) => {
                     origin.push(None);
-                    columns.push(self.forward_sparse(numeric, &entries_of(key), &mut marks, &mut work));
+                    columns.push(self.forward_sparse(numeric, entries, &mut marks, &mut work));
                 }
             }
         }
