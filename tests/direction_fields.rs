@@ -362,3 +362,62 @@ fn auto_factors_a_large_field_editor_from_its_second_constrained_solve() {
     assert!(iterations[0] > 0, "the first constrained solve runs CG");
     assert!(iterations[1..].iter().all(|&i| i == 0), "later ones use the factor: {iterations:?}");
 }
+
+/// The mountain with a 12-gon hung off one boundary edge. Ten of its
+/// vertices lie in no other face, and at λ = 0 only the consistent part of
+/// its energy is left, which sees a few averaged derivatives of their 20
+/// unknowns: L^∇ is singular on the free vertices however the strokes fall.
+fn mountain_with_a_loose_polygon() -> PolyMesh {
+    let mountain = polyddg::read_obj(&std::fs::read_to_string("meshes/mountain.obj").unwrap()).unwrap();
+    let boundary = &mountain.topology().boundary_loops()[0];
+    let (a, b) = (boundary[0] as usize, boundary[1] as usize);
+    let mut x = mountain.positions().to_vec();
+    let mut faces: Vec<Vec<usize>> = mountain.faces().map(|f| f.iter().map(|&v| v as usize).collect()).collect();
+    let inside = faces.iter().find(|f| f.contains(&a) && f.contains(&b)).unwrap();
+    let centroid = inside.iter().map(|&v| x[v]).sum::<Vector3<f64>>() / inside.len() as f64;
+    let (pa, pb) = (x[a], x[b]);
+    let middle = (pa + pb) / 2.0;
+    let outward = (middle - centroid).normalize() * (pb - pa).norm();
+    // The boundary loop follows the faces' orientation, so the new face runs b → a.
+    let mut face = vec![b, a];
+    for i in 1..=10 {
+        let t = std::f64::consts::PI * i as f64 / 11.0;
+        face.push(x.len());
+        x.push(middle - (pb - pa) * 0.5 * t.cos() + outward * t.sin());
+    }
+    faces.push(face);
+    PolyMesh::new(x, &faces).unwrap()
+}
+
+#[test]
+fn auto_leaves_a_field_editor_whose_factor_fails_to_cg() {
+    let mesh = mountain_with_a_loose_polygon();
+    let nv = mesh.vertex_count();
+    let stroke = |start: usize| -> Vec<(usize, Vector3<f64>)> {
+        (0..12).map(|k| ((start + 37 * k) % nv, Vector3::new(1.0, 0.2 * k as f64, 0.3))).collect()
+    };
+    let edits = [stroke(0), [stroke(0), stroke(1000)].concat(), stroke(0)];
+    let with = |constraints: &[(usize, Vector3<f64>)], solver: LinearSolver| DirectionFieldOptions {
+        degree: 4,
+        lambda: 0.0,
+        constraints: constraints.to_vec(),
+        tolerance: Some(1e-10),
+        solver,
+        ..Default::default()
+    };
+    // Direct names the failed pivot, and the editor keeps working after it.
+    let mut direct = DirectionFieldSolver::new(&mesh, 4, 0.0).unwrap();
+    let error = direct.solve(&mesh, &with(&edits[0], LinearSolver::Direct)).unwrap_err().to_string();
+    assert!(error.contains("not positive definite") && error.contains("pivot"), "{error}");
+    assert!(direct.solve(&mesh, &with(&edits[0], LinearSolver::Multigrid)).unwrap().iterations > 0);
+    // Auto tries the factor at its second solve (the mesh is large enough) and goes on with CG, as Multigrid does.
+    let mut auto = DirectionFieldSolver::new(&mesh, 4, 0.0).unwrap();
+    let mut multigrid = DirectionFieldSolver::new(&mesh, 4, 0.0).unwrap();
+    for constraints in &edits {
+        let field = auto.solve(&mesh, &with(constraints, LinearSolver::Auto)).unwrap();
+        let reference = multigrid.solve(&mesh, &with(constraints, LinearSolver::Multigrid)).unwrap();
+        assert!(field.iterations > 0);
+        assert_eq!(field.iterations, reference.iterations);
+        assert!(field.power.iter().zip(&reference.power).all(|(a, b)| a == b));
+    }
+}
