@@ -384,7 +384,7 @@ pub fn diagonal_of<T: Scalar>(a: &CsMatI<T, u32>) -> Vec<f64> {
 /// identity's, keeping every stored entry (zeros included): definite where `m`
 /// is definite on the free unknowns, and with the same pattern at every call,
 /// so that one symbolic factorization serves them all.
-pub fn with_identity_rows(m: &Csr, fixed: &[bool]) -> Csr {
+pub fn with_identity_rows<T: Scalar>(m: &CsMatI<T, u32>, fixed: &[bool]) -> CsMatI<T, u32> {
     let mut out = m.clone();
     let indptr = m.indptr();
     let indptr = indptr.raw_storage();
@@ -394,7 +394,7 @@ pub fn with_identity_rows(m: &Csr, fixed: &[bool]) -> Csr {
         for p in indptr[i] as usize..indptr[i + 1] as usize {
             let j = indices[p] as usize;
             if fixed[i] || fixed[j] {
-                values[p] = if i == j { 1.0 } else { 0.0 };
+                values[p] = if i == j { T::from_real(1.0) } else { T::default() };
             }
         }
     }

@@ -8,7 +8,7 @@
 use polyddg::error::SolveError;
 use polyddg::solve::PinnedCholesky;
 use polyddg::sparse::{diagonal, spmv, Csr};
-use polyddg::vector::{vector_laplacian, Connection};
+use polyddg::vector::{vector_laplacian, vector_laplacian_complex, Connection};
 use polyddg::{dec, generate};
 
 /// ‖(b − A x)_F‖ / ‖(b − A x_C)_F‖ over the free rows, x_C the held values.
@@ -114,31 +114,40 @@ fn a_held_set_near_the_factored_one_is_solved_on_that_factor() {
     assert_eq!(solver.factorizations(), 1, "each set was solved on the first factor");
 }
 
-#[test]
-fn a_complex_factor_takes_whole_vertices_added_and_freed_as_a_border() {
+/// The vector Laplacian L^∇ of `degree` on a hexagon torus, in real form,
+/// and kept by a solver given that real form or its complex Hermitian form.
+fn vector_solvers(degree: i32) -> (Csr, [PinnedCholesky; 2]) {
     let mesh = generate::torus(1.0, 0.4, 24, 12, generate::TorusTiling::Hexagons);
     let connection = Connection::levi_civita(&mesh).unwrap();
-    let a = vector_laplacian(&mesh, &connection, 1.0, 4).unwrap();
+    let a = vector_laplacian(&mesh, &connection, 1.0, degree).unwrap();
+    let complex = vector_laplacian_complex(&mesh, &connection, 1.0, degree).unwrap();
+    (a.clone(), [PinnedCholesky::new(a).unwrap(), PinnedCholesky::hermitian(complex).unwrap()])
+}
+
+#[test]
+fn a_complex_factor_takes_whole_vertices_added_and_freed_as_a_border() {
+    let (a, solvers) = vector_solvers(4);
     let n = a.rows();
     let v = values(n, 3);
     let b = values(n, 8);
     let whole = |vertices: &dyn Fn(usize) -> bool| -> Vec<Option<f64>> { (0..n).map(|i| vertices(i / 2).then_some(v[i])).collect() };
     let base = whole(&|vertex| vertex % 11 == 0);
-    let mut solver = PinnedCholesky::new(a.clone()).unwrap();
-    solver.solve(&b, &base).unwrap();
     // Vertices 5, 6, 7 (a stroke) added, vertices 0 and 11 freed.
     let fixed = whole(&|vertex| (vertex % 11 == 0 && vertex > 11) || (5..8).contains(&vertex));
-    let x = solver.solve(&b, &fixed).unwrap();
-    assert!(solver.is_complex());
-    assert_eq!(solver.factorizations(), 1);
     let fresh = PinnedCholesky::new(a.clone()).unwrap().solve(&b, &fixed).unwrap();
-    let difference = relative_difference(&x, &fresh);
-    // Measured 9e-16.
-    assert!(difference < 1e-14, "{difference:.1e} from a fresh factor");
-    // Back to the base set: the factor itself.
-    let y = solver.solve(&b, &base).unwrap();
-    assert!(free_residual(&a, &y, &b, &base) < 1e-13);
-    assert_eq!(solver.factorizations(), 1);
+    for mut solver in solvers {
+        solver.solve(&b, &base).unwrap();
+        let x = solver.solve(&b, &fixed).unwrap();
+        assert!(solver.is_complex());
+        assert_eq!(solver.factorizations(), 1);
+        let difference = relative_difference(&x, &fresh);
+        // Measured 8.9e-16 with either form given.
+        assert!(difference < 1e-14, "{difference:.1e} from a fresh factor");
+        // Back to the base set: the factor itself.
+        let y = solver.solve(&b, &base).unwrap();
+        assert!(free_residual(&a, &y, &b, &base) < 1e-13);
+        assert_eq!(solver.factorizations(), 1);
+    }
 }
 
 #[test]
@@ -160,25 +169,31 @@ fn freeing_every_held_vertex_of_a_closed_laplacian_is_refused_by_name() {
 
 #[test]
 fn a_vector_laplacian_held_at_whole_vertices_keeps_its_complex_factor() {
-    let mesh = generate::torus(1.0, 0.4, 24, 12, generate::TorusTiling::Hexagons);
-    let connection = Connection::levi_civita(&mesh).unwrap();
-    let a = vector_laplacian(&mesh, &connection, 1.0, 1).unwrap();
+    let (a, solvers) = vector_solvers(1);
     let n = a.rows();
     let v = values(n, 3);
     let b = values(n, 8);
     // Both unknowns of every 5th vertex.
     let whole: Vec<Option<f64>> = (0..n).map(|i| (i / 2 % 5 == 0).then_some(v[i])).collect();
-    let mut solver = PinnedCholesky::new(a.clone()).unwrap();
-    let x = solver.solve(&b, &whole).unwrap();
-    assert!(solver.is_complex(), "held whole vertices keep the 2×2 blocks complex");
-    assert!(free_residual(&a, &x, &b, &whole) < 1e-13);
-    // One unknown of a vertex held: no complex form, a real factor, still exact.
     let mut half = whole.clone();
     half[3] = Some(0.5);
-    let y = solver.solve(&b, &half).unwrap();
-    assert!(!solver.is_complex());
-    let residual = free_residual(&a, &y, &b, &half);
-    assert!(residual < 1e-13, "half-held: {residual:.1e}");
+    for (given_complex, mut solver) in [false, true].into_iter().zip(solvers) {
+        let x = solver.solve(&b, &whole).unwrap();
+        assert!(solver.is_complex(), "held whole vertices keep the 2×2 blocks complex");
+        assert!(free_residual(&a, &x, &b, &whole) < 1e-13);
+        // One unknown of a vertex held: no complex form, a real factor, still exact.
+        let y = solver.solve(&b, &half).unwrap();
+        assert!(!solver.is_complex());
+        let residual = free_residual(&a, &y, &b, &half);
+        assert!(residual < 1e-13, "half-held: {residual:.1e}");
+        // Back to whole vertices: a solver given the complex form factors it
+        // again; one given the real form refactors its real factor.
+        let z = solver.solve(&b, &whole).unwrap();
+        assert_eq!(solver.is_complex(), given_complex);
+        let difference = relative_difference(&z, &x);
+        // Measured 1.2e-15 and 0.
+        assert!(difference < 1e-14, "{difference:.1e}");
+    }
 }
 
 #[test]

@@ -24,7 +24,7 @@ use crate::solve::{
     pcg_with, smallest_eigenpairs_with, smallest_hermitian_eigenpair, AmgOptions, EigenOptions, LinearSolver, PcgControl, PcgOptions,
     PinnedCholesky, PreparedSolve, PreparedSolver,
 };
-use crate::sparse::{diagonal, hermitian_from_lower, real_form};
+use crate::sparse::{diagonal, hermitian_from_lower};
 use crate::vector::{minimal_rotation, rotation_angle, vector_laplacian_complex, Connection};
 use nalgebra::{Vector2, Vector3};
 use std::f64::consts::{PI, TAU};
@@ -402,12 +402,12 @@ impl ComponentSolver {
         let factor = match &mut self.factor {
             Some(factor) => factor,
             None => {
-                // The real form from the complex one, not kept by the CG solver.
-                let laplacian = match self.solver.hermitian_lower() {
-                    Some(lower) => real_form(&hermitian_from_lower(lower)),
-                    None => self.solver.matrix().clone(),
+                // The whole complex matrix from the lower triangle the CG solver keeps.
+                let factor = match self.solver.hermitian_lower() {
+                    Some(lower) => PinnedCholesky::hermitian(hermitian_from_lower(lower))?,
+                    None => PinnedCholesky::new(self.solver.matrix().clone())?,
                 };
-                self.factor.insert(Box::new(PinnedCholesky::new(laplacian)?))
+                self.factor.insert(Box::new(factor))
             }
         };
         factor.solve(rhs, fixed)

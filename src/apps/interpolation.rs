@@ -20,7 +20,7 @@ use crate::dec;
 use crate::error::{Error, Result};
 use crate::mesh::{Components, PolyMesh};
 use crate::solve::{AmgOptions, LinearSolver, PcgOptions, PinnedCholesky, PreconditionerKind, PreparedSolve, PreparedSolver};
-use crate::vector::{vector_laplacian, vector_laplacian_complex, Connection};
+use crate::vector::{vector_laplacian_complex, Connection};
 use nalgebra::{Vector2, Vector3};
 
 /// Harmonic interpolation of `(vertex, value)` pairs: L u = 0 elsewhere, per
@@ -160,7 +160,12 @@ impl ScalarInterpolator {
                 Err(error) if falls_back(solver, &error) => {
                     // The factor's own L, not assembled again.
                     let Prepared::Direct(factor) = prepared else { return Err(error) };
-                    *prepared = scalar_multigrid(factor.matrix().clone())?;
+                    *prepared = scalar_multigrid(
+                        factor
+                            .matrix()
+                            .cloned()
+                            .ok_or_else(|| Error::InvalidArgument("internal: a scalar factor without its matrix".into()))?,
+                    )?;
                     prepared.solve(&fixed)?
                 }
                 result => result?,
@@ -274,8 +279,7 @@ fn falls_back(solver: LinearSolver, error: &Error) -> bool {
 fn prepare_vector_laplacian(mesh: &PolyMesh, lambda: f64, solver: LinearSolver) -> Result<(Connection, Prepared)> {
     let connection = Connection::levi_civita(mesh)?;
     if solver.factors(mesh.vertex_count(), DIRECT_INTERPOLATION_VERTICES) {
-        // The real form; the factorization finds and factors its complex form.
-        let factor = PinnedCholesky::new(vector_laplacian(mesh, &connection, lambda, 1)?)?;
+        let factor = PinnedCholesky::hermitian(vector_laplacian_complex(mesh, &connection, lambda, 1)?)?;
         return Ok((connection, Prepared::Direct(Box::new(factor))));
     }
     let multigrid = vector_multigrid(mesh, &connection, lambda)?;

@@ -27,9 +27,10 @@
 //! with partial pivoting.
 
 use super::dense::Tile;
+use super::pinned::Stored;
 use super::symbolic::Symbolic;
 use super::Numeric;
-use crate::sparse::{Complex, Csr, Scalar};
+use crate::sparse::{Complex, Scalar};
 
 /// A border unknown: a node held in H and not in the base, or held in the
 /// base and freed in H.
@@ -76,8 +77,9 @@ pub(super) trait Node: Tile {
     /// Writes `self` as node `v` of the real vector `x`.
     fn scatter(self, x: &mut [f64], v: usize);
     /// Column `v` of the node matrix of `a` (symmetric, the exact real form of
-    /// a Hermitian one for complex nodes), as (node, entry), ascending.
-    fn column(a: &Csr, v: usize) -> Vec<(usize, Self)>;
+    /// a Hermitian one for complex nodes), as (node, entry), ascending;
+    /// `None` for real nodes of a Hermitian matrix (a factor of its real form).
+    fn column(a: &Stored, v: usize) -> Option<Vec<(usize, Self)>>;
 }
 
 impl Node for f64 {
@@ -88,9 +90,10 @@ impl Node for f64 {
     fn scatter(self, x: &mut [f64], v: usize) {
         x[v] = self;
     }
-    fn column(a: &Csr, v: usize) -> Vec<(usize, Self)> {
+    fn column(a: &Stored, v: usize) -> Option<Vec<(usize, Self)>> {
+        let Stored::Real(a) = a else { return None };
         // Symmetric: column v is row v.
-        a.outer_view(v).map(|row| row.iter().map(|(j, &x)| (j, x)).collect()).unwrap_or_default()
+        Some(a.outer_view(v).map(|row| row.iter().map(|(j, &x)| (j, x)).collect()).unwrap_or_default())
     }
 }
 
@@ -103,7 +106,14 @@ impl Node for Complex {
         x[2 * v] = self.re;
         x[2 * v + 1] = self.im;
     }
-    fn column(a: &Csr, v: usize) -> Vec<(usize, Self)> {
+    fn column(a: &Stored, v: usize) -> Option<Vec<(usize, Self)>> {
+        let a = match a {
+            // Hermitian: column v is row v conjugated.
+            Stored::Hermitian(a) => {
+                return Some(a.outer_view(v).map(|row| row.iter().map(|(j, z)| (j, z.conj())).collect()).unwrap_or_default())
+            }
+            Stored::Real(a) => a,
+        };
         // The block (j, v) is [[α, −β], [β, α]] for the entry α + iβ, and by
         // symmetry α = a[2v][2j], β = a[2v][2j + 1]: all of row 2v.
         let mut out: Vec<(usize, Complex)> = Vec::new();
@@ -122,7 +132,7 @@ impl Node for Complex {
                 }
             }
         }
-        out
+        Some(out)
     }
 }
 
@@ -143,7 +153,7 @@ pub(super) struct Border<T> {
 /// freed nodes' columns), the border's nodes, and c and (d_R, g_S) of the
 /// module notes, at node level.
 pub(super) struct BorderedSystem<'a, T> {
-    pub a: &'a Csr,
+    pub a: &'a Stored,
     /// Held in the base.
     pub base_held: &'a [bool],
     pub keys: Vec<Key>,
@@ -172,13 +182,13 @@ impl<T: Node> Border<T> {
         let k = keys.len();
         // The cost of this call beyond a plain solve: new columns, their
         // products with the others, the dense LU, and W's products with c.
-        let entries_of = |key: Key| -> Vec<(usize, T)> {
-            match key {
+        let entries_of = |key: Key| -> Option<Vec<(usize, T)>> {
+            Some(match key {
                 Key::Held(s) => vec![(s as usize, T::from_real(1.0))],
-                Key::Freed(r) => T::column(a, r as usize).into_iter().filter(|&(j, _)| !base_held[j]).collect(),
-            }
+                Key::Freed(r) => T::column(a, r as usize)?.into_iter().filter(|&(j, _)| !base_held[j]).collect(),
+            })
         };
-        let entries: Vec<Vec<(usize, T)>> = keys.iter().map(|&key| entries_of(key)).collect();
+        let entries: Vec<Vec<(usize, T)>> = keys.iter().map(|&key| entries_of(key)).collect::<Option<_>>()?;
         let mut marks = vec![false; sym.supernodes()];
         let starts: Vec<Vec<usize>> = entries.iter().map(|column| column.iter().map(|&(j, _)| j).collect()).collect();
         let cached: Vec<bool> = keys.iter().map(|key| self.keys.binary_search(key).is_ok()).collect();
@@ -236,7 +246,7 @@ impl<T: Node> Border<T> {
         let freed: Vec<(usize, u32)> =
             self.keys.iter().enumerate().filter_map(|(i, key)| matches!(key, Key::Freed(_)).then_some((i, key_node(*key)))).collect();
         for &(i, r) in &freed {
-            let column = T::column(a, r as usize);
+            let column = T::column(a, r as usize)?;
             for &(j, s) in &freed {
                 if let Ok(q) = column.binary_search_by_key(&(s as usize), |&(node, _)| node) {
                     // A_RR at (ρ_j, ρ_i): column ρ_i's entry in row ρ_j.

@@ -39,9 +39,13 @@ const NONE: u32 = u32::MAX;
 /// real matrix or of the complex form of one (see the module notes).
 #[derive(Debug, Clone)]
 pub struct SparseCholesky {
-    /// The pattern of the real matrix it was analysed for (refactor checks it).
+    /// The pattern of the matrix it was analysed for (refactor checks it):
+    /// the real one, or the complex one of [`SparseCholesky::hermitian`].
     indptr: Vec<u32>,
     indices: Vec<u32>,
+    /// Whether it was made by [`SparseCholesky::hermitian`] (and is refactored by
+    /// [`SparseCholesky::refactor_hermitian`]).
+    hermitian: bool,
     factor: Factor,
 }
 
@@ -96,14 +100,61 @@ impl SparseCholesky {
                 Factor::Real(numeric)
             }
         };
-        Ok(Self { indptr: a.indptr().raw_storage().to_vec(), indices: a.indices().to_vec(), factor })
+        Ok(Self { indptr: a.indptr().raw_storage().to_vec(), indices: a.indices().to_vec(), hermitian: false, factor })
+    }
+
+    /// Orders, analyses and factors the complex Hermitian positive definite
+    /// `a` (both triangles stored, exactly conjugate), as [`SparseCholesky::new`]
+    /// factors the complex form it finds in a real one; solves take the real
+    /// form's interleaved (re, im) vectors.
+    pub(crate) fn hermitian(a: &ComplexCsr) -> Result<Self, SolveError> {
+        if !crate::sparse::is_hermitian(a) {
+            return Err(SolveError::DimensionMismatch(
+                "a Hermitian factorization needs a square matrix equal to its conjugate transpose".into(),
+            ));
+        }
+        if a.data().iter().any(|v| !(v.re.is_finite() && v.im.is_finite())) {
+            return Err(SolveError::NonFinite("matrix"));
+        }
+        let mut numeric = Numeric::analyse(&pattern_of(a));
+        numeric.factor_values(a.data()).map_err(paired_column)?;
+        Ok(Self {
+            indptr: a.indptr().raw_storage().to_vec(),
+            indices: a.indices().to_vec(),
+            hermitian: true,
+            factor: Factor::Complex(numeric),
+        })
+    }
+
+    /// [`SparseCholesky::refactor`] for a factor made by [`SparseCholesky::hermitian`].
+    pub(crate) fn refactor_hermitian(&mut self, a: &ComplexCsr) -> Result<(), SolveError> {
+        let same = self.hermitian
+            && 2 * a.rows() == self.rows()
+            && a.indptr().raw_storage() == self.indptr.as_slice()
+            && a.indices() == self.indices.as_slice();
+        if !same {
+            return Err(SolveError::DimensionMismatch("refactor needs a matrix with the pattern the factor was analysed for".into()));
+        }
+        if !crate::sparse::is_hermitian(a) {
+            return Err(SolveError::DimensionMismatch(
+                "a Hermitian factorization needs a square matrix equal to its conjugate transpose".into(),
+            ));
+        }
+        if a.data().iter().any(|v| !(v.re.is_finite() && v.im.is_finite())) {
+            return Err(SolveError::NonFinite("matrix"));
+        }
+        match &mut self.factor {
+            Factor::Complex(numeric) => numeric.factor_values(a.data()).map_err(paired_column),
+            Factor::Real(_) => Err(SolveError::DimensionMismatch("internal: a Hermitian factor with real values".into())),
+        }
     }
 
     /// Factors new values on the pattern the factor was analysed for. A
     /// complex factor whose new matrix is no longer exactly of complex form is
     /// analysed again as a real one.
     pub fn refactor(&mut self, a: &Csr) -> Result<(), SolveError> {
-        let same = a.rows() == self.rows()
+        let same = !self.hermitian
+            && a.rows() == self.rows()
             && a.cols() == self.rows()
             && a.indptr().raw_storage() == self.indptr.as_slice()
             && a.indices() == self.indices.as_slice();
@@ -135,7 +186,7 @@ impl SparseCholesky {
             Factor::Real(numeric) => Factor::Real(Numeric::on(numeric.symbolic.clone())),
             Factor::Complex(numeric) => Factor::Complex(Numeric::on(numeric.symbolic.clone())),
         };
-        let mut fresh = Self { indptr: self.indptr.clone(), indices: self.indices.clone(), factor };
+        let mut fresh = Self { indptr: self.indptr.clone(), indices: self.indices.clone(), hermitian: self.hermitian, factor };
         fresh.refactor(a)?;
         Ok(fresh)
     }

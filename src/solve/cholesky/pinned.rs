@@ -16,13 +16,13 @@
 use super::bordered::{Border, BorderedSystem, Key, Node};
 use super::{Factor, Numeric, SparseCholesky};
 use crate::error::SolveError;
-use crate::sparse::{spmv, with_identity_rows, Complex, Csr};
+use crate::sparse::{as_complex, as_complex_mut, real_form, spmv, with_identity_rows, Complex, ComplexCsr, Csr};
 
 /// A sparse Cholesky factorization of a symmetric positive semi-definite
 /// matrix A for solves with held entries; see the module notes.
 #[derive(Debug, Clone)]
 pub struct PinnedCholesky {
-    a: Csr,
+    a: Stored,
     /// The factor of A pinned at `held`, once a solve has needed it.
     factor: Option<SparseCholesky>,
     held: Vec<bool>,
@@ -32,27 +32,66 @@ pub struct PinnedCholesky {
     complex_border: Option<Border<Complex>>,
 }
 
+/// The matrix a [`PinnedCholesky`] keeps: real, or complex Hermitian and
+/// solved in the interleaved (re, im) unknowns of its real form.
+#[derive(Debug, Clone)]
+pub(super) enum Stored {
+    Real(Csr),
+    Hermitian(ComplexCsr),
+}
+
+impl Stored {
+    /// Real unknowns.
+    pub(super) fn rows(&self) -> usize {
+        match self {
+            Stored::Real(a) => a.rows(),
+            Stored::Hermitian(a) => 2 * a.rows(),
+        }
+    }
+
+    /// A x, over real (interleaved) vectors.
+    pub(super) fn multiply(&self, x: &[f64]) -> Vec<f64> {
+        let mut y = vec![0.0; x.len()];
+        match self {
+            Stored::Real(a) => spmv(a, x, &mut y),
+            Stored::Hermitian(a) => spmv(a, as_complex(x), as_complex_mut(&mut y)),
+        }
+        y
+    }
+}
+
 impl PinnedCholesky {
     /// Keeps `a` (square; symmetric and finite, checked by the first
     /// factorization); nothing is factored before the first solve.
     pub fn new(a: Csr) -> Result<Self, SolveError> {
-        if a.rows() != a.cols() {
-            return Err(SolveError::DimensionMismatch(format!(
-                "a Cholesky factorization needs a square matrix, got {}×{}",
-                a.rows(),
-                a.cols()
-            )));
-        }
+        square(a.rows(), a.cols())?;
+        Ok(Self::keeping(Stored::Real(a)))
+    }
+
+    /// Keeps the complex Hermitian `a` (both triangles, exactly conjugate,
+    /// checked by the first factorization), for solves with the real form's
+    /// interleaved (re, im) unknowns, as [`PinnedCholesky::new`] of that
+    /// real form would do; a held set that holds both unknowns of every
+    /// held node is factored in complex form without building the real one.
+    pub fn hermitian(a: ComplexCsr) -> Result<Self, SolveError> {
+        square(a.rows(), a.cols())?;
+        Ok(Self::keeping(Stored::Hermitian(a)))
+    }
+
+    fn keeping(a: Stored) -> Self {
         let n = a.rows();
-        Ok(Self { a, factor: None, held: vec![false; n], factorizations: 0, real_border: None, complex_border: None })
+        Self { a, factor: None, held: vec![false; n], factorizations: 0, real_border: None, complex_border: None }
     }
 
-    /// The matrix A (unpinned).
-    pub fn matrix(&self) -> &Csr {
-        &self.a
+    /// The matrix A (unpinned), when it was given in real form.
+    pub fn matrix(&self) -> Option<&Csr> {
+        match &self.a {
+            Stored::Real(a) => Some(a),
+            Stored::Hermitian(_) => None,
+        }
     }
 
-    /// Number of rows.
+    /// Number of rows (real unknowns).
     pub fn rows(&self) -> usize {
         self.a.rows()
     }
@@ -106,8 +145,7 @@ impl PinnedCholesky {
         let factor = self.factor.as_ref().ok_or_else(|| SolveError::Preconditioner("internal: no factor".into()))?;
         // b_F − A_FC x_C, and x_C on the held rows (their identity rows).
         let values: Vec<f64> = fixed.iter().map(|v| v.unwrap_or(0.0)).collect();
-        let mut product = vec![0.0; n];
-        spmv(&self.a, &values, &mut product);
+        let product = self.a.multiply(&values);
         let rhs: Vec<f64> = (0..n).map(|i| fixed[i].unwrap_or(b[i] - product[i])).collect();
         let mut x = factor.solve(&rhs)?;
         x.iter_mut().zip(fixed).for_each(|(x, v)| *x = v.unwrap_or(*x));
@@ -134,18 +172,60 @@ impl PinnedCholesky {
 
     /// Factors A pinned at `held`: a refactorization on the last analysis
     /// when there is one, else an analysis; on failure nothing is kept.
+    /// A Hermitian matrix held at one unknown of a node is factored in real form.
     fn factor_held(&mut self, held: Vec<bool>) -> Result<(), SolveError> {
         (self.real_border, self.complex_border) = (None, None);
-        let pinned = with_identity_rows(&self.a, &held);
-        let result = match self.factor.take() {
-            Some(mut factor) => factor.refactor(&pinned).map(|()| factor),
-            None => SparseCholesky::new(&pinned),
+        let previous = self.factor.take();
+        let result = match &self.a {
+            Stored::Real(a) => refactored_or_new(previous, &with_identity_rows(a, &held), SparseCholesky::refactor, SparseCholesky::new),
+            Stored::Hermitian(a) => match node_mask(&held) {
+                Some(nodes) => refactored_or_new(
+                    previous,
+                    &with_identity_rows(a, &nodes),
+                    SparseCholesky::refactor_hermitian,
+                    SparseCholesky::hermitian,
+                ),
+                None => {
+                    refactored_or_new(previous, &with_identity_rows(&real_form(a), &held), SparseCholesky::refactor, SparseCholesky::new)
+                }
+            },
         };
         self.factorizations += 1;
         self.factor = Some(result?);
         self.held = held;
         Ok(())
     }
+}
+
+fn square(rows: usize, cols: usize) -> Result<(), SolveError> {
+    if rows != cols {
+        return Err(SolveError::DimensionMismatch(format!("a Cholesky factorization needs a square matrix, got {rows}×{cols}")));
+    }
+    Ok(())
+}
+
+/// `previous` refactored with `pinned` when it was analysed for its
+/// pattern (and kind), else a new analysis.
+fn refactored_or_new<M>(
+    previous: Option<SparseCholesky>,
+    pinned: &M,
+    refactor: impl Fn(&mut SparseCholesky, &M) -> Result<(), SolveError>,
+    new: impl Fn(&M) -> Result<SparseCholesky, SolveError>,
+) -> Result<SparseCholesky, SolveError> {
+    match previous {
+        Some(mut factor) => match refactor(&mut factor, pinned) {
+            Ok(()) => Ok(factor),
+            Err(SolveError::DimensionMismatch(_)) => new(pinned),
+            Err(error) => Err(error),
+        },
+        None => new(pinned),
+    }
+}
+
+/// The held nodes of a mask over interleaved (re, im) unknowns, `None` when
+/// a node is held at only one of them.
+fn node_mask(held: &[bool]) -> Option<Vec<bool>> {
+    held.chunks_exact(2).map(|pair| (pair[0] == pair[1]).then_some(pair[0])).collect()
 }
 
 /// What a bordered solve reads off the two held sets, at node level (`width`
@@ -164,7 +244,7 @@ struct Request {
 impl Request {
     /// `None` when a node of either set is held at only some of its unknowns.
     #[inline(never)]
-    fn new(a: &Csr, width: usize, base_held: &[bool], b: &[f64], fixed: &[Option<f64>], held: &[bool]) -> Option<Self> {
+    fn new(a: &Stored, width: usize, base_held: &[bool], b: &[f64], fixed: &[Option<f64>], held: &[bool]) -> Option<Self> {
         let nodes = a.rows() / width;
         let node_held = |mask: &[bool], v: usize| -> Option<bool> {
             let first = mask[width * v];
@@ -184,8 +264,7 @@ impl Request {
         }
         let keys = freed.iter().map(|&v| Key::Freed(v as u32)).chain(added).collect();
         let kept: Vec<f64> = (0..a.rows()).map(|i| if base_held[i] { fixed[i].unwrap_or(0.0) } else { 0.0 }).collect();
-        let mut product = vec![0.0; a.rows()];
-        spmv(a, &kept, &mut product);
+        let product = a.multiply(&kept);
         let reduced = b.iter().zip(&product).map(|(b, p)| b - p).collect();
         let values = fixed.iter().map(|v| v.unwrap_or(0.0)).collect();
         Some(Self { keys, base_nodes, freed, kept, reduced, values })
@@ -195,7 +274,7 @@ impl Request {
 /// [`PinnedCholesky::bordered`] for a factor with nodes `T`: the right-hand
 /// sides of the module notes of [`super::bordered`] from the [`Request`].
 fn bordered_with<T: Node>(
-    a: &Csr,
+    a: &Stored,
     numeric: &Numeric<T>,
     border: &mut Border<T>,
     base_held: &[bool],
