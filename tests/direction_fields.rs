@@ -263,18 +263,21 @@ fn converged_smallest_energy(mesh: &PolyMesh, degree: i32) -> (f64, usize) {
 /// On a symmetric mesh the bottom of the spectrum clusters and the
 /// eigenvector residual stalls long after the energy has converged: the
 /// unconstrained solve stops on the energy, which must match a fully
-/// converged reference, in far fewer iterations. On the icosphere and the
-/// knot the energy first settles on a plateau, a higher member of the
-/// cluster (1e-5 and 6e-6 above the minimum), before the residual grows and
-/// the iteration moves on to the bottom: a test of the energy alone stops there.
+/// converged reference, in far fewer iterations. From a generic start the
+/// energy on the icosphere and the knot first settles on a plateau, a
+/// higher member of the cluster (1e-5 and 6e-6 above the minimum), before
+/// the residual grows and the iteration moves on to the bottom: a test of
+/// the energy alone stops there. The start from the multigrid's smallest
+/// coarse modes lies nearer the bottom: the icosphere's iterations and the
+/// knot's error bounds fail with a generic start (25 iterations, 8.5e-7).
 #[test]
 fn the_unconstrained_field_stops_once_its_energy_has_settled_at_the_bottom() {
     let knot = polyddg::read_obj(&std::fs::read_to_string("meshes/quadknot.obj").unwrap()).unwrap();
     // (mesh, bound on the relative energy error, bound on the iterations); measured in the comments.
     let cases = [
-        ("cube sphere 16", generate::cube_sphere(16), 1e-8, 90), // 3.7e-9 in 60 iterations; 439 for the reference
-        ("icosphere 5", generate::icosphere(5), 5e-8, 45),       // 2.4e-8 in 25 (a plateau 1.0e-5 above at 12)
-        ("quad knot", knot, 2e-6, 40),                           // 8.5e-7 in 24 (a plateau 6.4e-6 above at 12)
+        ("cube sphere 16", generate::cube_sphere(16), 1e-8, 90), // 2.5e-9 in 76 iterations; 420 for the reference
+        ("icosphere 5", generate::icosphere(5), 2e-8, 20),       // 8.2e-9 in 12
+        ("quad knot", knot, 5e-7, 40),                           // 2.4e-7 in 22
     ];
     for (name, mesh, bound, most) in cases {
         let field = smoothest_direction_field(&mesh, &DirectionFieldOptions { degree: 4, ..Default::default() }).unwrap();
@@ -293,8 +296,8 @@ fn the_unconstrained_field_stops_once_its_energy_has_settled_at_the_bottom() {
 
 /// Elongated faces: on wingnut (3k vertices, a quarter of them in strongly
 /// coupled aggregates) the eigen-solve keeps the multigrid's block sweeps,
-/// which cut its LOBPCG iterations from 48 to 32, and still ends within
-/// 2e-9 of the fully converged energy (measured 8.8e-10).
+/// which cut its LOBPCG iterations from 24 to 19, and still ends within
+/// 2e-9 of the fully converged energy (measured 8.9e-10).
 #[test]
 fn the_unconstrained_field_on_elongated_faces_uses_block_sweeps() {
     let wingnut = polyddg::read_obj(&std::fs::read_to_string("meshes/wingnut.obj").unwrap()).unwrap();
@@ -304,7 +307,7 @@ fn the_unconstrained_field_on_elongated_faces_uses_block_sweeps() {
     let error = (e - r) / r;
     eprintln!("wingnut: energy {e:.13} in {} iterations; reference {r:.13}; error {error:.1e}", field.iterations);
     assert!(error > -1e-12 && error <= 2e-9, "energy {e} against the converged {r} ({error:.1e})");
-    assert!(field.iterations <= 40, "{} iterations (48 with point smoothing alone)", field.iterations);
+    assert!(field.iterations <= 22, "{} iterations (24 with point smoothing alone)", field.iterations);
 }
 
 /// Strokes of 12 spread vertices drawn, undone and erased on `mesh` with

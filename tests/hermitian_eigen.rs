@@ -59,7 +59,7 @@ fn the_complex_solver_finds_the_real_forms_smallest_eigenpair() {
     assert!((quotient - reference).abs() <= 1e-10 * reference, "Rayleigh quotient {quotient} against {reference}");
     let residual: f64 = lx.iter().zip(x).zip(mass).map(|((lx, x), m)| (lx - reference * m * x).powi(2) / m).sum::<f64>().sqrt();
     assert!(residual <= 1e-8 * reference, "‖L x − σ M x‖ = {residual:e}, σ = {reference}");
-    // Measured: 50 iterations.
+    // Measured: 43 iterations (50 from a generic start, without the multigrid's coarse modes).
     assert!(pair.iterations <= 60, "{} iterations", pair.iterations);
 }
 

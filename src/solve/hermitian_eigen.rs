@@ -56,6 +56,15 @@ fn axpy(c: Complex, x: &[f64], y: &mut [f64]) {
     as_complex_mut(y).iter_mut().zip(as_complex(x)).for_each(|(y, x)| *y += c * x);
 }
 
+/// Coarse modes asked of the preconditioner for the start vector. Measured
+/// (LOBPCG iterations against a generic start, field energies equal or
+/// lower): the 100k cube sphere 107 → 54, the icosphere of 10k vertices
+/// 25 → 12, wingnut 32 → 19, Spot 21 → 18, the knot 24 → 22, the scan-like
+/// mesh 59 → 57, the 131k torus 28 → 24, the mountain 27 both; the small
+/// cube spheres are the exception (1.5k vertices: 54 → 76). One mode does
+/// as well on most meshes, but takes 95 iterations on that cube sphere.
+const START_MODES: usize = 4;
+
 /// A trial vector and its product with A.
 struct Trial {
     v: Vec<f64>,
@@ -301,12 +310,25 @@ pub fn smallest_hermitian_eigenpair(
     // σ₀ of the real form: mean diagonal over Σ M, each counted twice.
     let diagonal_sum: f64 = lower.outer_iterator().enumerate().map(|(i, row)| row.get(i).map_or(0.0, |v| v.re)).sum();
     let unit = Some(diagonal_sum / n as f64 / (2.0 * mass.iter().sum::<f64>())).filter(|u| *u > 0.0 && u.is_finite()).unwrap_or(1.0);
-    // A deterministic, well-spread start, as the real solver's first vector.
-    let start: Vec<f64> = (0..2 * n).map(|i| ((i + 1) as f64 * 3.0 * 0.618_033_988_749_895).fract() - 0.5).collect();
-    let start_product = multiply(&start);
-    let mut x = orthonormalize(mass, vec![Trial { v: start, av: start_product }])
-        .pop()
-        .ok_or(SolveError::DimensionMismatch("the start vector vanished".into()))?;
+    // The smallest Ritz vector of the preconditioner's coarse modes, or a
+    // deterministic, well-spread vector (the real solver's first) without them.
+    let modes: Vec<Trial> = preconditioner
+        .eigen_start(mass, START_MODES)
+        .into_iter()
+        .filter(|v| v.len() == 2 * n && v.iter().all(|x| x.is_finite()))
+        .map(|v| Trial { av: multiply(&v), v })
+        .collect();
+    let basis = orthonormalize(mass, modes);
+    let mut x = if basis.is_empty() {
+        let start: Vec<f64> = (0..2 * n).map(|i| ((i + 1) as f64 * 3.0 * 0.618_033_988_749_895).fract() - 0.5).collect();
+        let start_product = multiply(&start);
+        orthonormalize(mass, vec![Trial { v: start, av: start_product }])
+            .pop()
+            .ok_or(SolveError::DimensionMismatch("the start vector vanished".into()))?
+    } else {
+        let (_, c) = smallest_ritz_pair(&basis);
+        combine(&basis, &c, 0)
+    };
     let mut p: Option<Trial> = None;
     // xᴴ A x, an unweighted product.
     let mut value: f64 = x.v.iter().zip(&x.av).map(|(a, b)| a * b).sum();

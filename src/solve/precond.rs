@@ -9,6 +9,14 @@ pub trait Preconditioner {
     /// Applies the preconditioner: writes M⁻¹ r into z.
     fn apply(&self, r: &[f64], z: &mut [f64]);
 
+    /// Up to `count` vectors (interleaved (re, im) for a complex
+    /// preconditioner) near the bottom eigenspace of the pencil (A, M), M =
+    /// diag(`mass`), one weight per node, that this preconditioner knows of:
+    /// a multigrid hierarchy's smallest coarse modes. None by default.
+    fn eigen_start(&self, _mass: &[f64], _count: usize) -> Vec<Vec<f64>> {
+        Vec::new()
+    }
+
     /// Applies a preconditioner of the system whose `fixed` entries are held
     /// (A_FF, see [`crate::solve::PcgControl::fixed`]); z must come out zero
     /// on them. By default M⁻¹ r with those entries zeroed (P_F M⁻¹ P_F);

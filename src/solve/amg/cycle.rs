@@ -281,6 +281,16 @@ impl<T: Scalar> Hierarchy<T> {
         })
     }
 
+    /// The prolongators, finest first.
+    pub(super) fn prolongators(&self) -> Vec<&CsMatI<T, u32>> {
+        self.levels.iter().map(|level| &level.p).collect()
+    }
+
+    /// The coarsest matrix (unpinned: [`Hierarchy::pin`] changes its solver, not it).
+    pub(super) fn coarsest(&self) -> &CsMatI<T, u32> {
+        &self.coarsest
+    }
+
     /// Turns the finest level's block sweeps on or off.
     pub(super) fn set_block_smoothing(&mut self, enabled: bool) {
         self.block_smoothing = enabled;

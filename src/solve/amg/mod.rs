@@ -40,6 +40,7 @@ mod aggregation;
 mod blocks;
 mod cycle;
 mod dense;
+mod modes;
 
 use super::Preconditioner;
 use crate::error::SolveError;
@@ -299,6 +300,13 @@ impl Amg {
 }
 
 impl Preconditioner for Amg {
+    /// The smallest modes of a complex hierarchy's coarsest level, prolongated (see `modes`).
+    fn eigen_start(&self, mass: &[f64], count: usize) -> Vec<Vec<f64>> {
+        let Cycle::Complex(h) = &self.cycle else { return Vec::new() };
+        let modes = modes::coarse_modes(&h.prolongators(), h.coarsest(), mass, count);
+        modes.into_iter().map(|x| x.into_iter().flat_map(|z| [z.re, z.im]).collect()).collect()
+    }
+
     fn apply(&self, r: &[f64], z: &mut [f64]) {
         match &self.cycle {
             Cycle::Real(h) => h.apply(r, z, None),
