@@ -182,13 +182,23 @@ impl<T: Node> Border<T> {
         let k = keys.len();
         // The cost of this call beyond a plain solve: new columns, their
         // products with the others, the dense LU, and W's products with c.
-        let entries_of = |key: Key| -> Option<Vec<(usize, T)>> {
-            Some(match key {
-                Key::Held(s) => vec![(s as usize, T::from_real(1.0))],
-                Key::Freed(r) => T::column(a, r as usize)?.into_iter().filter(|&(j, _)| !base_held[j]).collect(),
+        // Each freed node's column of A, read once: its rows free in the base
+        // are the border column, those of other freed nodes give A_RR.
+        let freed_columns: Vec<Option<Vec<(usize, T)>>> = keys
+            .iter()
+            .map(|&key| match key {
+                Key::Freed(r) => T::column(a, r as usize).map(Some),
+                Key::Held(_) => Some(None),
             })
-        };
-        let entries: Vec<Vec<(usize, T)>> = keys.iter().map(|&key| entries_of(key)).collect::<Option<_>>()?;
+            .collect::<Option<_>>()?;
+        let entries: Vec<Vec<(usize, T)>> = keys
+            .iter()
+            .zip(&freed_columns)
+            .map(|(&key, column)| match key {
+                Key::Held(s) => vec![(s as usize, T::from_real(1.0))],
+                Key::Freed(_) => column.iter().flatten().copied().filter(|&(j, _)| !base_held[j]).collect(),
+            })
+            .collect();
         let mut marks = vec![false; sym.supernodes()];
         let starts: Vec<Vec<usize>> = entries.iter().map(|column| column.iter().map(|&(j, _)| j).collect()).collect();
         let cached: Vec<bool> = keys.iter().map(|key| self.keys.binary_search(key).is_ok()).collect();
@@ -245,8 +255,8 @@ impl<T: Node> Border<T> {
         let mut matrix = self.gram.clone();
         let freed: Vec<(usize, u32)> =
             self.keys.iter().enumerate().filter_map(|(i, key)| matches!(key, Key::Freed(_)).then_some((i, key_node(*key)))).collect();
-        for &(i, r) in &freed {
-            let column = T::column(a, r as usize)?;
+        for &(i, _) in &freed {
+            let Some(column) = &freed_columns[i] else { continue };
             for &(j, s) in &freed {
                 if let Ok(q) = column.binary_search_by_key(&(s as usize), |&(node, _)| node) {
                     // A_RR at (ρ_j, ρ_i): column ρ_i's entry in row ρ_j.
