@@ -297,13 +297,7 @@ impl PoissonEditor {
                     // vertices (λ = 0 on quads: hourglass modes) to CG, which
                     // finds one of its many minimizers.
                     Err(error) if c == 0 && self.options.solver.falls_back_on(&error) => {
-                        self.solver = EditorSolver::Multigrid(Box::new(multigrid(
-                            factor
-                                .matrix()
-                                .cloned()
-                                .ok_or_else(|| Error::InvalidArgument("internal: a scalar factor without its matrix".into()))?,
-                            self.label_count,
-                        )?));
+                        self.solver = EditorSolver::Multigrid(Box::new(multigrid(factor.real_matrix()?, self.label_count)?));
                     }
                     Err(error) => return Err(error.into()),
                 }

@@ -160,12 +160,7 @@ impl ScalarInterpolator {
                 Err(error) if falls_back(solver, &error) => {
                     // The factor's own L, not assembled again.
                     let Prepared::Direct(factor) = prepared else { return Err(error) };
-                    *prepared = scalar_multigrid(
-                        factor
-                            .matrix()
-                            .cloned()
-                            .ok_or_else(|| Error::InvalidArgument("internal: a scalar factor without its matrix".into()))?,
-                    )?;
+                    *prepared = scalar_multigrid(factor.real_matrix()?)?;
                     prepared.solve(&fixed)?
                 }
                 result => result?,

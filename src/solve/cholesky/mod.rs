@@ -75,10 +75,7 @@ impl SparseCholesky {
     /// [`SYMMETRY_TOLERANCE`] of its largest entry, positive definite); the
     /// complex form of `a` when it has one exactly (see the module notes).
     pub fn new(a: &Csr) -> Result<Self, SolveError> {
-        let n = a.rows();
-        if a.cols() != n {
-            return Err(SolveError::DimensionMismatch(format!("a Cholesky factorization needs a square matrix, got {}×{}", n, a.cols())));
-        }
+        square(a.rows(), a.cols())?;
         // One triangle is read: rounding-level differences (assembled Hessians) are
         // accepted, anything larger is a matrix that is not symmetric.
         let largest = a.data().iter().fold(0.0f64, |m, v| m.max(v.abs()));
@@ -108,14 +105,7 @@ impl SparseCholesky {
     /// factors the complex form it finds in a real one; solves take the real
     /// form's interleaved (re, im) vectors.
     pub(crate) fn hermitian(a: &ComplexCsr) -> Result<Self, SolveError> {
-        if !crate::sparse::is_hermitian(a) {
-            return Err(SolveError::DimensionMismatch(
-                "a Hermitian factorization needs a square matrix equal to its conjugate transpose".into(),
-            ));
-        }
-        if a.data().iter().any(|v| !(v.re.is_finite() && v.im.is_finite())) {
-            return Err(SolveError::NonFinite("matrix"));
-        }
+        check_hermitian(a)?;
         let mut numeric = Numeric::analyse(&pattern_of(a));
         numeric.factor_values(a.data()).map_err(paired_column)?;
         Ok(Self {
@@ -135,14 +125,7 @@ impl SparseCholesky {
         if !same {
             return Err(SolveError::DimensionMismatch("refactor needs a matrix with the pattern the factor was analysed for".into()));
         }
-        if !crate::sparse::is_hermitian(a) {
-            return Err(SolveError::DimensionMismatch(
-                "a Hermitian factorization needs a square matrix equal to its conjugate transpose".into(),
-            ));
-        }
-        if a.data().iter().any(|v| !(v.re.is_finite() && v.im.is_finite())) {
-            return Err(SolveError::NonFinite("matrix"));
-        }
+        check_hermitian(a)?;
         match &mut self.factor {
             Factor::Complex(numeric) => numeric.factor_values(a.data()).map_err(paired_column),
             Factor::Real(_) => Err(SolveError::DimensionMismatch("internal: a Hermitian factor with real values".into())),
@@ -241,6 +224,27 @@ impl SparseCholesky {
             Factor::Complex(numeric) => numeric.solve(as_complex(b)).into_iter().flat_map(|z| [z.re, z.im]).collect(),
         })
     }
+}
+
+/// Refuses a matrix that is not square.
+pub(super) fn square(rows: usize, cols: usize) -> Result<(), SolveError> {
+    if rows != cols {
+        return Err(SolveError::DimensionMismatch(format!("a Cholesky factorization needs a square matrix, got {rows}×{cols}")));
+    }
+    Ok(())
+}
+
+/// Refuses a complex matrix that is not exactly Hermitian or not finite.
+fn check_hermitian(a: &ComplexCsr) -> Result<(), SolveError> {
+    if !crate::sparse::is_hermitian(a) {
+        return Err(SolveError::DimensionMismatch(
+            "a Hermitian factorization needs a square matrix equal to its conjugate transpose".into(),
+        ));
+    }
+    if a.data().iter().any(|v| !(v.re.is_finite() && v.im.is_finite())) {
+        return Err(SolveError::NonFinite("matrix"));
+    }
+    Ok(())
 }
 
 /// A failed pivot of the complex form, reported at the first of its node's two real columns.

@@ -14,7 +14,7 @@
 //! becomes b_F − A_FC x_C on the free entries and x_C on the held ones.
 
 use super::bordered::{Border, BorderedSystem, Key, Node};
-use super::{Factor, Numeric, SparseCholesky};
+use super::{square, Factor, Numeric, SparseCholesky};
 use crate::error::SolveError;
 use crate::sparse::{as_complex, as_complex_mut, real_form, spmv, with_identity_rows, Complex, ComplexCsr, Csr};
 
@@ -89,6 +89,12 @@ impl PinnedCholesky {
             Stored::Real(a) => Some(a),
             Stored::Hermitian(_) => None,
         }
+    }
+
+    /// A copy of the matrix A (unpinned) given in real form, for a solver
+    /// that takes over from the factor; an error for one given in complex form.
+    pub(crate) fn real_matrix(&self) -> Result<Csr, SolveError> {
+        self.matrix().cloned().ok_or_else(|| SolveError::DimensionMismatch("this factor was given a complex matrix, not a real one".into()))
     }
 
     /// Number of rows (real unknowns).
@@ -178,7 +184,7 @@ impl PinnedCholesky {
         let previous = self.factor.take();
         let result = match &self.a {
             Stored::Real(a) => refactored_or_new(previous, &with_identity_rows(a, &held), SparseCholesky::refactor, SparseCholesky::new),
-            Stored::Hermitian(a) => match node_mask(&held) {
+            Stored::Hermitian(a) => match node_mask(&held, 2) {
                 Some(nodes) => refactored_or_new(
                     previous,
                     &with_identity_rows(a, &nodes),
@@ -195,13 +201,6 @@ impl PinnedCholesky {
         self.held = held;
         Ok(())
     }
-}
-
-fn square(rows: usize, cols: usize) -> Result<(), SolveError> {
-    if rows != cols {
-        return Err(SolveError::DimensionMismatch(format!("a Cholesky factorization needs a square matrix, got {rows}×{cols}")));
-    }
-    Ok(())
 }
 
 /// `previous` refactored with `pinned` when it was analysed for its
@@ -222,10 +221,10 @@ fn refactored_or_new<M>(
     }
 }
 
-/// The held nodes of a mask over interleaved (re, im) unknowns, `None` when
-/// a node is held at only one of them.
-fn node_mask(held: &[bool]) -> Option<Vec<bool>> {
-    held.chunks_exact(2).map(|pair| (pair[0] == pair[1]).then_some(pair[0])).collect()
+/// The held nodes of a mask over `width` unknowns per node, `None` when a
+/// node is held at only some of them.
+fn node_mask(held: &[bool], width: usize) -> Option<Vec<bool>> {
+    held.chunks_exact(width).map(|node| node.iter().all(|&h| h == node[0]).then_some(node[0])).collect()
 }
 
 /// What a bordered solve reads off the two held sets, at node level (`width`
@@ -245,17 +244,10 @@ impl Request {
     /// `None` when a node of either set is held at only some of its unknowns.
     #[inline(never)]
     fn new(a: &Stored, width: usize, base_held: &[bool], b: &[f64], fixed: &[Option<f64>], held: &[bool]) -> Option<Self> {
-        let nodes = a.rows() / width;
-        let node_held = |mask: &[bool], v: usize| -> Option<bool> {
-            let first = mask[width * v];
-            mask[width * v..width * (v + 1)].iter().all(|&m| m == first).then_some(first)
-        };
-        let mut base_nodes = vec![false; nodes];
+        let (base_nodes, nodes) = (node_mask(base_held, width)?, node_mask(held, width)?);
         // Freed nodes, then held ones, each ascending: the order of `Key`.
         let (mut freed, mut added) = (Vec::new(), Vec::new());
-        for (v, base) in base_nodes.iter_mut().enumerate() {
-            let (before, now) = (node_held(base_held, v)?, node_held(held, v)?);
-            *base = before;
+        for (v, (&before, &now)) in base_nodes.iter().zip(&nodes).enumerate() {
             match (before, now) {
                 (true, false) => freed.push(v),
                 (false, true) => added.push(Key::Held(v as u32)),
