@@ -26,36 +26,46 @@ pub struct Panel<'a, T> {
 /// Rows of C computed together (two two-lane SIMD registers) and columns (broadcasts).
 const TILE: usize = 4;
 
-#[cfg(target_arch = "wasm32")]
-impl<T> Panel<'_, T> {
-    /// Whether rows i..i + 4 and j..j + 4 lie in the panel and every column's
-    /// entries at those rows in `values`: the last read, column width − 1's
-    /// entry max(i, j) + 3, is before (width − 1) ld + offset + max(i, j) + 4.
-    fn holds_tile(&self, i: usize, j: usize) -> bool {
-        let end = self.width.saturating_sub(1) * self.ld + self.offset + i.max(j) + TILE;
-        self.width > 0 && i + TILE <= self.rows && j + TILE <= self.rows && end <= self.values.len()
+/// The rows of a panel in groups of [`TILE`], each group's entries k-major:
+/// (TILE g + r, k) at `packed[(g width + k) TILE + r]`, rows past the panel
+/// zero. A tile then streams two contiguous runs instead of reading every
+/// column at a stride of the supernode's height, and the panel's last
+/// partial group needs no loop of its own.
+fn pack<T: Scalar>(a: &Panel<T>, packed: &mut Vec<T>) {
+    let groups = a.rows.div_ceil(TILE);
+    packed.clear();
+    if a.width == 0 {
+        return;
+    }
+    packed.resize(groups * a.width * TILE, T::default());
+    for (g, group) in packed.chunks_exact_mut(a.width * TILE).enumerate() {
+        let first = g * TILE;
+        let count = TILE.min(a.rows - first);
+        for (k, entries) in group.chunks_exact_mut(TILE).enumerate() {
+            let start = k * a.ld + a.offset + first;
+            entries[..count].copy_from_slice(&a.values[start..start + count]);
+        }
     }
 }
 
-/// Entries with a 4 × 4 tile product: c[q][r] = Σ_k a(i + r, k) conj(a(j + q, k)).
+/// Entries with a 4 × 4 tile product over packed groups ([`pack`]):
+/// c[q][r] = Σ_k x(k, r) conj(y(k, q)), x and y the k-major runs of two
+/// groups (`TILE` entries per k, the same length).
 pub trait Tile: Scalar {
-    /// The tile of rows i..i + 4 against rows j..j + 4 of `a`, both within `a.rows`.
-    fn tile(a: &Panel<Self>, i: usize, j: usize) -> [[Self; TILE]; TILE] {
-        generic_tile(a, i, j)
+    /// The tile of the packed groups `x` (rows) and `y` (columns).
+    fn tile(x: &[Self], y: &[Self]) -> [[Self; TILE]; TILE] {
+        generic_tile(x, y)
     }
 }
 
 /// [`Tile::tile`] in plain arithmetic.
-fn generic_tile<T: Scalar>(a: &Panel<T>, i: usize, j: usize) -> [[T; TILE]; TILE] {
+fn generic_tile<T: Scalar>(x: &[T], y: &[T]) -> [[T; TILE]; TILE] {
     let mut c = [[T::default(); TILE]; TILE];
-    for k in 0..a.width {
-        let col = &a.values[k * a.ld + a.offset..k * a.ld + a.offset + a.rows];
-        let x: [T; TILE] = col[i..i + TILE].try_into().unwrap_or([T::default(); TILE]);
-        let y: [T; TILE] = col[j..j + TILE].try_into().unwrap_or([T::default(); TILE]);
+    for (xk, yk) in x.chunks_exact(TILE).zip(y.chunks_exact(TILE)) {
         for q in 0..TILE {
-            let yq = y[q].conj();
+            let yq = yk[q].conj();
             for r in 0..TILE {
-                c[q][r] += x[r] * yq;
+                c[q][r] += xk[r] * yq;
             }
         }
     }
@@ -67,29 +77,28 @@ impl Tile for Complex {
     /// (re, im) and y = a + ib, x conj(y) = a x + b (x_im, −x_re), so the
     /// sums of a x and of b swap(x) are kept apart and combined at the end.
     #[cfg(target_arch = "wasm32")]
-    fn tile(a: &Panel<Complex>, i: usize, j: usize) -> [[Complex; TILE]; TILE] {
+    fn tile(x: &[Complex], y: &[Complex]) -> [[Complex; TILE]; TILE] {
         use core::arch::wasm32::{
             f64x2_add, f64x2_extract_lane, f64x2_mul, f64x2_splat, i64x2_shuffle, v128, v128_load, v128_load64_splat,
         };
-        if !a.holds_tile(i, j) {
-            return generic_tile(a, i, j);
-        }
+        let steps = x.len().min(y.len()) / TILE;
         let mut c = [[Complex::default(); TILE]; TILE];
-        let base = a.values.as_ptr();
+        let (xs, ys) = (x.as_ptr(), y.as_ptr());
         for (q0, r0) in [(0, 0), (0, 2), (2, 0), (2, 2)] {
             let (mut direct, mut swapped) = ([f64x2_splat(0.0); 4], [f64x2_splat(0.0); 4]);
-            for k in 0..a.width {
-                // SAFETY: the reads of column k lie in `values` (`holds_tile`); a
+            for k in 0..steps {
+                // SAFETY: entries TILE k.. TILE k + 3 of both runs exist (k < steps); a
                 // Complex is two f64 (re, im), as one v128 holds them.
                 unsafe {
-                    let col = base.add(k * a.ld + a.offset);
-                    let x = [v128_load(col.add(i + r0) as *const v128), v128_load(col.add(i + r0 + 1) as *const v128)];
-                    let sx = [i64x2_shuffle::<1, 0>(x[0], x[0]), i64x2_shuffle::<1, 0>(x[1], x[1])];
+                    let xk = xs.add(TILE * k + r0);
+                    let yk = ys.add(TILE * k + q0);
+                    let xv = [v128_load(xk as *const v128), v128_load(xk.add(1) as *const v128)];
+                    let sx = [i64x2_shuffle::<1, 0>(xv[0], xv[0]), i64x2_shuffle::<1, 0>(xv[1], xv[1])];
                     for q in 0..2 {
-                        let y = col.add(j + q0 + q) as *const u64;
-                        let (re, im) = (v128_load64_splat(y), v128_load64_splat(y.add(1)));
+                        let yq = yk.add(q) as *const u64;
+                        let (re, im) = (v128_load64_splat(yq), v128_load64_splat(yq.add(1)));
                         for r in 0..2 {
-                            direct[2 * q + r] = f64x2_add(direct[2 * q + r], f64x2_mul(x[r], re));
+                            direct[2 * q + r] = f64x2_add(direct[2 * q + r], f64x2_mul(xv[r], re));
                             swapped[2 * q + r] = f64x2_add(swapped[2 * q + r], f64x2_mul(sx[r], im));
                         }
                     }
@@ -110,30 +119,29 @@ impl Tile for Complex {
 }
 
 impl Tile for f64 {
-    /// Eight two-lane accumulators; per column two loads of x and four
+    /// Eight two-lane accumulators; per k two loads of x and four
     /// broadcasts of y feed eight multiplies and eight adds.
     #[cfg(target_arch = "wasm32")]
-    fn tile(a: &Panel<f64>, i: usize, j: usize) -> [[f64; TILE]; TILE] {
+    fn tile(x: &[f64], y: &[f64]) -> [[f64; TILE]; TILE] {
         use core::arch::wasm32::{f64x2_add, f64x2_extract_lane, f64x2_mul, f64x2_splat, v128, v128_load, v128_load64_splat};
-        let mut c = [[0.0; TILE]; TILE];
-        if !a.holds_tile(i, j) {
-            return generic_tile(a, i, j);
-        }
+        let steps = x.len().min(y.len()) / TILE;
         let mut acc = [f64x2_splat(0.0); 2 * TILE];
-        let base = a.values.as_ptr();
-        for k in 0..a.width {
-            // SAFETY: the reads of column k lie in `values` (`holds_tile`).
+        let (xs, ys) = (x.as_ptr(), y.as_ptr());
+        for k in 0..steps {
+            // SAFETY: entries TILE k..TILE k + 3 of both runs exist (k < steps).
             unsafe {
-                let col = base.add(k * a.ld + a.offset);
-                let x0 = v128_load(col.add(i) as *const v128);
-                let x1 = v128_load(col.add(i + 2) as *const v128);
+                let xk = xs.add(TILE * k);
+                let yk = ys.add(TILE * k);
+                let x0 = v128_load(xk as *const v128);
+                let x1 = v128_load(xk.add(2) as *const v128);
                 for q in 0..TILE {
-                    let yq = v128_load64_splat(col.add(j + q) as *const u64);
+                    let yq = v128_load64_splat(yk.add(q) as *const u64);
                     acc[2 * q] = f64x2_add(acc[2 * q], f64x2_mul(x0, yq));
                     acc[2 * q + 1] = f64x2_add(acc[2 * q + 1], f64x2_mul(x1, yq));
                 }
             }
         }
+        let mut c = [[0.0; TILE]; TILE];
         for (q, row) in c.iter_mut().enumerate() {
             *row = [
                 f64x2_extract_lane::<0>(acc[2 * q]),
@@ -148,9 +156,10 @@ impl Tile for f64 {
 
 /// Subtracts Σ_k a(i, k) conj(a(j, k)) from `dest[column(j) + row(i)]` for
 /// every i in 0..rows and j in 0..columns with j ≤ i: the lower triangle of
-/// the first `columns` columns of A Aᴴ, scattered. Tiles of 4 × 4: per k,
-/// four contiguous rows of A and four broadcasts feed sixteen products that
-/// stay in registers, and a tile looks up its four rows and four columns once.
+/// the first `columns` columns of A Aᴴ, scattered. Tiles of 4 × 4 over A's
+/// rows packed into `packed` ([`pack`]): per k, four rows of A and four
+/// broadcasts feed sixteen products that stay in registers, and a tile
+/// looks up its four rows and four columns once.
 #[inline]
 pub fn lower_products<T: Tile>(
     a: Panel<T>,
@@ -158,8 +167,12 @@ pub fn lower_products<T: Tile>(
     dest: &mut [T],
     row: impl Fn(usize) -> usize,
     column_of: impl Fn(usize) -> usize,
+    packed: &mut Vec<T>,
 ) {
-    let column = |k: usize| &a.values[k * a.ld + a.offset..k * a.ld + a.offset + a.rows];
+    pack(&a, packed);
+    let run = a.width * TILE;
+    let group = |i: usize| &packed[i / TILE * run..(i / TILE + 1) * run];
+    // j steps by TILE, so every tile starts a group.
     let mut j = 0;
     while j < columns {
         let jw = TILE.min(columns - j);
@@ -168,20 +181,7 @@ pub fn lower_products<T: Tile>(
         while i < a.rows {
             let iw = TILE.min(a.rows - i);
             let rows: [usize; TILE] = std::array::from_fn(|r| if r < iw { row(i + r) } else { 0 });
-            let mut c = [[T::default(); TILE]; TILE];
-            if iw == TILE && jw == TILE {
-                c = T::tile(&a, i, j);
-            } else {
-                for k in 0..a.width {
-                    let col = column(k);
-                    for q in 0..jw {
-                        let yq = col[j + q].conj();
-                        for r in 0..iw {
-                            c[q][r] += col[i + r] * yq;
-                        }
-                    }
-                }
-            }
+            let c = T::tile(group(i), group(j));
             for (q, column) in c.iter().enumerate().take(jw) {
                 // Rows i + r ≥ j + q: the lower triangle.
                 let first = (j + q).saturating_sub(i);
@@ -205,6 +205,7 @@ pub fn factor_trapezoid<T: Tile>(
     rows: usize,
     columns: usize,
     diagonal: impl Fn(usize) -> f64,
+    packed: &mut Vec<T>,
 ) -> Result<(), (usize, f64)> {
     let mut p0 = 0;
     while p0 < columns {
@@ -213,7 +214,7 @@ pub fn factor_trapezoid<T: Tile>(
             // Rows p0.. of columns p0..p1 less the products with the factored columns 0..p0.
             let (done, rest) = block.split_at_mut(p0 * rows);
             let factored = Panel { values: done, ld: rows, offset: p0, rows: rows - p0, width: p0 };
-            lower_products(factored, p1 - p0, rest, |i| p0 + i, |j| j * rows);
+            lower_products(factored, p1 - p0, rest, |i| p0 + i, |j| j * rows, packed);
         }
         for j in p0..p1 {
             for k in p0..j {

@@ -291,6 +291,10 @@ impl<T: dense::Tile> Numeric<T> {
         // Descendants waiting to update supernode s: a linked list from head[s]
         // through next[]; next_row[d] is where d's rows of that update start.
         let (mut head, mut next, mut next_row) = (vec![NONE; ns], vec![NONE; ns], vec![0usize; ns]);
+        // The packed rows of the panel being multiplied (`dense::lower_products`).
+        let mut packed = Vec::new();
+        // The local rows in s's block of the rows of the descendant being applied.
+        let mut local_rows: Vec<u32> = Vec::new();
         self.values.clear();
         for s in 0..ns {
             let (f, l) = sym.columns(s);
@@ -319,14 +323,12 @@ impl<T: dense::Tile> Numeric<T> {
                 let inside = d_rows[start..].iter().take_while(|&&r| (r as usize) < l).count();
                 let d_block = &done[sym.value_offsets[d_us]..sym.value_offsets[d_us] + d_height * (dl - df)];
                 let below = dense::Panel { values: d_block, ld: d_height, offset: start, rows: d_height - start, width: dl - df };
-                let targets = &d_rows[start..];
-                dense::lower_products(
-                    below,
-                    inside,
-                    block,
-                    |i| local[targets[i] as usize] as usize,
-                    |j| (targets[j] as usize - f) * height,
-                );
+                // Looked up once per descendant, not once per tile.
+                local_rows.clear();
+                local_rows.extend(d_rows[start..].iter().map(|&r| local[r as usize]));
+                // s's own columns lead its rows, so a column's local row is its offset in the block.
+                let (rows_at, columns_at) = (|i: usize| local_rows[i] as usize, |j: usize| local_rows[j] as usize * height);
+                dense::lower_products(below, inside, block, rows_at, columns_at, &mut packed);
                 let after = start + inside;
                 if after < d_height {
                     let t = sym.column_super[d_rows[after] as usize] as usize;
@@ -344,7 +346,7 @@ impl<T: dense::Tile> Numeric<T> {
                     0.0
                 }
             };
-            dense::factor_trapezoid(block, height, l - f, diagonal)
+            dense::factor_trapezoid(block, height, l - f, diagonal, &mut packed)
                 .map_err(|(j, pivot)| SolveError::Factorization { column: sym.perm[f + j] as usize, pivot })?;
             let width = l - f;
             if width < height {
