@@ -216,25 +216,69 @@ fn postorder(parent: &[u32]) -> Vec<u32> {
     order
 }
 
-/// Entries of each column of L (the diagonal included), from the row
-/// subtrees: row k of L is the union of the tree paths from the entries of
-/// row k of C's lower triangle up to k.
+/// Entries of each column of L (the diagonal included), in O(nnz(C) α(n))
+/// (Gilbert, Ng & Peyton 1994; Davis 2006, §4.5). Row i of L is the
+/// subtree of the tree spanned by the paths from the entries C_ij (j < i)
+/// up to i. In a postordered tree, j is a leaf of that subtree exactly when
+/// its first descendant comes after the previous leaf's; each leaf adds one
+/// to its column, and one is taken back at the least common ancestor of
+/// consecutive leaves (the root of the previous leaf's set, the sets joined
+/// to their parents as the columns are passed, paths compressed), where
+/// two paths merge. A column's count is then its subtree's sum of these
+/// differences, each child's path counted once less at its parent.
 fn column_counts(a: &Csr, perm: &[u32], inverse: &[u32], parent: &[u32]) -> Vec<usize> {
     let n = perm.len();
-    let mut counts = vec![1usize; n];
-    let mut flag = vec![NONE; n];
+    // The tree is postordered: j's subtree is first[j]..=j, and a leaf's count starts at its diagonal.
+    let mut first = vec![NONE; n];
+    let mut delta = vec![0i64; n];
     for k in 0..n {
-        flag[k] = k as u32;
-        for (j, _) in permuted_row(a, inverse, perm[k] as usize) {
-            let mut i = j;
-            while (i as usize) < k && flag[i as usize] != k as u32 {
-                flag[i as usize] = k as u32;
-                counts[i as usize] += 1;
-                i = parent[i as usize];
-            }
+        if first[k] == NONE {
+            delta[k] = 1;
+        }
+        let mut j = k as u32;
+        while j != NONE && first[j as usize] == NONE {
+            first[j as usize] = k as u32;
+            j = parent[j as usize];
         }
     }
-    counts
+    let mut ancestor: Vec<u32> = (0..n as u32).collect();
+    // Per row i: the first descendant of its last leaf, and that leaf.
+    let (mut max_first, mut previous_leaf) = (vec![NONE; n], vec![NONE; n]);
+    for j in 0..n {
+        if parent[j] != NONE {
+            delta[parent[j] as usize] -= 1;
+        }
+        for (i, _) in permuted_row(a, inverse, perm[j] as usize) {
+            let i = i as usize;
+            if i <= j || (max_first[i] != NONE && first[j] <= max_first[i]) {
+                continue;
+            }
+            max_first[i] = first[j];
+            delta[j] += 1;
+            let previous = std::mem::replace(&mut previous_leaf[i], j as u32);
+            if previous != NONE {
+                let mut root = previous;
+                while ancestor[root as usize] != root {
+                    root = ancestor[root as usize];
+                }
+                let mut step = previous;
+                while step != root {
+                    step = std::mem::replace(&mut ancestor[step as usize], root);
+                }
+                delta[root as usize] -= 1;
+            }
+        }
+        if parent[j] != NONE {
+            ancestor[j] = parent[j];
+        }
+    }
+    // Parents come after their children: one ascending pass sums the subtrees.
+    for j in 0..n {
+        if parent[j] != NONE {
+            delta[parent[j] as usize] += delta[j];
+        }
+    }
+    delta.into_iter().map(|d| d as usize).collect()
 }
 
 /// Fundamental supernodes (a column joins its child's supernode when it is
@@ -345,6 +389,43 @@ mod tests {
             matrix.add_triplet(i, j, v);
         }
         matrix.to_csr()
+    }
+
+    /// Column counts of L by walking every row subtree (O(nnz(L))): the definition.
+    fn counts_by_row_subtrees(a: &Csr, perm: &[u32], inverse: &[u32], parent: &[u32]) -> Vec<usize> {
+        let n = perm.len();
+        let mut counts = vec![1usize; n];
+        let mut flag = vec![NONE; n];
+        for k in 0..n {
+            flag[k] = k as u32;
+            for (j, _) in permuted_row(a, inverse, perm[k] as usize) {
+                let mut i = j;
+                while (i as usize) < k && flag[i as usize] != k as u32 {
+                    flag[i as usize] = k as u32;
+                    counts[i as usize] += 1;
+                    i = parent[i as usize];
+                }
+            }
+        }
+        counts
+    }
+
+    #[test]
+    fn column_counts_are_those_of_the_row_subtrees() {
+        for k in [1, 3, 12, 30] {
+            let a = grid_pattern(k);
+            // The fill-reducing order, and the natural one (long paths, wide row subtrees).
+            for order in [nested_dissection(&a), (0..a.rows() as u32).collect()] {
+                let parent = elimination_tree(&a, &order, &inverse_of(&order));
+                let post = postorder(&parent);
+                let perm: Vec<u32> = post.iter().map(|&q| order[q as usize]).collect();
+                let inverse = inverse_of(&perm);
+                let parent = postordered_tree(&parent, &post);
+                let counts = column_counts(&a, &perm, &inverse, &parent);
+                assert_eq!(counts, counts_by_row_subtrees(&a, &perm, &inverse, &parent), "{k} × {k} grid");
+                assert!(k < 3 || counts.iter().sum::<usize>() > a.rows(), "a grid has fill");
+            }
+        }
     }
 
     #[test]
