@@ -54,12 +54,16 @@ pub fn face_centers(mesh: &PolyMesh) -> Vec<Vector3<f64>> {
 
 /// Vertex areas a_v = Σ_{f∋v} a_f / n_f (§6.3; the 0-form inner product of §4.4).
 pub fn vertex_areas(mesh: &PolyMesh) -> Vec<f64> {
+    vertex_areas_from_frames(mesh, &face_frames(mesh))
+}
+
+/// [`vertex_areas`] from one frame per face ([`face_frames`]), for callers that also need the frames.
+pub(crate) fn vertex_areas_from_frames(mesh: &PolyMesh, frames: &[FaceFrame]) -> Vec<f64> {
     let mut areas = vec![0.0; mesh.vertex_count()];
-    let mut x = Vec::new();
-    for f in 0..mesh.face_count() {
-        mesh.face_positions_into(f, &mut x);
-        let share = FaceFrame::new(&x).area / x.len() as f64;
-        for &v in mesh.face(f) {
+    for (f, frame) in frames.iter().enumerate() {
+        let face = mesh.face(f);
+        let share = frame.area / face.len() as f64;
+        for &v in face {
             areas[v as usize] += share;
         }
     }
@@ -255,16 +259,20 @@ pub fn laplacian(mesh: &PolyMesh, lambda: f64) -> Result<Csr> {
 /// The stacked face gradient, 3F × V: rows 3f..3f+2 are G_f (Eq. 7), with
 /// column v holding g_f^v (Eq. 8).
 pub fn gradient(mesh: &PolyMesh) -> Csr {
+    gradient_from_frames(mesh, &face_frames(mesh))
+}
+
+/// [`gradient`] from one frame per face ([`face_frames`]), for callers that also need the frames.
+pub(crate) fn gradient_from_frames(mesh: &PolyMesh, frames: &[FaceFrame]) -> Csr {
     let mut indptr = Vec::with_capacity(3 * mesh.face_count() + 1);
     let mut indices = Vec::with_capacity(3 * mesh.corner_count());
     let mut values = Vec::with_capacity(3 * mesh.corner_count());
     indptr.push(0u32);
     let (mut x, mut g) = (Vec::new(), Vec::new());
     let mut order: Vec<usize> = Vec::new();
-    for f in 0..mesh.face_count() {
+    for (f, frame) in frames.iter().enumerate() {
         mesh.face_positions_into(f, &mut x);
-        let frame = FaceFrame::new(&x);
-        local::gradient_vectors(&x, &frame, &mut g);
+        local::gradient_vectors(&x, frame, &mut g);
         let face = mesh.face(f);
         order.clear();
         order.extend(0..face.len());

@@ -226,9 +226,12 @@ impl PartSolver {
         let laplacian = dec::laplacian(mesh, options.lambda)?;
         let h = mean_edge_length(mesh);
         let shortest_time = options.time_factor * h * h;
-        let gradient = dec::gradient(mesh);
+        let frames = dec::face_frames(mesh);
+        let gradient = dec::gradient_from_frames(mesh, &frames);
         let divergence = gradient.transpose_view().to_csr();
-        let operators = Operators { laplacian, masses: dec::vertex_areas(mesh), gradient, divergence, face_areas: dec::face_areas(mesh) };
+        let masses = dec::vertex_areas_from_frames(mesh, &frames);
+        let face_areas = frames.iter().map(|frame| frame.area).collect();
+        let operators = Operators { laplacian, masses, gradient, divergence, face_areas };
         let solves = operators.prepared(shortest_time)?;
         Ok(Self { operators, shortest_time, lengthenings: 0, solves })
     }
