@@ -369,6 +369,19 @@ pub fn mul_vec(a: &Csr, x: &[f64]) -> Vec<f64> {
     y
 }
 
+/// x ↦ Aᵀ x, allocating the result: each row of A scattered, without forming Aᵀ.
+pub(crate) fn mul_transpose_vec(a: &Csr, x: &[f64]) -> Vec<f64> {
+    let mut y = vec![0.0; a.cols()];
+    for (row, &xi) in a.outer_iterator().zip(x) {
+        if xi != 0.0 {
+            for (j, &v) in row.iter() {
+                y[j] += v * xi;
+            }
+        }
+    }
+    y
+}
+
 /// The (real parts of the) diagonal entries of a square matrix (zero where absent).
 pub fn diagonal_of<T: Scalar>(a: &CsMatI<T, u32>) -> Vec<f64> {
     let mut d = vec![0.0; a.rows().min(a.cols())];

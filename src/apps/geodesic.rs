@@ -7,7 +7,7 @@ use crate::dec;
 use crate::error::{Error, Result};
 use crate::mesh::PolyMesh;
 use crate::solve::{AmgOptions, PcgOptions, PreconditionerKind, PreparedSolve, PreparedSolver, SparseCholesky};
-use crate::sparse::{diagonal, mul_vec, Csr};
+use crate::sparse::{diagonal, mul_transpose_vec, mul_vec, Csr};
 use nalgebra::Vector3;
 
 /// Options of [`geodesic_distance`].
@@ -135,7 +135,6 @@ struct Operators {
     laplacian: Csr,
     masses: Vec<f64>,
     gradient: Csr,
-    divergence: Csr,
     face_areas: Vec<f64>,
 }
 
@@ -228,10 +227,9 @@ impl PartSolver {
         let shortest_time = options.time_factor * h * h;
         let frames = dec::face_frames(mesh);
         let gradient = dec::gradient_from_frames(mesh, &frames);
-        let divergence = gradient.transpose_view().to_csr();
         let masses = dec::vertex_areas_from_frames(mesh, &frames);
         let face_areas = frames.iter().map(|frame| frame.area).collect();
-        let operators = Operators { laplacian, masses, gradient, divergence, face_areas };
+        let operators = Operators { laplacian, masses, gradient, face_areas };
         let solves = operators.prepared(shortest_time)?;
         Ok(Self { operators, shortest_time, lengthenings: 0, solves })
     }
@@ -297,9 +295,18 @@ impl PartSolver {
 }
 
 impl Operators {
-    /// M + t L.
+    /// M + t L, on L's pattern when L stores every diagonal entry (it does
+    /// for every vertex of a face), so that the heat operators of all times
+    /// and the pinned Laplacian share one analysis; else the general sum.
     fn heat(&self, time: f64) -> Csr {
-        &diagonal(&self.masses) + &(&self.laplacian * time)
+        let mut heat = &self.laplacian * time;
+        for (v, &mass) in self.masses.iter().enumerate() {
+            match heat.get_mut(v, v) {
+                Some(entry) => *entry += mass,
+                None => return &diagonal(&self.masses) + &(&self.laplacian * time),
+            }
+        }
+        heat
     }
 
     /// The solves of a component at heat time `time`: factors up to
@@ -325,13 +332,15 @@ impl Operators {
         })
     }
 
-    /// The two factors. L's nonzero entries lie in the pattern of M + t L, so
-    /// L is written on that pattern: one analysis, two factorizations (a
-    /// second analysis if it does not fit). L is pinned at its largest
-    /// diagonal entry, doubled.
+    /// The two factors, from one analysis: M + t L has L's pattern
+    /// ([`Operators::heat`]); the general sum's pattern holds L's nonzero
+    /// entries, and L is written on it; a second analysis only if it does
+    /// not fit. L is pinned at its largest diagonal entry, doubled.
     fn factored(&self, heat_matrix: &Csr) -> Result<PartSolves> {
         let heat = SparseCholesky::new(heat_matrix)?;
-        let shared = on_pattern(heat_matrix, &self.laplacian);
+        let same_pattern = heat_matrix.indptr().raw_storage() == self.laplacian.indptr().raw_storage()
+            && heat_matrix.indices() == self.laplacian.indices();
+        let shared = if same_pattern { Some(self.laplacian.clone()) } else { on_pattern(heat_matrix, &self.laplacian) };
         let shares_pattern = shared.is_some();
         let mut pinned_laplacian = shared.unwrap_or_else(|| self.laplacian.clone());
         let diagonal = crate::sparse::diagonal_of(&pinned_laplacian);
@@ -354,7 +363,8 @@ impl Operators {
                 weighted[3 * f..3 * f + 3].copy_from_slice((-v / norm * area).as_slice());
             }
         }
-        mul_vec(&self.divergence, &weighted)
+        // The divergence Gᵗ, applied as G's transpose.
+        mul_transpose_vec(&self.gradient, &weighted)
     }
 }
 
