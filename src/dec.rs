@@ -246,13 +246,25 @@ pub fn curl(mesh: &PolyMesh) -> Csr {
 /// The Laplacian L = Σ_f D_fᵗ M_f D_f (Eq. 14), V × V, symmetric positive
 /// semi-definite; equal to d0ᵗ star1 d0 and, on triangles, to the cotan Laplacian.
 pub fn laplacian(mesh: &PolyMesh, lambda: f64) -> Result<Csr> {
+    laplacian_passing_frames(mesh, lambda, |_| {})
+}
+
+/// [`laplacian`] and the frame of every face ([`face_frames`]), which its assembly builds anyway.
+pub(crate) fn laplacian_and_frames(mesh: &PolyMesh, lambda: f64) -> Result<(Csr, Vec<FaceFrame>)> {
+    let mut frames = Vec::with_capacity(mesh.face_count());
+    let laplacian = laplacian_passing_frames(mesh, lambda, |frame| frames.push(frame))?;
+    Ok((laplacian, frames))
+}
+
+/// [`laplacian`], handing each face's frame to `frame`, face by face in order.
+fn laplacian_passing_frames(mesh: &PolyMesh, lambda: f64, mut frame: impl FnMut(FaceFrame)) -> Result<Csr> {
     check_lambda(lambda)?;
     mesh.require_assemblable("the Laplacian", 1)?;
     let mut x = Vec::new();
     let mut scratch = Scratch::default();
     Ok(mesh.vertex_block_pattern().assemble(mesh.face_offsets(), |f, block| {
         mesh.face_positions_into(f, &mut x);
-        local::laplacian_block(&x, lambda, &mut scratch, block);
+        frame(local::laplacian_block(&x, lambda, &mut scratch, block));
     }))
 }
 

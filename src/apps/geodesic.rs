@@ -222,10 +222,9 @@ impl GeodesicSolver {
 
 impl PartSolver {
     fn new(mesh: &PolyMesh, options: &GeodesicOptions) -> Result<Self> {
-        let laplacian = dec::laplacian(mesh, options.lambda)?;
+        let (laplacian, frames) = dec::laplacian_and_frames(mesh, options.lambda)?;
         let h = mean_edge_length(mesh);
         let shortest_time = options.time_factor * h * h;
-        let frames = dec::face_frames(mesh);
         let gradient = dec::gradient_from_frames(mesh, &frames);
         let masses = dec::vertex_areas_from_frames(mesh, &frames);
         let face_areas = frames.iter().map(|frame| frame.area).collect();
