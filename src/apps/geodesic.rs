@@ -337,9 +337,7 @@ impl Operators {
     /// not fit. L is pinned at its largest diagonal entry, doubled.
     fn factored(&self, heat_matrix: &Csr) -> Result<PartSolves> {
         let heat = SparseCholesky::new(heat_matrix)?;
-        let same_pattern = heat_matrix.indptr().raw_storage() == self.laplacian.indptr().raw_storage()
-            && heat_matrix.indices() == self.laplacian.indices();
-        let shared = if same_pattern { Some(self.laplacian.clone()) } else { on_pattern(heat_matrix, &self.laplacian) };
+        let shared = on_pattern(heat_matrix, &self.laplacian);
         let shares_pattern = shared.is_some();
         let mut pinned_laplacian = shared.unwrap_or_else(|| self.laplacian.clone());
         let diagonal = crate::sparse::diagonal_of(&pinned_laplacian);
@@ -427,8 +425,12 @@ fn factored_poisson(laplacian: &SparseCholesky, b: &[f64], sources: &[usize]) ->
 
 /// The entries of `values` written on the pattern of `pattern` (zeros where
 /// `values` has none), or None when `values` has a nonzero entry outside it
-/// (sums such as M + t L drop the entries that cancel to zero).
+/// (sums such as M + t L drop the entries that cancel to zero); `values`
+/// itself when it has that pattern already.
 fn on_pattern(pattern: &Csr, values: &Csr) -> Option<Csr> {
+    if pattern.indptr().raw_storage() == values.indptr().raw_storage() && pattern.indices() == values.indices() {
+        return Some(values.clone());
+    }
     let indptr = pattern.indptr().raw_storage().to_vec();
     let indices = pattern.indices();
     let mut data = vec![0.0; pattern.nnz()];
