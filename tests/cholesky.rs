@@ -109,6 +109,25 @@ fn refactoring_new_values_on_one_pattern() {
     }
     let other = heat(&generate::cube_sphere(8), 0.01);
     assert!(matches!(factor.refactor(&other), Err(SolveError::DimensionMismatch(_))));
+    // Same size and row lengths, other columns: couplings (0, 1), (2, 3) against (0, 2), (1, 3).
+    let coupled = |pairs: [(u32, u32); 2]| {
+        let mut rows = vec![Vec::new(); 4];
+        for (i, j) in pairs {
+            rows[i as usize].push((j, -1.0));
+            rows[j as usize].push((i, -1.0));
+        }
+        let (mut indptr, mut indices, mut values) = (vec![0u32], Vec::new(), Vec::new());
+        for (i, mut row) in rows.into_iter().enumerate() {
+            row.push((i as u32, 4.0));
+            row.sort_by_key(|&(j, _)| j);
+            indices.extend(row.iter().map(|&(j, _)| j));
+            values.extend(row.iter().map(|&(_, v)| v));
+            indptr.push(indices.len() as u32);
+        }
+        csr_from_raw((4, 4), indptr, indices, values).unwrap()
+    };
+    let mut small = SparseCholesky::new(&coupled([(0, 1), (2, 3)])).unwrap();
+    assert!(matches!(small.refactor(&coupled([(0, 2), (1, 3)])), Err(SolveError::DimensionMismatch(_))));
     // A refactorization that fails at a pivot leaves a factor that still
     // answers (with values of no use) and factors the next matrix exactly.
     let a = heat(&mesh, 1.0);

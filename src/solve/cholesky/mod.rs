@@ -118,13 +118,7 @@ impl SparseCholesky {
 
     /// [`SparseCholesky::refactor`] for a factor made by [`SparseCholesky::hermitian`].
     pub(crate) fn refactor_hermitian(&mut self, a: &ComplexCsr) -> Result<(), SolveError> {
-        let same = self.hermitian
-            && 2 * a.rows() == self.rows()
-            && a.indptr().raw_storage() == self.indptr.as_slice()
-            && a.indices() == self.indices.as_slice();
-        if !same {
-            return Err(SolveError::DimensionMismatch("refactor needs a matrix with the pattern the factor was analysed for".into()));
-        }
+        self.require_pattern(true, 2 * a.rows(), a.indptr().raw_storage(), a.indices())?;
         check_hermitian(a)?;
         match &mut self.factor {
             Factor::Complex(numeric) => numeric.factor_values(a.data()).map_err(paired_column),
@@ -136,14 +130,8 @@ impl SparseCholesky {
     /// complex factor whose new matrix is no longer exactly of complex form is
     /// analysed again as a real one.
     pub fn refactor(&mut self, a: &Csr) -> Result<(), SolveError> {
-        let same = !self.hermitian
-            && a.rows() == self.rows()
-            && a.cols() == self.rows()
-            && a.indptr().raw_storage() == self.indptr.as_slice()
-            && a.indices() == self.indices.as_slice();
-        if !same {
-            return Err(SolveError::DimensionMismatch("refactor needs a matrix with the pattern the factor was analysed for".into()));
-        }
+        square(a.rows(), a.cols())?;
+        self.require_pattern(false, a.rows(), a.indptr().raw_storage(), a.indices())?;
         if a.data().iter().any(|v| !v.is_finite()) {
             return Err(SolveError::NonFinite("matrix"));
         }
@@ -158,6 +146,15 @@ impl SparseCholesky {
                 }
             },
         }
+    }
+
+    /// Refuses a refactorization of another kind (complex Hermitian or real),
+    /// size (in real unknowns) or pattern than this factor was analysed for.
+    fn require_pattern(&self, hermitian: bool, rows: usize, indptr: &[u32], indices: &[u32]) -> Result<(), SolveError> {
+        if hermitian != self.hermitian || rows != self.rows() || indptr != self.indptr.as_slice() || indices != self.indices.as_slice() {
+            return Err(SolveError::DimensionMismatch("refactor needs a matrix with the pattern the factor was analysed for".into()));
+        }
+        Ok(())
     }
 
     /// The factor of `a`, a matrix with the pattern this factor was analysed
