@@ -163,36 +163,30 @@ impl<'a> BlockGraph<'a> {
         }
     }
 
-    /// The row-major block of stored entry `e`.
-    fn block(&self, e: usize) -> [f64; 4] {
-        match self {
-            Self::Real(rows) => rows.blocks[e],
-            Self::Complex { matrix, .. } => {
-                let z = matrix.data()[e];
-                [z.re, -z.im, z.im, z.re]
-            }
-        }
-    }
-
     fn nodes(&self) -> usize {
         self.indptr().len() - 1
     }
 
-    /// Frobenius norms of the blocks, negated off the diagonal: the scalar
-    /// graph that aggregation reads strengths from.
-    fn strength_graph(&self) -> Csr {
+    /// Squared Frobenius norms of the stored blocks, in storage order.
+    fn squared_norms(&self) -> Vec<f64> {
+        let squared = |b: [f64; 4]| b.iter().map(|x| x * x).sum::<f64>();
+        match self {
+            Self::Real(rows) => rows.blocks.iter().map(|b| squared(*b)).collect(),
+            Self::Complex { matrix, .. } => matrix.data().iter().map(|z| squared([z.re, -z.im, z.im, z.re])).collect(),
+        }
+    }
+
+    /// The Frobenius norms of the blocks (from their squares), negated off
+    /// the diagonal: the scalar graph that aggregation reads strengths from.
+    fn strength_graph(&self, squared_norms: &[f64]) -> Csr {
         let (indptr, indices) = (self.indptr(), self.indices());
-        let norms = (0..self.nodes())
-            .flat_map(|i| (indptr[i] as usize..indptr[i + 1] as usize).map(move |e| (i, e)))
-            .map(|(i, e)| {
-                let norm = self.block(e).iter().map(|x| x * x).sum::<f64>().sqrt();
-                if indices[e] as usize == i {
-                    norm
-                } else {
-                    -norm
-                }
-            })
-            .collect();
+        let mut norms: Vec<f64> = squared_norms.iter().map(|s| -s.sqrt()).collect();
+        for i in 0..self.nodes() {
+            let row = indptr[i] as usize..indptr[i + 1] as usize;
+            if let Some(k) = indices[row.clone()].iter().position(|&j| j as usize == i) {
+                norms[row.start + k] = -norms[row.start + k];
+            }
+        }
         let n = self.nodes();
         csr_from_parts((n, n), indptr.to_vec(), indices.to_vec(), norms)
     }
@@ -226,8 +220,8 @@ struct TransportAggregates {
 /// parallel field of its aggregate, or `None` when aggregation would not coarsen.
 fn transport_aggregates(graph: &BlockGraph, theta: f64) -> Option<TransportAggregates> {
     let nodes = graph.nodes();
-    let (indptr, indices) = (graph.indptr(), graph.indices());
-    let strength = graph.strength_graph();
+    let squared_norms = graph.squared_norms();
+    let strength = graph.strength_graph(&squared_norms);
     let strength_diagonal = diagonal_of(&strength);
     let (mut agg, mut count) = aggregate(&strength, &strength_diagonal, theta);
     if (count as f64) * MIN_NODES_PER_AGGREGATE > nodes as f64 {
@@ -246,9 +240,42 @@ fn transport_aggregates(graph: &BlockGraph, theta: f64) -> Option<TransportAggre
     // of quads). The walk may pass through the aggregate's neighbours, so a
     // member attached only by such a coupling still gets its sign from the
     // edge-like couplings around it.
-    let mut members: Vec<Vec<usize>> = vec![Vec::new(); count];
+    let (indptr, indices) = (graph.indptr(), graph.indices());
+    let rotation = match graph {
+        BlockGraph::Real(rows) => parallel_fields(indptr, indices, |e| rows.blocks[e], &squared_norms, &agg, count),
+        BlockGraph::Complex { matrix, .. } => {
+            let data = matrix.data();
+            parallel_fields(indptr, indices, |e| [data[e].re, -data[e].im, data[e].im, data[e].re], &squared_norms, &agg, count)
+        }
+    };
+    Some(TransportAggregates { aggregate: agg, count, rotation })
+}
+
+/// The walk of [`transport_aggregates`] on the graph `indptr`, `indices`
+/// with stored blocks `block(e)` and their squared norms: every node's
+/// rotation in the parallel field of its aggregate `agg` (of `count`).
+fn parallel_fields(
+    indptr: &[u32],
+    indices: &[u32],
+    block: impl Fn(usize) -> [f64; 4],
+    squared_norms: &[f64],
+    agg: &[u32],
+    count: usize,
+) -> Vec<(f64, f64)> {
+    let nodes = agg.len();
+    // The members of every aggregate, ascending (its first is the walk's root).
+    let mut member_ptr = vec![0usize; count + 1];
+    for &g in agg.iter().filter(|&&g| g != ISOLATED) {
+        member_ptr[g as usize + 1] += 1;
+    }
+    for g in 0..count {
+        member_ptr[g + 1] += member_ptr[g];
+    }
+    let mut members = vec![0usize; member_ptr[count]];
+    let mut next = member_ptr[..count].to_vec();
     for (i, &g) in agg.iter().enumerate().filter(|&(_, &g)| g != ISOLATED) {
-        members[g as usize].push(i);
+        members[next[g as usize]] = i;
+        next[g as usize] += 1;
     }
     let mut rotation: Vec<(f64, f64)> = vec![(1.0, 0.0); nodes];
     let mut local: Vec<(f64, f64)> = vec![(1.0, 0.0); nodes];
@@ -257,8 +284,8 @@ fn transport_aggregates(graph: &BlockGraph, theta: f64) -> Option<TransportAggre
     // The aggregate whose walk last queued each node, and with what strength.
     let mut queued = vec![(u32::MAX, 0.0f64); nodes];
     let mut heap = std::collections::BinaryHeap::new();
-    for (g, group) in members.iter().enumerate() {
-        let g = g as u32;
+    for (g, window) in member_ptr.windows(2).enumerate() {
+        let (g, group) = (g as u32, &members[window[0]..window[1]]);
         for &i in group {
             region[i] = g;
             for e in indptr[i] as usize..indptr[i + 1] as usize {
@@ -286,7 +313,7 @@ fn transport_aggregates(graph: &BlockGraph, theta: f64) -> Option<TransportAggre
                     continue;
                 }
                 if placed[k] == g {
-                    let (b, (c, s)) = (graph.block(e), local[k]);
+                    let (b, (c, s)) = (block(e), local[k]);
                     m[0] -= b[0] * c + b[1] * s;
                     m[1] -= -b[0] * s + b[1] * c;
                     m[2] -= b[2] * c + b[3] * s;
@@ -294,7 +321,7 @@ fn transport_aggregates(graph: &BlockGraph, theta: f64) -> Option<TransportAggre
                     any = true;
                 } else if region[k] == g {
                     // Only a stronger coupling than k already has in the heap changes when k is placed.
-                    let strength = graph.block(e).iter().map(|x| x * x).sum::<f64>();
+                    let strength = squared_norms[e];
                     if queued[k].0 != g || strength > queued[k].1 {
                         queued[k] = (g, strength);
                         heap.push((Strength(strength), k));
@@ -314,7 +341,7 @@ fn transport_aggregates(graph: &BlockGraph, theta: f64) -> Option<TransportAggre
             rotation[i] = local[i];
         }
     }
-    Some(TransportAggregates { aggregate: agg, count, rotation })
+    rotation
 }
 
 /// Tentative prolongator of a real 2×2-block matrix: each node's two
