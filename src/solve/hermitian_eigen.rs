@@ -289,6 +289,33 @@ pub fn smallest_hermitian_eigenpair(
     options: &EigenOptions,
     preconditioner: &dyn Preconditioner,
 ) -> Result<HermitianEigenpair, SolveError> {
+    lobpcg(lower, mass, options, preconditioner, None)
+}
+
+/// [`smallest_hermitian_eigenpair`] with a preconditioner built from
+/// exactly B = A + `shift` · M, such as the smoothest field's multigrid: when
+/// it returns B w from its last sweep ([`Preconditioner::apply_with_product`])
+/// the iteration takes A w = B w − shift · M w instead of multiplying by A,
+/// one product per iteration fewer.
+pub(crate) fn smallest_hermitian_eigenpair_of_shifted(
+    lower: &ComplexCsr,
+    mass: &[f64],
+    options: &EigenOptions,
+    preconditioner: &dyn Preconditioner,
+    shift: f64,
+) -> Result<HermitianEigenpair, SolveError> {
+    lobpcg(lower, mass, options, preconditioner, Some(shift))
+}
+
+/// The complex LOBPCG of [`smallest_hermitian_eigenpair`], with the shift of
+/// the preconditioner's matrix when its products may stand in for A's.
+fn lobpcg(
+    lower: &ComplexCsr,
+    mass: &[f64],
+    options: &EigenOptions,
+    preconditioner: &dyn Preconditioner,
+    preconditioner_shift: Option<f64>,
+) -> Result<HermitianEigenpair, SolveError> {
     let n = lower.rows();
     if lower.cols() != n || mass.len() != n {
         return Err(SolveError::DimensionMismatch(format!("A is {}x{} and M has {} entries", n, lower.cols(), mass.len())));
@@ -335,10 +362,25 @@ pub fn smallest_hermitian_eigenpair(
     let mut r = residual(&x, value, mass);
     let mut energy_test = EnergyTest::new(options.energy_tolerance);
     let mut worst = f64::INFINITY;
+    // A w = B w − s M w from the preconditioner's product B w, when it gives one.
+    let correction: Option<Vec<f64>> = preconditioner_shift.map(|s| mass.iter().flat_map(|m| [s * m, s * m]).collect());
     for iteration in 1..=options.max_iterations {
         let mut w = vec![0.0; 2 * n];
-        preconditioner.apply(&r, &mut w);
-        let aw = multiply(&w);
+        let aw = match &correction {
+            Some(c) => {
+                let mut product = vec![0.0; 2 * n];
+                if preconditioner.apply_with_product(&r, &mut w, &mut product, None) {
+                    product.iter_mut().zip(c).zip(&w).for_each(|((p, c), w)| *p -= c * w);
+                    product
+                } else {
+                    multiply(&w)
+                }
+            }
+            None => {
+                preconditioner.apply(&r, &mut w);
+                multiply(&w)
+            }
+        };
         let w = Trial { v: w, av: aw };
         // Rayleigh–Ritz on span[x, w, p] from its Gram and projected
         // matrices (two fused passes over the vectors), or, on the first
@@ -450,5 +492,38 @@ mod tests {
         let (m, t) = trials(300, |x, y| x.iter().zip(y).enumerate().map(|(i, (x, y))| x + y + 1e-2 * (i as f64).sin()).collect());
         let (g, h) = projections(&m, [&t[0].v, &t[1].v, &t[2].v], [&t[0].av, &t[1].av, &t[2].av]);
         assert!(generalized_ritz_pair(&g, &h).is_some());
+    }
+
+    /// With the shift of the multigrid's matrix L + sM, the products of its
+    /// last sweeps stand in for L's: the same eigenpair as multiplying by L,
+    /// in as many iterations, with a Rayleigh quotient measured here (not by
+    /// the solver) that matches the value it reports.
+    #[test]
+    fn the_multigrids_products_stand_in_for_the_matrix() {
+        let mesh = crate::generate::scan_like(&crate::generate::cube_sphere(8));
+        let connection = crate::vector::Connection::levi_civita(&mesh).unwrap();
+        let l = crate::vector::vector_laplacian(&mesh, &connection, 1.0, 4).unwrap();
+        let areas = crate::dec::vertex_areas(&mesh);
+        let mass: Vec<f64> = areas.iter().flat_map(|&a| [a, a]).collect();
+        let lower = crate::sparse::exact_hermitian_lower(&l).unwrap();
+        let shift = 0.05;
+        let amg = crate::solve::Amg::new(
+            &(&l + &crate::sparse::diagonal(&mass.iter().map(|m| shift * m).collect::<Vec<_>>())),
+            &crate::solve::AmgOptions::vector(),
+        )
+        .unwrap();
+        let options = EigenOptions { tolerance: 1e-9, ..EigenOptions::default() };
+        let multiplied = smallest_hermitian_eigenpair(&lower, &areas, &options, &amg).unwrap();
+        let swept = smallest_hermitian_eigenpair_of_shifted(&lower, &areas, &options, &amg, shift).unwrap();
+        eprintln!(
+            "σ = {:.15} in {} iterations, multiplied {:.15} in {}",
+            swept.value, swept.iterations, multiplied.value, multiplied.iterations
+        );
+        assert!((swept.value - multiplied.value).abs() <= 1e-12 * multiplied.value);
+        assert!(swept.iterations.abs_diff(multiplied.iterations) <= 1, "{} against {} iterations", swept.iterations, multiplied.iterations);
+        let x = &swept.vector;
+        let lx = crate::sparse::mul_vec(&l, x);
+        let quotient: f64 = x.iter().zip(&lx).map(|(a, b)| a * b).sum::<f64>() / x.iter().zip(&mass).map(|(x, m)| m * x * x).sum::<f64>();
+        assert!((quotient - swept.value).abs() <= 1e-12 * swept.value, "Rayleigh quotient {quotient} against {}", swept.value);
     }
 }
