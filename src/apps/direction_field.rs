@@ -21,8 +21,8 @@ use crate::dec;
 use crate::error::{Error, Result};
 use crate::mesh::{Components, PolyMesh};
 use crate::solve::{
-    pcg_with, smallest_eigenpairs_with, smallest_hermitian_eigenpair_of_shifted, AmgOptions, EigenOptions, LinearSolver, PcgControl,
-    PcgOptions, PinnedCholesky, PreparedSolve, PreparedSolver,
+    pcg_with, smallest_eigenpairs_with, smallest_hermitian_eigenpair, smallest_hermitian_eigenpair_corrected, AmgOptions, EigenOptions,
+    LinearSolver, PcgControl, PcgOptions, PinnedCholesky, PreparedSolve, PreparedSolver,
 };
 use crate::sparse::{diagonal, hermitian_from_lower};
 use crate::vector::{minimal_rotation, rotation_angle, vector_laplacian_complex, Connection};
@@ -447,11 +447,12 @@ impl ComponentSolver {
             self.solver.set_block_smoothing(nv <= EIGEN_BLOCK_SWEEP_VERTICES);
             // The complex form needs one complex vector where the real form's block needs two.
             let found = match self.solver.hermitian_lower() {
-                // The multigrid is that of L^∇ + shift · M: its last sweep's product stands in for L^∇'s.
-                Some(lower) => {
-                    smallest_hermitian_eigenpair_of_shifted(lower, &self.areas, &eigen, self.solver.preconditioner(), self.shift)
-                        .map(|pair| (pair.vector, pair.iterations))
+                // The multigrid is that of L^∇ + sM: its last sweep's product stands in for L^∇'s.
+                Some(lower) => match self.solver.product_correction() {
+                    Some(c) => smallest_hermitian_eigenpair_corrected(lower, &self.areas, &eigen, self.solver.preconditioner(), c),
+                    None => smallest_hermitian_eigenpair(lower, &self.areas, &eigen, self.solver.preconditioner()),
                 }
+                .map(|pair| (pair.vector, pair.iterations)),
                 None => smallest_eigenpairs_with(self.solver.matrix(), &self.mass, 1, &[], &eigen, Some(self.solver.preconditioner()))
                     .map(|eig| (eig.vectors.into_iter().next().unwrap_or_default(), eig.iterations)),
             };

@@ -293,28 +293,37 @@ pub fn smallest_hermitian_eigenpair(
 }
 
 /// [`smallest_hermitian_eigenpair`] with a preconditioner built from
-/// exactly B = A + `shift` · M, such as the smoothest field's multigrid: when
-/// it returns B w from its last sweep ([`Preconditioner::apply_with_product`])
-/// the iteration takes A w = B w − shift · M w instead of multiplying by A,
-/// one product per iteration fewer.
-pub(crate) fn smallest_hermitian_eigenpair_of_shifted(
+/// exactly B = A + diag(`correction`) (the real form's diagonal, two entries
+/// per complex unknown), such as the smoothest field's multigrid of
+/// L^∇ + sM: when it returns B w from its last sweep
+/// ([`Preconditioner::apply_with_product`]) the iteration takes
+/// A w = B w − c∘w instead of multiplying by A, one product per iteration fewer.
+pub(crate) fn smallest_hermitian_eigenpair_corrected(
     lower: &ComplexCsr,
     mass: &[f64],
     options: &EigenOptions,
     preconditioner: &dyn Preconditioner,
-    shift: f64,
+    correction: &[f64],
 ) -> Result<HermitianEigenpair, SolveError> {
-    lobpcg(lower, mass, options, preconditioner, Some(shift))
+    if correction.len() != 2 * lower.rows() {
+        return Err(SolveError::DimensionMismatch(format!(
+            "a product correction of length {} for {} complex unknowns",
+            correction.len(),
+            lower.rows()
+        )));
+    }
+    lobpcg(lower, mass, options, preconditioner, Some(correction))
 }
 
-/// The complex LOBPCG of [`smallest_hermitian_eigenpair`], with the shift of
-/// the preconditioner's matrix when its products may stand in for A's.
+/// The complex LOBPCG of [`smallest_hermitian_eigenpair`], with the
+/// diagonal by which the preconditioner's matrix differs from A when its
+/// products may stand in for A's.
 fn lobpcg(
     lower: &ComplexCsr,
     mass: &[f64],
     options: &EigenOptions,
     preconditioner: &dyn Preconditioner,
-    preconditioner_shift: Option<f64>,
+    correction: Option<&[f64]>,
 ) -> Result<HermitianEigenpair, SolveError> {
     let n = lower.rows();
     if lower.cols() != n || mass.len() != n {
@@ -362,11 +371,10 @@ fn lobpcg(
     let mut r = residual(&x, value, mass);
     let mut energy_test = EnergyTest::new(options.energy_tolerance);
     let mut worst = f64::INFINITY;
-    // A w = B w − s M w from the preconditioner's product B w, when it gives one.
-    let correction: Option<Vec<f64>> = preconditioner_shift.map(|s| mass.iter().flat_map(|m| [s * m, s * m]).collect());
     for iteration in 1..=options.max_iterations {
         let mut w = vec![0.0; 2 * n];
-        let aw = match &correction {
+        // A w = B w − c∘w from the preconditioner's product B w, when it gives one.
+        let aw = match correction {
             Some(c) => {
                 let mut product = vec![0.0; 2 * n];
                 if preconditioner.apply_with_product(&r, &mut w, &mut product, None) {
@@ -514,7 +522,10 @@ mod tests {
         .unwrap();
         let options = EigenOptions { tolerance: 1e-9, ..EigenOptions::default() };
         let multiplied = smallest_hermitian_eigenpair(&lower, &areas, &options, &amg).unwrap();
-        let swept = smallest_hermitian_eigenpair_of_shifted(&lower, &areas, &options, &amg, shift).unwrap();
+        let correction: Vec<f64> = mass.iter().map(|m| shift * m).collect();
+        let swept = smallest_hermitian_eigenpair_corrected(&lower, &areas, &options, &amg, &correction).unwrap();
+        let short = smallest_hermitian_eigenpair_corrected(&lower, &areas, &options, &amg, &correction[1..]);
+        assert!(matches!(short, Err(SolveError::DimensionMismatch(_))), "{short:?}");
         eprintln!(
             "σ = {:.15} in {} iterations, multiplied {:.15} in {}",
             swept.value, swept.iterations, multiplied.value, multiplied.iterations

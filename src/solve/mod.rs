@@ -21,7 +21,7 @@ pub use eigen::{
     factored_inverse_subspace_iteration, inverse_subspace_iteration, smallest_eigenpairs, smallest_eigenpairs_with, EigenOptions,
     Eigenpairs, InverseIteration,
 };
-pub(crate) use hermitian_eigen::smallest_hermitian_eigenpair_of_shifted;
+pub(crate) use hermitian_eigen::smallest_hermitian_eigenpair_corrected;
 pub use hermitian_eigen::{smallest_hermitian_eigenpair, HermitianEigenpair};
 pub use pcg::{
     check_row_lengths, check_symmetric, check_system, pcg, pcg_with, PcgControl, PcgOptions, PcgSolution, Progress, MAX_ROW_ENTRIES,

@@ -325,6 +325,13 @@ impl PreparedSolver {
         self.complex.as_ref()
     }
 
+    /// c with the preconditioner's matrix = A + diag(c), when the two differ
+    /// only on the diagonal (a shifted multigrid): A z is then the
+    /// multigrid's product B z less c∘z ([`Preconditioner::apply_with_product`]).
+    pub(crate) fn product_correction(&self) -> Option<&[f64]> {
+        self.correction.as_deref()
+    }
+
     /// The preconditioner kind.
     pub fn kind(&self) -> PreconditionerKind {
         self.kind

@@ -231,15 +231,6 @@ fn transport_aggregates(graph: &BlockGraph, theta: f64) -> Option<TransportAggre
     if !coarsens(count, nodes) {
         return None;
     }
-    // A parallel field on each aggregate: transport outwards from its root in
-    // order of coupling strength (Prim), each node taking the rotation of the
-    // Gauss–Seidel update −Σ_k A_jk R_k over its already placed neighbours k.
-    // With u_j ≈ R_jk u_k and A_jk = −w_jk R_jk that update is Σ_k w_jk R_j,
-    // so it is right whenever the positive weights dominate; a single block
-    // cannot tell R_jk from −R_jk (a negative weight, as across the diagonals
-    // of quads). The walk may pass through the aggregate's neighbours, so a
-    // member attached only by such a coupling still gets its sign from the
-    // edge-like couplings around it.
     let (indptr, indices) = (graph.indptr(), graph.indices());
     let rotation = match graph {
         BlockGraph::Real(rows) => parallel_fields(indptr, indices, |e| rows.blocks[e], &squared_norms, &agg, count),
@@ -254,6 +245,16 @@ fn transport_aggregates(graph: &BlockGraph, theta: f64) -> Option<TransportAggre
 /// The walk of [`transport_aggregates`] on the graph `indptr`, `indices`
 /// with stored blocks `block(e)` and their squared norms: every node's
 /// rotation in the parallel field of its aggregate `agg` (of `count`).
+///
+/// A parallel field on each aggregate: transport outwards from its root in
+/// order of coupling strength (Prim), each node taking the rotation of the
+/// Gauss–Seidel update −Σ_k A_jk R_k over its already placed neighbours k.
+/// With u_j ≈ R_jk u_k and A_jk = −w_jk R_jk that update is Σ_k w_jk R_j,
+/// so it is right whenever the positive weights dominate; a single block
+/// cannot tell R_jk from −R_jk (a negative weight, as across the diagonals
+/// of quads). The walk may pass through the aggregate's neighbours, so a
+/// member attached only by such a coupling still gets its sign from the
+/// edge-like couplings around it.
 fn parallel_fields(
     indptr: &[u32],
     indices: &[u32],
