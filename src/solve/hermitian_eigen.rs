@@ -502,7 +502,7 @@ mod tests {
         assert!(generalized_ritz_pair(&g, &h).is_some());
     }
 
-    /// With the shift of the multigrid's matrix L + sM, the products of its
+    /// With the diagonal of the multigrid's matrix L + sM, the products of its
     /// last sweeps stand in for L's: the same eigenpair as multiplying by L,
     /// in as many iterations, with a Rayleigh quotient measured here (not by
     /// the solver) that matches the value it reports.
@@ -514,15 +514,11 @@ mod tests {
         let areas = crate::dec::vertex_areas(&mesh);
         let mass: Vec<f64> = areas.iter().flat_map(|&a| [a, a]).collect();
         let lower = crate::sparse::exact_hermitian_lower(&l).unwrap();
-        let shift = 0.05;
-        let amg = crate::solve::Amg::new(
-            &(&l + &crate::sparse::diagonal(&mass.iter().map(|m| shift * m).collect::<Vec<_>>())),
-            &crate::solve::AmgOptions::vector(),
-        )
-        .unwrap();
+        // The multigrid's matrix is L + diag(correction), correction = 0.05 M.
+        let correction: Vec<f64> = mass.iter().map(|m| 0.05 * m).collect();
+        let amg = crate::solve::Amg::new(&(&l + &crate::sparse::diagonal(&correction)), &crate::solve::AmgOptions::vector()).unwrap();
         let options = EigenOptions { tolerance: 1e-9, ..EigenOptions::default() };
         let multiplied = smallest_hermitian_eigenpair(&lower, &areas, &options, &amg).unwrap();
-        let correction: Vec<f64> = mass.iter().map(|m| shift * m).collect();
         let swept = smallest_hermitian_eigenpair_corrected(&lower, &areas, &options, &amg, &correction).unwrap();
         let short = smallest_hermitian_eigenpair_corrected(&lower, &areas, &options, &amg, &correction[1..]);
         assert!(matches!(short, Err(SolveError::DimensionMismatch(_))), "{short:?}");
