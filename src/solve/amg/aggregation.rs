@@ -206,6 +206,26 @@ impl<'a> BlockGraph<'a> {
 /// make 4 to 6.
 const MIN_NODES_PER_AGGREGATE: f64 = 3.0;
 
+/// The nodes over which each aggregate's parallel field is walked (see
+/// [`parallel_fields`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Walk {
+    /// The members and their neighbours: the finest level, where quads'
+    /// diagonals couple vertices by negative weights.
+    Neighbourhood,
+    /// The members only: a coarse level, whose Galerkin couplings between
+    /// aggregates sum many fine ones and are edge-like. Measured against
+    /// [`Walk::Neighbourhood`] on every level (LOBPCG iterations of the
+    /// smoothest field): equal on wingnut, Spot, Blub, the scan-like mesh and
+    /// the icospheres, 22 → 21 on the knot, 27 → 26 on the mountain, 24 → 20
+    /// on the 131k torus, 24 → 26 on mixedFaring; the cube spheres' clustered
+    /// spectra move either way (3.5k–100k vertices: 66/67/55/71/93/54 →
+    /// 71/57/56/107/63/64). Walking a coarse level's wide rows through the
+    /// neighbourhood took most of that level's aggregation time: the vector
+    /// multigrid's setup on wingnut takes 11% fewer instructions.
+    Members,
+}
+
 /// Aggregates with a parallel field on each.
 struct TransportAggregates {
     /// The aggregate of every node.
@@ -218,7 +238,7 @@ struct TransportAggregates {
 
 /// Aggregates of a block graph and the rotation of every node in the
 /// parallel field of its aggregate, or `None` when aggregation would not coarsen.
-fn transport_aggregates(graph: &BlockGraph, theta: f64) -> Option<TransportAggregates> {
+fn transport_aggregates(graph: &BlockGraph, theta: f64, walk: Walk) -> Option<TransportAggregates> {
     let nodes = graph.nodes();
     let squared_norms = graph.squared_norms();
     let strength = graph.strength_graph(&squared_norms);
@@ -233,10 +253,10 @@ fn transport_aggregates(graph: &BlockGraph, theta: f64) -> Option<TransportAggre
     }
     let (indptr, indices) = (graph.indptr(), graph.indices());
     let rotation = match graph {
-        BlockGraph::Real(rows) => parallel_fields(indptr, indices, |e| rows.blocks[e], &squared_norms, &agg, count),
+        BlockGraph::Real(rows) => parallel_fields(walk, indptr, indices, |e| rows.blocks[e], &squared_norms, &agg, count),
         BlockGraph::Complex { matrix, .. } => {
             let data = matrix.data();
-            parallel_fields(indptr, indices, |e| [data[e].re, -data[e].im, data[e].im, data[e].re], &squared_norms, &agg, count)
+            parallel_fields(walk, indptr, indices, |e| [data[e].re, -data[e].im, data[e].im, data[e].re], &squared_norms, &agg, count)
         }
     };
     Some(TransportAggregates { aggregate: agg, count, rotation })
@@ -252,10 +272,11 @@ fn transport_aggregates(graph: &BlockGraph, theta: f64) -> Option<TransportAggre
 /// With u_j ≈ R_jk u_k and A_jk = −w_jk R_jk that update is Σ_k w_jk R_j,
 /// so it is right whenever the positive weights dominate; a single block
 /// cannot tell R_jk from −R_jk (a negative weight, as across the diagonals
-/// of quads). The walk may pass through the aggregate's neighbours, so a
-/// member attached only by such a coupling still gets its sign from the
-/// edge-like couplings around it.
+/// of quads). With [`Walk::Neighbourhood`] the walk may pass through the
+/// aggregate's neighbours, so that a member attached only by such a
+/// coupling still gets its sign from the edge-like couplings around it.
 fn parallel_fields(
+    walk: Walk,
     indptr: &[u32],
     indices: &[u32],
     block: impl Fn(usize) -> [f64; 4],
@@ -289,8 +310,10 @@ fn parallel_fields(
         let (g, group) = (g as u32, &members[window[0]..window[1]]);
         for &i in group {
             region[i] = g;
-            for e in indptr[i] as usize..indptr[i + 1] as usize {
-                region[indices[e] as usize] = g;
+            if walk == Walk::Neighbourhood {
+                for e in indptr[i] as usize..indptr[i + 1] as usize {
+                    region[indices[e] as usize] = g;
+                }
             }
         }
         heap.clear();
@@ -347,8 +370,8 @@ fn parallel_fields(
 
 /// Tentative prolongator of a real 2×2-block matrix: each node's two
 /// unknowns are its aggregate's two turned by the node's rotation.
-pub(super) fn real_transport_prolongator(a: &Csr, theta: f64) -> Option<Csr> {
-    let TransportAggregates { aggregate: agg, count, rotation } = transport_aggregates(&BlockGraph::Real(block_rows(a)), theta)?;
+pub(super) fn real_transport_prolongator(a: &Csr, theta: f64, walk: Walk) -> Option<Csr> {
+    let TransportAggregates { aggregate: agg, count, rotation } = transport_aggregates(&BlockGraph::Real(block_rows(a)), theta, walk)?;
     let nodes = agg.len();
     let mut indices = Vec::with_capacity(4 * nodes);
     let mut values = Vec::with_capacity(4 * nodes);
@@ -364,8 +387,8 @@ pub(super) fn real_transport_prolongator(a: &Csr, theta: f64) -> Option<Csr> {
 
 /// Tentative prolongator of a complex matrix: each node's value is its
 /// aggregate's times the unit complex number of the node's rotation.
-pub(super) fn complex_transport_prolongator(a: &ComplexCsr, theta: f64) -> Option<ComplexCsr> {
-    let TransportAggregates { aggregate: agg, count, rotation } = transport_aggregates(&BlockGraph::of_complex(a), theta)?;
+pub(super) fn complex_transport_prolongator(a: &ComplexCsr, theta: f64, walk: Walk) -> Option<ComplexCsr> {
+    let TransportAggregates { aggregate: agg, count, rotation } = transport_aggregates(&BlockGraph::of_complex(a), theta, walk)?;
     let nodes = agg.len();
     let indptr = prolongator_indptr(&agg, 1);
     let (indices, values): (Vec<u32>, Vec<Complex>) =

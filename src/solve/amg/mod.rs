@@ -131,7 +131,8 @@ fn spectral_radius<T: Scalar>(a: &CsMatI<T, u32>, diag: &[f64]) -> f64 {
 }
 
 /// Coarsens `a` level by level: `tentative` gives each level's tentative
-/// prolongator (or `None` to stop), smoothed by one damped Jacobi step.
+/// prolongator (or `None` to stop) from its matrix, its diagonal and
+/// whether it is the finest level; it is smoothed by one damped Jacobi step.
 /// `options.max_coarse` counts real unknowns, `unknowns_per_row` of them in
 /// each row (2 on a complex hierarchy: the dense coarsest factorization costs
 /// as much as that of the real form).
@@ -139,7 +140,7 @@ fn build<T: Scalar>(
     a: CsMatI<T, u32>,
     options: &AmgOptions,
     unknowns_per_row: usize,
-    tentative: impl Fn(&CsMatI<T, u32>, &[f64]) -> Option<CsMatI<T, u32>>,
+    tentative: impl Fn(&CsMatI<T, u32>, &[f64], bool) -> Option<CsMatI<T, u32>>,
 ) -> Result<Hierarchy<T>, SolveError> {
     let mut levels = Vec::new();
     let mut current = a;
@@ -149,7 +150,7 @@ fn build<T: Scalar>(
         if let Some(i) = diag.iter().position(|d| !(*d > 0.0)) {
             return Err(SolveError::Preconditioner(format!("AMG needs a positive diagonal; row {i} has {}", diag[i])));
         }
-        let Some(p0) = tentative(&current, &diag) else { break };
+        let Some(p0) = tentative(&current, &diag, levels.is_empty()) else { break };
         // P = (I − ω D⁻¹ A) P₀. The pattern of A P₀ contains P₀'s (a_ii ≠ 0),
         // so P₀ is added in place.
         let omega = 4.0 / 3.0 / spectral_radius(&current, &diag);
@@ -184,6 +185,15 @@ fn build<T: Scalar>(
     Hierarchy::new(levels, current)
 }
 
+/// The transport walk of a level ([`aggregation::Walk`]).
+fn walk(finest: bool) -> aggregation::Walk {
+    if finest {
+        aggregation::Walk::Neighbourhood
+    } else {
+        aggregation::Walk::Members
+    }
+}
+
 /// The finest level's block smoother ([`blocks`]) over the aggregates of
 /// the tentative prolongator `p0`, when each of its rows holds at most one
 /// entry (scalar and complex hierarchies; the real 2×2-block one is left to
@@ -216,13 +226,15 @@ impl Amg {
         }
         let theta = options.strength_threshold;
         let cycle = if options.block_size == 1 {
-            Cycle::Real(build(a.clone(), options, 1, |m, d| aggregation::constant_prolongator(m, d, theta))?)
+            Cycle::Real(build(a.clone(), options, 1, |m, d, _| aggregation::constant_prolongator(m, d, theta))?)
         } else {
             match complex_form(a) {
-                (complex, defect) if defect <= COMPLEX_DEFECT => {
-                    Cycle::Complex(build(complex, options, 2, |m, _| aggregation::complex_transport_prolongator(m, theta))?)
-                }
-                _ => Cycle::Real(build(a.clone(), options, 1, |m, _| aggregation::real_transport_prolongator(m, theta))?),
+                (complex, defect) if defect <= COMPLEX_DEFECT => Cycle::Complex(build(complex, options, 2, |m, _, finest| {
+                    aggregation::complex_transport_prolongator(m, theta, walk(finest))
+                })?),
+                _ => Cycle::Real(build(a.clone(), options, 1, |m, _, finest| {
+                    aggregation::real_transport_prolongator(m, theta, walk(finest))
+                })?),
             }
         };
         Ok(Self { cycle })
@@ -237,7 +249,9 @@ impl Amg {
             return Err(SolveError::DimensionMismatch(format!("AMG needs a square matrix, got {}x{}", a.rows(), a.cols())));
         }
         let theta = options.strength_threshold;
-        Ok(Self { cycle: Cycle::Complex(build(a, options, 2, |m, _| aggregation::complex_transport_prolongator(m, theta))?) })
+        Ok(Self {
+            cycle: Cycle::Complex(build(a, options, 2, |m, _, finest| aggregation::complex_transport_prolongator(m, theta, walk(finest)))?),
+        })
     }
 
     /// Number of levels (including the coarsest).
