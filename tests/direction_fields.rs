@@ -296,8 +296,8 @@ fn the_unconstrained_field_stops_once_its_energy_has_settled_at_the_bottom() {
 
 /// Elongated faces: on wingnut (3k vertices, a quarter of them in strongly
 /// coupled aggregates) the eigen-solve keeps the multigrid's block sweeps,
-/// which cut its LOBPCG iterations from 24 to 19, and still ends within
-/// 2e-9 of the fully converged energy (measured 8.9e-10).
+/// which cut its LOBPCG iterations from 25 to 19, and still ends within
+/// 3e-10 of the fully converged energy (measured 1.3e-10).
 #[test]
 fn the_unconstrained_field_on_elongated_faces_uses_block_sweeps() {
     let wingnut = polyddg::read_obj(&std::fs::read_to_string("meshes/wingnut.obj").unwrap()).unwrap();
@@ -306,8 +306,8 @@ fn the_unconstrained_field_on_elongated_faces_uses_block_sweeps() {
     let (r, _) = converged_smallest_energy(&wingnut, 4);
     let error = (e - r) / r;
     eprintln!("wingnut: energy {e:.13} in {} iterations; reference {r:.13}; error {error:.1e}", field.iterations);
-    assert!(error > -1e-12 && error <= 2e-9, "energy {e} against the converged {r} ({error:.1e})");
-    assert!(field.iterations <= 22, "{} iterations (24 with point smoothing alone)", field.iterations);
+    assert!(error > -1e-12 && error <= 3e-10, "energy {e} against the converged {r} ({error:.1e})");
+    assert!(field.iterations <= 22, "{} iterations (25 with point smoothing alone)", field.iterations);
 }
 
 /// Strokes of 12 spread vertices drawn, undone and erased on `mesh` with
