@@ -57,12 +57,13 @@ fn axpy(c: Complex, x: &[f64], y: &mut [f64]) {
 }
 
 /// Coarse modes asked of the preconditioner for the start vector. Measured
-/// (LOBPCG iterations of the smoothest 4-field against a generic start,
-/// field energies within 3e-8 of each other): the 100k cube sphere 75 → 64,
-/// the 1.5k one 60 → 57, the icosphere of 10k vertices 25 → 12, wingnut
-/// 31 → 19, Spot 20 → 18, the knot 24 → 21, the scan-like mesh 58 → 57, the
-/// 131k torus 26 → 20, the mountain 26 both. One mode does about as well
-/// (the cube spheres 62 and 51, wingnut 20, Spot 17) except on the knot (24).
+/// (LOBPCG iterations of the smoothest 4-field against a generic start;
+/// both end within 1e-6 of the minimum energy, the generic start's knot
+/// furthest at 8.5e-7): the 100k cube sphere 75 → 64, the 1.5k one 60 → 57,
+/// the icosphere of 10k vertices 25 → 12, wingnut 31 → 19, Spot 20 → 18, the
+/// knot 24 → 21, the scan-like mesh 58 → 57, the 131k torus 26 → 20, the
+/// mountain 26 both. One mode does about as well (the cube spheres 62 and
+/// 51, wingnut 20, Spot 17) except on the knot (24).
 const START_MODES: usize = 4;
 
 /// A trial vector and its product with A.
