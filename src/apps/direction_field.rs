@@ -76,12 +76,13 @@ pub const AUTO_FACTORED_FIELD_VERTICES: std::ops::RangeInclusive<usize> = 20_000
 /// multigrid's block sweeps over strongly coupled aggregates. On a small
 /// mesh with elongated faces they pay: wingnut (3k vertices, a quarter of
 /// them in blocks) takes 19 LOBPCG iterations instead of 25 (from a generic
-/// start vector 31 instead of 41; 13% less time in wasm). On the 112k-vertex
-/// scan-like mesh (30% in blocks) they save none, 57 either way (from a
-/// generic start 54 against 58, for about the same instruction count), and
-/// its V-cycle no longer fits in cache, where the blocks' scattered reads
-/// cost more than their instructions (6% more time, measured from a generic
-/// start). The mountain (25.6k) is even: 26 iterations either way.
+/// start vector 31 instead of 41), and the whole field, reading the OBJ
+/// included, 8% fewer instructions. On the 112k-vertex scan-like mesh (30%
+/// in blocks) they save none, 57 either way (from a generic start 54
+/// against 58, for about the same instruction count), and its V-cycle no
+/// longer fits in cache, where the blocks' scattered reads cost more than
+/// their instructions (6% more time, measured from a generic start). The
+/// mountain (25.6k) is even: 26 iterations either way.
 const EIGEN_BLOCK_SWEEP_VERTICES: usize = 50_000;
 
 /// Default relative residual of the constrained (linear) solve.
