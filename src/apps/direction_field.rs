@@ -323,7 +323,6 @@ struct ComponentSolver {
     connection: Connection,
     areas: Vec<f64>,
     mass: Vec<f64>,
-    shift: f64,
     solver: PreparedSolver,
     /// L^∇ factored with the hard-constrained vertices pinned, once a solve has used it.
     factor: Option<Box<PinnedCholesky>>,
@@ -365,7 +364,7 @@ impl ComponentSolver {
         let laplacian = vector_laplacian_complex(mesh, &connection, lambda, degree as i32)?;
         let areas = dec::vertex_areas(mesh);
         let mass: Vec<f64> = areas.iter().flat_map(|&a| [a, a]).collect();
-        // The eigen-solver's default shift, and the multigrid's.
+        // The multigrid is built on L^∇ + sM, s regularizing the kernel (see `kernel_shift`).
         let shift = crate::vector::kernel_shift(&laplacian, &areas);
         let basis_shift: Vec<f64> = mass.iter().map(|m| shift * m).collect();
         let solver = PreparedSolver::shifted_hermitian(laplacian, &basis_shift, &AmgOptions::vector())?;
@@ -376,7 +375,6 @@ impl ComponentSolver {
             connection,
             areas,
             mass,
-            shift,
             solver,
             factor: None,
             hard_solves: 0,
@@ -435,13 +433,7 @@ impl ComponentSolver {
             let tolerance = options.tolerance.unwrap_or(EIGEN_TOLERANCE);
             // Any field of (nearly) the bottom eigenspace is as smooth: stop once the energy has settled.
             let energy_tolerance = Some(ENERGY_TOLERANCE.min(tolerance));
-            let eigen = EigenOptions {
-                tolerance,
-                shift: Some(self.shift),
-                energy_tolerance,
-                extra_vectors: EXTRA_BLOCK_VECTORS,
-                ..EigenOptions::default()
-            };
+            let eigen = EigenOptions { tolerance, energy_tolerance, extra_vectors: EXTRA_BLOCK_VECTORS, ..EigenOptions::default() };
             self.solver.prepare_for(&vec![false; 2 * nv])?;
             // Block sweeps in the eigen-solve up to EIGEN_BLOCK_SWEEP_VERTICES
             // (see there); the constrained solves always keep them.
