@@ -177,6 +177,36 @@ fn a_kept_geodesic_solver_answers_each_query_for_its_own_source() {
     assert!(solver.distance(&other, &[0]).unwrap_err().to_string().contains("another mesh"));
 }
 
+/// A strip of `long` × 4 unit squares in the plane, whose geodesic distance
+/// is the Euclidean one.
+fn square_strip(long: usize) -> PolyMesh {
+    let mut mesh = generate::grid_quads(long, 4);
+    let positions = mesh.positions().iter().map(|p| Vector3::new(p.x * long as f64, p.y * 4.0, 0.0)).collect();
+    mesh.set_positions(positions).unwrap();
+    mesh
+}
+
+/// Mean and largest |d − |x − x₀|| over the strip's vertices, from vertex 0.
+fn strip_errors(mesh: &PolyMesh, options: &GeodesicOptions) -> (f64, f64, Option<f64>) {
+    let mut solver = GeodesicSolver::new(mesh, options).unwrap();
+    let d = solver.distance(mesh, &[0]).unwrap();
+    let x = mesh.positions();
+    let errors: Vec<f64> = d.iter().zip(x).map(|(d, p)| (d - (p - x[0]).norm()).abs()).collect();
+    (errors.iter().sum::<f64>() / errors.len() as f64, errors.iter().cloned().fold(0.0, f64::max), solver.time_factors()[0])
+}
+
+/// Four hundred edges from the source the heat is about 10⁻²³⁰ of its peak,
+/// and its gradient's squared length is below the smallest normal number:
+/// the normalization must not underflow there.
+#[test]
+fn heat_geodesics_keep_their_direction_where_the_heat_is_tiny() {
+    let mesh = square_strip(400);
+    let (mean, largest, _) = strip_errors(&mesh, &GeodesicOptions { adapt_time: false, ..Default::default() });
+    eprintln!("400 × 4 squares, time factor 0.5: mean error {mean:.3}, largest {largest:.3} (edge lengths; the strip is 400 long)");
+    // Measured 0.335 and 0.531; normalizing ∇u without scaling it first gives 17.6 and 118.
+    assert!(mean < 0.6 && largest < 0.9, "mean error {mean}, largest {largest}");
+}
+
 #[test]
 fn interpolation_reproduces_linear_scalars_and_parallel_vectors_on_planes() {
     let mesh = generate::grid_hexagons(8);

@@ -355,9 +355,13 @@ impl Operators {
         let mut weighted = vec![0.0; grad.len()];
         for (f, &area) in self.face_areas.iter().enumerate() {
             let v = Vector3::new(grad[3 * f], grad[3 * f + 1], grad[3 * f + 2]);
-            let norm = v.norm();
-            if norm > 0.0 {
-                weighted[3 * f..3 * f + 3].copy_from_slice((-v / norm * area).as_slice());
+            // Far from the sources the heat, and its gradient, can be below
+            // 1e-154, whose square underflows: v is scaled to its largest
+            // component before it is normalized.
+            let largest = v.amax();
+            if largest > 0.0 && largest.is_finite() {
+                let v = v / largest;
+                weighted[3 * f..3 * f + 3].copy_from_slice((-v / v.norm() * area).as_slice());
             }
         }
         // The divergence Gᵗ, applied as G's transpose.
