@@ -235,7 +235,7 @@ export interface DirectionFieldOptions {
 export interface GeodesicOptions {
   /** Shortest heat time t = timeFactor · h², h the mean edge length. Default 0.5. */
   timeFactor?: number;
-  /** Double the heat time (at most 6 times) while a query's heat is negative on more than 0.5% of the area; the mesh's kept solver keeps the longer time for later queries with the same options. Default true. */
+  /** Double the heat time (at most 6 times) while a query's heat is negative on more than 0.5% of the area, or below 1e-280 anywhere (meshes some 500 edges across); the mesh's kept solver keeps the longer time for later queries with the same options. Default true. */
   adaptTime?: boolean;
   /** Stabilization λ (Eq. 13). Default 1/3 (the isotropic nine-point stencil on square faces). */
   lambda?: number;

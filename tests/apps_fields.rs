@@ -207,6 +207,23 @@ fn heat_geodesics_keep_their_direction_where_the_heat_is_tiny() {
     assert!(mean < 0.6 && largest < 0.9, "mean error {mean}, largest {largest}");
 }
 
+/// Seven hundred edges from the source the heat at the default time leaves
+/// the range of floating point: the adapted time is longer, and the
+/// distance is right to the far end.
+#[test]
+fn heat_geodesics_lengthen_the_time_where_the_heat_would_underflow() {
+    let mesh = square_strip(700);
+    let (fixed_mean, fixed_largest, _) = strip_errors(&mesh, &GeodesicOptions { adapt_time: false, ..Default::default() });
+    let (mean, largest, time_factor) = strip_errors(&mesh, &GeodesicOptions::default());
+    eprintln!(
+        "700 × 4 squares: at time factor 0.5 mean error {fixed_mean:.3}, largest {fixed_largest:.3}; adapted to {time_factor:?}: {mean:.3}, {largest:.3}"
+    );
+    // Measured: 13.5 and 136 at 0.5; 0.530 and 0.754 at 2.
+    assert_eq!(time_factor, Some(2.0));
+    assert!(mean < 1.0 && largest < 1.3, "adapted: mean error {mean}, largest {largest}");
+    assert!(fixed_largest > 20.0, "at the default time the far end should have no direction: largest error {fixed_largest}");
+}
+
 #[test]
 fn interpolation_reproduces_linear_scalars_and_parallel_vectors_on_planes() {
     let mesh = generate::grid_hexagons(8);

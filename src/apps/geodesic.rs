@@ -22,9 +22,13 @@ pub struct GeodesicOptions {
     /// [`MAX_HEAT_LENGTHENINGS`] times. The polygon Laplacian is not an
     /// M-matrix, so (M + t L)⁻¹ δ oscillates in the far field below some
     /// time, which grows with the mesh's extent in edge lengths, and where
-    /// the heat is negative its normalized gradient points the wrong way. A
-    /// solver's time only grows: a query that lengthens it answers later
-    /// queries with the longer time. Default true.
+    /// the heat is negative its normalized gradient points the wrong way. It
+    /// also doubles while the heat is below [`HEAT_FLOOR`] anywhere: the heat
+    /// falls by a constant factor per edge ring (about e⁻¹·³ at the default
+    /// time), so on meshes some 500 edges across it leaves the range of
+    /// floating point far from the sources. A solver's time only grows: a
+    /// query that lengthens it answers later queries with the longer time.
+    /// Default true.
     pub adapt_time: bool,
     /// Stabilization weight λ of the Laplacian (Eq. 13). Default 1/3, not the
     /// paper's λ = 1 (the most accurate for Poisson problems, Fig. 4): the
@@ -61,6 +65,17 @@ pub const MAX_HEAT_LENGTHENINGS: u32 = 6;
 /// against 0.0060, 0.020, 0.026 at 2; the scan-like mesh at 2 (1.0%)
 /// 0.0045, 0.047, 0.100 against 0.0032, 0.012, 0.013 at 4.
 pub const NEGATIVE_HEAT_AREA: f64 = 0.005;
+
+/// Heat this small anywhere lengthens the time ([`GeodesicOptions::adapt_time`]):
+/// 10⁻²⁸⁰, some 28 orders of magnitude above the smallest normal number, below
+/// which values lose their digits and then become zero, where the distance
+/// has no direction. Measured at the default time: on a strip of 700 × 4
+/// squares the distance is off by up to 136 edge lengths at the far end
+/// (0.75 at the time doubled twice); on a 399k-vertex cube sphere
+/// 1.2% of the heat is below 10⁻³⁰⁰, and the mean error against the
+/// great-circle distance, from two sources, is 0.0055 and 0.0084 (0.0033 and
+/// 0.0050 at the doubled time).
+pub const HEAT_FLOOR: f64 = 1e-280;
 
 /// A factored heat step is negative where any value is below zero: its far
 /// field, however small, is what orients the distant faces. An iterative heat
@@ -256,7 +271,9 @@ impl PartSolver {
             let largest = u.iter().fold(0.0f64, |m, &x| m.max(x));
             let masses = &self.operators.masses;
             let negative_area: f64 = u.iter().zip(masses).filter(|&(&x, _)| x < -negative * largest).map(|(_, &a)| a).sum();
-            if !options.adapt_time || self.lengthenings >= MAX_HEAT_LENGTHENINGS || negative_area <= NEGATIVE_HEAT_AREA * area {
+            let underflowing = u.iter().any(|x| x.abs() < HEAT_FLOOR);
+            let settled = negative_area <= NEGATIVE_HEAT_AREA * area && !underflowing;
+            if !options.adapt_time || self.lengthenings >= MAX_HEAT_LENGTHENINGS || settled {
                 break u;
             }
             let lengthenings = self.lengthenings + 1;
