@@ -177,6 +177,22 @@ fn a_kept_geodesic_solver_answers_each_query_for_its_own_source() {
     assert!(solver.distance(&other, &[0]).unwrap_err().to_string().contains("another mesh"));
 }
 
+/// A component too large to factor its Poisson step still factors its heat
+/// step, on which the distance far from the sources depends.
+#[test]
+fn a_large_component_factors_its_heat_step() {
+    let mesh = generate::cube_sphere(170);
+    assert!(mesh.vertex_count() > polyddg::apps::geodesic::DIRECT_GEODESIC_VERTICES);
+    let mut solver = GeodesicSolver::new(&mesh, &GeodesicOptions::default()).unwrap();
+    let d = solver.distance(&mesh, &[0]).unwrap();
+    let x = mesh.positions();
+    let mean = d.iter().zip(x).map(|(d, p)| (d - great_circle(&x[0], p)).abs()).sum::<f64>() / d.len() as f64;
+    eprintln!("{} vertices: mean error {mean:.5}", mesh.vertex_count());
+    assert_eq!((solver.factored_heat_steps(), solver.factored_components()), (1, 0));
+    // Measured 0.0056; with the heat step by CG, 0.0234.
+    assert!(mean < 0.011, "mean error {mean}");
+}
+
 /// A strip of `long` × 4 unit squares in the plane, whose geodesic distance
 /// is the Euclidean one.
 fn square_strip(long: usize) -> PolyMesh {

@@ -37,8 +37,9 @@ pub struct GeodesicOptions {
     /// λ = 1/3 a grid of squares gets the isotropic nine-point stencil. On the
     /// shared meshes this gives the most accurate distances.
     pub lambda: f64,
-    /// Relative residual of the iterative solves (components too large to
-    /// factor, or with pivots at rounding level). Default 1e-10.
+    /// Relative residual of the iterative solves (the Poisson step of
+    /// components too large to factor it, and steps whose factorization met
+    /// a pivot at rounding level). Default 1e-10.
     pub tolerance: f64,
 }
 
@@ -110,10 +111,30 @@ pub fn geodesic_distance(mesh: &PolyMesh, sources: &[usize], options: &GeodesicO
     GeodesicSolver::new(mesh, options)?.distance(mesh, sources)
 }
 
-/// Components of at most this many vertices are factored (two sparse
-/// Cholesky factors, about 2 × 75 entries per vertex); larger ones are
-/// solved by preconditioned conjugate gradients.
+/// Components of at most this many vertices factor their Poisson step too
+/// (a second sparse Cholesky factor, from the heat step's analysis; each has
+/// about 75 entries per vertex); larger ones solve it by multigrid CG, to
+/// [`GeodesicOptions::tolerance`], which is accurate: the Poisson solution
+/// is of the size of the distance everywhere.
 pub const DIRECT_GEODESIC_VERTICES: usize = 150_000;
+
+/// Components of at most this many vertices factor their heat step (sparse
+/// Cholesky of M + t L); larger ones solve it by IC(0) CG.
+///
+/// The heat step must be factored for the distance to be accurate far from
+/// the sources. There the heat is smaller than its peak by many orders of
+/// magnitude (at the default time, about e⁻¹·³ per edge ring), and the
+/// normalized gradient X = −∇u/|∇u| takes its direction from those values
+/// however small they are. A factored solve resolves them; an iterative
+/// solve stops at a residual relative to the peak, below which its far
+/// field is noise, and its distance turns the wrong way there. Measured against the
+/// great-circle distance on a 173k-vertex cube sphere, from two sources:
+/// mean error 0.0234 and 0.0527 with the heat step by CG, 0.0056 and 0.0090
+/// with the factored step. So CG solves the heat step only beyond this
+/// size, where the factor's time and memory grow large (natively, a first
+/// query takes 5.5 s and 0.85 GB on a 399k-vertex cube sphere, 28 s and
+/// 2.2 GB on a 999k one), and its distance is that less accurate.
+pub const DIRECT_GEODESIC_HEAT_VERTICES: usize = 500_000;
 
 /// Queries with at most this many sources use the factored Poisson step
 /// (one extra pair of triangular solves per source beyond the first);
@@ -125,8 +146,9 @@ pub const DIRECT_GEODESIC_SOURCES: usize = 16;
 /// [`DIRECT_GEODESIC_VERTICES`] keeps sparse Cholesky factors of the heat
 /// operator M + t L and of the pinned Laplacian (one symbolic analysis for
 /// both), so a query costs a few triangular solves, a gradient and a
-/// divergence. Larger components keep the iterative solvers (IC(0) and
-/// multigrid) instead.
+/// divergence. A component of up to [`DIRECT_GEODESIC_HEAT_VERTICES`] keeps
+/// the factor of its heat operator and a multigrid hierarchy for its
+/// Poisson step; a larger one, IC(0) and multigrid.
 pub struct GeodesicSolver {
     options: GeodesicOptions,
     components: crate::mesh::Components,
@@ -154,12 +176,26 @@ struct Operators {
 }
 
 /// How a component's two linear systems are solved.
-enum PartSolves {
-    /// Factored: the heat operator and L + L_pp e_p e_pᵀ (p the vertex of
-    /// the largest L_pp; positive definite on a connected mesh).
-    Factored { heat: Box<SparseCholesky>, laplacian: Box<SparseCholesky> },
-    /// Too large to factor, or pivots at rounding level: the preconditioned solvers.
-    Iterative { heat: Box<PreparedSolver>, poisson: Box<PreparedSolver> },
+struct PartSolves {
+    heat: HeatStep,
+    poisson: PoissonStep,
+}
+
+/// The heat step's solver.
+enum HeatStep {
+    /// The factor of M + t L.
+    Factored(Box<SparseCholesky>),
+    /// Too large to factor, or pivots at rounding level: IC(0) CG.
+    Iterative(Box<PreparedSolver>),
+}
+
+/// The Poisson step's solver.
+enum PoissonStep {
+    /// The factor of L + L_pp e_p e_pᵀ (p the vertex of the largest L_pp;
+    /// positive definite on a connected mesh).
+    Factored(Box<SparseCholesky>),
+    /// Too large to factor, or pivots at rounding level: multigrid CG.
+    Iterative(Box<PreparedSolver>),
 }
 
 impl GeodesicSolver {
@@ -180,9 +216,16 @@ impl GeodesicSolver {
         &self.options
     }
 
-    /// How many components answer their queries from factors.
+    /// How many components answer their queries from factors (of both steps).
     pub fn factored_components(&self) -> usize {
-        self.parts.iter().filter(|p| matches!(p, Some(PartSolver { solves: PartSolves::Factored { .. }, .. }))).count()
+        let both = |s: &PartSolves| matches!((&s.heat, &s.poisson), (HeatStep::Factored(_), PoissonStep::Factored(_)));
+        self.parts.iter().flatten().filter(|p| both(&p.solves)).count()
+    }
+
+    /// How many components solve their heat step by a factor (see
+    /// [`DIRECT_GEODESIC_HEAT_VERTICES`]).
+    pub fn factored_heat_steps(&self) -> usize {
+        self.parts.iter().flatten().filter(|p| matches!(p.solves.heat, HeatStep::Factored(_))).count()
     }
 
     /// The time factor each component's heat step uses now (t / h²), `None`
@@ -262,11 +305,9 @@ impl PartSolver {
         // Each query starts cold: the previous source's solution is no better a guess than zero.
         let cold = || PreparedSolve { cold: true, ..Default::default() };
         let u = loop {
-            let (u, negative) = match &mut self.solves {
-                PartSolves::Factored { heat, .. } => (heat.solve(&delta)?, 0.0),
-                PartSolves::Iterative { heat, .. } => {
-                    (heat.solve_with(&delta, &pcg, cold())?.x, ITERATIVE_NEGATIVE_HEAT * options.tolerance)
-                }
+            let (u, negative) = match &mut self.solves.heat {
+                HeatStep::Factored(heat) => (heat.solve(&delta)?, 0.0),
+                HeatStep::Iterative(heat) => (heat.solve_with(&delta, &pcg, cold())?.x, ITERATIVE_NEGATIVE_HEAT * options.tolerance),
             };
             let largest = u.iter().fold(0.0f64, |m, &x| m.max(x));
             let masses = &self.operators.masses;
@@ -278,17 +319,17 @@ impl PartSolver {
             }
             let lengthenings = self.lengthenings + 1;
             let heat = self.operators.heat(self.shortest_time * doubling(lengthenings));
-            let refactored = match &mut self.solves {
-                PartSolves::Factored { heat: factor, .. } => match factor.refactor(&heat) {
+            let refactored = match &mut self.solves.heat {
+                HeatStep::Factored(factor) => match factor.refactor(&heat) {
                     // A sum that cancelled to a different pattern: analyse it anew.
                     Err(crate::error::SolveError::DimensionMismatch(_)) => SparseCholesky::new(&heat).map(|f| **factor = f),
                     other => other,
                 },
-                PartSolves::Iterative { heat: solver, .. } => heat_solver(heat.clone()).map(|p| **solver = p),
+                HeatStep::Iterative(solver) => heat_solver(heat.clone()).map(|p| **solver = p),
             };
-            // A pivot at rounding level: the component goes on iteratively, as it would have from the start.
+            // A pivot at rounding level: the heat step goes on iteratively, as it would have from the start.
             if refactored.is_err() {
-                self.solves = self.operators.iterative(heat)?;
+                self.solves.heat = HeatStep::Iterative(Box::new(heat_solver(heat)?));
             }
             self.lengthenings = lengthenings;
         };
@@ -298,14 +339,14 @@ impl PartSolver {
         for &s in sources {
             fixed[s] = Some(0.0);
         }
-        match &mut self.solves {
-            PartSolves::Factored { laplacian, .. } => {
+        match &mut self.solves.poisson {
+            PoissonStep::Factored(laplacian) => {
                 if sources.len() > DIRECT_GEODESIC_SOURCES {
                     return Ok(super::poisson::solve_with_fixed(&ops.laplacian, &b, &fixed, PreconditionerKind::Amg, &pcg)?.x);
                 }
                 factored_poisson(laplacian, &b, sources)
             }
-            PartSolves::Iterative { poisson, .. } => Ok(poisson.solve_with(&b, &pcg, PreparedSolve { fixed: Some(&fixed), ..cold() })?.x),
+            PoissonStep::Iterative(poisson) => Ok(poisson.solve_with(&b, &pcg, PreparedSolve { fixed: Some(&fixed), ..cold() })?.x),
         }
     }
 }
@@ -325,35 +366,41 @@ impl Operators {
         heat
     }
 
-    /// The solves of a component at heat time `time`: factors up to
-    /// [`DIRECT_GEODESIC_VERTICES`], preconditioners beyond.
+    /// The solves of a component at heat time `time`: the heat step
+    /// factored up to [`DIRECT_GEODESIC_HEAT_VERTICES`], the Poisson step up
+    /// to [`DIRECT_GEODESIC_VERTICES`], preconditioners beyond and where a
+    /// factorization meets pivots at rounding level (nearly degenerate meshes).
     fn prepared(&self, time: f64) -> Result<PartSolves> {
         let heat = self.heat(time);
-        if heat.rows() <= DIRECT_GEODESIC_VERTICES {
-            match self.factored(&heat) {
-                Ok(solves) => return Ok(solves),
-                // Rounding-level pivots on nearly degenerate meshes: CG solves these.
-                Err(Error::Solve(_)) => {}
-                Err(e) => return Err(e),
+        let n = heat.rows();
+        let factor = if n <= DIRECT_GEODESIC_HEAT_VERTICES { SparseCholesky::new(&heat).ok() } else { None };
+        let poisson = match &factor {
+            Some(factor) if n <= DIRECT_GEODESIC_VERTICES => {
+                self.factored_poisson(factor, &heat).ok().map(|f| PoissonStep::Factored(Box::new(f)))
             }
-        }
-        self.iterative(heat)
+            _ => None,
+        };
+        let poisson = match poisson {
+            Some(poisson) => poisson,
+            None => PoissonStep::Iterative(Box::new(PreparedSolver::new(
+                self.laplacian.clone(),
+                PreconditionerKind::Amg,
+                &AmgOptions::default(),
+            )?)),
+        };
+        let heat = match factor {
+            Some(factor) => HeatStep::Factored(Box::new(factor)),
+            None => HeatStep::Iterative(Box::new(heat_solver(heat)?)),
+        };
+        Ok(PartSolves { heat, poisson })
     }
 
-    /// The preconditioned solvers of the heat operator `heat` and of L.
-    fn iterative(&self, heat: Csr) -> Result<PartSolves> {
-        Ok(PartSolves::Iterative {
-            heat: Box::new(heat_solver(heat)?),
-            poisson: Box::new(PreparedSolver::new(self.laplacian.clone(), PreconditionerKind::Amg, &AmgOptions::default())?),
-        })
-    }
-
-    /// The two factors, from one analysis: M + t L has L's pattern
+    /// The factor of the pinned Laplacian on the analysis of the heat
+    /// operator's factor `heat` (of `heat_matrix`): M + t L has L's pattern
     /// ([`Operators::heat`]); the general sum's pattern holds L's nonzero
     /// entries, and L is written on it; a second analysis only if it does
     /// not fit. L is pinned at its largest diagonal entry, doubled.
-    fn factored(&self, heat_matrix: &Csr) -> Result<PartSolves> {
-        let heat = SparseCholesky::new(heat_matrix)?;
+    fn factored_poisson(&self, heat: &SparseCholesky, heat_matrix: &Csr) -> std::result::Result<SparseCholesky, crate::error::SolveError> {
         let shared = on_pattern(heat_matrix, &self.laplacian);
         let shares_pattern = shared.is_some();
         let mut pinned_laplacian = shared.unwrap_or_else(|| self.laplacian.clone());
@@ -362,8 +409,11 @@ impl Operators {
         if let Some(entry) = pinned_laplacian.get_mut(pinned, pinned) {
             *entry *= 2.0;
         }
-        let laplacian = if shares_pattern { heat.refactored(&pinned_laplacian)? } else { SparseCholesky::new(&pinned_laplacian)? };
-        Ok(PartSolves::Factored { heat: Box::new(heat), laplacian: Box::new(laplacian) })
+        if shares_pattern {
+            heat.refactored(&pinned_laplacian)
+        } else {
+            SparseCholesky::new(&pinned_laplacian)
+        }
     }
 
     /// Gᵗ A X for the normalized face gradients X = −∇u/|∇u| (zero where ∇u vanishes).

@@ -310,9 +310,10 @@ impl Mesh {
     /// vertices; options `{ timeFactor = 0.5, adaptTime = true, lambda = 1/3 }`
     /// (the shortest heat time t = timeFactor · h², h the mean edge length;
     /// see [`GeodesicOptions`]). Distance 0 at the sources. The mesh keeps a
-    /// [`geodesic::GeodesicSolver`] for its last options: components are
-    /// factored on the first query and a later query is a few triangular
-    /// solves.
+    /// [`geodesic::GeodesicSolver`] for its last options: components of up
+    /// to 150,000 vertices are factored on the first query and a later query
+    /// is a few triangular solves; larger ones factor the heat step and solve
+    /// the Poisson step by multigrid CG (see [`geodesic::DIRECT_GEODESIC_HEAT_VERTICES`]).
     #[wasm_bindgen(js_name = geodesicDistance)]
     pub fn geodesic_distance(&self, sources: &[u32], options: JsValue) -> Result<Vec<f64>, JsError> {
         let input: GeodesicInput = parse_options(options, "geodesic options")?;
