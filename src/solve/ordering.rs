@@ -328,6 +328,9 @@ impl Work<'_> {
     /// count, so that fill reaching the separators is avoided too.
     fn minimum_degree(&mut self, vertices: &[u32]) {
         let k = vertices.len();
+        if k == 0 {
+            return;
+        }
         // Local indices in `level`: the piece's vertices 0..k, then its outside neighbours.
         let mut local: Vec<u32> = vertices.to_vec();
         for (i, &v) in vertices.iter().enumerate() {
@@ -352,20 +355,30 @@ impl Work<'_> {
         self.clear_levels(&local);
         let mut alive = vec![true; k];
         let mut clique = vec![0u64; words];
+        let count = |row: &[u64]| row.iter().map(|w| w.count_ones()).sum::<u32>();
+        // Only the rows of an eliminated vertex's neighbours change, so only their degrees are counted again.
+        let mut degree: Vec<u32> = rows.chunks_exact(words).map(count).collect();
         for _ in 0..k {
-            let degree = |i: usize| rows[i * words..(i + 1) * words].iter().map(|w| w.count_ones()).sum::<u32>();
-            let Some(v) = (0..k).filter(|&i| alive[i]).min_by_key(|&i| degree(i)) else { break };
+            let Some(v) = (0..k).filter(|&i| alive[i]).min_by_key(|&i| degree[i]) else { break };
             alive[v] = false;
             self.order.push(vertices[v]);
             clique.copy_from_slice(&rows[v * words..(v + 1) * words]);
-            for u in 0..k {
-                if alive[u] && clique[u / 64] & (1 << (u % 64)) != 0 {
+            // The piece's vertices among v's neighbours, by the set bits of its row.
+            for (w, &bits) in clique.iter().enumerate().take(k.div_ceil(64)) {
+                let mut bits = bits;
+                while bits != 0 {
+                    let u = 64 * w + bits.trailing_zeros() as usize;
+                    bits &= bits - 1;
+                    if u >= k || !alive[u] {
+                        continue;
+                    }
                     let row = &mut rows[u * words..(u + 1) * words];
                     for (r, c) in row.iter_mut().zip(&clique) {
                         *r |= c;
                     }
                     row[u / 64] &= !(1 << (u % 64));
                     row[v / 64] &= !(1 << (v % 64));
+                    degree[u] = count(row);
                 }
             }
         }
