@@ -177,6 +177,37 @@ fn a_kept_geodesic_solver_answers_each_query_for_its_own_source() {
     assert!(solver.distance(&other, &[0]).unwrap_err().to_string().contains("another mesh"));
 }
 
+/// The distance scales with the mesh and the harmonic interpolant does not
+/// change, at any scale: areas of coordinates near 1e±150 leave double range
+/// (and the squares of gradients near 1e±77), so both are computed at unit scale.
+#[test]
+fn geodesics_and_interpolation_do_not_depend_on_the_scale() {
+    let mesh = generate::cube_sphere(6);
+    let distance = geodesic_distance(&mesh, &[0], &GeodesicOptions::default()).unwrap();
+    let given = [(0, 0.0), (100, 1.0)];
+    let u = interpolate_scalars(&mesh, &given, 1.0).unwrap();
+    let vectors = [(0, Vector3::new(0.0, 1.0, 0.0)), (100, Vector3::new(1.0, 0.0, 0.0))];
+    let w = interpolate_vectors(&mesh, &vectors, 1.0).unwrap();
+    let gap = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    for scale in [1e-300, 1e-150, 1e-80, 1e80, 1e150, 1e300] {
+        let mut scaled = mesh.clone();
+        scaled.set_positions(mesh.positions().iter().map(|p| p * scale).collect()).unwrap();
+        let d: Vec<f64> = geodesic_distance(&scaled, &[0], &GeodesicOptions::default())
+            .unwrap_or_else(|e| panic!("geodesic at scale {scale:e}: {e}"))
+            .iter()
+            .map(|d| d / scale)
+            .collect();
+        let us = interpolate_scalars(&scaled, &given, 1.0).unwrap_or_else(|e| panic!("scalars at scale {scale:e}: {e}"));
+        let ws = interpolate_vectors(&scaled, &vectors, 1.0).unwrap_or_else(|e| panic!("vectors at scale {scale:e}: {e}"));
+        let vector_gap = ws.iter().zip(&w).map(|(a, b)| (a - b).norm()).fold(0.0, f64::max);
+        eprintln!("scale {scale:e}: geodesic {:.1e}, scalars {:.1e}, vectors {vector_gap:.1e}", gap(&d, &distance), gap(&us, &u));
+        // Measured: geodesic 4.0e-15 to 2.2e-14 (distances up to π), scalars 5.4e-15 to 1.5e-14, vectors 9.1e-16 to 1.4e-15.
+        assert!(gap(&d, &distance) < 1e-13, "geodesic at scale {scale:e}: off by {:e}", gap(&d, &distance));
+        assert!(gap(&us, &u) < 5e-14, "scalars at scale {scale:e}: off by {:e}", gap(&us, &u));
+        assert!(vector_gap < 5e-15, "vectors at scale {scale:e}: off by {vector_gap:e}");
+    }
+}
+
 /// A component too large to factor its Poisson step still factors its heat
 /// step, on which the distance far from the sources depends.
 #[test]

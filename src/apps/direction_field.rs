@@ -336,27 +336,9 @@ struct ComponentSolver {
     rescaled: Option<PolyMesh>,
 }
 
-/// Meshes whose largest coordinate is outside this range are solved on a
-/// rescaled copy: the field does not depend on the scale, but areas
-/// (length²) and the products of areas in the solvers leave double range
-/// near 1e±150. (The coordinates, not the edge lengths, set the scale: those
-/// underflow first.)
-const SAFE_COORDINATES: std::ops::RangeInclusive<f64> = 1e-60..=1e60;
-
-/// `mesh` scaled to a largest coordinate of 1 if its scale is outside [`SAFE_COORDINATES`].
-fn rescaled_if_extreme(mesh: &PolyMesh) -> Result<Option<PolyMesh>> {
-    let largest = mesh.positions().iter().map(|p| p.amax()).fold(0.0, f64::max);
-    if SAFE_COORDINATES.contains(&largest) || !(largest.is_finite() && largest > 0.0) {
-        return Ok(None);
-    }
-    let mut scaled = mesh.clone();
-    scaled.set_positions(mesh.positions().iter().map(|p| p / largest).collect())?;
-    Ok(Some(scaled))
-}
-
 impl ComponentSolver {
     fn new(mesh: &PolyMesh, degree: u32, lambda: f64) -> Result<Self> {
-        let rescaled = rescaled_if_extreme(mesh)?;
+        let rescaled = mesh.rescaled_if_extreme()?.map(|(scaled, _)| scaled);
         let mesh = rescaled.as_ref().unwrap_or(mesh);
         let connection = Connection::levi_civita(mesh)?;
         // The complex form: the solver forms the real one only if a soft

@@ -160,6 +160,10 @@ pub struct GeodesicSolver {
 /// What one connected component keeps between queries.
 struct PartSolver {
     operators: Operators,
+    /// The component's largest coordinate when its operators are built on a
+    /// copy scaled to 1 ([`PolyMesh::rescaled_if_extreme`]), else 1: the
+    /// distance scales with it.
+    scale: f64,
     /// The shortest heat time, `time_factor` · h².
     shortest_time: f64,
     /// How many times the heat time was doubled.
@@ -266,7 +270,10 @@ impl GeodesicSolver {
             local.sort_unstable();
             local.dedup();
             match solver.distance(&local, &self.options) {
-                Ok(distance) => values.push(distance),
+                Ok(mut distance) => {
+                    distance.iter_mut().for_each(|d| *d *= solver.scale);
+                    values.push(distance)
+                }
                 Err(e) => {
                     // Whatever the failed query left half-changed is rebuilt by the next one.
                     self.parts[p] = None;
@@ -280,6 +287,8 @@ impl GeodesicSolver {
 
 impl PartSolver {
     fn new(mesh: &PolyMesh, options: &GeodesicOptions) -> Result<Self> {
+        let rescaled = mesh.rescaled_if_extreme()?;
+        let (mesh, scale) = rescaled.as_ref().map_or((mesh, 1.0), |(scaled, scale)| (scaled, *scale));
         let (laplacian, frames) = dec::laplacian_and_frames(mesh, options.lambda)?;
         let h = mean_edge_length(mesh);
         let shortest_time = options.time_factor * h * h;
@@ -288,7 +297,7 @@ impl PartSolver {
         let face_areas = frames.iter().map(|frame| frame.area).collect();
         let operators = Operators { laplacian, masses, gradient, face_areas };
         let solves = operators.prepared(shortest_time)?;
-        Ok(Self { operators, shortest_time, lengthenings: 0, solves })
+        Ok(Self { operators, scale, shortest_time, lengthenings: 0, solves })
     }
 
     /// Heat step (M + t L) u = δ (t lengthened while u is negative on more

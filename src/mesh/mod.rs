@@ -41,6 +41,15 @@ pub struct PolyMesh {
     edge_pattern: OnceLock<BlockPattern>,
 }
 
+/// Meshes whose largest coordinate is outside this range are solved on a
+/// rescaled copy (at a largest coordinate of 1) by the smoothest field, the
+/// geodesic distance, harmonic interpolation and the parameterizations:
+/// areas (length²) and the products of areas in the solvers leave double
+/// range near 1e±150, and the squares in the norms of vector areas and
+/// gradients near 1e±77. (The coordinates, not the edge lengths, set the
+/// scale: those underflow first.)
+pub const SAFE_COORDINATES: std::ops::RangeInclusive<f64> = 1e-60..=1e60;
+
 impl PolyMesh {
     /// Builds a mesh from positions and a list of faces (vertex ids, 0-based).
     pub fn new(positions: Vec<Vector3<f64>>, faces: &[Vec<usize>]) -> Result<Self, MeshError> {
@@ -151,6 +160,20 @@ impl PolyMesh {
         }
         self.positions = positions;
         Ok(())
+    }
+
+    /// This mesh scaled to a largest coordinate of 1, and that coordinate,
+    /// when its largest coordinate is outside [`SAFE_COORDINATES`]; `None`
+    /// otherwise. The applications whose results do not depend on the scale
+    /// (or scale with it) solve such meshes on this copy.
+    pub(crate) fn rescaled_if_extreme(&self) -> Result<Option<(PolyMesh, f64)>, MeshError> {
+        let largest = self.positions.iter().map(|p| p.amax()).fold(0.0, f64::max);
+        if SAFE_COORDINATES.contains(&largest) || !(largest.is_finite() && largest > 0.0) {
+            return Ok(None);
+        }
+        let mut scaled = self.clone();
+        scaled.set_positions(self.positions.iter().map(|p| p / largest).collect())?;
+        Ok(Some((scaled, largest)))
     }
 
     /// The vertex ids of face `f`, counter-clockwise.

@@ -176,14 +176,18 @@ impl FaceJacobians {
 }
 
 /// The mesh rescaled to unit area and the factor used (positions × scale).
+/// Extreme coordinates ([`crate::mesh::SAFE_COORDINATES`]) are first brought
+/// to a largest coordinate of 1, where their area is in double range.
 pub(crate) fn unit_area(mesh: &PolyMesh) -> Result<(PolyMesh, f64)> {
+    let rescaled = mesh.rescaled_if_extreme()?;
+    let (mesh, first) = rescaled.as_ref().map_or((mesh, 1.0), |(scaled, largest)| (scaled, 1.0 / largest));
     let area: f64 = dec::face_areas(mesh).iter().sum();
     if !(area > 0.0 && area.is_finite()) {
         return Err(Error::UnsupportedMesh("the mesh has zero area".into()));
     }
     let scale = 1.0 / area.sqrt();
     let faces: Vec<Vec<usize>> = mesh.faces().map(|f| f.iter().map(|&v| v as usize).collect()).collect();
-    Ok((PolyMesh::new(mesh.positions().iter().map(|p| p * scale).collect(), &faces)?, scale))
+    Ok((PolyMesh::new(mesh.positions().iter().map(|p| p * scale).collect(), &faces)?, first * scale))
 }
 
 /// The Tutte embedding of the unit-area mesh, scaled to unit area (π → 1).
