@@ -72,7 +72,8 @@
 //!   its own smoothest field) fixed as a closed mesh does, and distances are
 //!   `Infinity` on components without a source.
 //! - **Coordinates of extreme scale**: the smoothest field, the geodesic
-//!   distance, interpolation and the parameterizations solve a mesh whose
+//!   distance, interpolation, the parameterizations and their distortion
+//!   measures solve a mesh whose
 //!   largest coordinate is outside [`mesh::SAFE_COORDINATES`] (1e-60 to
 //!   1e60) on a copy at unit scale and scale their results back, so they hold
 //!   from 1e-300 to 1e300. The operators and curvatures are computed at the

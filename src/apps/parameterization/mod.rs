@@ -210,6 +210,16 @@ pub fn distortion(mesh: &PolyMesh, uv: &[Vector2<f64>]) -> Result<Vec<Distortion
     if uv.iter().any(|u| !(u.x.is_finite() && u.y.is_finite())) {
         return Err(Error::InvalidArgument("parameter points must be finite".into()));
     }
+    // Mesh and map scaled alike keep every Jacobian; extreme coordinates are measured at unit scale.
+    let rescaled = mesh.rescaled_if_extreme()?;
+    let scaled_uv: Vec<Vector2<f64>>;
+    let (mesh, uv) = match &rescaled {
+        Some((scaled, largest)) => {
+            scaled_uv = uv.iter().map(|u| u / *largest).collect();
+            (scaled, scaled_uv.as_slice())
+        }
+        None => (mesh, uv),
+    };
     let jacobians = FaceJacobians::new(mesh)?;
     Ok(mesh
         .faces()
@@ -238,7 +248,9 @@ pub struct MeanDistortion {
 /// [`mean_conformal_distortion`] with the count of faces it left out.
 pub fn mean_distortion(mesh: &PolyMesh, uv: &[Vector2<f64>]) -> Result<MeanDistortion> {
     let d = distortion(mesh, uv)?;
-    let areas = dec::face_areas(mesh);
+    // Relative weights, so at unit scale where the coordinates are extreme.
+    let rescaled = mesh.rescaled_if_extreme()?;
+    let areas = dec::face_areas(rescaled.as_ref().map_or(mesh, |(scaled, _)| scaled));
     let (mut sum, mut weight, mut skipped) = (0.0, 0.0, 0);
     for (d, a) in d.iter().zip(&areas) {
         if d.conformal.is_nan() {
