@@ -330,6 +330,7 @@ fn maps_scale_with_the_mesh_at_any_scale() {
     let arap_uv = arap(&mesh, &ArapOptions::default()).unwrap().uv;
     let newton = minimize_distortion(&mesh, &NewtonOptions::default()).unwrap().uv;
     let disk = tutte(&mesh).unwrap();
+    let spectral_distortion = mean_conformal_distortion(&mesh, &spectral).unwrap();
     for scale in [1e-300, 1e-150, 1e150, 1e300] {
         let mut scaled = mesh.clone();
         scaled.set_positions(mesh.positions().iter().map(|p| p * scale).collect()).unwrap();
@@ -344,11 +345,13 @@ fn maps_scale_with_the_mesh_at_any_scale() {
             if name == "spectral" {
                 // Its distortion, measured on the scaled mesh, as on the unit one (measured within 7e-16).
                 let measured = mean_conformal_distortion(&scaled, &uv).unwrap();
-                let reference = mean_conformal_distortion(&mesh, reference).unwrap();
-                eprintln!("mean σ₁/σ₂ at scale {scale:e}: {measured} against {reference}");
-                assert!((measured - reference).abs() < 2e-15, "scale {scale:e}: mean distortion {measured}, against {reference}");
+                eprintln!("mean σ₁/σ₂ at scale {scale:e}: {measured} against {spectral_distortion}");
+                assert!(
+                    (measured - spectral_distortion).abs() < 2e-15,
+                    "scale {scale:e}: mean distortion {measured}, against {spectral_distortion}"
+                );
             }
-            // Both maps are defined up to a rigid motion: their edge lengths are compared.
+            // Each map is defined up to a rigid motion: their edge lengths are compared.
             let mut gap = 0.0f64;
             let mut longest = 0.0f64;
             for face in mesh.faces() {

@@ -338,7 +338,10 @@ struct ComponentSolver {
 
 impl ComponentSolver {
     fn new(mesh: &PolyMesh, degree: u32, lambda: f64) -> Result<Self> {
-        let rescaled = mesh.rescaled_if_extreme()?.map(|(scaled, _)| scaled);
+        let rescaled = match mesh.at_safe_scale()?.0 {
+            std::borrow::Cow::Owned(scaled) => Some(scaled),
+            std::borrow::Cow::Borrowed(_) => None,
+        };
         let mesh = rescaled.as_ref().unwrap_or(mesh);
         let connection = Connection::levi_civita(mesh)?;
         // The complex form: the solver forms the real one only if a soft

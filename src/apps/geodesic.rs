@@ -160,9 +160,8 @@ pub struct GeodesicSolver {
 /// What one connected component keeps between queries.
 struct PartSolver {
     operators: Operators,
-    /// The component's largest coordinate when its operators are built on a
-    /// copy scaled to 1 ([`PolyMesh::rescaled_if_extreme`]), else 1: the
-    /// distance scales with it.
+    /// The factor the component's coordinates were divided by for its
+    /// operators ([`PolyMesh::at_safe_scale`]): the distance scales with it.
     scale: f64,
     /// The shortest heat time, `time_factor` · h².
     shortest_time: f64,
@@ -287,8 +286,8 @@ impl GeodesicSolver {
 
 impl PartSolver {
     fn new(mesh: &PolyMesh, options: &GeodesicOptions) -> Result<Self> {
-        let rescaled = mesh.rescaled_if_extreme()?;
-        let (mesh, scale) = rescaled.as_ref().map_or((mesh, 1.0), |(scaled, scale)| (scaled, *scale));
+        let (mesh, scale) = mesh.at_safe_scale()?;
+        let mesh = mesh.as_ref();
         let (laplacian, frames) = dec::laplacian_and_frames(mesh, options.lambda)?;
         let h = mean_edge_length(mesh);
         let shortest_time = options.time_factor * h * h;
@@ -383,14 +382,9 @@ impl Operators {
         let heat = self.heat(time);
         let n = heat.rows();
         let factor = if n <= DIRECT_GEODESIC_HEAT_VERTICES { SparseCholesky::new(&heat).ok() } else { None };
-        let poisson = match &factor {
-            Some(factor) if n <= DIRECT_GEODESIC_VERTICES => {
-                self.factored_poisson(factor, &heat).ok().map(|f| PoissonStep::Factored(Box::new(f)))
-            }
-            _ => None,
-        };
-        let poisson = match poisson {
-            Some(poisson) => poisson,
+        let poisson_factor = factor.as_ref().filter(|_| n <= DIRECT_GEODESIC_VERTICES).and_then(|f| self.factored_poisson(f, &heat).ok());
+        let poisson = match poisson_factor {
+            Some(factor) => PoissonStep::Factored(Box::new(factor)),
             None => PoissonStep::Iterative(Box::new(PreparedSolver::new(
                 self.laplacian.clone(),
                 PreconditionerKind::Amg,

@@ -146,8 +146,7 @@ impl ScalarInterpolator {
                 Some(prepared) => prepared,
                 None => {
                     // The interpolant does not depend on the scale; extreme ones are assembled at unit scale.
-                    let rescaled = part.rescaled_if_extreme()?;
-                    let laplacian = dec::laplacian(rescaled.as_ref().map_or(part, |(scaled, _)| scaled), lambda)?;
+                    let laplacian = dec::laplacian(&part.at_safe_scale()?.0, lambda)?;
                     slot.insert(match solver.factors(part.vertex_count(), DIRECT_INTERPOLATION_VERTICES) {
                         true => Prepared::Direct(Box::new(PinnedCholesky::new(laplacian)?)),
                         false => scalar_multigrid(laplacian)?,
@@ -239,11 +238,9 @@ impl VectorInterpolator {
                 continue;
             }
             // The interpolant does not depend on the scale; extreme ones are assembled at unit scale.
-            let rescaled = part.rescaled_if_extreme()?;
-            let unit = rescaled.as_ref().map_or(part, |(scaled, _)| scaled);
             let (connection, prepared) = match slot {
                 Some(prepared) => prepared,
-                None => slot.insert(prepare_vector_laplacian(unit, lambda, solver)?),
+                None => slot.insert(prepare_vector_laplacian(&part.at_safe_scale()?.0, lambda, solver)?),
             };
             let mut fixed = vec![None; 2 * part.vertex_count()];
             for &(v, d) in given {
@@ -254,7 +251,7 @@ impl VectorInterpolator {
             let x = match prepared.solve(&fixed) {
                 Err(error) if falls_back(solver, &error) => {
                     // The kept connection, not built again.
-                    *prepared = vector_multigrid(unit, connection, lambda)?;
+                    *prepared = vector_multigrid(&part.at_safe_scale()?.0, connection, lambda)?;
                     prepared.solve(&fixed)?
                 }
                 result => result?,

@@ -162,18 +162,19 @@ impl PolyMesh {
         Ok(())
     }
 
-    /// This mesh scaled to a largest coordinate of 1, and that coordinate,
-    /// when its largest coordinate is outside [`SAFE_COORDINATES`]; `None`
-    /// otherwise. The applications whose results do not depend on the scale
-    /// (or scale with it) solve such meshes on this copy.
-    pub(crate) fn rescaled_if_extreme(&self) -> Result<Option<(PolyMesh, f64)>, MeshError> {
+    /// This mesh at a safe scale, and the factor its coordinates were divided
+    /// by: when its largest coordinate is outside [`SAFE_COORDINATES`], a copy
+    /// scaled to a largest coordinate of 1 and that coordinate; otherwise the
+    /// mesh itself and 1. The applications whose results do not depend on the
+    /// scale (or scale with it) solve on this mesh.
+    pub(crate) fn at_safe_scale(&self) -> Result<(std::borrow::Cow<'_, PolyMesh>, f64), MeshError> {
         let largest = self.positions.iter().map(|p| p.amax()).fold(0.0, f64::max);
         if SAFE_COORDINATES.contains(&largest) || !(largest.is_finite() && largest > 0.0) {
-            return Ok(None);
+            return Ok((std::borrow::Cow::Borrowed(self), 1.0));
         }
         let mut scaled = self.clone();
         scaled.set_positions(self.positions.iter().map(|p| p / largest).collect())?;
-        Ok(Some((scaled, largest)))
+        Ok((std::borrow::Cow::Owned(scaled), largest))
     }
 
     /// The vertex ids of face `f`, counter-clockwise.

@@ -34,6 +34,7 @@ use crate::local::Face;
 use crate::mesh::PolyMesh;
 use crate::vector::TangentFrames;
 use nalgebra::{Dyn, Matrix2, OMatrix, Vector2, U2};
+use std::borrow::Cow;
 
 /// Checks that the mesh's faces form a topological disk: one face-connected
 /// component, one boundary loop, genus 0. Vertices in no face are not counted
@@ -179,15 +180,15 @@ impl FaceJacobians {
 /// Extreme coordinates ([`crate::mesh::SAFE_COORDINATES`]) are first brought
 /// to a largest coordinate of 1, where their area is in double range.
 pub(crate) fn unit_area(mesh: &PolyMesh) -> Result<(PolyMesh, f64)> {
-    let rescaled = mesh.rescaled_if_extreme()?;
-    let (mesh, first) = rescaled.as_ref().map_or((mesh, 1.0), |(scaled, largest)| (scaled, 1.0 / largest));
+    let (mesh, largest) = mesh.at_safe_scale()?;
+    let mesh = mesh.as_ref();
     let area: f64 = dec::face_areas(mesh).iter().sum();
     if !(area > 0.0 && area.is_finite()) {
         return Err(Error::UnsupportedMesh("the mesh has zero area".into()));
     }
     let scale = 1.0 / area.sqrt();
     let faces: Vec<Vec<usize>> = mesh.faces().map(|f| f.iter().map(|&v| v as usize).collect()).collect();
-    Ok((PolyMesh::new(mesh.positions().iter().map(|p| p * scale).collect(), &faces)?, first * scale))
+    Ok((PolyMesh::new(mesh.positions().iter().map(|p| p * scale).collect(), &faces)?, scale / largest))
 }
 
 /// The Tutte embedding of the unit-area mesh, scaled to unit area (π → 1).
@@ -201,6 +202,20 @@ pub(crate) fn closest_rotation(m: &Matrix2<f64>) -> Matrix2<f64> {
     Matrix2::new(c, -s, s, c)
 }
 
+/// A mesh and a map of it, each borrowed or scaled.
+type ScaledMap<'a> = (Cow<'a, PolyMesh>, Cow<'a, [Vector2<f64>]>);
+
+/// `mesh` at its safe scale ([`PolyMesh::at_safe_scale`]) and `uv` divided
+/// by the same factor: mesh and map scaled alike keep every Jacobian.
+fn map_at_safe_scale<'a>(mesh: &'a PolyMesh, uv: &'a [Vector2<f64>]) -> Result<ScaledMap<'a>> {
+    let (mesh, factor) = mesh.at_safe_scale()?;
+    let uv = match mesh {
+        Cow::Borrowed(_) => Cow::Borrowed(uv),
+        Cow::Owned(_) => Cow::Owned(uv.iter().map(|u| u / factor).collect()),
+    };
+    Ok((mesh, uv))
+}
+
 /// Per-face distortion of `uv` on `mesh`; NaN in both fields on faces whose
 /// rest polygon is degenerate (they have no deformation gradient, §4.4).
 pub fn distortion(mesh: &PolyMesh, uv: &[Vector2<f64>]) -> Result<Vec<Distortion>> {
@@ -210,17 +225,8 @@ pub fn distortion(mesh: &PolyMesh, uv: &[Vector2<f64>]) -> Result<Vec<Distortion
     if uv.iter().any(|u| !(u.x.is_finite() && u.y.is_finite())) {
         return Err(Error::InvalidArgument("parameter points must be finite".into()));
     }
-    // Mesh and map scaled alike keep every Jacobian; extreme coordinates are measured at unit scale.
-    let rescaled = mesh.rescaled_if_extreme()?;
-    let scaled_uv: Vec<Vector2<f64>>;
-    let (mesh, uv) = match &rescaled {
-        Some((scaled, largest)) => {
-            scaled_uv = uv.iter().map(|u| u / *largest).collect();
-            (scaled, scaled_uv.as_slice())
-        }
-        None => (mesh, uv),
-    };
-    let jacobians = FaceJacobians::new(mesh)?;
+    let (mesh, uv) = map_at_safe_scale(mesh, uv)?;
+    let jacobians = FaceJacobians::new(&mesh)?;
     Ok(mesh
         .faces()
         .enumerate()
@@ -228,7 +234,7 @@ pub fn distortion(mesh: &PolyMesh, uv: &[Vector2<f64>]) -> Result<Vec<Distortion
             if jacobians.degenerate[f] {
                 return Distortion { conformal: f64::NAN, area: f64::NAN };
             }
-            let svd = SignedSvd::new(&jacobians.jacobian(face, f, uv));
+            let svd = SignedSvd::new(&jacobians.jacobian(face, f, &uv));
             let (s1, s2) = (svd.sigma[0], svd.sigma[1].abs());
             Distortion { conformal: if s2 > 0.0 { s1 / s2 } else { f64::INFINITY }, area: s1 * s2 }
         })
@@ -247,10 +253,10 @@ pub struct MeanDistortion {
 
 /// [`mean_conformal_distortion`] with the count of faces it left out.
 pub fn mean_distortion(mesh: &PolyMesh, uv: &[Vector2<f64>]) -> Result<MeanDistortion> {
-    let d = distortion(mesh, uv)?;
-    // Relative weights, so at unit scale where the coordinates are extreme.
-    let rescaled = mesh.rescaled_if_extreme()?;
-    let areas = dec::face_areas(rescaled.as_ref().map_or(mesh, |(scaled, _)| scaled));
+    // Relative weights, so taken at the safe scale too, where `distortion` finds nothing to rescale.
+    let (mesh, uv) = map_at_safe_scale(mesh, uv)?;
+    let d = distortion(&mesh, &uv)?;
+    let areas = dec::face_areas(&mesh);
     let (mut sum, mut weight, mut skipped) = (0.0, 0.0, 0);
     for (d, a) in d.iter().zip(&areas) {
         if d.conformal.is_nan() {

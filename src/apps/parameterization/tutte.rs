@@ -20,8 +20,8 @@ pub fn tutte(mesh: &PolyMesh) -> Result<Vec<Vector2<f64>>> {
     let n = mesh.vertex_count();
     let boundary = &mesh.topology().boundary_loops()[0];
     // Arc lengths at unit scale: the squares of lengths near 1e±300 leave double range.
-    let rescaled = mesh.rescaled_if_extreme()?;
-    let p = rescaled.as_ref().map_or(mesh, |(scaled, _)| scaled).positions();
+    let (safe, _) = mesh.at_safe_scale()?;
+    let p = safe.positions();
     let lengths: Vec<f64> =
         (0..boundary.len()).map(|i| (p[boundary[(i + 1) % boundary.len()] as usize] - p[boundary[i] as usize]).norm()).collect();
     let total: f64 = lengths.iter().sum();
