@@ -710,8 +710,9 @@ export class Mesh {
    * Heat-method geodesic distance (§7.2, Crane et al. 2013) from the sources, V, 0 at the sources. Per
    * face-connected component: Infinity on components without a source; NaN at vertices in no face. The mesh
    * keeps the operators of its last options. The first query factors each component of up to 150,000 vertices
-   * (sparse Cholesky of M + tL and of the pinned Laplacian), so later queries with the same options and up to
-   * 16 sources cost a few triangular solves and a divergence. A component of up to 500,000 vertices factors
+   * (sparse Cholesky of M + tL and of the pinned Laplacian), so later queries with the same options cost a few
+   * triangular solves and a divergence: one more pair of solves per source up to 10 sources; with more, one
+   * refactorization of the Laplacian with the sources held, about the time of ten solves. A component of up to 500,000 vertices factors
    * its heat step and solves its Poisson step by multigrid CG; a larger one solves both by CG, and its
    * distance far from the sources is less accurate (the heat there is below CG's tolerance).
    * @param sources Vertex ids.

@@ -157,6 +157,15 @@ for (const { name, text: read } of meshes) {
       return (performance.now() - t) / 1e3;
     });
     printRow(`geodesic, later query, ${name}`, secondsOf(times));
+    // And later queries from 64 spread sources.
+    const V = warm[0].vertexCount;
+    const spreads = [1, 2, 3, 4, 5].map((q) => Array.from({ length: 64 }, (_, i) => (q * 31 + i * 7919) % V));
+    const manyTimes = alternatingSteps(warm, spreads, (mesh, spread) => {
+      const t = performance.now();
+      mesh.geodesicDistance(spread);
+      return (performance.now() - t) / 1e3;
+    });
+    printRow(`geodesic, later query, 64 sources, ${name}`, secondsOf(manyTimes));
     warm.forEach((mesh) => mesh.free());
   }
 }

@@ -419,8 +419,8 @@ fn real_mesh_benchmarks() {
             .map(|f| (f.to_string(), read(f)))
             .collect();
     meshes.push(("scan-like (generated)".into(), generate::scan_like(&read("blub_quadrangulated.obj"))));
-    println!("\n| real mesh (native) | V | F | frames + face curvatures | smoothest 4-field (unconstrained) | geodesic, first query | geodesic, later query | Cholesky of M + t L: analyse + factor | refactor | solve | nnz(L) per row |");
-    println!("|---|---|---|---|---|---|---|---|---|---|---|");
+    println!("\n| real mesh (native) | V | F | frames + face curvatures | smoothest 4-field (unconstrained) | geodesic, first query | geodesic, later query | later query, 64 sources | Cholesky of M + t L: analyse + factor | refactor | solve | nnz(L) per row |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
     for (name, mesh) in &meshes {
         let runs = if mesh.vertex_count() > 50_000 { 3 } else { 5 };
         let curvatures = median(runs, || {
@@ -442,6 +442,12 @@ fn real_mesh_benchmarks() {
             q += 1;
             black_box(solver.distance(mesh, &[(q * 7919) % mesh.vertex_count()]).unwrap());
         });
+        // 64 sources spread over the mesh: a refactorization of L with them held.
+        let many = median(runs, || {
+            q += 1;
+            let sources: Vec<usize> = (0..64).map(|i| (q * 31 + i * 7919) % mesh.vertex_count()).collect();
+            black_box(solver.distance(mesh, &sources).unwrap());
+        });
         let h = polyddg::apps::geodesic::mean_edge_length(mesh);
         let heat =
             &sparse::diagonal(&dec::vertex_areas(mesh)) + &(&dec::laplacian(mesh, options.lambda).unwrap() * (options.time_factor * h * h));
@@ -455,13 +461,14 @@ fn real_mesh_benchmarks() {
             black_box(factor.solve(&b).unwrap());
         });
         println!(
-            "| {name} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.1} |",
+            "| {name} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.1} |",
             mesh.vertex_count(),
             mesh.face_count(),
             ms(curvatures),
             ms(field),
             ms(first),
             ms(later),
+            ms(many),
             ms(analyse),
             ms(refactor),
             ms(solve),

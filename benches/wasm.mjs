@@ -246,8 +246,8 @@ if (only === "" || only === "real") {
   // (the first stroke), later strokes and undos being borders on that factor
   // (smaller meshes stay with CG); "amg" (the same protocol on a fresh mesh)
   // re-solves by CG throughout.
-  console.log('| real mesh (wasm) | V | F | faceCurvatures | smoothest 4-field (unconstrained, first) | "auto": first stroke (factors L^∇ from 20k vertices) | re-solve after a third 30-vertex stroke | after undoing it | "amg", tol 1e-6: re-solve after the stroke | after undoing it | streamlines, 1% of the size apart | geodesic, first query | geodesic, later query |');
-  console.log("|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+  console.log('| real mesh (wasm) | V | F | faceCurvatures | smoothest 4-field (unconstrained, first) | "auto": first stroke (factors L^∇ from 20k vertices) | re-solve after a third 30-vertex stroke | after undoing it | "amg", tol 1e-6: re-solve after the stroke | after undoing it | streamlines, 1% of the size apart | geodesic, first query | geodesic, later query | later query, 64 sources |');
+  console.log("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
   // The generated scan-like mesh: Blub subdivided twice, with noise and three holes.
   const scanText = scanLikeObj(Mesh, readFileSync(new URL("../meshes/blub_quadrangulated.obj", import.meta.url), "utf8"));
   const files = ["spot_quadrangulated.obj", "blub_quadrangulated.obj", "quadknot.obj", "wingnut.obj", "mountain.obj", "scan-like (generated)"];
@@ -283,7 +283,10 @@ if (only === "" || only === "real") {
     mesh.geodesicDistance([0]);
     let q = 1;
     const geodesicLater = median(5, () => mesh.geodesicDistance([(q++ * 7919) % V]));
-    console.log(`| ${file} | ${V} | ${mesh.faceCount} | ${fmt(face)} | ${fmt(field)} | ${fmt(factoring)} | ${fmt(resolve)} | ${fmt(undo)} | ${fmt(cgResolve)} | ${fmt(cgUndo)} | ${fmt(streamlines)} | ${fmt(geodesicFirst)} | ${fmt(geodesicLater)} |`);
+    // 64 sources spread over the mesh: a refactorization of L with them held.
+    const spread = (k) => Array.from({ length: 64 }, (_, i) => (k * 31 + i * 7919) % V);
+    const geodesicMany = median(5, () => mesh.geodesicDistance(spread(q++)));
+    console.log(`| ${file} | ${V} | ${mesh.faceCount} | ${fmt(face)} | ${fmt(field)} | ${fmt(factoring)} | ${fmt(resolve)} | ${fmt(undo)} | ${fmt(cgResolve)} | ${fmt(cgUndo)} | ${fmt(streamlines)} | ${fmt(geodesicFirst)} | ${fmt(geodesicLater)} | ${fmt(geodesicMany)} |`);
     mesh.free();
   }
   console.log();

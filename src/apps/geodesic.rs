@@ -136,10 +136,13 @@ pub const DIRECT_GEODESIC_VERTICES: usize = 150_000;
 /// 2.2 GB on a 999k one), and its distance is that less accurate.
 pub const DIRECT_GEODESIC_HEAT_VERTICES: usize = 500_000;
 
-/// Queries with at most this many sources use the factored Poisson step
-/// (one extra pair of triangular solves per source beyond the first);
-/// more sources are solved iteratively.
-pub const DIRECT_GEODESIC_SOURCES: usize = 16;
+/// On a factored component, queries with at most this many sources solve
+/// the Poisson step on the pinned Laplacian's factor, one more pair of
+/// triangular solves per source; more sources refactor the Laplacian with
+/// them held (on the same analysis), which costs about as much as that many
+/// solves (measured natively, a refactorization takes 7–11 solves' time
+/// from 3k to 112k vertices). Both are exact.
+pub const PINNED_POISSON_SOURCES: usize = 10;
 
 /// The heat method prepared for repeated queries on one mesh, per
 /// face-connected component, on its first query: a component of at most
@@ -194,11 +197,60 @@ enum HeatStep {
 
 /// The Poisson step's solver.
 enum PoissonStep {
-    /// The factor of L + L_pp e_p e_pᵀ (p the vertex of the largest L_pp;
-    /// positive definite on a connected mesh).
-    Factored(Box<SparseCholesky>),
+    /// The pinned Laplacian's factor.
+    Factored(Box<PinnedPoisson>),
     /// Too large to factor, or pivots at rounding level: multigrid CG.
     Iterative(Box<PreparedSolver>),
+}
+
+/// The factor of the pinned Laplacian P = L + L_pp e_p e_pᵀ (p the vertex
+/// of the largest L_pp; positive definite on a connected mesh) and P itself,
+/// on the pattern it was analysed for.
+struct PinnedPoisson {
+    factor: SparseCholesky,
+    matrix: Csr,
+    pinned: usize,
+}
+
+impl PinnedPoisson {
+    /// L φ = b with φ = 0 at the sources: on P's factor for up to
+    /// [`PINNED_POISSON_SOURCES`] sources, else on a refactorization.
+    fn solve(&self, b: &[f64], sources: &[usize]) -> Result<Vec<f64>> {
+        if sources.len() <= PINNED_POISSON_SOURCES {
+            factored_poisson(&self.factor, b, sources)
+        } else {
+            // The sources' rows are decoupled from the rest: whatever b says
+            // there changes only their own values, set to 0 after.
+            let mut phi = self.held(sources)?.solve(b)?;
+            for &s in sources {
+                phi[s] = 0.0;
+            }
+            Ok(phi)
+        }
+    }
+
+    /// The factor of L with the sources' rows and columns reduced to their
+    /// diagonal (L_FF on the free vertices F, positive definite when there
+    /// is a source), on P's analysis: P's pattern holds it.
+    fn held(&self, sources: &[usize]) -> std::result::Result<SparseCholesky, crate::error::SolveError> {
+        let mut held = vec![false; self.matrix.rows()];
+        for &s in sources {
+            held[s] = true;
+        }
+        let mut matrix = self.matrix.clone();
+        if let Some(entry) = matrix.get_mut(self.pinned, self.pinned) {
+            // The pin doubled L_pp; halving is exact.
+            *entry *= 0.5;
+        }
+        for (i, mut row) in matrix.outer_iterator_mut().enumerate() {
+            for (j, value) in row.iter_mut() {
+                if i != j && (held[i] || held[j]) {
+                    *value = 0.0;
+                }
+            }
+        }
+        self.factor.refactored(&matrix)
+    }
 }
 
 impl GeodesicSolver {
@@ -348,12 +400,13 @@ impl PartSolver {
             fixed[s] = Some(0.0);
         }
         match &mut self.solves.poisson {
-            PoissonStep::Factored(laplacian) => {
-                if sources.len() > DIRECT_GEODESIC_SOURCES {
-                    return Ok(super::poisson::solve_with_fixed(&ops.laplacian, &b, &fixed, PreconditionerKind::Amg, &pcg)?.x);
+            PoissonStep::Factored(poisson) => match poisson.solve(&b, sources) {
+                // A refactorization with the sources held that met pivots at rounding level.
+                Err(Error::Solve(_)) if sources.len() > PINNED_POISSON_SOURCES => {
+                    Ok(super::poisson::solve_with_fixed(&ops.laplacian, &b, &fixed, PreconditionerKind::Amg, &pcg)?.x)
                 }
-                factored_poisson(laplacian, &b, sources)
-            }
+                other => other,
+            },
             PoissonStep::Iterative(poisson) => Ok(poisson.solve_with(&b, &pcg, PreparedSolve { fixed: Some(&fixed), ..cold() })?.x),
         }
     }
@@ -403,7 +456,7 @@ impl Operators {
     /// ([`Operators::heat`]); the general sum's pattern holds L's nonzero
     /// entries, and L is written on it; a second analysis only if it does
     /// not fit. L is pinned at its largest diagonal entry, doubled.
-    fn factored_poisson(&self, heat: &SparseCholesky, heat_matrix: &Csr) -> std::result::Result<SparseCholesky, crate::error::SolveError> {
+    fn factored_poisson(&self, heat: &SparseCholesky, heat_matrix: &Csr) -> std::result::Result<PinnedPoisson, crate::error::SolveError> {
         let shared = on_pattern(heat_matrix, &self.laplacian);
         let shares_pattern = shared.is_some();
         let mut pinned_laplacian = shared.unwrap_or_else(|| self.laplacian.clone());
@@ -412,11 +465,8 @@ impl Operators {
         if let Some(entry) = pinned_laplacian.get_mut(pinned, pinned) {
             *entry *= 2.0;
         }
-        if shares_pattern {
-            heat.refactored(&pinned_laplacian)
-        } else {
-            SparseCholesky::new(&pinned_laplacian)
-        }
+        let factor = if shares_pattern { heat.refactored(&pinned_laplacian)? } else { SparseCholesky::new(&pinned_laplacian)? };
+        Ok(PinnedPoisson { factor, matrix: pinned_laplacian, pinned })
     }
 
     /// Gᵗ A X for the normalized face gradients X = −∇u/|∇u| (zero where ∇u vanishes).
@@ -516,4 +566,39 @@ fn on_pattern(pattern: &Csr, values: &Csr) -> Option<Csr> {
         }
     }
     crate::sparse::csr_from_raw((pattern.rows(), pattern.cols()), indptr, indices.to_vec(), data).ok()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::generate::{cut_hole, torus, TorusTiling};
+
+    /// The Poisson step with many sources, on the refactorization that holds
+    /// them, is the solution the pinned factor gives through the sources'
+    /// responses (the path of few sources, exact for any number): two exact
+    /// methods that share nothing but L.
+    #[test]
+    fn many_sources_held_in_a_refactorization_solve_the_poisson_step_exactly() {
+        let (mesh, _, _) = cut_hole(&torus(2.0, 0.7, 40, 18, TorusTiling::ShearedQuads), 100, 30);
+        let options = GeodesicOptions::default();
+        let part = PartSolver::new(&mesh, &options).unwrap();
+        let (HeatStep::Factored(heat), PoissonStep::Factored(poisson)) = (&part.solves.heat, &part.solves.poisson) else {
+            panic!("a small component factors both steps");
+        };
+        let nv = mesh.vertex_count();
+        let sources: Vec<usize> = (0..40).map(|i| (i * 97 + 13) % nv).filter(|&s| s != poisson.pinned).collect();
+        assert!(sources.len() > PINNED_POISSON_SOURCES);
+        let mut delta = vec![0.0; nv];
+        for &s in &sources {
+            delta[s] = 1.0;
+        }
+        let b = part.operators.divergence_of_normalized_gradient(&heat.solve(&delta).unwrap());
+        let held = poisson.solve(&b, &sources).unwrap();
+        let responses = factored_poisson(&poisson.factor, &b, &sources).unwrap();
+        let largest = responses.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let gap = held.iter().zip(&responses).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max) / largest;
+        eprintln!("{} sources: held and pinned solutions differ by {gap:.1e} of the largest", sources.len());
+        assert!(gap < 1e-11, "relative gap {gap}");
+        assert!(sources.iter().all(|&s| held[s] == 0.0));
+    }
 }
