@@ -42,7 +42,7 @@ export class Exports {
   /** What the CSV of the shown values holds, for its name. */
   valuesName() {
     const { state } = this.app;
-    return state.quantity === "geodesic" ? `geodesic-from-vertex-${state.source}` : `${state.quantity}-per-${state.at}`;
+    return state.quantity === "geodesic" ? (state.sources.length === 1 ? `geodesic-from-vertex-${state.sources[0]}` : `geodesic-from-${state.sources.length}-vertices`) : `${state.quantity}-per-${state.at}`;
   }
 
   valuesCsv() {

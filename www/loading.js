@@ -89,7 +89,7 @@ export class Loader {
     const { app } = this;
     const { state, view } = app;
     Object.assign(state, {
-      geometry: result.geometry, stats: result.stats, name, strokes: [], field: null, source: null, lines: null,
+      geometry: result.geometry, stats: result.stats, name, strokes: [], field: null, sources: [], lines: null,
       contours: null, d1: null, d2: null, values: null, geodesicMax: undefined, param: null,
     });
     app.modes.edit.reset();

@@ -46,7 +46,7 @@ const SAMPLES = [
 const state = {
   geometry: null, stats: null, name: "", meanEdge: 1, center: new THREE.Vector3(), radius: 1,
   values: null, at: "vertex", quantity: "mean", d1: null, d2: null,
-  strokes: [], field: null, source: null, lines: null, renders: 0, contours: null, param: null,
+  strokes: [], field: null, sources: [], lines: null, renders: 0, contours: null, param: null,
 };
 
 const app = { ui, state, frameGaps: { longest: 0 } };

@@ -364,10 +364,11 @@ const handlers = {
     });
   },
 
-  geodesic({ source, lambda, spacing }, id) {
+  // The library's default options (λ = 1/3), so that the geodesic and edit modes share one solver.
+  geodesic({ sources, spacing }, id) {
     requireMesh();
     progress(id, "heat-method geodesic distance");
-    const [values, ms] = timed(() => mesh.geodesicDistance([source], { lambda }));
+    const [values, ms] = timed(() => mesh.geodesicDistance(sources));
     const lines = spacing > 0 ? mesh.isolines(values, spacing) : new Float32Array(0);
     reply(id, { values, lines, ms }, [values.buffer, lines.buffer]);
   },

@@ -130,8 +130,16 @@ try {
     const box = await canvasBox();
     await page.mouse.click(box.x + box.width / 2, box.y + box.height / 2);
     await idle();
-    assert.notEqual((await picture()).hash, before.hash);
+    const one = await picture();
+    assert.notEqual(one.hash, before.hash);
     assert.match(await text("legend"), /Geodesic/);
+    // Shift-click adds a second source: a new picture, and the page says so.
+    await page.keyboard.down("Shift");
+    await page.mouse.click(box.x + box.width / 2 + 60, box.y + box.height / 2 - 40);
+    await page.keyboard.up("Shift");
+    await idle();
+    assert.notEqual((await picture()).hash, one.hash, "a second source changes the distance");
+    assert.match(await page.locator("#source-info").innerText(), /^2 sources/);
   });
 
   await check("contours mode draws suggestive contours and silhouettes that follow the camera", async () => {

@@ -97,7 +97,7 @@ export class EditMode {
     const { ui, call } = this.app;
     const radius = Number(ui.handleRadius.value) * this.app.state.radius;
     const anchor = radius * Number(ui.anchorDistance.value);
-    const { values: distance } = await call("geodesic", { source: vertex, lambda: 1, spacing: 0 });
+    const { values: distance } = await call("geodesic", { sources: [vertex], spacing: 0 });
     const n = distance.length;
     const weights = new Float64Array(n);
     const inHandle = [];

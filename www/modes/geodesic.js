@@ -1,36 +1,42 @@
-// Geodesic distance (heat method, §7.2) from a clicked vertex, coloured, with
-// isolines traced per polygon by the library.
+// Geodesic distance (heat method, §7.2) from clicked vertices, coloured, with
+// isolines traced per polygon by the library. A click picks one source;
+// shift-click adds a source or removes one already picked.
 import * as THREE from "three";
 
 export class GeodesicMode {
   constructor(app) {
     this.app = app;
-    this.hint = "Click a point on the surface: colour and isolines show the distance from it.";
+    this.hint = "Click a point on the surface: colour and isolines show the distance from it. Shift-click adds or removes a source.";
     const { ui, guarded } = app;
     ui.isolines.oninput = () => (ui.isolinesValue.textContent = ui.isolines.value);
     ui.isolines.onchange = () => guarded(() => this.compute());
   }
 
   async enter() {
-    if (this.app.state.source !== null) await this.compute();
+    if (this.app.state.sources.length) await this.compute();
     else this.app.overlays.draw();
   }
 
   pointerdown(event, hit) {
     if (!hit) return;
-    this.app.state.source = hit.vertex;
-    this.app.ui.sourceInfo.textContent = `Source: vertex ${hit.vertex}.`;
+    const { state, ui } = this.app;
+    const picked = state.sources.indexOf(hit.vertex);
+    if (!event.shiftKey) state.sources = [hit.vertex];
+    else if (picked < 0) state.sources = [...state.sources, hit.vertex];
+    else if (state.sources.length > 1) state.sources = state.sources.filter((v) => v !== hit.vertex);
+    const n = state.sources.length;
+    ui.sourceInfo.textContent = n === 1 ? `Source: vertex ${state.sources[0]}.` : `${n} sources (shift-click adds or removes one).`;
     this.app.guarded(() => this.compute());
   }
 
   async compute() {
     const { app } = this;
     const { state, ui } = app;
-    if (state.source === null) return;
+    if (!state.sources.length) return;
     const count = Number(ui.isolines.value);
     // Isoline spacing from the farthest distance seen so far (or the mesh size).
     const spacing = count > 0 ? (state.geodesicMax ?? 2 * state.radius) / count : 0;
-    const result = await app.call("geodesic", { source: state.source, lambda: 1, spacing });
+    const result = await app.call("geodesic", { sources: state.sources, spacing });
     state.geodesicMax = result.values.reduce((m, x) => (Number.isFinite(x) && x > m ? x : m), 0);
     if (count > 0 && Math.abs(state.geodesicMax / count - spacing) > 0.05 * spacing) {
       return this.compute(); // first click: redo with the right spacing
@@ -49,6 +55,8 @@ export class GeodesicMode {
   overlay(o) {
     const { state } = this.app;
     if (state.lines?.length) o.segments(state.lines, 0x1c2330, 0.8);
-    if (state.source !== null) o.markers([new THREE.Vector3().fromArray(state.geometry.position, 3 * state.source)], [0xf08c00], 0.6 * state.meanEdge);
+    const { position } = state.geometry;
+    const points = state.sources.map((v) => new THREE.Vector3().fromArray(position, 3 * v));
+    if (points.length) o.markers(points, points.map(() => 0xf08c00), 0.6 * state.meanEdge);
   }
 }
