@@ -44,6 +44,10 @@ export function installTestHooks(app) {
       const faceEdges = Array.from(state.field?.singularFaces ?? [], (f) => faceCentroid(state.geometry, f).edge);
       return { radii, faceEdges, meanEdge: state.meanEdge, singularities: faceEdges.length };
     },
+    /** The geodesic sources and the shown per-vertex values. */
+    geodesic() {
+      return { sources: [...state.sources], values: state.values ? Array.from(state.values) : null };
+    },
     /** Makes the worker fail outside any request, as a trap would. */
     crashWorker() {
       compute.worker.postMessage({ type: "test-crash" });

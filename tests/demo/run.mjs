@@ -140,6 +140,34 @@ try {
     await idle();
     assert.notEqual((await picture()).hash, one.hash, "a second source changes the distance");
     assert.match(await page.locator("#source-info").innerText(), /^2 sources/);
+    // Spot is closed: there is no boundary to measure from.
+    assert.equal(await page.locator("#from-boundary").isDisabled(), true);
+  });
+
+  await check("geodesic mode measures the distance to the boundary", async () => {
+    await page.locator("#sample").selectOption("suzanne-half.obj");
+    await idle();
+    await page.locator('[data-testid="mode"]').selectOption("geodesic");
+    await idle();
+    const before = await picture();
+    await page.locator("#from-boundary").click();
+    await idle();
+    assert.notEqual((await picture()).hash, before.hash);
+    const { sources, values } = await page.evaluate(() => window.__polyddgDemo.geodesic());
+    // The boundary from the file itself: the polygon sides that no other polygon shares.
+    const sides = new Map();
+    for (const line of readFileSync(join(root, "meshes", "suzanne-half.obj"), "utf8").split("\n")) {
+      if (!line.startsWith("f ")) continue;
+      const ids = line.trim().split(/\s+/).slice(1).map((c) => parseInt(c, 10) - 1);
+      ids.forEach((a, i) => {
+        const key = [a, ids[(i + 1) % ids.length]].sort((x, y) => x - y).join(" ");
+        sides.set(key, (sides.get(key) ?? 0) + 1);
+      });
+    }
+    const expected = new Set([...sides].filter(([, n]) => n === 1).flatMap(([key]) => key.split(" ").map(Number)));
+    assert.deepEqual([...sources].sort((x, y) => x - y), [...expected].sort((x, y) => x - y));
+    assert.match(await page.locator("#source-info").innerText(), new RegExp(`^${expected.size} boundary vertices`));
+    assert.ok(values.every((d, v) => (expected.has(v) ? d === 0 : d > 0)), "0 exactly on the boundary");
   });
 
   await check("contours mode draws suggestive contours and silhouettes that follow the camera", async () => {

@@ -10,10 +10,27 @@ export class GeodesicMode {
     const { ui, guarded } = app;
     ui.isolines.oninput = () => (ui.isolinesValue.textContent = ui.isolines.value);
     ui.isolines.onchange = () => guarded(() => this.compute());
+    ui.fromBoundary.onclick = () => guarded(() => this.fromBoundary());
+  }
+
+  /** Every boundary vertex a source: the distance to the boundary. */
+  async fromBoundary() {
+    const { state, ui } = this.app;
+    const { vertices } = await this.app.call("boundary-vertices", {});
+    if (!vertices.length) {
+      ui.sourceInfo.textContent = "This mesh has no boundary.";
+      return;
+    }
+    state.sources = Array.from(vertices);
+    ui.sourceInfo.textContent = `${vertices.length} boundary vertices are the sources.`;
+    await this.compute();
   }
 
   async enter() {
-    if (this.app.state.sources.length) await this.compute();
+    const { state, ui } = this.app;
+    ui.fromBoundary.disabled = !state.stats?.boundaryLoops;
+    if (!state.sources.length) ui.sourceInfo.textContent = "Click the surface to choose a source; shift-click adds or removes one.";
+    if (state.sources.length) await this.compute();
     else this.app.overlays.draw();
   }
 
@@ -57,6 +74,8 @@ export class GeodesicMode {
     if (state.lines?.length) o.segments(state.lines, 0x1c2330, 0.8);
     const { position } = state.geometry;
     const points = state.sources.map((v) => new THREE.Vector3().fromArray(position, 3 * v));
-    if (points.length) o.markers(points, points.map(() => 0xf08c00), 0.6 * state.meanEdge);
+    // Many sources (a whole boundary) get smaller markers.
+    const radius = (points.length > 16 ? 0.3 : 0.6) * state.meanEdge;
+    if (points.length) o.markers(points, points.map(() => 0xf08c00), radius);
   }
 }
