@@ -154,7 +154,10 @@ fn a_kept_geodesic_solver_answers_each_query_for_its_own_source() {
     let mesh = generate::cube_sphere(16);
     let x = mesh.positions();
     let mut solver = GeodesicSolver::new(&mesh, &GeodesicOptions::default()).unwrap();
-    for (query, sources) in [vec![0], vec![700], vec![0, 1300, 900], vec![0]].into_iter().enumerate() {
+    // Twelve sources: more than PINNED_POISSON_SOURCES, so the Poisson step refactors L with them held.
+    let many: Vec<usize> = (0..12).map(|k| 97 + 127 * k).collect();
+    assert!(many.len() > polyddg::apps::geodesic::PINNED_POISSON_SOURCES);
+    for (query, sources) in [vec![0], vec![700], vec![0, 1300, 900], many, vec![0]].into_iter().enumerate() {
         let d = solver.distance(&mesh, &sources).unwrap();
         let mut mean = 0.0;
         for (v, p) in x.iter().enumerate() {
@@ -167,8 +170,10 @@ fn a_kept_geodesic_solver_answers_each_query_for_its_own_source() {
         let gap = d.iter().zip(&fresh).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
         eprintln!("sources {sources:?}: mean error {mean:.4}, kept vs fresh {gap:.1e}");
         assert!(sources.iter().all(|&s| d[s] == 0.0));
-        // Measured 0.0152-0.0211.
-        assert!(mean < 0.04, "sources {sources:?}: mean error {mean}");
+        // Measured 0.0152-0.0211; 0.0159 from the twelve sources, 0.0299 there with
+        // the held sources' columns left in L.
+        let bound = if sources.len() > polyddg::apps::geodesic::PINNED_POISSON_SOURCES { 0.025 } else { 0.04 };
+        assert!(mean < bound, "sources {sources:?}: mean error {mean}");
         assert!(gap < 1e-12, "sources {sources:?}: kept and fresh solvers differ by {gap}");
         // The component is factored on the first query.
         assert_eq!(solver.factored_components(), 1, "query {query}");
