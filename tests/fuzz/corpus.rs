@@ -90,6 +90,8 @@ pub fn battery(v: usize, f: usize, rng: &mut Rng) -> Vec<Op> {
             ])],
         ),
         op("geodesicDistance", vec![numbers([vertex(rng)]), object(vec![])]),
+        // Every other vertex: past ten sources the Poisson step refactors L with them held.
+        op("geodesicDistance", vec![numbers((0..v).step_by(2).map(|i| i as f64))]),
         op("interpolateScalars", vec![numbers([0.0, vertex(rng)]), numbers([1.0, -1.0])]),
         op("covariantDerivative", vec![numbers((0..3 * v).map(|i| ((i * 7) % 5) as f64 - 2.0))]),
         op("tutteEmbedding", vec![]),
