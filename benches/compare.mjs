@@ -33,7 +33,7 @@ import { readFileSync } from "node:fs";
 import { resolve } from "node:path";
 import { pathToFileURL } from "node:url";
 import { cubeSphere, scanLikeObj, toObj } from "../tests/support/generated.mjs";
-import { fmt, middle, strokeSteps, timeStrokeStep } from "./support.mjs";
+import { fmt, middle, spreadSources, strokeSteps, timeStrokeStep } from "./support.mjs";
 
 const [baselineRoot, candidateRoot, ...chosen] = process.argv.slice(2);
 if (!baselineRoot || !candidateRoot) {
@@ -159,7 +159,7 @@ for (const { name, text: read } of meshes) {
     printRow(`geodesic, later query, ${name}`, secondsOf(times));
     // And later queries from 64 spread sources.
     const V = warm[0].vertexCount;
-    const spreads = [1, 2, 3, 4, 5].map((q) => Array.from({ length: 64 }, (_, i) => (q * 31 + i * 7919) % V));
+    const spreads = [1, 2, 3, 4, 5].map((q) => spreadSources(64, q, V));
     const manyTimes = alternatingSteps(warm, spreads, (mesh, spread) => {
       const t = performance.now();
       mesh.geodesicDistance(spread);

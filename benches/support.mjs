@@ -8,6 +8,9 @@ export const middle = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length
 /** Seconds as text: milliseconds below one second. */
 export const fmt = (s) => (s < 1 ? `${(s * 1e3).toFixed(1)} ms` : `${s.toFixed(2)} s`);
 
+/** Sources spread over V vertices, a different set for each k: the geodesic benchmarks' many-source queries. */
+export const spreadSources = (count, k, V) => Array.from({ length: count }, (_, i) => (k * 31 + i * 7919) % V);
+
 /**
  * The constraints of a demo stroke: a walk of `length` vertices from `start`,
  * each step to the unvisited neighbour most along `heading`, every vertex

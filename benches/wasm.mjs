@@ -8,7 +8,7 @@
 import { readFileSync } from "node:fs";
 import { init, Mesh, prepareSolver, solveSymmetric, wasmMemoryBytes } from "../index.js";
 import { cubeSphere, scanLikeObj, toObj } from "../tests/support/generated.mjs";
-import { fmt, middle, strokeTimes } from "./support.mjs";
+import { fmt, middle, spreadSources, strokeTimes } from "./support.mjs";
 
 await init();
 
@@ -284,8 +284,7 @@ if (only === "" || only === "real") {
     let q = 1;
     const geodesicLater = median(5, () => mesh.geodesicDistance([(q++ * 7919) % V]));
     // 64 sources spread over the mesh: a refactorization of L with them held.
-    const spread = (k) => Array.from({ length: 64 }, (_, i) => (k * 31 + i * 7919) % V);
-    const geodesicMany = median(5, () => mesh.geodesicDistance(spread(q++)));
+    const geodesicMany = median(5, () => mesh.geodesicDistance(spreadSources(64, q++, V)));
     console.log(`| ${file} | ${V} | ${mesh.faceCount} | ${fmt(face)} | ${fmt(field)} | ${fmt(factoring)} | ${fmt(resolve)} | ${fmt(undo)} | ${fmt(cgResolve)} | ${fmt(cgUndo)} | ${fmt(streamlines)} | ${fmt(geodesicFirst)} | ${fmt(geodesicLater)} | ${fmt(geodesicMany)} |`);
     mesh.free();
   }

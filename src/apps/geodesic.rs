@@ -204,44 +204,26 @@ enum PoissonStep {
 }
 
 /// The factor of the pinned Laplacian P = L + L_pp e_p e_pᵀ (p the vertex
-/// of the largest L_pp; positive definite on a connected mesh) and P itself,
-/// on the pattern it was analysed for.
+/// of the largest L_pp; positive definite on a connected mesh) and L itself
+/// on the pattern P was analysed for.
 struct PinnedPoisson {
     factor: SparseCholesky,
-    matrix: Csr,
-    pinned: usize,
+    laplacian: Csr,
 }
 
 impl PinnedPoisson {
-    /// L φ = b with φ = 0 at the sources: on P's factor for up to
-    /// [`PINNED_POISSON_SOURCES`] sources, else on a refactorization.
-    fn solve(&self, b: &[f64], sources: &[usize]) -> Result<Vec<f64>> {
-        if sources.len() <= PINNED_POISSON_SOURCES {
-            factored_poisson(&self.factor, b, sources)
-        } else {
-            // The sources' rows are decoupled from the rest: whatever b says
-            // there changes only their own values, set to 0 after.
-            let mut phi = self.held(sources)?.solve(b)?;
-            for &s in sources {
-                phi[s] = 0.0;
-            }
-            Ok(phi)
-        }
-    }
-
-    /// The factor of L with the sources' rows and columns reduced to their
-    /// diagonal (L_FF on the free vertices F, positive definite when there
-    /// is a source), on P's analysis: P's pattern holds it.
-    fn held(&self, sources: &[usize]) -> std::result::Result<SparseCholesky, crate::error::SolveError> {
-        let mut held = vec![false; self.matrix.rows()];
+    /// L φ = b with φ = 0 at the sources, on a refactorization of L with
+    /// the sources' rows and columns reduced to their diagonal (L_FF on the
+    /// free vertices F, positive definite when there is a source) on P's
+    /// analysis, whose pattern holds it. The sources' rows are decoupled
+    /// from the rest: whatever b says there changes only their own values,
+    /// set to 0 after.
+    fn solve_held(&self, b: &[f64], sources: &[usize]) -> std::result::Result<Vec<f64>, crate::error::SolveError> {
+        let mut held = vec![false; self.laplacian.rows()];
         for &s in sources {
             held[s] = true;
         }
-        let mut matrix = self.matrix.clone();
-        if let Some(entry) = matrix.get_mut(self.pinned, self.pinned) {
-            // The pin doubled L_pp; halving is exact.
-            *entry *= 0.5;
-        }
+        let mut matrix = self.laplacian.clone();
         for (i, mut row) in matrix.outer_iterator_mut().enumerate() {
             for (j, value) in row.iter_mut() {
                 if i != j && (held[i] || held[j]) {
@@ -249,7 +231,11 @@ impl PinnedPoisson {
                 }
             }
         }
-        self.factor.refactored(&matrix)
+        let mut phi = self.factor.refactored(&matrix)?.solve(b)?;
+        for &s in sources {
+            phi[s] = 0.0;
+        }
+        Ok(phi)
     }
 }
 
@@ -400,12 +386,11 @@ impl PartSolver {
             fixed[s] = Some(0.0);
         }
         match &mut self.solves.poisson {
-            PoissonStep::Factored(poisson) => match poisson.solve(&b, sources) {
+            PoissonStep::Factored(poisson) if sources.len() <= PINNED_POISSON_SOURCES => factored_poisson(&poisson.factor, &b, sources),
+            PoissonStep::Factored(poisson) => match poisson.solve_held(&b, sources) {
+                Ok(phi) => Ok(phi),
                 // A refactorization with the sources held that met pivots at rounding level.
-                Err(Error::Solve(_)) if sources.len() > PINNED_POISSON_SOURCES => {
-                    Ok(super::poisson::solve_with_fixed(&ops.laplacian, &b, &fixed, PreconditionerKind::Amg, &pcg)?.x)
-                }
-                other => other,
+                Err(_) => Ok(super::poisson::solve_with_fixed(&ops.laplacian, &b, &fixed, PreconditionerKind::Amg, &pcg)?.x),
             },
             PoissonStep::Iterative(poisson) => Ok(poisson.solve_with(&b, &pcg, PreparedSolve { fixed: Some(&fixed), ..cold() })?.x),
         }
@@ -459,14 +444,14 @@ impl Operators {
     fn factored_poisson(&self, heat: &SparseCholesky, heat_matrix: &Csr) -> std::result::Result<PinnedPoisson, crate::error::SolveError> {
         let shared = on_pattern(heat_matrix, &self.laplacian);
         let shares_pattern = shared.is_some();
-        let mut pinned_laplacian = shared.unwrap_or_else(|| self.laplacian.clone());
-        let diagonal = crate::sparse::diagonal_of(&pinned_laplacian);
-        let pinned = (0..diagonal.len()).max_by(|&a, &b| diagonal[a].total_cmp(&diagonal[b])).unwrap_or(0);
-        if let Some(entry) = pinned_laplacian.get_mut(pinned, pinned) {
+        let laplacian = shared.unwrap_or_else(|| self.laplacian.clone());
+        let mut pinned_laplacian = laplacian.clone();
+        let p = pinned_vertex(&laplacian);
+        if let Some(entry) = pinned_laplacian.get_mut(p, p) {
             *entry *= 2.0;
         }
         let factor = if shares_pattern { heat.refactored(&pinned_laplacian)? } else { SparseCholesky::new(&pinned_laplacian)? };
-        Ok(PinnedPoisson { factor, matrix: pinned_laplacian, pinned })
+        Ok(PinnedPoisson { factor, laplacian })
     }
 
     /// Gᵗ A X for the normalized face gradients X = −∇u/|∇u| (zero where ∇u vanishes).
@@ -487,6 +472,12 @@ impl Operators {
         // The divergence Gᵗ, applied as G's transpose.
         mul_transpose_vec(&self.gradient, &weighted)
     }
+}
+
+/// The vertex at whose diagonal entry the Laplacian is pinned: the largest.
+fn pinned_vertex(laplacian: &Csr) -> usize {
+    let diagonal = crate::sparse::diagonal_of(laplacian);
+    (0..diagonal.len()).max_by(|&a, &b| diagonal[a].total_cmp(&diagonal[b])).unwrap_or(0)
 }
 
 /// 2^k: the heat time after k doublings, in units of the shortest.
@@ -586,14 +577,16 @@ mod tests {
             panic!("a small component factors both steps");
         };
         let nv = mesh.vertex_count();
-        let sources: Vec<usize> = (0..40).map(|i| (i * 97 + 13) % nv).filter(|&s| s != poisson.pinned).collect();
+        // The pinned vertex left free, where a held matrix that kept the pin would differ.
+        let pinned = pinned_vertex(&poisson.laplacian);
+        let sources: Vec<usize> = (0..40).map(|i| (i * 97 + 13) % nv).filter(|&s| s != pinned).collect();
         assert!(sources.len() > PINNED_POISSON_SOURCES);
         let mut delta = vec![0.0; nv];
         for &s in &sources {
             delta[s] = 1.0;
         }
         let b = part.operators.divergence_of_normalized_gradient(&heat.solve(&delta).unwrap());
-        let held = poisson.solve(&b, &sources).unwrap();
+        let held = poisson.solve_held(&b, &sources).unwrap();
         let responses = factored_poisson(&poisson.factor, &b, &sources).unwrap();
         let largest = responses.iter().fold(0.0f64, |m, x| m.max(x.abs()));
         let gap = held.iter().zip(&responses).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max) / largest;

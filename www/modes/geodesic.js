@@ -11,6 +11,8 @@ export class GeodesicMode {
     ui.isolines.oninput = () => (ui.isolinesValue.textContent = ui.isolines.value);
     ui.isolines.onchange = () => guarded(() => this.compute());
     ui.fromBoundary.onclick = () => guarded(() => this.fromBoundary());
+    // The page's own prompt, shown again whenever no source is picked.
+    this.prompt = ui.sourceInfo.textContent;
   }
 
   /** Every boundary vertex a source: the distance to the boundary. */
@@ -29,7 +31,7 @@ export class GeodesicMode {
   async enter() {
     const { state, ui } = this.app;
     ui.fromBoundary.disabled = !state.stats?.boundaryLoops;
-    if (!state.sources.length) ui.sourceInfo.textContent = "Click the surface to choose a source; shift-click adds or removes one.";
+    if (!state.sources.length) ui.sourceInfo.textContent = this.prompt;
     if (state.sources.length) await this.compute();
     else this.app.overlays.draw();
   }
