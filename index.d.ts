@@ -639,6 +639,12 @@ export class Mesh {
   faceVertices(): Uint32Array;
   /** Edges as (low, high) vertex pairs, 2E; edge e runs from the lower to the higher vertex id. */
   edges(): Uint32Array;
+  /**
+   * The boundary (edges with one face) as loops of vertex ids, each following the faces'
+   * orientation; empty on a closed mesh. A vertex where two loops touch appears in both; where
+   * neighbouring faces disagree on orientation, a chain may stop before it closes.
+   */
+  boundaryLoops(): Uint32Array[];
   /** a_v = Σ_{f∋v} a_f / n_f (§6.3), V. */
   vertexAreas(): Float64Array;
   /** a_f = |½ Σ x_i × x_{i+1}| (Eq. 6), F. */

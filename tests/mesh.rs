@@ -65,6 +65,29 @@ fn boundary_loops_follow_the_boundary() {
 }
 
 #[test]
+fn boundary_chains_where_orientations_disagree_keep_every_boundary_vertex() {
+    // A square split into two triangles of opposite orientation: the four
+    // boundary half-edges do not chain into one loop, yet each of the four
+    // corners lies on a boundary edge and must be listed.
+    let positions: Vec<Vector3<f64>> =
+        [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]].iter().map(|a| Vector3::new(a[0], a[1], a[2])).collect();
+    let mesh = PolyMesh::new(positions, &[vec![0, 1, 2], vec![0, 2, 3].into_iter().rev().collect()]).unwrap();
+    let loops = mesh.topology().boundary_loops();
+    let mut listed: Vec<u32> = loops.iter().flatten().copied().collect();
+    listed.sort_unstable();
+    listed.dedup();
+    assert_eq!(listed, [0, 1, 2, 3]);
+    // Each consecutive pair in a chain is a boundary edge.
+    for chain in loops {
+        for w in chain.windows(2) {
+            let e = mesh.topology().edges().iter().position(|e| *e == [w[0].min(w[1]), w[0].max(w[1])]).unwrap();
+            assert!(mesh.topology().is_boundary_edge(e));
+        }
+    }
+    assert_eq!(mesh.topology().boundary_vertices(4), [true; 4]);
+}
+
+#[test]
 fn components_union_find_keeps_links_when_the_first_root_moves() {
     // Regression: the union-find once compared against a stale root of the
     // face's first vertex and split this single strip into two components.

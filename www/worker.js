@@ -364,27 +364,10 @@ const handlers = {
     });
   },
 
-  // The vertices of edges with one face: edges counted over every polygon's sides.
+  // The vertices of edges with one face, each once (loops may touch at a vertex).
   "boundary-vertices"(_, id) {
     requireMesh();
-    const sizes = mesh.faceSizes();
-    const corners = mesh.faceVertices();
-    // Edge a–b (a < b) as a·V + b: exact below 9·10⁷ vertices.
-    const V = mesh.vertexCount;
-    const uses = new Map();
-    for (let f = 0, start = 0; f < sizes.length; start += sizes[f++]) {
-      for (let i = 0; i < sizes[f]; i++) {
-        const [a, b] = [corners[start + i], corners[start + ((i + 1) % sizes[f])]];
-        const key = Math.min(a, b) * V + Math.max(a, b);
-        uses.set(key, (uses.get(key) ?? 0) + 1);
-      }
-    }
-    const onBoundary = new Set();
-    for (const [key, count] of uses) {
-      if (count !== 1) continue;
-      onBoundary.add(Math.floor(key / V));
-      onBoundary.add(key % V);
-    }
+    const onBoundary = new Set(mesh.boundaryLoops().flatMap((loop) => Array.from(loop)));
     const vertices = Uint32Array.from([...onBoundary].sort((x, y) => x - y));
     reply(id, { vertices }, [vertices.buffer]);
   },

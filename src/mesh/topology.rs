@@ -137,7 +137,14 @@ impl Topology {
                 let next = order[first..].iter().take_while(|&&i| halfedges[i as usize].0 == head).map(|&i| i as usize).find(|&i| !used[i]);
                 match next {
                     Some(n) => h = n,
-                    None => break,
+                    None => {
+                        // A chain that does not close (faces of opposite
+                        // orientation meet here) still lists its last vertex.
+                        if head != cycle[0] {
+                            cycle.push(head);
+                        }
+                        break;
+                    }
                 }
             }
             loops.push(cycle);
@@ -230,6 +237,9 @@ impl Topology {
     }
 
     /// Boundary loops as vertex cycles, each following the face orientation.
+    /// Where faces of opposite orientation meet, a traced chain ends without
+    /// closing (it then lists both its end vertices); every vertex of a
+    /// boundary edge is in some loop.
     pub fn boundary_loops(&self) -> &[Vec<u32>] {
         &self.boundary_loops
     }

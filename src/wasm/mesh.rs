@@ -143,6 +143,16 @@ impl Mesh {
         self.inner.topology().edges().iter().flatten().copied().collect()
     }
 
+    /// The boundary: edges with one face, traced head to tail into loops,
+    /// an array of Uint32Arrays of vertex ids, each following the faces'
+    /// orientation. Empty on a closed mesh. A vertex where two boundary
+    /// loops touch appears in both; where neighbouring faces disagree on
+    /// orientation, a traced chain ends without closing, at both its ends.
+    #[wasm_bindgen(js_name = boundaryLoops)]
+    pub fn boundary_loops(&self) -> js_sys::Array {
+        self.inner.topology().boundary_loops().iter().map(|cycle| JsValue::from(Uint32Array::from(&cycle[..]))).collect()
+    }
+
     /// Vertex areas a_v = Σ_{f∋v} a_f / n_f, Float64Array of length V.
     #[wasm_bindgen(js_name = vertexAreas)]
     pub fn vertex_areas(&self) -> Vec<f64> {

@@ -97,6 +97,41 @@ test("diagnostics describe the mesh", () => {
   mesh.free();
 });
 
+test("boundary loops follow the faces' orientation: an annulus has its outer loop counter-clockwise and its hole clockwise", () => {
+  // A 3×3 grid of counter-clockwise quads without its middle one.
+  const positions = [];
+  for (let j = 0; j < 4; j++) for (let i = 0; i < 4; i++) positions.push(i, j, 0);
+  const faces = [];
+  for (let j = 0; j < 3; j++) for (let i = 0; i < 3; i++) if (i !== 1 || j !== 1) faces.push(4 * j + i, 4 * j + i + 1, 4 * j + i + 5, 4 * j + i + 4);
+  const annulus = Mesh.fromArrays(positions, new Array(8).fill(4), faces);
+  const loops = annulus.boundaryLoops();
+  assert.ok(loops.every((l) => l instanceof Uint32Array));
+  const signedArea = (loop) =>
+    Array.from(loop).reduce((s, v, k) => {
+      const w = loop[(k + 1) % loop.length];
+      return s + positions[3 * v] * positions[3 * w + 1] - positions[3 * w] * positions[3 * v + 1];
+    }, 0) / 2;
+  const bySize = [...loops].sort((a, b) => b.length - a.length);
+  assert.deepEqual(bySize.map((l) => l.length), [12, 4]);
+  assert.deepEqual(bySize.map(signedArea), [9, -1]);
+  assert.deepEqual(Array.from(bySize[1]).sort((a, b) => a - b), [5, 6, 9, 10]);
+  // Each step of a loop is an edge with one face.
+  const sides = new Map();
+  for (let f = 0; f < 8; f++) for (let k = 0; k < 4; k++) {
+    const [a, b] = [faces[4 * f + k], faces[4 * f + ((k + 1) % 4)]];
+    const key = `${Math.min(a, b)},${Math.max(a, b)}`;
+    sides.set(key, (sides.get(key) ?? 0) + 1);
+  }
+  for (const loop of loops) loop.forEach((v, k) => {
+    const w = loop[(k + 1) % loop.length];
+    assert.equal(sides.get(`${Math.min(v, w)},${Math.max(v, w)}`), 1);
+  });
+  annulus.free();
+  const closed = Mesh.fromObj(spot);
+  assert.deepEqual(closed.boundaryLoops(), []);
+  closed.free();
+});
+
 test("bad input throws Errors that name the problem, and nothing breaks", () => {
   const good = Mesh.fromObj(spot);
   assert.throws(() => Mesh.fromObj("v 0 0 0\nv 1 0 0\nf 1 2 3\n"), { name: "Error", message: "line 3: face refers to vertex 3, but only 2 vertices are defined" });
