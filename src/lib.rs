@@ -75,10 +75,12 @@
 //!   distance, interpolation, the parameterizations and their distortion
 //!   measures solve a mesh whose
 //!   largest coordinate is outside [`mesh::SAFE_COORDINATES`] (1e-60 to
-//!   1e60) on a copy at unit scale and scale their results back, so they hold
-//!   from 1e-300 to 1e300. The operators and curvatures are computed at the
-//!   mesh's own scale, where squares of lengths and areas leave double range
-//!   beyond about 1e±75.
+//!   1e60) on a copy at unit scale ([`PolyMesh::at_safe_scale`]) and scale
+//!   their results back, so they hold from 1e-300 to 1e300. The Rust
+//!   operators and curvatures are computed at the mesh's own scale, where
+//!   squares of lengths and areas leave double range beyond about 1e±75;
+//!   beyond that, compute them on [`PolyMesh::at_safe_scale`] and scale them
+//!   back, as the JavaScript API does for every call.
 //! - **Non-manifold and inconsistently oriented elements** are accepted: the
 //!   operators are sums over faces.
 //!

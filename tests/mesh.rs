@@ -163,3 +163,21 @@ fn a_giant_polygon_is_refused_by_the_assembly_instead_of_exhausting_memory() {
     // Per-face quantities still work.
     assert!((dec::face_areas(&mesh)[0] - std::f64::consts::PI).abs() < 1e-6);
 }
+
+#[test]
+fn a_safe_scale_divides_by_a_power_of_two_and_multiplies_back_exactly() {
+    let base = generate::cube_sphere(3);
+    for scale in [1e-310, 1e-300, 1e-61, 1e61, 1e200, 1.7e308] {
+        let mut mesh = base.clone();
+        mesh.set_positions(base.positions().iter().map(|p| p * scale).collect()).unwrap();
+        let (safe, factor) = mesh.at_safe_scale().unwrap();
+        assert!(factor.is_finite() && factor > 0.0 && factor.log2().fract() == 0.0, "scale {scale:e}: factor {factor:e}");
+        let largest = safe.positions().iter().map(|p| p.amax()).fold(0.0, f64::max);
+        assert!((0.5..=2.0).contains(&largest), "scale {scale:e}: largest coordinate {largest}");
+        for (p, q) in mesh.positions().iter().zip(safe.positions()) {
+            assert_eq!(*p, q * factor, "scale {scale:e}");
+        }
+    }
+    let (same, factor) = base.at_safe_scale().unwrap();
+    assert!(matches!(same, std::borrow::Cow::Borrowed(_)) && factor == 1.0);
+}

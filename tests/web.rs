@@ -27,8 +27,8 @@ fn loads_an_obj_and_keeps_its_polygons() {
     assert_eq!((mesh.vertex_count(), mesh.face_count(), mesh.edge_count()), (188, 180, 366));
     assert_eq!(mesh.face_sizes().iter().filter(|&&n| n == 5).count(), 16);
     assert_eq!(mesh.positions().len(), 3 * 188);
-    let total: f64 = mesh.vertex_areas().iter().sum();
-    let faces: f64 = mesh.face_areas().iter().sum();
+    let total: f64 = mesh.vertex_areas().unwrap().iter().sum();
+    let faces: f64 = mesh.face_areas().unwrap().iter().sum();
     assert!((total - faces).abs() < 1e-12 * faces);
 }
 
@@ -61,7 +61,7 @@ fn mean_curvature_of_a_hexagon_sphere_is_about_one() {
     let text = polyddg::write_obj(&polyddg::generate::hexagon_sphere(3));
     let mesh = Mesh::from_obj(&text).unwrap();
     let h = mesh.mean_curvature(Some(1.0)).unwrap();
-    let areas = mesh.vertex_areas();
+    let areas = mesh.vertex_areas().unwrap();
     let mean = h.iter().zip(&areas).map(|(h, a)| h * a).sum::<f64>() / areas.iter().sum::<f64>();
     assert!((mean - 1.0).abs() < 0.01, "mean H = {mean}");
 }
@@ -87,7 +87,7 @@ fn errors_are_thrown_as_messages_and_everything_keeps_working() {
 fn solve_symmetric_solves_a_poisson_problem_and_reports_failures() {
     let mesh = Mesh::from_obj(SPOT).unwrap();
     let l = mesh.laplacian(None).unwrap();
-    let areas = mesh.vertex_areas();
+    let areas = mesh.vertex_areas().unwrap();
     let p = mesh.positions();
     let b: Vec<f64> = (0..188).map(|v| areas[v] * p[3 * v + 1]).collect();
     let options = js_sys::Object::new();
@@ -130,7 +130,7 @@ fn direction_fields_and_geodesics_run_in_the_browser() {
 fn prepared_solver_reuses_its_multigrid_and_reports_progress() {
     let mesh = Mesh::from_obj(include_str!("../meshes/spot_quadrangulated.obj")).unwrap();
     let l = mesh.laplacian(None).unwrap();
-    let areas = mesh.vertex_areas();
+    let areas = mesh.vertex_areas().unwrap();
     let b: Vec<f64> = areas.iter().enumerate().map(|(v, a)| a * (v as f64 * 0.01).sin()).collect();
     let mut solver = prepare_solver(l, JsValue::UNDEFINED).unwrap();
     let options = js_sys::Object::new();

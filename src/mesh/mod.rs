@@ -50,6 +50,14 @@ pub struct PolyMesh {
 /// scale: those underflow first.)
 pub const SAFE_COORDINATES: std::ops::RangeInclusive<f64> = 1e-60..=1e60;
 
+/// The power of two nearest `x` (positive and finite), by its binary
+/// exponent: 2^round(log2 x), at most 2^1023.
+fn power_of_two_near(x: f64) -> f64 {
+    let exponent = (x.log2().round() as i32).min(f64::MAX_EXP - 1);
+    // 2^e as the product of two representable halves: e may reach ±1074.
+    2f64.powi(exponent / 2) * 2f64.powi(exponent - exponent / 2)
+}
+
 impl PolyMesh {
     /// Builds a mesh from positions and a list of faces (vertex ids, 0-based).
     pub fn new(positions: Vec<Vector3<f64>>, faces: &[Vec<usize>]) -> Result<Self, MeshError> {
@@ -164,17 +172,23 @@ impl PolyMesh {
 
     /// This mesh at a safe scale, and the factor its coordinates were divided
     /// by: when its largest coordinate is outside [`SAFE_COORDINATES`], a copy
-    /// scaled to a largest coordinate of 1 and that coordinate; otherwise the
-    /// mesh itself and 1. The applications whose results do not depend on the
-    /// scale (or scale with it) solve on this mesh.
-    pub(crate) fn at_safe_scale(&self) -> Result<(std::borrow::Cow<'_, PolyMesh>, f64), MeshError> {
+    /// whose largest coordinate is within a factor 2 of 1, divided by the
+    /// power of two nearest that coordinate (so that dividing and scaling
+    /// back are exact), and that power; otherwise the mesh itself and 1.
+    /// The applications whose results do not depend on the scale (or scale
+    /// with it) solve on this mesh; the operators and curvatures, computed
+    /// at the mesh's own scale, hold from about 1e-75 to 1e75, and beyond
+    /// that a caller computes them here and scales them back (areas by the
+    /// factor², gradients and curvatures by its inverse powers).
+    pub fn at_safe_scale(&self) -> Result<(std::borrow::Cow<'_, PolyMesh>, f64), MeshError> {
         let largest = self.positions.iter().map(|p| p.amax()).fold(0.0, f64::max);
         if SAFE_COORDINATES.contains(&largest) || !(largest.is_finite() && largest > 0.0) {
             return Ok((std::borrow::Cow::Borrowed(self), 1.0));
         }
+        let factor = power_of_two_near(largest);
         let mut scaled = self.clone();
-        scaled.set_positions(self.positions.iter().map(|p| p / largest).collect())?;
-        Ok((std::borrow::Cow::Owned(scaled), largest))
+        scaled.set_positions(self.positions.iter().map(|p| p / factor).collect())?;
+        Ok((std::borrow::Cow::Owned(scaled), factor))
     }
 
     /// The vertex ids of face `f`, counter-clockwise.

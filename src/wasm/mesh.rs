@@ -16,6 +16,13 @@ use wasm_bindgen::prelude::*;
 #[wasm_bindgen]
 pub struct Mesh {
     inner: PolyMesh,
+    /// The mesh the operators, curvatures and geometric queries work on, and
+    /// the factor its coordinates were divided by: `None` and 1 when the
+    /// largest coordinate is within [`crate::mesh::SAFE_COORDINATES`], else a
+    /// copy scaled by a power of two ([`PolyMesh::at_safe_scale`]), built on
+    /// first use. Squares of lengths and areas computed at the mesh's own
+    /// scale would leave double range beyond about 1e±75.
+    safe: std::cell::OnceCell<(Option<PolyMesh>, f64)>,
     /// The Levi-Civita connection, built on first use (a mesh never changes).
     connection: std::cell::OnceCell<Connection>,
     /// Normals and frames alone, for what needs no transport (face
@@ -49,6 +56,7 @@ impl Mesh {
     fn wrap(inner: PolyMesh) -> Mesh {
         Mesh {
             inner,
+            safe: Default::default(),
             connection: Default::default(),
             frames: Default::default(),
             field_solver: Default::default(),
@@ -60,31 +68,69 @@ impl Mesh {
         }
     }
 
+    /// The mesh at a safe scale and the factor its coordinates were divided
+    /// by (see `safe`): results computed on it are scaled back by that
+    /// factor's power, their units' ([`scaled_back`]).
+    fn safe(&self) -> Result<(&PolyMesh, f64), JsError> {
+        let (copy, factor) = match self.safe.get() {
+            Some(kept) => kept,
+            None => {
+                let (mesh, factor) = self.inner.at_safe_scale().map_err(js_error)?;
+                let copy = match mesh {
+                    std::borrow::Cow::Owned(copy) => Some(copy),
+                    std::borrow::Cow::Borrowed(_) => None,
+                };
+                self.safe.get_or_init(|| (copy, factor))
+            }
+        };
+        Ok((copy.as_ref().unwrap_or(&self.inner), *factor))
+    }
+
+    /// The Levi-Civita connection of the mesh at a safe scale (rotations and
+    /// frames do not depend on the scale).
     fn connection(&self) -> Result<&Connection, JsError> {
         if let Some(c) = self.connection.get() {
             return Ok(c);
         }
+        let (mesh, _) = self.safe()?;
         let frames = match borrow(&self.frames)?.take() {
             Some(frames) => frames,
-            None => TangentFrames::new(&self.inner).map_err(js_error)?,
+            None => TangentFrames::new(mesh).map_err(js_error)?,
         };
-        let c = Connection::from_frames(&self.inner, frames).map_err(js_error)?;
+        let c = Connection::from_frames(mesh, frames).map_err(js_error)?;
         Ok(self.connection.get_or_init(|| c))
     }
 
-    /// Calls `f` with the mesh's frames: the connection's when it is built,
-    /// else the frames alone (built on first use and kept for it).
+    /// Calls `f` with the frames of the mesh at a safe scale: the
+    /// connection's when it is built, else the frames alone (built on first
+    /// use and kept for it).
     fn with_frames<R>(&self, f: impl FnOnce(&TangentFrames) -> R) -> Result<R, JsError> {
         if let Some(c) = self.connection.get() {
             return Ok(f(c));
         }
+        let (mesh, _) = self.safe()?;
         let mut slot = borrow(&self.frames)?;
         let frames = match &mut *slot {
             Some(frames) => frames,
-            empty => empty.insert(TangentFrames::new(&self.inner).map_err(js_error)?),
+            empty => empty.insert(TangentFrames::new(mesh).map_err(js_error)?),
         };
         Ok(f(frames))
     }
+}
+
+/// `values` computed on the mesh divided by `factor` (a power of two), in
+/// the mesh's own units: multiplied by factor^`power` (areas 2, lengths 1,
+/// gradients and curvatures −1, Gaussian curvatures −2), one exact step at a
+/// time so that no intermediate power overflows.
+fn scaled_back(mut values: Vec<f64>, factor: f64, power: i32) -> Vec<f64> {
+    if factor != 1.0 {
+        for x in &mut values {
+            for _ in 0..power.unsigned_abs() {
+                *x = if power > 0 { *x * factor } else { *x / factor };
+            }
+        }
+    }
+    values
 }
 
 #[wasm_bindgen]
@@ -155,46 +201,58 @@ impl Mesh {
 
     /// Vertex areas a_v = Σ_{f∋v} a_f / n_f, Float64Array of length V.
     #[wasm_bindgen(js_name = vertexAreas)]
-    pub fn vertex_areas(&self) -> Vec<f64> {
-        dec::vertex_areas(&self.inner)
+    pub fn vertex_areas(&self) -> Result<Vec<f64>, JsError> {
+        let (mesh, factor) = self.safe()?;
+        Ok(scaled_back(dec::vertex_areas(mesh), factor, 2))
     }
 
     /// Face areas a_f = |a_f| (Eq. 6), Float64Array of length F.
     #[wasm_bindgen(js_name = faceAreas)]
-    pub fn face_areas(&self) -> Vec<f64> {
-        dec::face_areas(&self.inner)
+    pub fn face_areas(&self) -> Result<Vec<f64>, JsError> {
+        let (mesh, factor) = self.safe()?;
+        Ok(scaled_back(dec::face_areas(mesh), factor, 2))
     }
 
     /// Vertex normals (normalized sums of vector areas), Float64Array of length 3V.
     #[wasm_bindgen(js_name = vertexNormals)]
-    pub fn vertex_normals(&self) -> Vec<f64> {
-        dec::vertex_normals(&self.inner).iter().flat_map(|n| [n.x, n.y, n.z]).collect()
+    pub fn vertex_normals(&self) -> Result<Vec<f64>, JsError> {
+        Ok(dec::vertex_normals(self.safe()?.0).iter().flat_map(|n| [n.x, n.y, n.z]).collect())
     }
 
     /// The Laplacian Σ_f D_fᵗ M_f D_f (Eq. 14) as a V×V CSR object; λ defaults to 1.
     pub fn laplacian(&self, lambda: Option<f64>) -> Result<JsValue, JsError> {
-        dec::laplacian(&self.inner, lambda.unwrap_or(DEFAULT_LAMBDA)).map(|l| csr_to_js(&l)).map_err(js_error)
+        // L does not depend on the scale (a_f G_fᵗ G_f and P_f are dimensionless).
+        dec::laplacian(self.safe()?.0, lambda.unwrap_or(DEFAULT_LAMBDA)).map(|l| csr_to_js(&l)).map_err(js_error)
     }
 
     /// The stacked face gradient G_f (Eq. 7) as a 3F×V CSR object.
-    pub fn gradient(&self) -> JsValue {
-        csr_to_js(&dec::gradient(&self.inner))
+    pub fn gradient(&self) -> Result<JsValue, JsError> {
+        let (mesh, factor) = self.safe()?;
+        let mut g = dec::gradient(mesh);
+        if factor != 1.0 {
+            g.data_mut().iter_mut().for_each(|x| *x /= factor);
+        }
+        Ok(csr_to_js(&g))
     }
 
     /// Vertex mean curvature H_v = n_v·(L X)_v / (2 a_v), Float64Array of length V.
     #[wasm_bindgen(js_name = meanCurvature)]
     pub fn mean_curvature(&self, lambda: Option<f64>) -> Result<Vec<f64>, JsError> {
-        curvature::mean_curvature(&self.inner, lambda.unwrap_or(DEFAULT_LAMBDA)).map_err(js_error)
+        let (mesh, factor) = self.safe()?;
+        curvature::mean_curvature(mesh, lambda.unwrap_or(DEFAULT_LAMBDA)).map(|h| scaled_back(h, factor, -1)).map_err(js_error)
     }
 
     /// Face curvatures from the shape operator S_f (Eq. 23):
     /// `{ mean, gaussian }`, Float64Arrays of length F (trace/2 and determinant).
     #[wasm_bindgen(js_name = faceCurvatures)]
     pub fn face_curvatures(&self) -> Result<JsValue, JsError> {
-        let k = self.with_frames(|frames| shape::face_curvatures(&self.inner, frames))?;
+        let (mesh, factor) = self.safe()?;
+        let k = self.with_frames(|frames| shape::face_curvatures(mesh, frames))?;
         let object = Object::new();
-        set(&object, "mean", &Float64Array::from(&k.iter().map(|k| k.mean).collect::<Vec<_>>()[..]).into());
-        set(&object, "gaussian", &Float64Array::from(&k.iter().map(|k| k.gaussian).collect::<Vec<_>>()[..]).into());
+        let column =
+            |f: fn(&shape::Curvatures) -> f64, power| Float64Array::from(&scaled_back(k.iter().map(f).collect(), factor, power)[..]);
+        set(&object, "mean", &column(|k| k.mean, -1).into());
+        set(&object, "gaussian", &column(|k| k.gaussian, -2).into());
         Ok(object.into())
     }
 
@@ -203,13 +261,16 @@ impl Mesh {
     #[wasm_bindgen(js_name = principalCurvatures)]
     pub fn principal_curvatures(&self) -> Result<JsValue, JsError> {
         let connection = self.connection()?;
-        let k = shape::vertex_curvatures(&self.inner, connection).map_err(js_error)?;
+        let (mesh, factor) = self.safe()?;
+        let k = shape::vertex_curvatures(mesh, connection).map_err(js_error)?;
         let object = Object::new();
-        let column = |f: &dyn Fn(&shape::Curvatures) -> f64| JsValue::from(Float64Array::from(&k.iter().map(f).collect::<Vec<_>>()[..]));
-        set(&object, "mean", &column(&|k| k.mean));
-        set(&object, "gaussian", &column(&|k| k.gaussian));
-        set(&object, "k1", &column(&|k| k.principal[0]));
-        set(&object, "k2", &column(&|k| k.principal[1]));
+        let column = |f: &dyn Fn(&shape::Curvatures) -> f64, power| {
+            JsValue::from(Float64Array::from(&scaled_back(k.iter().map(f).collect(), factor, power)[..]))
+        };
+        set(&object, "mean", &column(&|k| k.mean, -1));
+        set(&object, "gaussian", &column(&|k| k.gaussian, -2));
+        set(&object, "k1", &column(&|k| k.principal[0], -1));
+        set(&object, "k2", &column(&|k| k.principal[1], -1));
         for (key, i) in [("d1", 0), ("d2", 1)] {
             let d: Vec<f64> = k.iter().flat_map(|k| [k.directions[i].x, k.directions[i].y, k.directions[i].z]).collect();
             set(&object, key, &Float64Array::from(&d[..]).into());
@@ -226,16 +287,18 @@ impl Mesh {
             return Err(JsError::new(&format!("expected 3 values per vertex ({}), got {}", 3 * self.inner.vertex_count(), u.len())));
         }
         let connection = self.connection()?;
+        let (mesh, factor) = self.safe()?;
         let world: Vec<Vector3<f64>> = u.chunks_exact(3).map(|c| Vector3::new(c[0], c[1], c[2])).collect();
-        let grad = vector::covariant_derivative(&self.inner, connection, &connection.to_vertex_coordinates(&world)).map_err(js_error)?;
-        Ok(grad
+        let grad = vector::covariant_derivative(mesh, connection, &connection.to_vertex_coordinates(&world)).map_err(js_error)?;
+        let tensors = grad
             .iter()
             .enumerate()
             .flat_map(|(f, g)| {
                 let m = vector::face_tensor_to_world(connection, f, g);
                 [m[(0, 0)], m[(0, 1)], m[(0, 2)], m[(1, 0)], m[(1, 1)], m[(1, 2)], m[(2, 0)], m[(2, 1)], m[(2, 2)]]
             })
-            .collect())
+            .collect();
+        Ok(scaled_back(tensors, factor, -1))
     }
 
     /// The smoothest n-direction field (Knöppel et al. 2013 with the vector
@@ -273,7 +336,7 @@ impl Mesh {
         let connection = self.connection()?;
         let power: Vec<nalgebra::Vector2<f64>> =
             connection.to_vertex_coordinates(&world).iter().map(|u| direction_field::power_of(u, degree)).collect();
-        let found = direction_field::singularities(&self.inner, connection, &power, degree).map_err(js_error)?;
+        let found = direction_field::singularities(self.safe()?.0, connection, &power, degree).map_err(js_error)?;
         let object = Object::new();
         set(&object, "faces", &Uint32Array::from(&found.iter().map(|s| s.face as u32).collect::<Vec<_>>()[..]).into());
         set(&object, "indices", &Float64Array::from(&found.iter().map(|s| s.index).collect::<Vec<_>>()[..]).into());
@@ -291,15 +354,17 @@ impl Mesh {
         let input: StreamlineInput = parse_options(options, "streamline options")?;
         let world = vectors_from(directions, self.inner.vertex_count(), "directions")?;
         let spacing = input.spacing.ok_or_else(|| JsError::new("streamline options need a spacing (mesh units)"))?;
-        let mut options = streamlines::StreamlineOptions::with_spacing(spacing);
+        let (mesh, factor) = self.safe()?;
+        let mut options = streamlines::StreamlineOptions::with_spacing(spacing / factor);
         if let Some(m) = input.max_samples {
             if !(m.is_finite() && m >= 1.0) {
                 return Err(JsError::new(&format!("maxSamples must be a positive number, got {m}")));
             }
             options.max_samples = m as usize;
         }
-        let lines = streamlines::streamlines(&self.inner, &world, degree, &options).map_err(js_error)?;
-        let points: Vec<f32> = lines.points.iter().flat_map(|p| [p.x as f32, p.y as f32, p.z as f32]).collect();
+        let lines = streamlines::streamlines(mesh, &world, degree, &options).map_err(js_error)?;
+        let points: Vec<f32> =
+            scaled_back(lines.points.iter().flat_map(|p| [p.x, p.y, p.z]).collect(), factor, 1).iter().map(|&x| x as f32).collect();
         let object = Object::new();
         set(&object, "points", &js_sys::Float32Array::from(&points[..]).into());
         set(&object, "offsets", &Uint32Array::from(&lines.offsets[..]).into());
@@ -310,9 +375,10 @@ impl Mesh {
     /// polygon: a Float32Array of segment end points (6 per segment), at most
     /// `maxSegments` (default 2e6) segments. Faces with a non-finite value have none.
     pub fn isolines(&self, values: &[f64], spacing: f64, max_segments: Option<u32>) -> Result<js_sys::Float32Array, JsError> {
-        let segments =
-            level_set::level_sets(&self.inner, values, spacing, max_segments.map_or(2_000_000, |m| m as usize)).map_err(js_error)?;
-        let flat: Vec<f32> = segments.iter().flatten().flat_map(|p| [p.x as f32, p.y as f32, p.z as f32]).collect();
+        let (mesh, factor) = self.safe()?;
+        let segments = level_set::level_sets(mesh, values, spacing, max_segments.map_or(2_000_000, |m| m as usize)).map_err(js_error)?;
+        let points = segments.iter().flatten().flat_map(|p| [p.x, p.y, p.z]).collect();
+        let flat: Vec<f32> = scaled_back(points, factor, 1).iter().map(|&x| x as f32).collect();
         Ok(js_sys::Float32Array::from(&flat[..]))
     }
 
@@ -394,8 +460,9 @@ impl Mesh {
     }
 
     /// Statistics and problems (non-manifold edges, isolated vertices, …) as a plain object.
-    pub fn diagnostics(&self) -> JsValue {
-        let d = self.inner.diagnostics();
+    pub fn diagnostics(&self) -> Result<JsValue, JsError> {
+        // Degeneracy and planarity are ratios: the same on the mesh at a safe scale.
+        let d = self.safe()?.0.diagnostics();
         let object = Object::new();
         let issue = |i: &crate::mesh::ElementIssue| {
             let o = Object::new();
@@ -429,7 +496,7 @@ impl Mesh {
         set(&object, "maxNonPlanarity", &JsValue::from(d.max_non_planarity));
         set(&object, "isManifold", &JsValue::from(d.is_manifold()));
         set(&object, "problems", &d.problems().into_iter().map(JsValue::from).collect::<js_sys::Array>());
-        object.into()
+        Ok(object.into())
     }
 
     /// Deformation gradients G_f Y_f (Eq. 7 on the rest shape, §6.1) to a pose
@@ -439,10 +506,11 @@ impl Mesh {
     #[wasm_bindgen(js_name = deformationGradients)]
     pub fn deformation_gradients(&self, pose: &[f64], options: JsValue) -> Result<Vec<f64>, JsError> {
         let input: GradientInput = parse_options(options, "deformation gradient options")?;
-        let pose = vectors_from(pose, self.inner.vertex_count(), "pose")?;
-        let gradients =
-            if input.complete { editing::full_jacobians(&self.inner, &pose) } else { editing::deformation_gradients(&self.inner, &pose) }
-                .map_err(js_error)?;
+        let (mesh, factor) = self.safe()?;
+        // The pose divided as the rest shape is: the gradients are ratios of lengths.
+        let pose: Vec<Vector3<f64>> = vectors_from(pose, self.inner.vertex_count(), "pose")?.iter().map(|y| y / factor).collect();
+        let gradients = if input.complete { editing::full_jacobians(mesh, &pose) } else { editing::deformation_gradients(mesh, &pose) }
+            .map_err(js_error)?;
         Ok(gradients.iter().flat_map(|m| (0..9).map(move |k| m[(k / 3, k % 3)])).collect())
     }
 
@@ -470,11 +538,13 @@ impl Mesh {
                 input.fixed_positions.len()
             )));
         }
+        // Solved on the mesh at a safe scale, the fixed positions divided as it is.
+        let (mesh, factor) = self.safe()?;
         let fixed: Vec<(usize, Vector3<f64>)> = input
             .fixed_vertices
             .iter()
             .zip(input.fixed_positions.chunks_exact(3))
-            .map(|(&v, p)| (v as usize, Vector3::new(p[0], p[1], p[2])))
+            .map(|(&v, p)| (v as usize, Vector3::new(p[0], p[1], p[2]) / factor))
             .collect();
         let stabilization = match input.stabilization.as_deref() {
             None | Some("rest") => editing::Stabilization::RestPoints,
@@ -490,10 +560,10 @@ impl Mesh {
         let mut cached = borrow(&self.editor)?;
         if cached.as_ref().is_none_or(|e| e.options() != &options) {
             *cached = None;
-            *cached = Some(editing::PoissonEditor::new(&self.inner, &options).map_err(js_error)?);
+            *cached = Some(editing::PoissonEditor::new(mesh, &options).map_err(js_error)?);
         }
         let editor = cached.as_mut().expect("just built");
-        editor.solve(&self.inner, &targets, &fixed).map(|y| flatten(&y)).map_err(js_error)
+        editor.solve(mesh, &targets, &fixed).map(|y| scaled_back(flatten(&y), factor, 1)).map_err(js_error)
     }
 
     /// Suggestive contours and silhouettes seen from `camera` ([x, y, z]), §7.2:
@@ -506,17 +576,21 @@ impl Mesh {
         if camera.len() != 3 {
             return Err(JsError::new(&format!("the camera position needs 3 coordinates, got {}", camera.len())));
         }
+        let (mesh, factor) = self.safe()?;
         let extractor = match self.contours.get() {
             Some(e) => e,
             None => {
-                let e = contours::ContourExtractor::new(&self.inner).map_err(js_error)?;
+                let e = contours::ContourExtractor::new(mesh).map_err(js_error)?;
                 self.contours.get_or_init(|| e)
             }
         };
-        let found =
-            extractor.extract(&self.inner, &Vector3::new(camera[0], camera[1], camera[2]), threshold.unwrap_or(0.0)).map_err(js_error)?;
+        // The camera divided as the mesh is; the threshold bounds a derivative of a curvature (1/length²).
+        let camera = Vector3::new(camera[0], camera[1], camera[2]) / factor;
+        let threshold = scaled_back(vec![threshold.unwrap_or(0.0)], factor, 2)[0];
+        let found = extractor.extract(mesh, &camera, threshold).map_err(js_error)?;
         let pack = |segments: &[contours::Segment]| -> JsValue {
-            let flat: Vec<f32> = segments.iter().flatten().flat_map(|p| [p.x as f32, p.y as f32, p.z as f32]).collect();
+            let points = segments.iter().flatten().flat_map(|p| [p.x, p.y, p.z]).collect();
+            let flat: Vec<f32> = scaled_back(points, factor, 1).iter().map(|&x| x as f32).collect();
             js_sys::Float32Array::from(&flat[..]).into()
         };
         let object = Object::new();
@@ -661,7 +735,15 @@ impl Mesh {
             remove_isolated: input.remove_isolated.unwrap_or(true),
             orient: input.orient.unwrap_or(true),
         };
-        let c = self.inner.cleaned(&options).map_err(js_error)?;
+        // Cleaned at a safe scale (merge distances divided as the mesh is),
+        // its positions multiplied back exactly (a power of two).
+        let (mesh, factor) = self.safe()?;
+        let options = crate::mesh::CleanOptions { merge_vertices: options.merge_vertices.map(|d| d / factor), ..options };
+        let mut c = mesh.cleaned(&options).map_err(js_error)?;
+        if factor != 1.0 {
+            let positions = c.mesh.positions().iter().map(|p| p * factor).collect();
+            c.mesh.set_positions(positions).map_err(js_error)?;
+        }
         let object = Object::new();
         set(&object, "mesh", &Mesh::wrap(c.mesh).into());
         set(&object, "vertexMap", &Uint32Array::from(&c.vertex_map[..]).into());
@@ -711,12 +793,12 @@ impl Mesh {
     /// no operator uses them): `{ indices: Uint32Array (3T), triangleFaces:
     /// Uint32Array (T) }`. Wireframes should draw `edges()`, the polygon edges.
     #[wasm_bindgen(js_name = displayTriangles)]
-    pub fn display_triangles(&self) -> JsValue {
-        let t = crate::mesh::display_triangles(&self.inner);
+    pub fn display_triangles(&self) -> Result<JsValue, JsError> {
+        let t = crate::mesh::display_triangles(self.safe()?.0);
         let object = Object::new();
         set(&object, "indices", &Uint32Array::from(&t.indices[..]).into());
         set(&object, "triangleFaces", &Uint32Array::from(&t.faces[..]).into());
-        object.into()
+        Ok(object.into())
     }
 
     /// Panics while holding one of the mesh's caches, so that tests can check

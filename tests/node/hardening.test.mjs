@@ -202,3 +202,69 @@ test("an internal panic becomes a readable Error; the mesh then refuses calls; e
   bystander.free();
   fresh.free();
 });
+
+test("operators and curvatures follow the coordinates' scale exactly, from 1e-300 to 1e300", () => {
+  const reference = Mesh.fromObj(spot);
+  const X = reference.positions();
+  const normals = reference.vertexNormals();
+  // A fixed tangent field: (1, 0, 0) projected on the tangent planes (dimensionless, the same at every scale).
+  const u = new Float64Array(X.length);
+  for (let v = 0; v < X.length / 3; v++) {
+    const n = normals.subarray(3 * v, 3 * v + 3);
+    u.set([1 - n[0] * n[0], -n[0] * n[1], -n[0] * n[2]], 3 * v);
+  }
+  // [name, the values, the power of the scale they carry]
+  const outputs = (mesh, s) => {
+    const principal = mesh.principalCurvatures();
+    const face = mesh.faceCurvatures();
+    const Y = mesh.positions();
+    return [
+      ["vertexAreas", mesh.vertexAreas(), 2],
+      ["faceAreas", mesh.faceAreas(), 2],
+      ["vertexNormals", mesh.vertexNormals(), 0],
+      ["laplacian", mesh.laplacian().values, 0],
+      ["gradient", mesh.gradient().values, -1],
+      ["meanCurvature", mesh.meanCurvature(), -1],
+      ["faceCurvatures.mean", face.mean, -1],
+      ["faceCurvatures.gaussian", face.gaussian, -2],
+      ["principalCurvatures.k1", principal.k1, -1],
+      ["principalCurvatures.k2", principal.k2, -1],
+      ["principalCurvatures.gaussian", principal.gaussian, -2],
+      ["covariantDerivative", mesh.covariantDerivative(u), -1],
+      ["deformationGradients", mesh.deformationGradients(Y), 0],
+      ["poissonEditing", mesh.poissonEditing(mesh.deformationGradients(Y, { complete: true }), { fixedVertices: [0], fixedPositions: Y.subarray(0, 3) }), 1],
+    ];
+  };
+  const expected = outputs(reference, 1);
+  let [worst, checked] = [0, 0];
+  for (const s of [1e-300, 1e-200, 1e-100, 1e100, 1e200, 1e300]) {
+    const mesh = Mesh.fromArrays(X.map((x) => x * s), reference.faceSizes(), reference.faceVertices());
+    const got = outputs(mesh, s);
+    got.forEach(([name, values, power], k) => {
+      const want = expected[k][1];
+      assert.equal(values.length, want.length, `${name} at scale ${s}`);
+      // Relative to the largest magnitude, after dividing out s^power, where
+      // the scaled values are representable (areas at 1e±300 are not).
+      const unit = Math.pow(s, power);
+      const largest = Math.max(...Array.from(want, Math.abs));
+      if (!(largest * unit > 1e-290 && largest * unit < 1e290)) return;
+      checked++;
+      let error = 0;
+      for (let i = 0; i < want.length; i++) error = Math.max(error, Math.abs(values[i] / unit - want[i]));
+      error /= largest;
+      worst = Math.max(worst, error);
+      assert.ok(error < 3e-13, `${name} at scale ${s}: relative error ${error}`);
+    });
+    const d = mesh.diagnostics();
+    assert.equal(d.degenerateFaces.count, 0, `no face is degenerate at scale ${s}`);
+    assert.deepEqual(d.problems, reference.diagnostics().problems);
+    const cleaned = mesh.cleaned();
+    assert.equal(cleaned.removedFaces, 0);
+    assert.deepEqual(cleaned.mesh.positions(), mesh.positions(), `cleaning keeps the positions at scale ${s}`);
+    cleaned.mesh.free();
+    mesh.free();
+  }
+  console.log(`worst relative error over ${checked} checks: ${worst.toExponential(1)}`);
+  assert.equal(checked, 54, "outputs checked where their scaled values are representable");
+  reference.free();
+});
