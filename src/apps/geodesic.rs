@@ -204,11 +204,14 @@ enum PoissonStep {
 }
 
 /// The factor of the pinned Laplacian P = L + L_pp e_p e_pᵀ (p the vertex
-/// of the largest L_pp; positive definite on a connected mesh) and L itself
-/// on the pattern P was analysed for.
+/// of the largest L_pp; positive definite on a connected mesh), and L
+/// written on the pattern P was analysed for when that is not L's own (the
+/// heat operator's, when its sum dropped entries that cancelled); `None`
+/// when the component's Laplacian has the factor's pattern, as it does
+/// when all its vertices are in faces: no second copy of L is kept.
 struct PinnedPoisson {
     factor: SparseCholesky,
-    laplacian: Csr,
+    on_factor_pattern: Option<Csr>,
 }
 
 impl PinnedPoisson {
@@ -218,12 +221,13 @@ impl PinnedPoisson {
     /// analysis, whose pattern holds it. The sources' rows are decoupled
     /// from the rest: whatever b says there changes only their own values,
     /// set to 0 after.
-    fn solve_held(&self, b: &[f64], sources: &[usize]) -> std::result::Result<Vec<f64>, crate::error::SolveError> {
-        let mut held = vec![false; self.laplacian.rows()];
+    /// `laplacian` is the component's L, used when L is on the factor's pattern.
+    fn solve_held(&self, laplacian: &Csr, b: &[f64], sources: &[usize]) -> std::result::Result<Vec<f64>, crate::error::SolveError> {
+        let mut matrix = self.on_factor_pattern.as_ref().unwrap_or(laplacian).clone();
+        let mut held = vec![false; matrix.rows()];
         for &s in sources {
             held[s] = true;
         }
-        let mut matrix = self.laplacian.clone();
         for (i, mut row) in matrix.outer_iterator_mut().enumerate() {
             for (j, value) in row.iter_mut() {
                 if i != j && (held[i] || held[j]) {
@@ -387,7 +391,7 @@ impl PartSolver {
         }
         match &mut self.solves.poisson {
             PoissonStep::Factored(poisson) if sources.len() <= PINNED_POISSON_SOURCES => factored_poisson(&poisson.factor, &b, sources),
-            PoissonStep::Factored(poisson) => match poisson.solve_held(&b, sources) {
+            PoissonStep::Factored(poisson) => match poisson.solve_held(&ops.laplacian, &b, sources) {
                 Ok(phi) => Ok(phi),
                 // A refactorization with the sources held that met pivots at rounding level.
                 Err(_) => Ok(super::poisson::solve_with_fixed(&ops.laplacian, &b, &fixed, PreconditionerKind::Amg, &pcg)?.x),
@@ -444,14 +448,19 @@ impl Operators {
     fn factored_poisson(&self, heat: &SparseCholesky, heat_matrix: &Csr) -> std::result::Result<PinnedPoisson, crate::error::SolveError> {
         let shared = on_pattern(heat_matrix, &self.laplacian);
         let shares_pattern = shared.is_some();
-        let laplacian = shared.unwrap_or_else(|| self.laplacian.clone());
+        // L itself (borrowed) unless it had to be written on the heat operator's pattern.
+        let on_factor_pattern = match shared {
+            Some(std::borrow::Cow::Owned(written)) => Some(written),
+            _ => None,
+        };
+        let laplacian = on_factor_pattern.as_ref().unwrap_or(&self.laplacian);
         let mut pinned_laplacian = laplacian.clone();
-        let p = pinned_vertex(&laplacian);
+        let p = pinned_vertex(laplacian);
         if let Some(entry) = pinned_laplacian.get_mut(p, p) {
             *entry *= 2.0;
         }
         let factor = if shares_pattern { heat.refactored(&pinned_laplacian)? } else { SparseCholesky::new(&pinned_laplacian)? };
-        Ok(PinnedPoisson { factor, laplacian })
+        Ok(PinnedPoisson { factor, on_factor_pattern })
     }
 
     /// Gᵗ A X for the normalized face gradients X = −∇u/|∇u| (zero where ∇u vanishes).
@@ -541,10 +550,10 @@ fn factored_poisson(laplacian: &SparseCholesky, b: &[f64], sources: &[usize]) ->
 /// The entries of `values` written on the pattern of `pattern` (zeros where
 /// `values` has none), or None when `values` has a nonzero entry outside it
 /// (sums such as M + t L drop the entries that cancel to zero); `values`
-/// itself when it has that pattern already.
-fn on_pattern(pattern: &Csr, values: &Csr) -> Option<Csr> {
+/// itself, borrowed, when it has that pattern already.
+fn on_pattern<'a>(pattern: &Csr, values: &'a Csr) -> Option<std::borrow::Cow<'a, Csr>> {
     if pattern.indptr().raw_storage() == values.indptr().raw_storage() && pattern.indices() == values.indices() {
-        return Some(values.clone());
+        return Some(std::borrow::Cow::Borrowed(values));
     }
     let indptr = pattern.indptr().raw_storage().to_vec();
     let indices = pattern.indices();
@@ -556,7 +565,7 @@ fn on_pattern(pattern: &Csr, values: &Csr) -> Option<Csr> {
             data[start + k] = v;
         }
     }
-    crate::sparse::csr_from_raw((pattern.rows(), pattern.cols()), indptr, indices.to_vec(), data).ok()
+    crate::sparse::csr_from_raw((pattern.rows(), pattern.cols()), indptr, indices.to_vec(), data).ok().map(std::borrow::Cow::Owned)
 }
 
 #[cfg(test)]
@@ -578,7 +587,8 @@ mod tests {
         };
         let nv = mesh.vertex_count();
         // The pinned vertex left free, where a held matrix that kept the pin would differ.
-        let pinned = pinned_vertex(&poisson.laplacian);
+        let laplacian = poisson.on_factor_pattern.as_ref().unwrap_or(&part.operators.laplacian);
+        let pinned = pinned_vertex(laplacian);
         let sources: Vec<usize> = (0..40).map(|i| (i * 97 + 13) % nv).filter(|&s| s != pinned).collect();
         assert!(sources.len() > PINNED_POISSON_SOURCES);
         let mut delta = vec![0.0; nv];
@@ -586,7 +596,7 @@ mod tests {
             delta[s] = 1.0;
         }
         let b = part.operators.divergence_of_normalized_gradient(&heat.solve(&delta).unwrap());
-        let held = poisson.solve_held(&b, &sources).unwrap();
+        let held = poisson.solve_held(&part.operators.laplacian, &b, &sources).unwrap();
         let responses = factored_poisson(&poisson.factor, &b, &sources).unwrap();
         let largest = responses.iter().fold(0.0f64, |m, x| m.max(x.abs()));
         let gap = held.iter().zip(&responses).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max) / largest;
