@@ -641,7 +641,8 @@ export class Mesh {
   edges(): Uint32Array;
   /**
    * The boundary (edges with one face) as loops of vertex ids, each following the faces'
-   * orientation; empty on a closed mesh. A vertex where two loops touch appears in both; where
+   * orientation; empty on a closed mesh. A vertex where the boundary meets itself (non-manifold)
+   * appears once per pass through it, so two loops touching there are traced as one; where
    * neighbouring faces disagree on orientation, a chain may stop before it closes.
    */
   boundaryLoops(): Uint32Array[];

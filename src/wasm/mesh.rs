@@ -191,9 +191,11 @@ impl Mesh {
 
     /// The boundary: edges with one face, traced head to tail into loops,
     /// an array of Uint32Arrays of vertex ids, each following the faces'
-    /// orientation. Empty on a closed mesh. A vertex where two boundary
-    /// loops touch appears in both; where neighbouring faces disagree on
-    /// orientation, a traced chain ends without closing, at both its ends.
+    /// orientation. Empty on a closed mesh. A vertex where the boundary
+    /// meets itself (non-manifold) appears once per pass through it, so two
+    /// loops touching there are traced as one; where neighbouring faces
+    /// disagree on orientation, a traced chain ends without closing, listing
+    /// both its ends.
     #[wasm_bindgen(js_name = boundaryLoops)]
     pub fn boundary_loops(&self) -> js_sys::Array {
         self.inner.topology().boundary_loops().iter().map(|cycle| JsValue::from(Uint32Array::from(&cycle[..]))).collect()

@@ -127,6 +127,11 @@ test("boundary loops follow the faces' orientation: an annulus has its outer loo
     assert.equal(sides.get(`${Math.min(v, w)},${Math.max(v, w)}`), 1);
   });
   annulus.free();
+  // Two triangles touching at vertex 0: the boundary passes through it twice.
+  const bowtie = Mesh.fromArrays([0, 0, 0, 1, 0, 0, 0, 1, 0, -1, 0, 0, 0, -1, 0], [3, 3], [0, 1, 2, 0, 3, 4]);
+  const passes = bowtie.boundaryLoops().flatMap((l) => Array.from(l));
+  assert.deepEqual([...passes].sort(), [0, 0, 1, 2, 3, 4]);
+  bowtie.free();
   const closed = Mesh.fromObj(spot);
   assert.deepEqual(closed.boundaryLoops(), []);
   closed.free();
