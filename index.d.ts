@@ -607,8 +607,11 @@ export function prepareSolver(matrix: Csr, options?: PrepareOptions): PreparedSo
 
 /**
  * A polygon mesh (faces of any degree, planar or not, convex or not) and its operators. Nothing is
- * ever triangulated. Owns WebAssembly memory: call `free()` when done (a `FinalizationRegistry`
- * frees forgotten meshes eventually).
+ * ever triangulated. Every method holds for coordinates from 1e-300 to 1e300: beyond 1e±60 it
+ * works on a copy divided by a power of two and scales its results back, so a value is wrong only
+ * where it is not representable (an area of 1e400; `Float32Array` points beyond about 1e±38).
+ * Owns WebAssembly memory: call `free()` when done (a `FinalizationRegistry` frees forgotten meshes
+ * eventually).
  */
 export class Mesh {
   private constructor();
