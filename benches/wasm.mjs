@@ -4,8 +4,10 @@
 // (POLYDDG_BENCH_SIZES=10k,100k restricts the sizes; POLYDDG_BENCH_ONLY=directional
 // runs only the curvature / direction field / geodesic table, =solvers the solver
 // tables, =real the table of the shared real meshes and a generated scan-like
-// one). Prints Markdown tables.
+// one, =cold the first calls of fresh processes). Prints Markdown tables.
+import { execFileSync } from "node:child_process";
 import { readFileSync } from "node:fs";
+import { fileURLToPath } from "node:url";
 import { init, Mesh, prepareSolver, solveSymmetric, wasmMemoryBytes } from "../index.js";
 import { cubeSphere, scanLikeObj, toObj } from "../tests/support/generated.mjs";
 import { fmt, middle, spreadSources, strokeTimes } from "./support.mjs";
@@ -367,6 +369,19 @@ for (const [label, n] of [["10k", 41], ["100k", 129], ["1M", 408]].filter(([l]) 
 }
 }
 console.log();
+if (only === "" || only === "cold") {
+  // Each row from three fresh processes (benches/cold-start.mjs), medians:
+  // every other table times calls in a process that has run them before.
+  console.log("| cold start (wasm), cube sphere | V | first call of a fresh Node process | the same call again, on a fresh mesh |");
+  console.log("|---|---|---|---|");
+  const script = fileURLToPath(new URL("./cold-start.mjs", import.meta.url));
+  for (const [label, workload] of [["smoothest 4-field", "field-10k"], ["smoothest 4-field", "field-100k"], ["geodesic, first query", "geodesic-100k"]]) {
+    const runs = [0, 1, 2].map(() => JSON.parse(execFileSync(process.execPath, [script, workload], { encoding: "utf8" })));
+    console.log(`| ${label} | ${runs[0].vertices} | ${fmt(middle(runs.map((r) => r.first)))} | ${fmt(middle(runs.map((r) => r.again)))} |`);
+  }
+  console.log();
+}
+if (only === "cold") process.exit(0);
 // POLYDDG_BENCH_ONLY=directional skips the operator table below.
 const sizes = only !== "" ? [] : [["10k", 1e4], ["100k", 1e5], ["1M", 1e6]].filter(([l]) => wanted.includes(l));
 console.log("| mesh (wasm) | V | F | OBJ load | Laplacian (first, with pattern) | Laplacian (again) | PCG IC(0) Poisson 1e-8 (setup + solve) |");
