@@ -76,7 +76,8 @@
 //!   measures solve a mesh whose
 //!   largest coordinate is outside [`mesh::SAFE_COORDINATES`] (1e-60 to
 //!   1e60) on a copy at unit scale ([`PolyMesh::at_safe_scale`]) and scale
-//!   their results back, so they hold from 1e-300 to 1e300. The Rust
+//!   their results back, so they hold from 1e-300 to 1e300, as do
+//!   [`PolyMesh::diagnostics`] and [`PolyMesh::cleaned`]. The Rust
 //!   operators and curvatures are computed at the mesh's own scale, where
 //!   squares of lengths and areas leave double range beyond about 1e±75;
 //!   beyond that, compute them on [`PolyMesh::at_safe_scale`] and scale them

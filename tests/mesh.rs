@@ -181,3 +181,32 @@ fn a_safe_scale_divides_by_a_power_of_two_and_multiplies_back_exactly() {
     let (same, factor) = base.at_safe_scale().unwrap();
     assert!(matches!(same, std::borrow::Cow::Borrowed(_)) && factor == 1.0);
 }
+
+#[test]
+fn diagnostics_and_cleaning_hold_at_every_coordinate_scale() {
+    use polyddg::mesh::CleanOptions;
+    let base = generate::cube_sphere(4);
+    let reference = base.diagnostics();
+    for scale in [1e-300, 1e-160, 1e160, 1e300] {
+        let mut mesh = base.clone();
+        mesh.set_positions(base.positions().iter().map(|p| p * scale).collect()).unwrap();
+        let d = mesh.diagnostics();
+        assert_eq!(d.degenerate_faces.count, 0, "scale {scale:e}");
+        assert_eq!(d.problems(), reference.problems(), "scale {scale:e}");
+        let cleaned = mesh.cleaned(&CleanOptions::default()).unwrap();
+        assert_eq!((cleaned.removed_faces, cleaned.flipped_faces), (0, 0), "scale {scale:e}");
+        assert_eq!(cleaned.mesh.positions(), mesh.positions(), "scale {scale:e}");
+        // Two triangles whose shared edge is doubled, 1e-3 apart (in units of the scale):
+        // merged within 2e-3, kept apart within 5e-4.
+        let positions: Vec<Vector3<f64>> =
+            [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [1.001, 0.0, 0.0], [0.0, 1.001, 0.0], [1.0, 1.0, 0.0]]
+                .iter()
+                .map(|a| Vector3::new(a[0], a[1], a[2]) * scale)
+                .collect();
+        let seam = PolyMesh::new(positions, &[vec![0, 1, 2], vec![3, 5, 4]]).unwrap();
+        let merged = |tolerance: f64| {
+            seam.cleaned(&CleanOptions { merge_vertices: Some(tolerance * scale), ..Default::default() }).unwrap().merged_vertices
+        };
+        assert_eq!((merged(2e-3), merged(5e-4)), (2, 0), "scale {scale:e}");
+    }
+}

@@ -317,9 +317,15 @@ impl PolyMesh {
         total / edges.len().max(1) as f64
     }
 
-    /// A report of everything that is not a clean oriented 2-manifold.
+    /// A report of everything that is not a clean oriented 2-manifold. Its
+    /// geometric tests (degenerate faces, planarity, normals) are ratios,
+    /// taken at a safe scale ([`PolyMesh::at_safe_scale`]) so that they hold
+    /// for coordinates of any size.
     pub fn diagnostics(&self) -> Diagnostics {
-        Diagnostics::of(self)
+        match self.at_safe_scale() {
+            Ok((safe, _)) => Diagnostics::of(&safe),
+            Err(_) => Diagnostics::of(self),
+        }
     }
 
     /// Fails with a message naming the problem if some vertex belongs to no face.

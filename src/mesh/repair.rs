@@ -55,15 +55,31 @@ pub struct Cleaned {
 
 impl PolyMesh {
     /// A repaired copy of this mesh (see [`CleanOptions`]) and the index maps.
-    /// Fails only when nothing would remain (every face removed).
+    /// Fails only when nothing would remain (every face removed). A mesh of
+    /// extreme coordinates is cleaned at a safe scale ([`PolyMesh::at_safe_scale`],
+    /// the merge distance divided alike) and its positions multiplied back
+    /// exactly: areas, distances and orientations stay in double range.
     pub fn cleaned(&self, options: &CleanOptions) -> Result<Cleaned> {
+        if let Some(tolerance) = options.merge_vertices.filter(|t| !(*t >= 0.0 && t.is_finite())) {
+            return Err(Error::InvalidArgument(format!("the merge tolerance must be a finite distance ≥ 0, got {tolerance}")));
+        }
+        let (mesh, factor) = self.at_safe_scale()?;
+        if factor == 1.0 {
+            return self.cleaned_at_own_scale(options);
+        }
+        let options = CleanOptions { merge_vertices: options.merge_vertices.map(|d| d / factor), ..options.clone() };
+        let mut cleaned = mesh.cleaned_at_own_scale(&options)?;
+        let positions = cleaned.mesh.positions().iter().map(|p| p * factor).collect();
+        cleaned.mesh.set_positions(positions)?;
+        Ok(cleaned)
+    }
+
+    /// [`PolyMesh::cleaned`] on this mesh's own coordinates (a valid merge tolerance).
+    fn cleaned_at_own_scale(&self, options: &CleanOptions) -> Result<Cleaned> {
         let nv = self.vertex_count();
         let mut representative: Vec<u32> = (0..nv as u32).collect();
         let mut merged_vertices = 0;
         if let Some(tolerance) = options.merge_vertices {
-            if !(tolerance >= 0.0 && tolerance.is_finite()) {
-                return Err(Error::InvalidArgument(format!("the merge tolerance must be a finite distance ≥ 0, got {tolerance}")));
-            }
             representative = merge_representatives(self.positions(), tolerance);
             merged_vertices = representative.iter().enumerate().filter(|(v, &r)| r as usize != *v).count();
         }

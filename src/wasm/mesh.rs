@@ -462,9 +462,8 @@ impl Mesh {
     }
 
     /// Statistics and problems (non-manifold edges, isolated vertices, …) as a plain object.
-    pub fn diagnostics(&self) -> Result<JsValue, JsError> {
-        // Degeneracy and planarity are ratios: the same on the mesh at a safe scale.
-        let d = self.safe()?.0.diagnostics();
+    pub fn diagnostics(&self) -> JsValue {
+        let d = self.inner.diagnostics();
         let object = Object::new();
         let issue = |i: &crate::mesh::ElementIssue| {
             let o = Object::new();
@@ -498,7 +497,7 @@ impl Mesh {
         set(&object, "maxNonPlanarity", &JsValue::from(d.max_non_planarity));
         set(&object, "isManifold", &JsValue::from(d.is_manifold()));
         set(&object, "problems", &d.problems().into_iter().map(JsValue::from).collect::<js_sys::Array>());
-        Ok(object.into())
+        object.into()
     }
 
     /// Deformation gradients G_f Y_f (Eq. 7 on the rest shape, §6.1) to a pose
@@ -737,15 +736,7 @@ impl Mesh {
             remove_isolated: input.remove_isolated.unwrap_or(true),
             orient: input.orient.unwrap_or(true),
         };
-        // Cleaned at a safe scale (merge distances divided as the mesh is),
-        // its positions multiplied back exactly (a power of two).
-        let (mesh, factor) = self.safe()?;
-        let options = crate::mesh::CleanOptions { merge_vertices: options.merge_vertices.map(|d| d / factor), ..options };
-        let mut c = mesh.cleaned(&options).map_err(js_error)?;
-        if factor != 1.0 {
-            let positions = c.mesh.positions().iter().map(|p| p * factor).collect();
-            c.mesh.set_positions(positions).map_err(js_error)?;
-        }
+        let c = self.inner.cleaned(&options).map_err(js_error)?;
         let object = Object::new();
         set(&object, "mesh", &Mesh::wrap(c.mesh).into());
         set(&object, "vertexMap", &Uint32Array::from(&c.vertex_map[..]).into());
