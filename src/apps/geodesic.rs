@@ -215,15 +215,20 @@ struct PinnedPoisson {
 }
 
 impl PinnedPoisson {
+    /// L on the factor's pattern: the component's own `laplacian` unless it had to be written on another.
+    fn laplacian<'a>(&'a self, laplacian: &'a Csr) -> &'a Csr {
+        self.on_factor_pattern.as_ref().unwrap_or(laplacian)
+    }
+
     /// L φ = b with φ = 0 at the sources, on a refactorization of L with
     /// the sources' rows and columns reduced to their diagonal (L_FF on the
     /// free vertices F, positive definite when there is a source) on P's
     /// analysis, whose pattern holds it. The sources' rows are decoupled
     /// from the rest: whatever b says there changes only their own values,
     /// set to 0 after.
-    /// `laplacian` is the component's L, used when L is on the factor's pattern.
+    /// `laplacian` is the component's L.
     fn solve_held(&self, laplacian: &Csr, b: &[f64], sources: &[usize]) -> std::result::Result<Vec<f64>, crate::error::SolveError> {
-        let mut matrix = self.on_factor_pattern.as_ref().unwrap_or(laplacian).clone();
+        let mut matrix = self.laplacian(laplacian).clone();
         let mut held = vec![false; matrix.rows()];
         for &s in sources {
             held[s] = true;
@@ -587,8 +592,7 @@ mod tests {
         };
         let nv = mesh.vertex_count();
         // The pinned vertex left free, where a held matrix that kept the pin would differ.
-        let laplacian = poisson.on_factor_pattern.as_ref().unwrap_or(&part.operators.laplacian);
-        let pinned = pinned_vertex(laplacian);
+        let pinned = pinned_vertex(poisson.laplacian(&part.operators.laplacian));
         let sources: Vec<usize> = (0..40).map(|i| (i * 97 + 13) % nv).filter(|&s| s != pinned).collect();
         assert!(sources.len() > PINNED_POISSON_SOURCES);
         let mut delta = vec![0.0; nv];

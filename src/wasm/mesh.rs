@@ -118,19 +118,26 @@ impl Mesh {
     }
 }
 
-/// `values` computed on the mesh divided by `factor` (a power of two), in
+/// A value computed on the mesh divided by `factor` (a power of two), in
 /// the mesh's own units: multiplied by factor^`power` (areas 2, lengths 1,
 /// gradients and curvatures −1, Gaussian curvatures −2), one exact step at a
 /// time so that no intermediate power overflows.
+fn scale_back(x: f64, factor: f64, power: i32) -> f64 {
+    (0..power.unsigned_abs()).fold(x, |x, _| if power > 0 { x * factor } else { x / factor })
+}
+
+/// [`scale_back`] on every value.
 fn scaled_back(mut values: Vec<f64>, factor: f64, power: i32) -> Vec<f64> {
     if factor != 1.0 {
-        for x in &mut values {
-            for _ in 0..power.unsigned_abs() {
-                *x = if power > 0 { *x * factor } else { *x / factor };
-            }
-        }
+        values.iter_mut().for_each(|x| *x = scale_back(*x, factor, power));
     }
     values
+}
+
+/// Points computed on the mesh divided by `factor`, in the mesh's own
+/// units, flattened to x, y, z in single precision (for line drawing).
+fn float32_points<'a>(points: impl IntoIterator<Item = &'a Vector3<f64>>, factor: f64) -> Vec<f32> {
+    points.into_iter().flat_map(|p| [p.x, p.y, p.z]).map(|x| scale_back(x, factor, 1) as f32).collect()
 }
 
 #[wasm_bindgen]
@@ -231,9 +238,7 @@ impl Mesh {
     pub fn gradient(&self) -> Result<JsValue, JsError> {
         let (mesh, factor) = self.safe()?;
         let mut g = dec::gradient(mesh);
-        if factor != 1.0 {
-            g.data_mut().iter_mut().for_each(|x| *x /= factor);
-        }
+        g.data_mut().iter_mut().for_each(|x| *x = scale_back(*x, factor, -1));
         Ok(csr_to_js(&g))
     }
 
@@ -365,8 +370,7 @@ impl Mesh {
             options.max_samples = m as usize;
         }
         let lines = streamlines::streamlines(mesh, &world, degree, &options).map_err(js_error)?;
-        let points: Vec<f32> =
-            scaled_back(lines.points.iter().flat_map(|p| [p.x, p.y, p.z]).collect(), factor, 1).iter().map(|&x| x as f32).collect();
+        let points = float32_points(&lines.points, factor);
         let object = Object::new();
         set(&object, "points", &js_sys::Float32Array::from(&points[..]).into());
         set(&object, "offsets", &Uint32Array::from(&lines.offsets[..]).into());
@@ -379,9 +383,7 @@ impl Mesh {
     pub fn isolines(&self, values: &[f64], spacing: f64, max_segments: Option<u32>) -> Result<js_sys::Float32Array, JsError> {
         let (mesh, factor) = self.safe()?;
         let segments = level_set::level_sets(mesh, values, spacing, max_segments.map_or(2_000_000, |m| m as usize)).map_err(js_error)?;
-        let points = segments.iter().flatten().flat_map(|p| [p.x, p.y, p.z]).collect();
-        let flat: Vec<f32> = scaled_back(points, factor, 1).iter().map(|&x| x as f32).collect();
-        Ok(js_sys::Float32Array::from(&flat[..]))
+        Ok(js_sys::Float32Array::from(&float32_points(segments.iter().flatten(), factor)[..]))
     }
 
     /// Heat-method geodesic distance (Crane et al. 2013) from the source
@@ -587,12 +589,10 @@ impl Mesh {
         };
         // The camera divided as the mesh is; the threshold bounds a derivative of a curvature (1/length²).
         let camera = Vector3::new(camera[0], camera[1], camera[2]) / factor;
-        let threshold = scaled_back(vec![threshold.unwrap_or(0.0)], factor, 2)[0];
+        let threshold = scale_back(threshold.unwrap_or(0.0), factor, 2);
         let found = extractor.extract(mesh, &camera, threshold).map_err(js_error)?;
         let pack = |segments: &[contours::Segment]| -> JsValue {
-            let points = segments.iter().flatten().flat_map(|p| [p.x, p.y, p.z]).collect();
-            let flat: Vec<f32> = scaled_back(points, factor, 1).iter().map(|&x| x as f32).collect();
-            js_sys::Float32Array::from(&flat[..]).into()
+            js_sys::Float32Array::from(&float32_points(segments.iter().flatten(), factor)[..]).into()
         };
         let object = Object::new();
         set(&object, "suggestive", &pack(&found.suggestive));
