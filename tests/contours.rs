@@ -74,3 +74,74 @@ fn level_sets_are_traced_per_polygon() {
         }
     }
 }
+
+/// The angles (u, v) and the outward unit normal of the smooth torus of
+/// major radius R at the torus point nearest `p`.
+fn torus_angles_and_normal(major: f64, p: &Vector3<f64>) -> (f64, f64, Vector3<f64>) {
+    let u = p.y.atan2(p.x);
+    let v = p.z.atan2((p.x * p.x + p.y * p.y).sqrt() - major);
+    (u, v, Vector3::new(v.cos() * u.cos(), v.cos() * u.sin(), v.sin()))
+}
+
+/// The view vector x − o projected on the smooth torus' tangent plane at `p`,
+/// and |x − o|.
+fn torus_projected_view(major: f64, camera: &Vector3<f64>, p: &Vector3<f64>) -> (Vector3<f64>, f64) {
+    let (_, _, normal) = torus_angles_and_normal(major, p);
+    let view = p - camera;
+    (view - normal * normal.dot(&view), view.norm())
+}
+
+/// Radial curvature of the smooth torus (R, r) at the torus point nearest
+/// `p`, seen from `camera`: κ_r = κ_v cos²φ + κ_u sin²φ with the meridian
+/// curvature κ_v = 1/r, the parallel one κ_u = cos v / (R + r cos v) and φ
+/// the angle from the meridian to the projected view vector.
+fn torus_radial_curvature(major: f64, minor: f64, camera: &Vector3<f64>, p: &Vector3<f64>) -> f64 {
+    let (u, v, normal) = torus_angles_and_normal(major, p);
+    let along_parallel = Vector3::new(-u.sin(), u.cos(), 0.0);
+    let along_meridian = normal.cross(&along_parallel);
+    let (tangent, _) = torus_projected_view(major, camera, &generate::torus_point(major, minor, u, v));
+    let (c, s) = (tangent.dot(&along_meridian), tangent.dot(&along_parallel));
+    (c * c / minor + s * s * v.cos() / (major + minor * v.cos())) / (c * c + s * s)
+}
+
+#[test]
+fn suggestive_contours_of_a_torus_lie_where_its_smooth_radial_curvature_vanishes_and_grows_away_from_the_camera() {
+    // DeCarlo et al. 2003: the zero set of the radial curvature κ_r, kept
+    // where its derivative along the projected view vector w is positive.
+    // Both are checked against the smooth torus, whose principal curvatures
+    // and directions are known in closed form.
+    let (major, minor) = (1.0, 0.4);
+    let torus = generate::torus(major, minor, 192, 96, generate::TorusTiling::Quads);
+    let camera = Vector3::new(0.0, -4.0, 1.2);
+    let kept = contours(&torus, &camera, 0.0).unwrap();
+    let points: Vec<&Vector3<f64>> = kept.suggestive.iter().flatten().collect();
+    // Where the view meets the surface nearly head-on, the projected view
+    // direction, and with it κ_r, turns fast across a face: the zero set is
+    // compared where the view is oblique (|w| > |x − o| / 4).
+    let worst = points
+        .iter()
+        .filter(|p| {
+            let (w, distance) = torus_projected_view(major, &camera, p);
+            w.norm() > 0.25 * distance
+        })
+        .map(|p| torus_radial_curvature(major, minor, &camera, p).abs())
+        .fold(0.0, f64::max);
+    // The derivative along w, by central differences on the smooth torus.
+    let grows = points
+        .iter()
+        .filter(|p| {
+            let step = torus_projected_view(major, &camera, p).0.normalize() * 1e-4;
+            torus_radial_curvature(major, minor, &camera, &(**p + step)) > torus_radial_curvature(major, minor, &camera, &(**p - step))
+        })
+        .count();
+    let share = grows as f64 / points.len() as f64;
+    eprintln!(
+        "torus 192×96: {} suggestive segments, worst |κ_r| of the smooth torus on them where the view is oblique {worst:.2e} (κ_v = {:.1}), derivative positive at {:.1}% of their points",
+        kept.suggestive.len(),
+        1.0 / minor,
+        100.0 * share
+    );
+    assert!(kept.suggestive.len() > 40);
+    assert!(worst < 0.03, "a suggestive contour where the smooth radial curvature is {worst}");
+    assert!(share > 0.99, "the radial curvature grows along the view at only {:.1}% of the contour's points", 100.0 * share);
+}
