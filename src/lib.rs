@@ -78,10 +78,13 @@
 //!   1e60) on a copy at unit scale ([`PolyMesh::at_safe_scale`]) and scale
 //!   their results back, so they hold from 1e-300 to 1e300, as do
 //!   [`PolyMesh::diagnostics`] and [`PolyMesh::cleaned`]. The Rust
-//!   operators and curvatures are computed at the mesh's own scale, where
-//!   squares of lengths and areas leave double range beyond about 1e±75;
-//!   beyond that, compute them on [`PolyMesh::at_safe_scale`] and scale them
-//!   back, as the JavaScript API does for every call.
+//!   operators, curvatures, Poisson editing and contours are computed at the
+//!   mesh's own scale: they hold from 1e-75 to 1e75 (within 4e-14 of the
+//!   unit-scale values on Spot); beyond 1e±77 squares of lengths and areas
+//!   leave double range, and their values are wrong: infinite above,
+//!   inaccurate below (a relative 1e-4 at 1e-78, gradients lost at 1e-80).
+//!   Compute them there on [`PolyMesh::at_safe_scale`] and scale them back,
+//!   as the JavaScript API does for every call.
 //! - **Non-manifold and inconsistently oriented elements** are accepted: the
 //!   operators are sums over faces.
 //!

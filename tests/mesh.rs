@@ -210,3 +210,60 @@ fn diagnostics_and_cleaning_hold_at_every_coordinate_scale() {
         assert_eq!((merged(2e-3), merged(5e-4)), (2, 0), "scale {scale:e}");
     }
 }
+
+/// The largest |a/s^k − b| over the entries, relative to the largest |b|;
+/// infinite where a value is not finite.
+fn scaled_difference(a: &[f64], b: &[f64], k: i32, scale: f64) -> f64 {
+    let unit = scale.powi(k);
+    let largest = b.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    a.iter().zip(b).map(|(x, y)| if x.is_finite() { (x / unit - y).abs() / largest } else { f64::INFINITY }).fold(0.0, f64::max)
+}
+
+#[test]
+fn rust_operators_curvatures_editing_and_contours_hold_from_1e_minus_75_to_1e75() {
+    // The range the crate documentation promises for the computations that
+    // run at the mesh's own scale; beyond 1e±77 they fail (areas overflow,
+    // gradients lose their digits), which this test would show as infinite
+    // or O(1) differences.
+    use nalgebra::Matrix3;
+    use polyddg::apps::{contours::contours, curvature::mean_curvature, editing};
+    use polyddg::{shape, vector::Connection};
+    let base = polyddg::read_obj(&std::fs::read_to_string("meshes/spot_control_mesh.obj").unwrap()).unwrap();
+    let outputs = |mesh: &PolyMesh| {
+        let connection = Connection::levi_civita(mesh).unwrap();
+        let gaussian: Vec<f64> = shape::vertex_curvatures(mesh, &connection).unwrap().iter().map(|k| k.gaussian).collect();
+        let pose: Vec<Vector3<f64>> = mesh.positions().iter().map(|p| p * 1.5).collect();
+        let edited = editing::poisson_editing(
+            mesh,
+            &vec![Matrix3::identity() * 1.2; mesh.face_count()],
+            &[(0, pose[0]), (5, pose[5])],
+            &editing::EditingOptions::default(),
+        )
+        .unwrap();
+        let lines = contours(mesh, &(mesh.positions()[0] * 5.0), 0.0).unwrap();
+        let contour_points = lines.suggestive.iter().chain(&lines.silhouette).flatten().flat_map(|p| [p.x, p.y, p.z]).collect();
+        [
+            (dec::laplacian(mesh, 1.0).unwrap().data().to_vec(), 0),
+            (dec::gradient(mesh).data().to_vec(), -1),
+            (dec::vertex_areas(mesh), 2),
+            (mean_curvature(mesh, 1.0).unwrap(), -1),
+            (gaussian, -2),
+            (edited.iter().flat_map(|p| [p.x, p.y, p.z]).collect(), 1),
+            (contour_points, 1),
+        ]
+    };
+    let reference = outputs(&base);
+    let mut worst = 0.0f64;
+    for scale in [1e-75, 1e75] {
+        let mut mesh = base.clone();
+        mesh.set_positions(base.positions().iter().map(|p| p * scale).collect()).unwrap();
+        for (name, ((values, k), (unit, _))) in
+            ["L", "G", "vertex areas", "H", "K", "edited", "contours"].iter().zip(outputs(&mesh).iter().zip(&reference))
+        {
+            let difference = if values.len() == unit.len() { scaled_difference(values, unit, *k, scale) } else { f64::INFINITY };
+            eprintln!("scale {scale:e}: {name} within {difference:.1e} of the unit scale");
+            worst = worst.max(difference);
+        }
+    }
+    assert!(worst < 6e-14, "an output drifts by {worst:.1e} from its unit-scale value");
+}
