@@ -326,3 +326,85 @@ fn a_connection_built_on_given_frames_is_the_levi_civita_one() {
     let error = Connection::from_frames(&other, frames).unwrap_err().to_string();
     assert!(error.contains("frames for"), "{error}");
 }
+
+/// The smooth torus (R = 1, r = 0.4) at the torus point nearest `p`: the
+/// meridian direction, of curvature 1/r (κ₁), and the parallel direction, of
+/// curvature cos v / (R + r cos v) (κ₂).
+fn torus_principal_frame(p: &Vector3<f64>) -> ([Vector3<f64>; 2], [f64; 2]) {
+    let (major, minor) = (1.0, 0.4);
+    let u = p.y.atan2(p.x);
+    let v = p.z.atan2((p.x * p.x + p.y * p.y).sqrt() - major);
+    let normal = Vector3::new(v.cos() * u.cos(), v.cos() * u.sin(), v.sin());
+    let parallel = Vector3::new(-u.sin(), u.cos(), 0.0);
+    ([normal.cross(&parallel), parallel], [1.0 / minor, v.cos() / (major + minor * v.cos())])
+}
+
+#[test]
+fn principal_directions_follow_the_meridians_and_parallels_of_a_torus() {
+    // Mean and Gaussian curvature do not see the principal directions; here
+    // d₁ must be the meridian and d₂ the parallel, face by face (Eq. 23) and
+    // vertex by vertex (Eq. 26), on tilings whose frames are not aligned
+    // with them. κ₁ = 2.5 > 0.72 ≥ κ₂ everywhere, so the directions are
+    // defined at every point. Bounds: about twice the measured worst |sin|
+    // of the angle to the smooth direction and error of the value (triangles
+    // 2.4e-2 and 6.2e-2, sheared quads 2.0e-3 and 7.7e-3, hexagons 2.1e-2
+    // and 4.9e-2).
+    for (tiling, angle_bound, value_bound) in
+        [(TorusTiling::Triangles, 5e-2, 0.12), (TorusTiling::ShearedQuads, 4e-3, 1.5e-2), (TorusTiling::Hexagons, 4e-2, 0.1)]
+    {
+        let mesh = generate::torus(1.0, 0.4, 96, 48, tiling);
+        let c = Connection::levi_civita(&mesh).unwrap();
+        let faces = face_curvatures(&mesh, &c);
+        let vertices = vertex_curvatures(&mesh, &c).unwrap();
+        // Eq. 26 symmetrizes: the adjoint shape operator is symmetric to rounding.
+        let skew = polyddg::shape::adjoint_shape_operator(&mesh, &c)
+            .unwrap()
+            .iter()
+            .map(|s| (s[(0, 1)] - s[(1, 0)]).abs() / s.norm())
+            .fold(0.0, f64::max);
+        assert!(skew < 1e-13, "{tiling:?}: the adjoint shape operator's skew part is {skew:.1e} of its size");
+        let points = c.faces.iter().map(|f| f.center).zip(&faces).chain(mesh.positions().iter().copied().zip(&vertices));
+        let (mut worst_angle, mut worst_value) = (0.0f64, 0.0f64);
+        for (p, k) in points {
+            let (directions, principal) = torus_principal_frame(&p);
+            for i in 0..2 {
+                assert!((k.directions[i].norm() - 1.0).abs() < 1e-12, "{tiling:?}: d{} is not a unit vector", i + 1);
+                worst_angle = worst_angle.max(k.directions[i].cross(&directions[i]).norm());
+                worst_value = worst_value.max((k.principal[i] - principal[i]).abs());
+            }
+        }
+        eprintln!("{tiling:?}: principal directions within |sin| {worst_angle:.2e} of the smooth torus', values within {worst_value:.2e}");
+        assert!(
+            worst_angle < angle_bound && worst_value < value_bound,
+            "{tiling:?}: directions off by |sin| {worst_angle}, values by {worst_value}"
+        );
+    }
+}
+
+#[test]
+fn adjoint_covariant_derivative_of_a_rotation_field_on_a_sphere_is_its_angular_velocity() {
+    // u = ω × x on the unit sphere is a Killing field: its covariant
+    // derivative is skew, ∇_a u_b = (ω·n) ε_ba, with no symmetric part. Eq. 25
+    // transports each face's vector back to the vertex frame by (R_f^v)ᵗ; the
+    // frames of neighbouring faces and vertices differ by arbitrary
+    // rotations, so a wrong transport shows as O(1) errors.
+    use polyddg::shape::adjoint_covariant_derivative;
+    let omega = Vector3::new(0.3, -0.5, 0.8);
+    let mut errors = Vec::new();
+    for n in [6, 12, 24] {
+        let mesh = generate::cube_sphere(n);
+        let c = Connection::levi_civita(&mesh).unwrap();
+        let u: Vec<_> = (0..mesh.face_count()).map(|f| c.face_frames[f].transpose() * omega.cross(&c.faces[f].center)).collect();
+        let derivative = adjoint_covariant_derivative(&mesh, &c, &u).unwrap();
+        let mut error = 0.0;
+        for (v, d) in derivative.iter().enumerate() {
+            let rate = omega.dot(&c.vertex_normals[v]);
+            error += (d - Matrix2::new(0.0, rate, -rate, 0.0)).norm() / mesh.vertex_count() as f64;
+        }
+        errors.push(error / omega.norm());
+    }
+    eprintln!("adjoint covariant derivative of ω × x on cube spheres: mean errors relative to |ω| {errors:?}");
+    // Measured 2.8e-2, 8.4e-3, 2.2e-3: second order (ratios 0.30, 0.27).
+    assert!(errors[2] < 4.5e-3, "mean error {:.2e} at n = 24", errors[2]);
+    assert!(errors.windows(2).all(|w| w[1] < 0.4 * w[0]), "errors {errors:?} do not fall at second order");
+}
