@@ -123,6 +123,40 @@ fn sphere_fields_have_2n_singularities_of_index_one_over_n() {
 }
 
 #[test]
+fn indices_of_any_field_sum_to_the_euler_characteristic_on_coarse_meshes() {
+    // Poincaré–Hopf holds face by face only with the transport's holonomy
+    // counted: on a coarse mesh n·Ω_f reaches π (the cube's faces each
+    // enclose 2π/3 of curvature), so its sign and its factor n decide the
+    // windings, where on fine meshes rounding would hide them.
+    let meshes = [
+        ("cube", generate::cube_sphere(1), 2.0),
+        ("cube sphere 2", generate::cube_sphere(2), 2.0),
+        ("hexagon sphere", generate::hexagon_sphere(1), 2.0),
+        ("torus 6×4", generate::torus(1.0, 0.4, 6, 4, TorusTiling::Quads), 0.0),
+    ];
+    let mut rng = Rng::new(11);
+    let mut singular_faces = 0;
+    for (name, mesh, euler) in &meshes {
+        let connection = Connection::levi_civita(mesh).unwrap();
+        for degree in 1..=6 {
+            for _ in 0..20 {
+                let field: Vec<Vector2<f64>> = (0..mesh.vertex_count())
+                    .map(|_| {
+                        let a = rng.range(0.0, TAU);
+                        Vector2::new(a.cos(), a.sin())
+                    })
+                    .collect();
+                let found = polyddg::apps::direction_field::singularities(mesh, &connection, &field, degree).unwrap();
+                let sum: f64 = found.iter().map(|s| s.index).sum();
+                assert!((sum - euler).abs() < 1e-9, "{name}, n = {degree}: index sum {sum}, not {euler}");
+                singular_faces += found.len();
+            }
+        }
+    }
+    assert!(singular_faces > 500, "{singular_faces} singular faces over all random fields");
+}
+
+#[test]
 fn hard_constraints_are_met_by_the_solved_field() {
     let mesh = generate::cube_sphere(8);
     let connection = Connection::levi_civita(&mesh).unwrap();
