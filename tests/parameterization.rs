@@ -79,6 +79,24 @@ fn arap_on_a_planar_disk_is_an_isometry() {
     }
 }
 
+#[test]
+fn distortion_of_an_affine_map_is_its_singular_values_on_every_polygon() {
+    // uv = A (x, y) with A = Rot(0.7) diag(3, 0.5) Rot(−0.2): σ₁ = 3 and
+    // σ₂ = 0.5 on every face, so σ₁/σ₂ = 6 and σ₁σ₂ = 1.5, on squares,
+    // hexagons and non-convex zigzag quads alike.
+    let rotation = |a: f64| nalgebra::Matrix2::new(a.cos(), -a.sin(), a.sin(), a.cos());
+    let a = rotation(0.7) * nalgebra::Matrix2::new(3.0, 0.0, 0.0, 0.5) * rotation(-0.2);
+    for (name, mesh) in
+        [("quads", generate::grid_quads(6, 5)), ("hexagons", generate::grid_hexagons(5)), ("zigzag", generate::grid_zigzag(6, 6, 0.3))]
+    {
+        let uv: Vec<nalgebra::Vector2<f64>> = mesh.positions().iter().map(|p| a * nalgebra::Vector2::new(p.x, p.y)).collect();
+        for (f, d) in distortion(&mesh, &uv).unwrap().iter().enumerate() {
+            assert!((d.conformal - 6.0).abs() < 1e-12 && (d.area - 1.5).abs() < 1e-12, "{name}, face {f}: {d:?}");
+        }
+        assert!((mean_conformal_distortion(&mesh, &uv).unwrap() - 6.0).abs() < 1e-12, "{name}");
+    }
+}
+
 /// Closed quad meshes opened by a hole (breadth-first faces around face 0).
 fn opened(name: &str, mesh: &PolyMesh, fraction: f64) -> (String, PolyMesh) {
     let (cut, _, _) = generate::cut_hole(mesh, 0, (mesh.face_count() as f64 * fraction) as usize);
