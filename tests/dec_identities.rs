@@ -192,3 +192,68 @@ fn areas_normals_and_stars() {
     assert!(dec::laplacian(&sphere, -1.0).is_err());
     assert!(dec::star1(&sphere, f64::NAN).is_err());
 }
+
+#[test]
+fn vector_areas_that_cancel_to_rounding_give_the_largest_face_normal() {
+    // A polygon and its reverse (a double-sided face): their vector areas
+    // cancel, but each is evaluated about its own centre, summed in its own
+    // order, so the sum is rounding, not zero. Normalizing that would give a
+    // direction from noise; below NORMAL_CANCELLATION the largest face's
+    // normal is taken instead. A pentagon beside the double-sided one is
+    // larger at vertex 0, so its normal must win there.
+    use polyddg::dec::NormalSource;
+    let mut rng = Rng::new(5);
+    let mut leftovers = 0;
+    for _ in 0..200 {
+        let (polygon, _) = common::random_polygon_of(&mut rng, 5);
+        let n = polygon.len();
+        let mut positions = polygon.clone();
+        positions.extend(polygon.iter().skip(1).map(|p| p * 3.0 + Vector3::new(0.1, -0.2, 0.3)));
+        let forward: Vec<usize> = (0..n).collect();
+        let big: Vec<usize> = std::iter::once(0).chain(n..2 * n - 1).collect();
+        let mesh = PolyMesh::new(positions, &[forward.clone(), forward.iter().rev().copied().collect(), big]).unwrap();
+        let frames = dec::face_frames(&mesh);
+        let (normals, sources) = dec::vertex_normals_with_sources(&mesh, &frames);
+        let sum = frames[0].vector_area + frames[1].vector_area;
+        leftovers += usize::from(sum.norm() > 0.0);
+        for v in 1..n {
+            assert_eq!(sources[v], NormalSource::LargestFace, "vertex {v}: |Σ a_f| = {:.1e}", sum.norm());
+            assert!(normals[v].dot(&frames[0].normal).abs() > 1.0 - 1e-12, "vertex {v}: {:?}", normals[v]);
+        }
+        assert_eq!(sources[0], NormalSource::VectorAreas);
+        assert!((normals[0] - frames[2].normal).norm() < 1e-12, "vertex 0 takes the pentagon's normal: {:?}", normals[0]);
+    }
+    eprintln!("{leftovers} of 200 reversed pentagons left a rounding residue");
+    assert!(leftovers > 70, "only {leftovers} of 200 reversed pairs left a rounding residue");
+}
+
+#[test]
+fn cancelling_and_degenerate_vertices_take_the_documented_normal_and_its_orientation() {
+    use polyddg::dec::NormalSource;
+    // A flat fold at vertex 0: one triangle of area 2 facing +z, two of area
+    // 1 facing −z; their vector areas sum to exactly zero, and the largest
+    // face (+z) gives the normal, not the smaller ones.
+    let p = |x: f64, y: f64| Vector3::new(x, y, 0.0);
+    let fold = PolyMesh::new(
+        vec![p(0.0, 0.0), p(2.0, 0.0), p(0.0, 2.0), p(-1.0, 0.0), p(0.0, -2.0), p(1.0, -2.0), p(-1.0, 2.0)],
+        &[vec![0, 1, 2], vec![0, 4, 3], vec![0, 3, 6]],
+    )
+    .unwrap();
+    let frames = dec::face_frames(&fold);
+    assert_eq!(frames.iter().map(|f| f.area).collect::<Vec<_>>(), vec![2.0, 1.0, 1.0]);
+    assert_eq!(frames[0].vector_area + frames[1].vector_area + frames[2].vector_area, Vector3::zeros());
+    let (normals, sources) = dec::vertex_normals_with_sources(&fold, &frames);
+    assert_eq!((normals[0], sources[0]), (Vector3::z(), NormalSource::LargestFace));
+    // A bowtie quad in the plane z = 0 whose two lobes cancel but for a
+    // vector area of −5e-14 z, below DEGENERATE_AREA_RATIO · h²: every face
+    // of its vertices is degenerate, so their normal is the least-squares
+    // plane's, ±z, turned along that tiny vector area, −z.
+    let sliver = PolyMesh::new(vec![p(0.0, 0.0), p(1.0, 1.0), p(1.0, 0.0), p(0.0, 1.0 - 1e-13)], &[vec![0, 1, 2, 3]]).unwrap();
+    let frames = dec::face_frames(&sliver);
+    assert!(frames[0].degenerate && frames[0].vector_area.z < 0.0);
+    let (normals, sources) = dec::vertex_normals_with_sources(&sliver, &frames);
+    for v in 0..4 {
+        assert_eq!(sources[v], NormalSource::NeighbourPlane, "vertex {v}");
+        assert!((normals[v] + Vector3::z()).norm() < 1e-12, "vertex {v}: {:?}", normals[v]);
+    }
+}
