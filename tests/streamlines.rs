@@ -68,6 +68,50 @@ fn a_four_field_is_drawn_as_hatching_in_both_directions() {
 }
 
 #[test]
+fn a_three_field_is_drawn_as_three_straight_line_families() {
+    // For odd n a line follows a branch up to sign: a constant 3-field's
+    // lines run straight along 0°, 60° and 120° (either way along each).
+    let mesh = generate::grid_quads(30, 30);
+    let lines = streamlines(&mesh, &constant(&mesh, Vector3::x()), 3, &StreamlineOptions::with_spacing(0.1)).unwrap();
+    let mut families = [0; 3];
+    for k in 0..lines.len() {
+        let line = lines.line(k);
+        let d = (line[line.len() - 1] - line[0]).normalize();
+        let family = (0..3).find(|&j| {
+            let a = j as f64 * std::f64::consts::PI / 3.0;
+            d.dot(&Vector3::new(a.cos(), a.sin(), 0.0)).abs() > 1.0 - 1e-9
+        });
+        let family = family.unwrap_or_else(|| panic!("line {k} runs along {d:?}, no branch of the field"));
+        assert!(line.windows(2).all(|w| (w[1] - w[0]).normalize().dot(&d) > 1.0 - 1e-9), "line {k} bends");
+        families[family] += 1;
+    }
+    println!("3-field: {families:?} lines along 0°, 60°, 120°");
+    assert!(families.iter().all(|&c| c >= 8), "{families:?}");
+}
+
+#[test]
+fn lines_stop_at_the_face_around_a_singularity() {
+    // A source field x − c about a point inside one quad: its corners'
+    // directions disagree, so that face has no direction and no line enters it.
+    let mesh = generate::grid_quads(21, 21);
+    // Near the middle of quad (10, 10): the corners' unit directions sum to
+    // 0.14 in length, below the 0.1 · 4 at which a face is given a direction.
+    let c = Vector3::new(10.54 / 21.0, 10.47 / 21.0, 0.0);
+    let directions: Vec<Vector3<f64>> = mesh.positions().iter().map(|p| p - c).collect();
+    let lines = streamlines(&mesh, &directions, 1, &StreamlineOptions::with_spacing(0.04)).unwrap();
+    let h = 1.0 / 21.0;
+    // Strictly inside the grid cell of c: a line may end on its edges, but
+    // no segment (whose midpoint lies in the face it crosses) may cross it.
+    let (i, j) = ((c.x / h).floor(), (c.y / h).floor());
+    let inside = |p: &Vector3<f64>| p.x > i * h + 1e-9 && p.x < (i + 1.0) * h - 1e-9 && p.y > j * h + 1e-9 && p.y < (j + 1.0) * h - 1e-9;
+    let nearest = lines.points.iter().map(|p| (p - c).norm()).fold(f64::MAX, f64::min);
+    println!("source field: {} lines, nearest point {:.3} h from the singularity", lines.len(), nearest / h);
+    assert!(lines.len() >= 20, "{} lines", lines.len());
+    let crossing = (0..lines.len()).any(|k| lines.line(k).windows(2).any(|w| inside(&((w[0] + w[1]) / 2.0))));
+    assert!(!crossing && !lines.points.iter().any(inside), "a line enters the singular face");
+}
+
+#[test]
 fn a_rotation_gives_circles() {
     let mesh = generate::grid_quads(60, 60);
     let center = Vector3::new(0.5, 0.5, 0.0);
