@@ -35,11 +35,25 @@ fn non_disks_are_refused_with_their_topology() {
 }
 
 #[test]
-fn tutte_embeddings_are_bijective() {
+fn tutte_embeddings_are_bijective_with_the_boundary_by_arc_length() {
     for (name, mesh) in disks() {
         let uv = tutte(&mesh).unwrap();
         assert!(flipped_faces(&mesh, &uv).is_empty(), "{name}: flipped faces {:?}", flipped_faces(&mesh, &uv));
         assert!(uv.iter().all(|u| u.norm() <= 1.0 + 1e-12), "{name}: inside the unit disk");
+        // The boundary on the unit circle by arc length: the turn between
+        // neighbours is 2π times their edge's share of the perimeter.
+        let boundary = &mesh.topology().boundary_loops()[0];
+        let p = mesh.positions();
+        let edge = |i: usize| (p[boundary[(i + 1) % boundary.len()] as usize] - p[boundary[i] as usize]).norm();
+        let perimeter: f64 = (0..boundary.len()).map(edge).sum();
+        let worst = (0..boundary.len())
+            .map(|i| {
+                let (a, b) = (uv[boundary[i] as usize], uv[boundary[(i + 1) % boundary.len()] as usize]);
+                assert!((a.norm() - 1.0).abs() < 1e-12, "{name}: boundary vertex off the circle");
+                ((b.y * a.x - b.x * a.y).atan2(a.dot(&b)).abs() - std::f64::consts::TAU * edge(i) / perimeter).abs()
+            })
+            .fold(0.0, f64::max);
+        assert!(worst < 1e-12, "{name}: a boundary edge's turn is off its share of the perimeter by {worst:.1e}");
     }
 }
 
