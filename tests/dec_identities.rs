@@ -48,6 +48,42 @@ fn d1_d0_vanishes() {
 }
 
 #[test]
+fn d0_differences_low_to_high_and_the_corner_signs_restrict_it_to_each_face() {
+    // (d0 φ)_e = φ_hi − φ_lo on edges stored from the lower vertex id to the
+    // higher, and corner c's sign turns its edge's value into D_f φ = φ_{i+1}
+    // − φ_i along the face. The Laplacian and d1 d0 = 0 hold for −d0 too;
+    // these do not.
+    for (name, mesh) in test_meshes() {
+        let phi: Vec<f64> = (0..mesh.vertex_count()).map(|v| (v * v % 17) as f64 + 0.5 * v as f64).collect();
+        let d0_phi = sparse::mul_vec(&dec::d0(&mesh), &phi);
+        let topology = mesh.topology();
+        for (e, &[lo, hi]) in topology.edges().iter().enumerate() {
+            assert!(lo < hi, "{name}: edge {e} runs from {lo} to {hi}");
+            assert_eq!(d0_phi[e], phi[hi as usize] - phi[lo as usize], "{name}: edge {e}");
+        }
+        let offsets = mesh.face_offsets();
+        for (f, face) in mesh.faces().enumerate() {
+            for i in 0..face.len() {
+                let c = offsets[f] as usize + i;
+                let along = phi[face[(i + 1) % face.len()] as usize] - phi[face[i] as usize];
+                assert_eq!(topology.corner_sign(c) * d0_phi[topology.corner_edge(c)], along, "{name}: face {f}, corner {i}");
+            }
+        }
+    }
+}
+
+#[test]
+fn star2_is_zero_on_degenerate_faces() {
+    // A quad flattened onto a segment (area 1e-14) beside a unit square:
+    // 1/a_f would be huge; star2 documents 0 there.
+    let p = |x: f64, y: f64| Vector3::new(x, y, 0.0);
+    let positions = vec![p(0.0, 0.0), p(1.0, 0.0), p(1.0, 1.0), p(0.0, 1.0), p(2.0, 0.0), p(3.0, 0.0), p(2.5, 1e-14)];
+    let mesh = PolyMesh::new(positions, &[vec![0, 1, 2, 3], vec![1, 4, 5, 6]]).unwrap();
+    assert!(dec::face_frames(&mesh)[1].degenerate);
+    assert_eq!(sparse::diagonal_of(&dec::star2(&mesh)), vec![1.0, 0.0]);
+}
+
+#[test]
 fn laplacian_is_d0t_star1_d0_and_divergence_of_gradient() {
     for (name, mesh) in test_meshes() {
         for lambda in [0.5, 1.0, 2.0] {
