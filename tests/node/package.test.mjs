@@ -244,6 +244,37 @@ test("solves report progress and can be cancelled; prepared solvers reuse and wa
   mesh.free();
 });
 
+test("principal directions follow a torus' meridians (d1, κ1 = 1/r) and parallels (d2)", () => {
+  // Sheared quads, so the frames do not line up with either direction.
+  const [R, r, nu, nv] = [1, 0.4, 96, 48];
+  const positions = [];
+  for (let j = 0; j < nv; j++) {
+    for (let i = 0; i < nu; i++) {
+      const [u, v] = [((i + 0.5 * j) / nu) * 2 * Math.PI, (j / nv) * 2 * Math.PI];
+      positions.push((R + r * Math.cos(v)) * Math.cos(u), (R + r * Math.cos(v)) * Math.sin(u), r * Math.sin(v));
+    }
+  }
+  // Ring nv is ring 0 shifted by nv / 2 cells.
+  const id = (i, j) => (j === nv ? (i + nv / 2) % nu : j * nu + (i % nu));
+  const faces = [];
+  for (let j = 0; j < nv; j++) for (let i = 0; i < nu; i++) faces.push(id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
+  const mesh = Mesh.fromArrays(positions, new Uint32Array(nu * nv).fill(4), faces);
+  const { k1, k2, d1, d2 } = mesh.principalCurvatures();
+  let [worstAngle, worstValue] = [0, 0];
+  for (let w = 0; w < mesh.vertexCount; w++) {
+    const [x, y, z] = positions.slice(3 * w, 3 * w + 3);
+    const [u, v] = [Math.atan2(y, x), Math.atan2(z, Math.hypot(x, y) - R)];
+    const parallel = [-Math.sin(u), Math.cos(u), 0];
+    const meridian = [-Math.sin(v) * Math.cos(u), -Math.sin(v) * Math.sin(u), Math.cos(v)];
+    const along = (d, e) => Math.abs(d[3 * w] * e[0] + d[3 * w + 1] * e[1] + d[3 * w + 2] * e[2]);
+    worstAngle = Math.max(worstAngle, 1 - along(d1, meridian), 1 - along(d2, parallel));
+    worstValue = Math.max(worstValue, Math.abs(k1[w] - 1 / r), Math.abs(k2[w] - Math.cos(v) / (R + r * Math.cos(v))));
+  }
+  // Measured 1 − |cos| 1.9e-6 and 7.3e-3.
+  assert.ok(worstAngle < 4e-6 && worstValue < 1.5e-2, `directions off by 1 − |cos| ${worstAngle}, values by ${worstValue}`);
+  mesh.free();
+});
+
 test("shape operator curvatures and the covariant derivative", () => {
   const mesh = Mesh.fromObj(readFileSync(new URL("./meshes/hexaSphere.obj", import.meta.url), "utf8"));
   const { mean, gaussian } = mesh.faceCurvatures();
