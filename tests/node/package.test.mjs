@@ -275,6 +275,32 @@ test("principal directions follow a torus' meridians (d1, κ1 = 1/r) and paralle
   mesh.free();
 });
 
+test("covariantDerivative is row = derivative direction, exact for linear fields on planar polygons", () => {
+  // u = (a x + b y, c x + d y, 0) on a jittered planar quad grid: on every
+  // face ∂u/∂x = (a, c) and ∂u/∂y = (b, d), so the row-major tensor is
+  // [[a, c, 0], [b, d, 0], [0, 0, 0]].
+  const n = 8;
+  const positions = [];
+  for (let j = 0; j <= n; j++) {
+    for (let i = 0; i <= n; i++) {
+      const inner = i > 0 && i < n && j > 0 && j < n;
+      positions.push(i / n + (inner ? 0.03 * Math.sin(7 * i + 3 * j) : 0), j / n + (inner ? 0.03 * Math.cos(5 * i - 2 * j) : 0), 0);
+    }
+  }
+  const faces = [];
+  for (let j = 0; j < n; j++) for (let i = 0; i < n; i++) faces.push(j * (n + 1) + i, j * (n + 1) + i + 1, (j + 1) * (n + 1) + i + 1, (j + 1) * (n + 1) + i);
+  const mesh = Mesh.fromArrays(positions, new Uint32Array(n * n).fill(4), faces);
+  const [a, b, c, d] = [0.7, -1.3, 2.1, 0.4];
+  const u = new Float64Array(positions.length);
+  for (let v = 0; v < mesh.vertexCount; v++) u.set([a * positions[3 * v] + b * positions[3 * v + 1], c * positions[3 * v] + d * positions[3 * v + 1], 0], 3 * v);
+  const grad = mesh.covariantDerivative(u);
+  const expected = [a, c, 0, b, d, 0, 0, 0, 0];
+  let worst = 0;
+  for (let f = 0; f < mesh.faceCount; f++) for (let k = 0; k < 9; k++) worst = Math.max(worst, Math.abs(grad[9 * f + k] - expected[k]));
+  assert.ok(worst < 1e-12, `off the linear field's derivative by ${worst}`);
+  mesh.free();
+});
+
 test("shape operator curvatures and the covariant derivative", () => {
   const mesh = Mesh.fromObj(readFileSync(new URL("./meshes/hexaSphere.obj", import.meta.url), "utf8"));
   const { mean, gaussian } = mesh.faceCurvatures();
