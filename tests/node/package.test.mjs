@@ -416,6 +416,28 @@ test("three.js BufferGeometry arrays: display triangles, polygon edges, and back
   mesh.free();
 });
 
+test("deformationGradients are row r = ∂Y/∂x_r: an affine pose of a planar grid", () => {
+  // Y = A x on the plane z = 0: on every face the rows for x and y are
+  // (A₀₀, A₁₀, A₂₀) and (A₀₁, A₁₁, A₂₁), and the normal row is zero.
+  const n = 6;
+  const positions = [];
+  for (let j = 0; j <= n; j++) for (let i = 0; i <= n; i++) positions.push(i / n + 0.02 * Math.sin(3 * i * j), j / n, 0);
+  const faces = [];
+  for (let j = 0; j < n; j++) for (let i = 0; i < n; i++) faces.push(j * (n + 1) + i, j * (n + 1) + i + 1, (j + 1) * (n + 1) + i + 1, (j + 1) * (n + 1) + i);
+  const mesh = Mesh.fromArrays(positions, new Uint32Array(n * n).fill(4), faces);
+  const A = [[1.2, -0.4, 0.3], [0.5, 0.9, -0.7], [0.8, 0.1, 1.1]];
+  const Y = new Float64Array(positions.length);
+  for (let v = 0; v < mesh.vertexCount; v++) {
+    for (let c = 0; c < 3; c++) Y[3 * v + c] = A[c][0] * positions[3 * v] + A[c][1] * positions[3 * v + 1] + A[c][2] * positions[3 * v + 2];
+  }
+  const G = mesh.deformationGradients(Y);
+  const expected = [A[0][0], A[1][0], A[2][0], A[0][1], A[1][1], A[2][1], 0, 0, 0];
+  let worst = 0;
+  for (let f = 0; f < mesh.faceCount; f++) for (let k = 0; k < 9; k++) worst = Math.max(worst, Math.abs(G[9 * f + k] - expected[k]));
+  assert.ok(worst < 1e-12, `off the affine pose's gradient by ${worst}`);
+  mesh.free();
+});
+
 test("deformation gradients and Poisson editing (Eq. 21)", () => {
   const mesh = Mesh.fromObj(spot);
   const X = mesh.positions();
