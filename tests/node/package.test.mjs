@@ -416,7 +416,7 @@ test("three.js BufferGeometry arrays: display triangles, polygon edges, and back
   mesh.free();
 });
 
-test("deformationGradients are row r = ∂Y/∂x_r: an affine pose of a planar grid", () => {
+test("deformationGradients are row r = ∂Y/∂x_r, and poissonEditing reads them so: an affine pose of a planar grid", () => {
   // Y = A x on the plane z = 0: on every face the rows for x and y are
   // (A₀₀, A₁₀, A₂₀) and (A₀₁, A₁₁, A₂₁), and the normal row is zero.
   const n = 6;
@@ -435,6 +435,10 @@ test("deformationGradients are row r = ∂Y/∂x_r: an affine pose of a planar g
   let worst = 0;
   for (let f = 0; f < mesh.faceCount; f++) for (let k = 0; k < 9; k++) worst = Math.max(worst, Math.abs(G[9 * f + k] - expected[k]));
   assert.ok(worst < 1e-12, `off the affine pose's gradient by ${worst}`);
+  // Its completed Jacobians, read back in the same layout, give the pose back (Eq. 21).
+  const edited = mesh.poissonEditing(mesh.deformationGradients(Y, { complete: true }), { fixedVertices: [0], fixedPositions: Y.subarray(0, 3) });
+  const drift = edited.reduce((m, y, i) => Math.max(m, Math.abs(y - Y[i])), 0);
+  assert.ok(drift < 3e-14, `Poisson editing moves the affine pose by ${drift}`); // measured 1.5e-14
   mesh.free();
 });
 
