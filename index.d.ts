@@ -448,7 +448,7 @@ export interface CleanedMesh {
 export interface Distortion {
   /** Quasi-conformal distortion σ₁/σ₂ ≥ 1 of the face's deformation gradient; NaN on faces whose rest polygon is degenerate. */
   conformal: Float64Array;
-  /** Area distortion σ₁σ₂; NaN on faces whose rest polygon is degenerate. */
+  /** Area distortion σ₁σ₂, unsigned (a face the map flips has a positive value too); NaN on faces whose rest polygon is degenerate. */
   area: Float64Array;
 }
 

@@ -526,6 +526,23 @@ test("suggestive contours and silhouettes follow the camera", () => {
   mesh.free();
 });
 
+/** The signed area of each face's parameter polygon (shoelace), uv 2 per vertex. */
+function uvSignedAreas(mesh, uv) {
+  const [sizes, ids] = [mesh.faceSizes(), mesh.faceVertices()];
+  const areas = [];
+  let start = 0;
+  for (const n of sizes) {
+    let twice = 0;
+    for (let i = 0; i < n; i++) {
+      const [a, b] = [ids[start + i], ids[start + ((i + 1) % n)]];
+      twice += uv[2 * a] * uv[2 * b + 1] - uv[2 * b] * uv[2 * a + 1];
+    }
+    areas.push(twice / 2);
+    start += n;
+  }
+  return areas;
+}
+
 test("Tutte and ARAP parameterizations of a disk, with distortion", () => {
   const mesh = Mesh.fromObj(readFileSync(new URL("./meshes/tetris.obj", import.meta.url), "utf8"));
   const tutte = mesh.tutteEmbedding();
@@ -540,7 +557,11 @@ test("Tutte and ARAP parameterizations of a disk, with distortion", () => {
   assert.throws(() => mesh.arapParameterization({ solver: "cholmod" }), /unknown solver 'cholmod' \(expected "auto", "direct" or "amg"\)/);
   const { conformal, area } = mesh.parameterizationDistortion(uv);
   assert.equal(conformal.length, mesh.faceCount);
-  assert.ok(conformal.every((c) => c >= 1 - 1e-9) && area.every((a) => a > 0), "no flipped faces");
+  assert.ok(conformal.every((c) => c >= 1 - 1e-9) && area.every((a) => a > 0));
+  // No face flipped: every parameter polygon keeps its counter-clockwise turn
+  // (σ₁σ₂ is unsigned and cannot tell).
+  const flipped = uvSignedAreas(mesh, uv).filter((a) => !(a > 0)).length;
+  assert.equal(flipped, 0, `${flipped} flipped faces`);
   assert.throws(() => Mesh.fromObj(spot).tutteEmbedding(), /one boundary loop, genus 0\); this mesh has 1 component\(s\), 0 boundary loop\(s\)/);
   assert.throws(() => mesh.parameterizationDistortion(uv.subarray(2)), /2 values per vertex/);
   mesh.free();
@@ -559,6 +580,7 @@ test("spectral conformal and projected Newton parameterizations of an opened clo
   const total = weights.reduce((s, a) => s + a, 0);
   const meanConformal = conformal.reduce((s, c, f) => s + c * weights[f], 0) / total;
   assert.ok(area.every((a) => a > 0) && meanConformal < 1.1, `mean quasi-conformal distortion ${meanConformal}`);
+  assert.ok(uvSignedAreas(mesh, conformalMap.uv).every((a) => a > 0), "the spectral map flips no face");
   // Factored by default (no CG); multigrid CG reaches the same eigenvalue.
   const iterated = mesh.spectralConformal({ solver: "amg" });
   assert.equal(conformalMap.linearIterations, 0);
@@ -568,6 +590,7 @@ test("spectral conformal and projected Newton parameterizations of an opened clo
   const newton = mesh.minimizeDistortion({ energy: "symmetric-dirichlet" });
   assert.ok(newton.iterations < 100 && newton.gradientNorm < 1e-4);
   assert.ok(newton.energies.every((e, i) => i === 0 || e < newton.energies[i - 1]), "monotone decrease");
+  assert.ok(uvSignedAreas(mesh, newton.uv).every((a) => a > 0), "projected Newton flips no face");
   assert.throws(() => mesh.minimizeDistortion({ energy: "dirichlet" }), /unknown energy "dirichlet"/);
   assert.throws(() => mesh.minimizeDistortion({ initial: [0, 1] }), /2 values per vertex/);
   assert.throws(() => mesh.spectralConformal({ area: "boundary" }), /unknown area term/);

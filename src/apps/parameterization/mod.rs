@@ -93,7 +93,8 @@ pub fn flipped_faces(mesh: &PolyMesh, uv: &[Vector2<f64>]) -> Vec<usize> {
 pub struct Distortion {
     /// Quasi-conformal distortion σ₁ / σ₂ (1 for a conformal map).
     pub conformal: f64,
-    /// Area distortion σ₁ σ₂ (1 for an area-preserving map).
+    /// Area distortion σ₁ σ₂ (1 for an area-preserving map), unsigned: a
+    /// face the map flips has a positive value too ([`flipped_faces`] finds those).
     pub area: f64,
 }
 
