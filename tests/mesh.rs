@@ -1,5 +1,7 @@
 //! PolyMesh validation, topology and diagnostics.
 
+mod common;
+
 use nalgebra::Vector3;
 use polyddg::{dec, generate, MeshError, PolyMesh};
 
@@ -266,4 +268,43 @@ fn rust_operators_curvatures_editing_and_contours_hold_from_1e_minus_75_to_1e75(
         }
     }
     assert!(worst < 6e-14, "an output drifts by {worst:.1e} from its unit-scale value");
+}
+
+#[test]
+fn display_triangles_tile_non_convex_polygons_exactly() {
+    // Star-shaped polygons (random radii: mostly non-convex) tilted into 3D and started at a random corner: every
+    // triangle keeps the polygon's orientation and the triangles' areas sum
+    // to the polygon's, so none lies outside it or overlaps another. An ear
+    // cut at a reflex corner would be reversed; one that holds another corner
+    // would overlap.
+    use polyddg::mesh::display_triangles;
+    let mut rng = common::Rng::new(21);
+    let mut uniform = || rng.uniform();
+    let mut reflex_polygons = 0;
+    for trial in 0..300 {
+        let n = 5 + trial % 20;
+        // Increasing angles less than π apart about the origin, which sees
+        // every edge: the polygon is simple.
+        let angles: Vec<f64> = (0..n).map(|i| (i as f64 + 0.8 * uniform()) / n as f64 * std::f64::consts::TAU).collect();
+        let tilt = nalgebra::Rotation3::from_euler_angles(uniform() * 3.0, uniform() * 3.0, uniform() * 3.0);
+        let flat: Vec<Vector3<f64>> = angles.iter().map(|a| Vector3::new(a.cos(), a.sin(), 0.0) * (0.3 + 0.7 * uniform())).collect();
+        let start = trial % n;
+        let positions: Vec<Vector3<f64>> = (0..n).map(|i| tilt * flat[(start + i) % n]).collect();
+        let normal = tilt * Vector3::z();
+        let signed = |a: &Vector3<f64>, b: &Vector3<f64>, c: &Vector3<f64>| (b - a).cross(&(c - a)).dot(&normal) / 2.0;
+        let polygon_area: f64 = (1..n - 1).map(|i| signed(&positions[0], &positions[i], &positions[i + 1])).sum();
+        reflex_polygons += usize::from((0..n).any(|i| signed(&positions[(i + n - 1) % n], &positions[i], &positions[(i + 1) % n]) < 0.0));
+        let mesh = PolyMesh::new(positions.clone(), &[(0..n).collect::<Vec<usize>>()]).unwrap();
+        let triangles = display_triangles(&mesh);
+        assert_eq!(triangles.faces.len(), n - 2, "trial {trial}");
+        let mut total = 0.0;
+        for t in triangles.indices.chunks(3) {
+            let area = signed(&positions[t[0] as usize], &positions[t[1] as usize], &positions[t[2] as usize]);
+            assert!(area > 0.0, "trial {trial}: triangle {t:?} is reversed (area {area:e})");
+            total += area;
+        }
+        assert!((total - polygon_area).abs() < 1e-12 * polygon_area, "trial {trial}: triangles cover {total}, the polygon {polygon_area}");
+    }
+    eprintln!("{reflex_polygons} of 300 polygons have a reflex corner");
+    assert!(reflex_polygons > 200, "only {reflex_polygons} of 300 polygons have a reflex corner");
 }
