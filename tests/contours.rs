@@ -1,5 +1,7 @@
 //! Suggestive contours and silhouettes (§7.2, Fig. 11).
 
+mod common;
+
 use nalgebra::Vector3;
 use polyddg::apps::contours::{contours, ContourExtractor};
 use polyddg::apps::level_set::zero_level_set;
@@ -75,33 +77,23 @@ fn level_sets_are_traced_per_polygon() {
     }
 }
 
-/// The angles (u, v) and the outward unit normal of the smooth torus of
-/// major radius R at the torus point nearest `p`.
-fn torus_angles_and_normal(major: f64, p: &Vector3<f64>) -> (f64, f64, Vector3<f64>) {
-    let u = p.y.atan2(p.x);
-    let v = p.z.atan2((p.x * p.x + p.y * p.y).sqrt() - major);
-    (u, v, Vector3::new(v.cos() * u.cos(), v.cos() * u.sin(), v.sin()))
-}
-
 /// The view vector x − o projected on the smooth torus' tangent plane at `p`,
 /// and |x − o|.
-fn torus_projected_view(major: f64, camera: &Vector3<f64>, p: &Vector3<f64>) -> (Vector3<f64>, f64) {
-    let (_, _, normal) = torus_angles_and_normal(major, p);
+fn torus_projected_view(major: f64, minor: f64, camera: &Vector3<f64>, p: &Vector3<f64>) -> (Vector3<f64>, f64) {
+    let normal = common::nearest_torus_point(major, minor, p).normal;
     let view = p - camera;
     (view - normal * normal.dot(&view), view.norm())
 }
 
 /// Radial curvature of the smooth torus (R, r) at the torus point nearest
 /// `p`, seen from `camera`: κ_r = κ_v cos²φ + κ_u sin²φ with the meridian
-/// curvature κ_v = 1/r, the parallel one κ_u = cos v / (R + r cos v) and φ
-/// the angle from the meridian to the projected view vector.
+/// curvature κ_v and the parallel one κ_u, φ the angle from the meridian to
+/// the projected view vector.
 fn torus_radial_curvature(major: f64, minor: f64, camera: &Vector3<f64>, p: &Vector3<f64>) -> f64 {
-    let (u, v, normal) = torus_angles_and_normal(major, p);
-    let along_parallel = Vector3::new(-u.sin(), u.cos(), 0.0);
-    let along_meridian = normal.cross(&along_parallel);
-    let (tangent, _) = torus_projected_view(major, camera, &generate::torus_point(major, minor, u, v));
-    let (c, s) = (tangent.dot(&along_meridian), tangent.dot(&along_parallel));
-    (c * c / minor + s * s * v.cos() / (major + minor * v.cos())) / (c * c + s * s)
+    let torus = common::nearest_torus_point(major, minor, p);
+    let (tangent, _) = torus_projected_view(major, minor, camera, &torus.point);
+    let (c, s) = (tangent.dot(&torus.meridian), tangent.dot(&torus.parallel));
+    (c * c * torus.meridian_curvature + s * s * torus.parallel_curvature) / (c * c + s * s)
 }
 
 #[test]
@@ -121,7 +113,7 @@ fn suggestive_contours_of_a_torus_lie_where_its_smooth_radial_curvature_vanishes
     let worst = points
         .iter()
         .filter(|p| {
-            let (w, distance) = torus_projected_view(major, &camera, p);
+            let (w, distance) = torus_projected_view(major, minor, &camera, p);
             w.norm() > 0.25 * distance
         })
         .map(|p| torus_radial_curvature(major, minor, &camera, p).abs())
@@ -130,7 +122,7 @@ fn suggestive_contours_of_a_torus_lie_where_its_smooth_radial_curvature_vanishes
     let grows = points
         .iter()
         .filter(|p| {
-            let step = torus_projected_view(major, &camera, p).0.normalize() * 1e-4;
+            let step = torus_projected_view(major, minor, &camera, p).0.normalize() * 1e-4;
             torus_radial_curvature(major, minor, &camera, &(**p + step)) > torus_radial_curvature(major, minor, &camera, &(**p - step))
         })
         .count();

@@ -327,18 +327,6 @@ fn a_connection_built_on_given_frames_is_the_levi_civita_one() {
     assert!(error.contains("frames for"), "{error}");
 }
 
-/// The smooth torus (R = 1, r = 0.4) at the torus point nearest `p`: the
-/// meridian direction, of curvature 1/r (κ₁), and the parallel direction, of
-/// curvature cos v / (R + r cos v) (κ₂).
-fn torus_principal_frame(p: &Vector3<f64>) -> ([Vector3<f64>; 2], [f64; 2]) {
-    let (major, minor) = (1.0, 0.4);
-    let u = p.y.atan2(p.x);
-    let v = p.z.atan2((p.x * p.x + p.y * p.y).sqrt() - major);
-    let normal = Vector3::new(v.cos() * u.cos(), v.cos() * u.sin(), v.sin());
-    let parallel = Vector3::new(-u.sin(), u.cos(), 0.0);
-    ([normal.cross(&parallel), parallel], [1.0 / minor, v.cos() / (major + minor * v.cos())])
-}
-
 #[test]
 fn principal_directions_follow_the_meridians_and_parallels_of_a_torus() {
     // Mean and Gaussian curvature do not see the principal directions; here
@@ -366,7 +354,8 @@ fn principal_directions_follow_the_meridians_and_parallels_of_a_torus() {
         let points = c.faces.iter().map(|f| f.center).zip(&faces).chain(mesh.positions().iter().copied().zip(&vertices));
         let (mut worst_angle, mut worst_value) = (0.0f64, 0.0f64);
         for (p, k) in points {
-            let (directions, principal) = torus_principal_frame(&p);
+            let torus = common::nearest_torus_point(1.0, 0.4, &p);
+            let (directions, principal) = ([torus.meridian, torus.parallel], [torus.meridian_curvature, torus.parallel_curvature]);
             for i in 0..2 {
                 assert!((k.directions[i].norm() - 1.0).abs() < 1e-12, "{tiling:?}: d{} is not a unit vector", i + 1);
                 worst_angle = worst_angle.max(k.directions[i].cross(&directions[i]).norm());

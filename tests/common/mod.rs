@@ -83,3 +83,31 @@ pub fn relative_residual(a: &polyddg::Csr, x: &[f64], b: &[f64]) -> f64 {
     let r: f64 = ax.iter().zip(b).map(|(p, q)| (p - q).powi(2)).sum::<f64>().sqrt();
     r / b.iter().map(|v| v * v).sum::<f64>().sqrt()
 }
+
+/// The smooth torus of radii (R, r) at the torus point nearest some point:
+/// the unit normal, the meridian and parallel directions (its principal
+/// directions) and their curvatures 1/r and cos v / (R + r cos v).
+pub struct TorusPoint {
+    pub point: Vector3<f64>,
+    pub normal: Vector3<f64>,
+    pub meridian: Vector3<f64>,
+    pub parallel: Vector3<f64>,
+    pub meridian_curvature: f64,
+    pub parallel_curvature: f64,
+}
+
+/// [`TorusPoint`] nearest `p` on the torus of radii (`major`, `minor`) about the z axis.
+pub fn nearest_torus_point(major: f64, minor: f64, p: &Vector3<f64>) -> TorusPoint {
+    let u = p.y.atan2(p.x);
+    let v = p.z.atan2((p.x * p.x + p.y * p.y).sqrt() - major);
+    let normal = Vector3::new(v.cos() * u.cos(), v.cos() * u.sin(), v.sin());
+    let parallel = Vector3::new(-u.sin(), u.cos(), 0.0);
+    TorusPoint {
+        point: polyddg::generate::torus_point(major, minor, u, v),
+        normal,
+        meridian: normal.cross(&parallel),
+        parallel,
+        meridian_curvature: 1.0 / minor,
+        parallel_curvature: v.cos() / (major + minor * v.cos()),
+    }
+}
