@@ -275,21 +275,30 @@ test("principal directions follow a torus' meridians (d1, κ1 = 1/r) and paralle
   mesh.free();
 });
 
+/**
+ * The n×n quad grid of [0, 1]² in the plane z = 0, vertex (i, j) moved by
+ * `offset(i, j)` = [dx, dy]: its flat positions and the mesh.
+ */
+function planarQuadGrid(n, offset) {
+  const positions = [];
+  for (let j = 0; j <= n; j++) {
+    for (let i = 0; i <= n; i++) {
+      const [dx, dy] = offset(i, j);
+      positions.push(i / n + dx, j / n + dy, 0);
+    }
+  }
+  const faces = [];
+  for (let j = 0; j < n; j++) for (let i = 0; i < n; i++) faces.push(j * (n + 1) + i, j * (n + 1) + i + 1, (j + 1) * (n + 1) + i + 1, (j + 1) * (n + 1) + i);
+  return { positions, mesh: Mesh.fromArrays(positions, new Uint32Array(n * n).fill(4), faces) };
+}
+
 test("covariantDerivative is row = derivative direction, exact for linear fields on planar polygons", () => {
   // u = (a x + b y, c x + d y, 0) on a jittered planar quad grid: on every
   // face ∂u/∂x = (a, c) and ∂u/∂y = (b, d), so the row-major tensor is
   // [[a, c, 0], [b, d, 0], [0, 0, 0]].
   const n = 8;
-  const positions = [];
-  for (let j = 0; j <= n; j++) {
-    for (let i = 0; i <= n; i++) {
-      const inner = i > 0 && i < n && j > 0 && j < n;
-      positions.push(i / n + (inner ? 0.03 * Math.sin(7 * i + 3 * j) : 0), j / n + (inner ? 0.03 * Math.cos(5 * i - 2 * j) : 0), 0);
-    }
-  }
-  const faces = [];
-  for (let j = 0; j < n; j++) for (let i = 0; i < n; i++) faces.push(j * (n + 1) + i, j * (n + 1) + i + 1, (j + 1) * (n + 1) + i + 1, (j + 1) * (n + 1) + i);
-  const mesh = Mesh.fromArrays(positions, new Uint32Array(n * n).fill(4), faces);
+  const inner = (i, j) => i > 0 && i < n && j > 0 && j < n;
+  const { positions, mesh } = planarQuadGrid(n, (i, j) => (inner(i, j) ? [0.03 * Math.sin(7 * i + 3 * j), 0.03 * Math.cos(5 * i - 2 * j)] : [0, 0]));
   const [a, b, c, d] = [0.7, -1.3, 2.1, 0.4];
   const u = new Float64Array(positions.length);
   for (let v = 0; v < mesh.vertexCount; v++) u.set([a * positions[3 * v] + b * positions[3 * v + 1], c * positions[3 * v] + d * positions[3 * v + 1], 0], 3 * v);
@@ -419,12 +428,7 @@ test("three.js BufferGeometry arrays: display triangles, polygon edges, and back
 test("deformationGradients are row r = ∂Y/∂x_r, and poissonEditing reads them so: an affine pose of a planar grid", () => {
   // Y = A x on the plane z = 0: on every face the rows for x and y are
   // (A₀₀, A₁₀, A₂₀) and (A₀₁, A₁₁, A₂₁), and the normal row is zero.
-  const n = 6;
-  const positions = [];
-  for (let j = 0; j <= n; j++) for (let i = 0; i <= n; i++) positions.push(i / n + 0.02 * Math.sin(3 * i * j), j / n, 0);
-  const faces = [];
-  for (let j = 0; j < n; j++) for (let i = 0; i < n; i++) faces.push(j * (n + 1) + i, j * (n + 1) + i + 1, (j + 1) * (n + 1) + i + 1, (j + 1) * (n + 1) + i);
-  const mesh = Mesh.fromArrays(positions, new Uint32Array(n * n).fill(4), faces);
+  const { positions, mesh } = planarQuadGrid(6, (i, j) => [0.02 * Math.sin(3 * i * j), 0]);
   const A = [[1.2, -0.4, 0.3], [0.5, 0.9, -0.7], [0.8, 0.1, 1.1]];
   const Y = new Float64Array(positions.length);
   for (let v = 0; v < mesh.vertexCount; v++) {
