@@ -141,6 +141,24 @@ fn lemma9_inner_product_is_spd_scale_invariant_and_constant_precise() {
 }
 
 #[test]
+fn heights_are_the_offsets_from_the_plane_through_the_centre() {
+    // h_f = (X_f − 1 c_fᵗ) n_f: zero mean (c_f is the vertex mean), unchanged
+    // by a translation, and each vertex minus its height lies in that plane.
+    // Lemma 10 below cannot see an error by a constant (D_f removes it).
+    for_random_faces(17, |f, scale, rng| {
+        let h = f.heights();
+        assert!(h.sum().abs() < TOL * scale * f.degree() as f64, "heights sum to {:.1e}", h.sum());
+        for (p, &hi) in f.vertices().iter().zip(h.iter()) {
+            let in_plane = p - f.normal() * hi - f.center();
+            assert!(in_plane.dot(&f.normal()).abs() < TOL * scale);
+        }
+        let shift = Vector3::new(rng.range(-50.0, 50.0), rng.range(-50.0, 50.0), rng.range(-50.0, 50.0));
+        let moved = Face::new(f.vertices().iter().map(|p| p + shift).collect()).unwrap();
+        assert!((moved.heights() - &h).amax() < TOL * 100.0 * scale.max(1.0));
+    });
+}
+
+#[test]
 fn lemma10_heights_lie_in_the_image_of_the_projection() {
     // P_f D_f h_f = D_f h_f.
     for_random_faces(11, |f, scale, _| {
