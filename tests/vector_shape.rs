@@ -115,6 +115,17 @@ fn covariant_derivative_is_linear_precise_on_planar_meshes() {
             // World tensor: row = derivative direction, column = component: ∂_i u_j = A_ji.
             let world = face_tensor_to_world(&c, f, m);
             assert!((world - a.transpose()).norm() < 1e-12, "face {f}");
+            // The quantities read from it (§5.2): div u = tr A = 0.8, curl u =
+            // ∂₁u₂ − ∂₂u₁ = A₂₁ − A₁₂ = 2.0, the Killing part ½(A + Aᵗ), and the
+            // derivative along s, A s.
+            assert!((vector::divergence(m) - 0.8).abs() < 1e-12, "face {f}: divergence {}", vector::divergence(m));
+            assert!((vector::curl(m) - 2.0).abs() < 1e-12, "face {f}: curl {}", vector::curl(m));
+            let killing = face_tensor_to_world(&c, f, &vector::killing(m));
+            assert!((killing - (a + a.transpose()) * 0.5).norm() < 1e-12, "face {f}: Killing part");
+            let frame = c.face_frames[f];
+            let along = Vector3::new(0.6, -1.7, 0.0);
+            let derivative = frame * vector::directional_derivative(m, &(frame.transpose() * along));
+            assert!((derivative - a * along).norm() < 1e-12, "face {f}: derivative along s off by {:.1e}", (derivative - a * along).norm());
         }
     }
 }
