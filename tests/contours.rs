@@ -4,7 +4,7 @@ mod common;
 
 use nalgebra::Vector3;
 use polyddg::apps::contours::{contours, ContourExtractor};
-use polyddg::apps::level_set::zero_level_set;
+use polyddg::apps::level_set::{level_sets, zero_level_set};
 use polyddg::generate;
 
 #[test]
@@ -74,6 +74,25 @@ fn level_sets_are_traced_per_polygon() {
         for p in s {
             assert!((p.x - 0.55).abs() < 1e-12);
         }
+    }
+}
+
+#[test]
+fn isolines_along_rows_of_edges_are_traced_once() {
+    // φ = 10 y on a 10 × 10 grid of the unit square: every interior level
+    // k = 1 … 9 runs along a row of edges, where each vertex is exactly at the
+    // level. It is traced once, by the faces below it (the values at the level
+    // count as positive there, so the faces above have no crossing), as ten
+    // segments of length 0.1 covering [0, 1].
+    let grid = generate::grid_quads(10, 10);
+    let phi: Vec<f64> = grid.positions().iter().map(|p| (10.0 * p.y).round()).collect();
+    let segments = level_sets(&grid, &phi, 1.0, usize::MAX).unwrap();
+    for k in 1..10 {
+        let y = k as f64 / 10.0;
+        let on_level: Vec<_> = segments.iter().filter(|s| (s[0].y - y).abs() < 1e-12 && (s[1].y - y).abs() < 1e-12).collect();
+        assert_eq!(on_level.len(), 10, "level {k}: {} segments", on_level.len());
+        let length: f64 = on_level.iter().map(|s| (s[1] - s[0]).norm()).sum();
+        assert!((length - 1.0).abs() < 1e-12, "level {k}: length {length}");
     }
 }
 
