@@ -266,3 +266,26 @@ fn coarsening_stops_where_galerkin_products_turn_dense() {
     eprintln!("θ = 0.25: {} CG iterations", solution.iterations);
     assert!(solution.residual < 1e-8);
 }
+
+#[test]
+fn a_tolerance_below_reach_is_refused_and_not_reported_met() {
+    // The nearly singular system above stalls near a true relative residual of
+    // 1e-12 (measured 0.9–2.5e-12) while CG's recurrence keeps falling: asked
+    // for 1e-14, every preconditioner's recurrence claims it, and the solve
+    // throws, because the true residual misses it by more than 10× (89–250×).
+    let mesh = generate::grid_quads(40, 40);
+    let a = &laplacian(&mesh, 1.0).unwrap() + &star0(&mesh).map(|v| v * 1e-3);
+    let b: Vec<f64> = (0..a.rows()).map(|i| ((i * 7) % 11) as f64 - 5.0).collect();
+    for kind in [PreconditionerKind::Jacobi, PreconditionerKind::IncompleteCholesky, PreconditionerKind::Amg] {
+        match solve_symmetric(&a, &b, None, kind, &PcgOptions { tolerance: 1e-14, ..PcgOptions::default() }) {
+            Err(SolveError::Inaccurate { actual, claimed, tolerance }) => {
+                assert!(claimed <= tolerance, "{kind:?}: the recurrence claimed {claimed:.1e}");
+                assert!(actual > 10.0 * tolerance && actual < 1e-11, "{kind:?}: true residual {actual:.1e}");
+            }
+            other => panic!("{kind:?}: {other:?}"),
+        }
+        // Asked for what it can reach, it succeeds and reports the true residual.
+        let solution = solve_symmetric(&a, &b, None, kind, &PcgOptions { tolerance: 1e-11, ..PcgOptions::default() }).unwrap();
+        assert!(solution.residual <= 1e-10 && (solution.residual - true_residual(&a, &solution.x, &b)).abs() <= 1e-3 * solution.residual);
+    }
+}
