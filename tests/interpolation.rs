@@ -153,6 +153,28 @@ fn components_without_values_are_nan_and_build_nothing() {
 }
 
 #[test]
+fn vertices_in_no_face_keep_a_given_value_and_are_nan_otherwise() {
+    // A 3 × 3 quad grid (16 vertices) and two vertices in no face: the one given
+    // a value returns it, the other is NaN, and the grid is interpolated as
+    // without them (here x, linear, from its values on the boundary).
+    let grid = generate::grid_quads(3, 3);
+    let mut positions = grid.positions().to_vec();
+    positions.extend([Vector3::new(2.0, 2.0, 1.0), Vector3::new(-1.0, 3.0, 0.0)]);
+    let faces: Vec<Vec<usize>> = grid.faces().map(|f| f.iter().map(|&v| v as usize).collect()).collect();
+    let mesh = PolyMesh::new(positions, &faces).unwrap();
+    let boundary = (0..16).filter(|v| ![5, 6, 9, 10].contains(v)).map(|v| (v, grid.positions()[v].x));
+    for solver in [LinearSolver::Direct, LinearSolver::Multigrid] {
+        let mut given: Vec<(usize, f64)> = boundary.clone().collect();
+        given.push((16, 7.5));
+        let u = ScalarInterpolator::new(&mesh, 1.0, solver).unwrap().interpolate(&mesh, &given).unwrap();
+        assert_eq!(u[16], 7.5, "{solver:?}: the isolated vertex's own value");
+        assert!(u[17].is_nan(), "{solver:?}: an isolated vertex without a value is {}", u[17]);
+        let x_error = (0..16).map(|v| (u[v] - mesh.positions()[v].x).abs()).fold(0.0, f64::max);
+        assert!(x_error < 1e-9, "{solver:?}: off the linear interpolant by {x_error:.1e}");
+    }
+}
+
+#[test]
 fn a_laplacian_singular_on_the_free_vertices_is_left_to_multigrid_by_auto_and_refused_by_direct() {
     // λ = 0 on a grid of squares: the checkerboard joins the constants in
     // L's kernel, so one given value leaves A_FF singular.
