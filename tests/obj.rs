@@ -95,7 +95,7 @@ fn quirky_but_valid_forms_load() {
                 usemtl red\r\n\
                 \r\n\
                 f 1/1 2/2 3/1 4/2\r\n\
-                f 2//1 5//1 3//1\r\n\
+                f 2//1 5//1 3//1 # a comment after a face, 7 8\r\n\
                 l 1 2\r\np 3\r\n\
                 f -4/1/1 -1/2/1 -3/1/1   \r\n\
                 curv 0 1 1 2\r\n";
