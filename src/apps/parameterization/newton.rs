@@ -407,3 +407,83 @@ pub fn minimize_distortion(mesh: &PolyMesh, options: &NewtonOptions) -> Result<P
         problem.jacobians.degenerate_count(),
     ))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn first_positive_root_is_the_smallest_positive_one() {
+        // (1 − 2t)(1 − t/2) = 1 − 2.5t + t²: roots 0.5 and 2.
+        assert!((first_positive_root(1.0, -2.5, 1.0) - 0.5).abs() < 1e-15);
+        // (1 + t)(1 − t/4): roots −1 and 4.
+        assert!((first_positive_root(1.0, 0.75, -0.25) - 4.0).abs() < 1e-14);
+        // Linear, 1 − 4t; and no real root, 1 + t².
+        assert!((first_positive_root(1.0, -4.0, 0.0) - 0.25).abs() < 1e-15);
+        assert_eq!(first_positive_root(1.0, 0.0, 1.0), f64::INFINITY);
+        assert_eq!(first_positive_root(1.0, 2.0, 0.0), f64::INFINITY);
+        // Not positive at t = 0: no step at all.
+        assert_eq!(first_positive_root(0.0, -1.0, 1.0), 0.0);
+    }
+
+    /// The first t in (0, 2] where face f's Jacobian determinant or its
+    /// polygon's signed area in the plane stops being positive, found by
+    /// evaluating both along uv + t d (sampled, then bisected).
+    fn first_flip(problem: &Problem<'_>, uv: &[Vector2<f64>], d: &[Vector2<f64>]) -> f64 {
+        let positive = |t: f64| -> bool {
+            let trial: Vec<Vector2<f64>> = uv.iter().zip(d).map(|(u, d)| u + d * t).collect();
+            problem.mesh.faces().enumerate().all(|(f, face)| {
+                let area: f64 = (0..face.len()).map(|i| trial[face[i] as usize].perp(&trial[face[(i + 1) % face.len()] as usize])).sum();
+                problem.jacobians.jacobian(face, f, &trial).determinant() > 0.0 && area > 0.0
+            })
+        };
+        let steps = 4000;
+        let Some(k) = (1..=steps).find(|&k| !positive(2.0 * k as f64 / steps as f64)) else { return f64::INFINITY };
+        let (mut lo, mut hi) = (2.0 * (k - 1) as f64 / steps as f64, 2.0 * k as f64 / steps as f64);
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if positive(mid) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        hi
+    }
+
+    #[test]
+    fn the_step_stops_short_of_the_first_flip_of_any_face() {
+        // Zigzag quads (half of them non-convex) and hexagons, mapped by a
+        // shear with rotation (every Jacobian entry non-zero) and moved along
+        // pseudo-random directions: the step is 0.9
+        // of the first t at which a face's Jacobian or its polygon flips, or
+        // the full step when no face flips before t = 1.
+        let mut seed = 7u64;
+        let mut random = move || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let (mut limited, mut full) = (0, 0);
+        for mesh in [crate::generate::grid_zigzag(3, 3, 0.35), crate::generate::grid_hexagons(3)] {
+            let problem = Problem::new(&mesh, DistortionEnergy::SymmetricDirichlet, 1.0).unwrap();
+            let uv: Vec<Vector2<f64>> =
+                mesh.positions().iter().map(|p| Vector2::new(1.2 * p.x + 0.5 * p.y, -0.4 * p.x + 0.9 * p.y)).collect();
+            assert!(first_flip(&problem, &uv, &vec![Vector2::zeros(); uv.len()]).is_infinite(), "the start flips nothing");
+            for trial in 0..40 {
+                let size = 0.1 + 0.15 * (trial % 8) as f64;
+                let d: Vec<Vector2<f64>> = uv.iter().map(|_| Vector2::new(random(), random()) * size).collect();
+                let flip = first_flip(&problem, &uv, &d);
+                let step = problem.max_step(&uv, &d);
+                if flip > 1.0 {
+                    full += 1;
+                    assert_eq!(step, 1.0, "trial {trial}: no flip before t = 1, yet the step is {step}");
+                } else {
+                    limited += 1;
+                    assert!((step - 0.9 * flip).abs() < 1e-9, "trial {trial}: step {step}, 0.9 of the first flip {}", 0.9 * flip);
+                }
+            }
+        }
+        // Measured: 61 limited, 19 full.
+        assert!(limited > 30 && full > 9, "{limited} limited steps, {full} full ones");
+    }
+}
