@@ -308,3 +308,28 @@ fn display_triangles_tile_non_convex_polygons_exactly() {
     eprintln!("{reflex_polygons} of 300 polygons have a reflex corner");
     assert!(reflex_polygons > 200, "only {reflex_polygons} of 300 polygons have a reflex corner");
 }
+
+#[test]
+fn non_planarity_is_the_largest_height_over_the_mean_edge_length() {
+    // Three separate saddle quads, corners at heights 0, h, 0, h: the plane
+    // through the centre is z = h/2 (the vector area is exactly along z), so
+    // every corner is h/2 off it and every edge has length √(1 + h²).
+    let heights = [0.01, 0.001, 0.0];
+    let mut positions = Vec::new();
+    let mut faces = Vec::new();
+    for (k, &h) in heights.iter().enumerate() {
+        let x = 2.0 * k as f64;
+        positions.extend([
+            Vector3::new(x, 0.0, 0.0),
+            Vector3::new(x + 1.0, 0.0, h),
+            Vector3::new(x + 1.0, 1.0, 0.0),
+            Vector3::new(x, 1.0, h),
+        ]);
+        faces.push((4 * k..4 * k + 4).collect::<Vec<_>>());
+    }
+    let d = PolyMesh::new(positions, &faces).unwrap().diagnostics();
+    let relative = |h: f64| 0.5 * h / (1.0 + h * h).sqrt();
+    assert!((d.max_non_planarity - relative(0.01)).abs() < 1e-15, "max non-planarity {}", d.max_non_planarity);
+    // Beyond 10⁻³ of the mean edge length: the first (5.0e-3), not the second (5.0e-4).
+    assert_eq!((d.non_planar_faces.count, d.non_planar_faces.examples.clone()), (1, vec![0]));
+}
