@@ -173,3 +173,42 @@ fn the_factored_and_the_multigrid_editor_agree_pinned_and_closed() {
     // frees vertex 500, a border on the first factor.
     assert_eq!((factored.factorizations(), iterative.factorizations()), (1, 0));
 }
+
+#[test]
+fn a_component_without_fixed_vertices_keeps_its_area_weighted_centroid() {
+    // A planar grid spaced unevenly (x², y^1.5: vertex areas vary, so the
+    // area-weighted centroid c is not the vertex mean) asked to double in size
+    // (J_f = 2I) has the exact minimizer Y = 2(X − c) + c + t; the documented
+    // centroid rule fixes t = 0. Alone (the closed solve) and beside a second
+    // component that holds fixed vertices (the first floats), by both solvers.
+    let grid = generate::grid_quads(6, 4);
+    let uneven: Vec<Vector3<f64>> = grid.positions().iter().map(|p| Vector3::new(p.x * p.x, p.y.powf(1.5), 0.0)).collect();
+    let faces: Vec<Vec<usize>> = grid.faces().map(|f| f.iter().map(|&v| v as usize).collect()).collect();
+    let alone = PolyMesh::new(uneven.clone(), &faces).unwrap();
+    let anchor = generate::grid_quads(3, 3);
+    let n = alone.vertex_count();
+    let mut positions = uneven.clone();
+    positions.extend(anchor.positions().iter().map(|p| p + Vector3::new(5.0, 0.0, 0.0)));
+    let mut both_faces = faces.clone();
+    both_faces.extend(anchor.faces().map(|f| f.iter().map(|&v| v as usize + n).collect::<Vec<_>>()));
+    let both = PolyMesh::new(positions, &both_faces).unwrap();
+    let areas = dec::vertex_areas(&alone);
+    let centroid = uneven.iter().zip(&areas).map(|(p, a)| p * *a).sum::<Vector3<f64>>() / areas.iter().sum::<f64>();
+    let mean = uneven.iter().sum::<Vector3<f64>>() / n as f64;
+    assert!((centroid - mean).norm() > 0.05, "the test needs the two centroids apart");
+    let expected: Vec<Vector3<f64>> = uneven.iter().map(|p| (p - centroid) * 2.0 + centroid).collect();
+    // Measured: 6e-15 factored; 3e-15 closed and 1.0e-10 pinned by CG (tolerance 1e-10).
+    for (solver, bound) in [(LinearSolver::Direct, 2e-14), (LinearSolver::Multigrid, 3e-10)] {
+        let options = EditingOptions { solver, ..EditingOptions::default() };
+        let closed = poisson_editing(&alone, &vec![Matrix3::identity() * 2.0; alone.face_count()], &[], &options).unwrap();
+        let error = max_distance(&closed, &expected);
+        assert!(error < bound, "{solver:?}, alone: off the doubled grid about its centroid by {error:.1e}");
+        let mut targets = vec![Matrix3::identity() * 2.0; alone.face_count()];
+        targets.extend(vec![Matrix3::identity(); anchor.face_count()]);
+        let fixed: Vec<(usize, Vector3<f64>)> = [0, 3, 12, 15].iter().map(|&v| (n + v, both.positions()[n + v])).collect();
+        let pinned = poisson_editing(&both, &targets, &fixed, &options).unwrap();
+        let error = max_distance(&pinned[..n], &expected);
+        assert!(error < bound, "{solver:?}, floating beside a fixed component: off by {error:.1e}");
+        assert!(max_distance(&pinned[n..], &both.positions()[n..]) < bound, "{solver:?}: the fixed component moved");
+    }
+}
