@@ -188,13 +188,20 @@ fn non_symmetric_matrices_are_refused() {
     assert!(!message.contains("constant nullspace"), "{message}");
 }
 
-#[test]
-fn the_reported_residual_is_the_true_one() {
-    // A nearly singular system whose recurrence drifts: the reported
-    // residual is ‖b − Ax‖/‖b‖ recomputed from x.
+/// L + 10⁻³M on a 40 × 40 quad grid and a right-hand side with every
+/// frequency: nearly singular, so CG's recurrence drifts from the true
+/// residual near 1e-12.
+fn nearly_singular_system() -> (Csr, Vec<f64>) {
     let mesh = generate::grid_quads(40, 40);
     let a = &laplacian(&mesh, 1.0).unwrap() + &star0(&mesh).map(|v| v * 1e-3);
     let b: Vec<f64> = (0..a.rows()).map(|i| ((i * 7) % 11) as f64 - 5.0).collect();
+    (a, b)
+}
+
+#[test]
+fn the_reported_residual_is_the_true_one() {
+    // The reported residual is ‖b − Ax‖/‖b‖ recomputed from x.
+    let (a, b) = nearly_singular_system();
     for kind in [PreconditionerKind::Jacobi, PreconditionerKind::IncompleteCholesky, PreconditionerKind::Amg] {
         let solution = solve_symmetric(&a, &b, None, kind, &PcgOptions { tolerance: 1e-8, ..PcgOptions::default() }).unwrap();
         let actual = true_residual(&a, &solution.x, &b);
@@ -269,13 +276,11 @@ fn coarsening_stops_where_galerkin_products_turn_dense() {
 
 #[test]
 fn a_tolerance_below_reach_is_refused_and_not_reported_met() {
-    // The nearly singular system above stalls near a true relative residual of
+    // The nearly singular system stalls near a true relative residual of
     // 1e-12 (measured 0.9–2.5e-12) while CG's recurrence keeps falling: asked
     // for 1e-14, every preconditioner's recurrence claims it, and the solve
     // throws, because the true residual misses it by more than 10× (89–250×).
-    let mesh = generate::grid_quads(40, 40);
-    let a = &laplacian(&mesh, 1.0).unwrap() + &star0(&mesh).map(|v| v * 1e-3);
-    let b: Vec<f64> = (0..a.rows()).map(|i| ((i * 7) % 11) as f64 - 5.0).collect();
+    let (a, b) = nearly_singular_system();
     for kind in [PreconditionerKind::Jacobi, PreconditionerKind::IncompleteCholesky, PreconditionerKind::Amg] {
         match solve_symmetric(&a, &b, None, kind, &PcgOptions { tolerance: 1e-14, ..PcgOptions::default() }) {
             Err(SolveError::Inaccurate { actual, claimed, tolerance }) => {
