@@ -1,5 +1,7 @@
 //! §6.1: deformation gradients and Poisson shape editing (Eq. 21, Fig. 6, Fig. 9).
 
+mod common;
+
 use nalgebra::{Matrix3, Rotation3, Vector3};
 use polyddg::apps::editing::{
     blend_poses, deformation_gradients, full_jacobians, poisson_editing, EditingOptions, PoissonEditor, Stabilization,
@@ -183,15 +185,10 @@ fn a_component_without_fixed_vertices_keeps_its_area_weighted_centroid() {
     // component that holds fixed vertices (the first floats), by both solvers.
     let grid = generate::grid_quads(6, 4);
     let uneven: Vec<Vector3<f64>> = grid.positions().iter().map(|p| Vector3::new(p.x * p.x, p.y.powf(1.5), 0.0)).collect();
-    let faces: Vec<Vec<usize>> = grid.faces().map(|f| f.iter().map(|&v| v as usize).collect()).collect();
-    let alone = PolyMesh::new(uneven.clone(), &faces).unwrap();
+    let alone = PolyMesh::new(uneven.clone(), &common::faces_of(&grid)).unwrap();
     let anchor = generate::grid_quads(3, 3);
     let n = alone.vertex_count();
-    let mut positions = uneven.clone();
-    positions.extend(anchor.positions().iter().map(|p| p + Vector3::new(5.0, 0.0, 0.0)));
-    let mut both_faces = faces.clone();
-    both_faces.extend(anchor.faces().map(|f| f.iter().map(|&v| v as usize + n).collect::<Vec<_>>()));
-    let both = PolyMesh::new(positions, &both_faces).unwrap();
+    let both = common::union(&alone, &anchor, Vector3::new(5.0, 0.0, 0.0));
     let areas = dec::vertex_areas(&alone);
     let centroid = uneven.iter().zip(&areas).map(|(p, a)| p * *a).sum::<Vector3<f64>>() / areas.iter().sum::<f64>();
     let mean = uneven.iter().sum::<Vector3<f64>>() / n as f64;

@@ -118,15 +118,8 @@ fn an_interpolator_answers_new_values_as_a_fresh_call_without_refactoring() {
 #[test]
 fn components_without_values_are_nan_and_build_nothing() {
     let (cube, torus) = (generate::cube_sphere(6), generate::torus(1.0, 0.4, 16, 8, generate::TorusTiling::Quads));
-    let mut positions = cube.positions().to_vec();
-    positions.extend(torus.positions().iter().map(|p| p + Vector3::new(5.0, 0.0, 0.0)));
     let offset = cube.vertex_count();
-    let faces: Vec<Vec<usize>> = cube
-        .faces()
-        .map(|f| f.iter().map(|&v| v as usize).collect())
-        .chain(torus.faces().map(|f| f.iter().map(|&v| v as usize + offset).collect()))
-        .collect();
-    let mesh = PolyMesh::new(positions, &faces).unwrap();
+    let mesh = common::union(&cube, &torus, Vector3::new(5.0, 0.0, 0.0));
     let mut interpolator = ScalarInterpolator::new(&mesh, 1.0, LinearSolver::Direct).unwrap();
     let u = interpolator.interpolate(&mesh, &[(0, 1.0), (5, -1.0)]).unwrap();
     assert!(u[..offset].iter().all(|x| x.is_finite()) && u[offset..].iter().all(|x| x.is_nan()));
@@ -160,8 +153,7 @@ fn vertices_in_no_face_keep_a_given_value_and_are_nan_otherwise() {
     let grid = generate::grid_quads(3, 3);
     let mut positions = grid.positions().to_vec();
     positions.extend([Vector3::new(2.0, 2.0, 1.0), Vector3::new(-1.0, 3.0, 0.0)]);
-    let faces: Vec<Vec<usize>> = grid.faces().map(|f| f.iter().map(|&v| v as usize).collect()).collect();
-    let mesh = PolyMesh::new(positions, &faces).unwrap();
+    let mesh = PolyMesh::new(positions, &common::faces_of(&grid)).unwrap();
     let boundary = (0..16).filter(|v| ![5, 6, 9, 10].contains(v)).map(|v| (v, grid.positions()[v].x));
     for solver in [LinearSolver::Direct, LinearSolver::Multigrid] {
         let mut given: Vec<(usize, f64)> = boundary.clone().collect();

@@ -305,7 +305,6 @@ fn display_triangles_tile_non_convex_polygons_exactly() {
         }
         assert!((total - polygon_area).abs() < 1e-12 * polygon_area, "trial {trial}: triangles cover {total}, the polygon {polygon_area}");
     }
-    eprintln!("{reflex_polygons} of 300 polygons have a reflex corner");
     assert!(reflex_polygons > 200, "only {reflex_polygons} of 300 polygons have a reflex corner");
 }
 

@@ -8,6 +8,7 @@
 
 mod common;
 
+use common::{faces_of, union};
 use nalgebra::{Matrix3, Vector3};
 use polyddg::apps::direction_field::{smoothest_direction_field, DirectionFieldOptions};
 use polyddg::apps::editing::{poisson_editing, EditingOptions};
@@ -29,20 +30,6 @@ fn bent_grid(n: usize) -> PolyMesh {
 
 fn with_positions(mesh: &PolyMesh, positions: Vec<Vector3<f64>>) -> PolyMesh {
     PolyMesh::new(positions, &faces_of(mesh)).unwrap()
-}
-
-fn faces_of(mesh: &PolyMesh) -> Vec<Vec<usize>> {
-    mesh.faces().map(|f| f.iter().map(|&v| v as usize).collect()).collect()
-}
-
-/// `mesh` with `extra` appended: positions and faces renumbered after it.
-fn union(mesh: &PolyMesh, extra: &PolyMesh, offset: Vector3<f64>) -> PolyMesh {
-    let mut positions = mesh.positions().to_vec();
-    positions.extend(extra.positions().iter().map(|p| p + offset));
-    let mut faces = faces_of(mesh);
-    let n = mesh.vertex_count();
-    faces.extend(faces_of(extra).into_iter().map(|f| f.into_iter().map(|v| v + n).collect()));
-    PolyMesh::new(positions, &faces).unwrap()
 }
 
 /// Which elements a defect leaves undefined.

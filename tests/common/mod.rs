@@ -1,5 +1,5 @@
 //! Shared helpers of the integration tests: a seeded RNG, random polygons,
-//! norms, residuals and log-log slopes.
+//! meshes put side by side, norms, residuals and log-log slopes.
 #![allow(dead_code)]
 
 use nalgebra::{DMatrix, Rotation3, Vector3};
@@ -110,4 +110,20 @@ pub fn nearest_torus_point(major: f64, minor: f64, p: &Vector3<f64>) -> TorusPoi
         meridian_curvature: 1.0 / minor,
         parallel_curvature: v.cos() / (major + minor * v.cos()),
     }
+}
+
+/// The faces of `mesh` as vertex-id lists, as [`polyddg::PolyMesh::new`] takes them.
+pub fn faces_of(mesh: &polyddg::PolyMesh) -> Vec<Vec<usize>> {
+    mesh.faces().map(|f| f.iter().map(|&v| v as usize).collect()).collect()
+}
+
+/// `mesh` with `extra` appended, moved by `offset`: `extra`'s vertex v is
+/// vertex `mesh.vertex_count() + v` of the result.
+pub fn union(mesh: &polyddg::PolyMesh, extra: &polyddg::PolyMesh, offset: Vector3<f64>) -> polyddg::PolyMesh {
+    let mut positions = mesh.positions().to_vec();
+    positions.extend(extra.positions().iter().map(|p| p + offset));
+    let mut faces = faces_of(mesh);
+    let n = mesh.vertex_count();
+    faces.extend(faces_of(extra).into_iter().map(|f| f.into_iter().map(|v| v + n).collect()));
+    polyddg::PolyMesh::new(positions, &faces).unwrap()
 }

@@ -432,10 +432,8 @@ mod tests {
     fn first_flip(problem: &Problem<'_>, uv: &[Vector2<f64>], d: &[Vector2<f64>]) -> f64 {
         let positive = |t: f64| -> bool {
             let trial: Vec<Vector2<f64>> = uv.iter().zip(d).map(|(u, d)| u + d * t).collect();
-            problem.mesh.faces().enumerate().all(|(f, face)| {
-                let area: f64 = (0..face.len()).map(|i| trial[face[i] as usize].perp(&trial[face[(i + 1) % face.len()] as usize])).sum();
-                problem.jacobians.jacobian(face, f, &trial).determinant() > 0.0 && area > 0.0
-            })
+            super::super::flipped_faces(problem.mesh, &trial).is_empty()
+                && problem.mesh.faces().enumerate().all(|(f, face)| problem.jacobians.jacobian(face, f, &trial).determinant() > 0.0)
         };
         let steps = 4000;
         let Some(k) = (1..=steps).find(|&k| !positive(2.0 * k as f64 / steps as f64)) else { return f64::INFINITY };
@@ -455,9 +453,9 @@ mod tests {
     fn the_step_stops_short_of_the_first_flip_of_any_face() {
         // Zigzag quads (half of them non-convex) and hexagons, mapped by a
         // shear with rotation (every Jacobian entry non-zero) and moved along
-        // pseudo-random directions: the step is 0.9
-        // of the first t at which a face's Jacobian or its polygon flips, or
-        // the full step when no face flips before t = 1.
+        // pseudo-random directions: the step is 0.9 of the first t at which a
+        // face's Jacobian or its polygon flips, or the full step when no face
+        // flips before t = 1.
         let mut seed = 7u64;
         let mut random = move || {
             seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
