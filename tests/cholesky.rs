@@ -174,6 +174,16 @@ fn what_cannot_be_factored_is_named() {
     let mut b = vec![0.0; a.rows()];
     b[2] = f64::NAN;
     assert!(matches!(factor.solve(&b), Err(SolveError::NonFinite(_))));
+    // A NaN or infinite coupling (both triangles) is named as such, not as
+    // a failed pivot, by a new factor and by a refactorization.
+    for bad in [f64::NAN, f64::INFINITY] {
+        let mut poisoned = a.clone();
+        let (row, column) = (3, poisoned.outer_view(3).unwrap().indices().iter().copied().find(|&j| j != 3).unwrap() as usize);
+        *poisoned.get_mut(row, column).unwrap() = bad;
+        *poisoned.get_mut(column, row).unwrap() = bad;
+        assert!(matches!(SparseCholesky::new(&poisoned), Err(SolveError::NonFinite("matrix"))), "{bad}");
+        assert!(matches!(factor.clone().refactor(&poisoned), Err(SolveError::NonFinite("matrix"))), "{bad}");
+    }
 }
 
 /// A 2V×2V matrix of 2×2 blocks (a planar map's Hessian) is ordered by its
@@ -434,4 +444,36 @@ fn large_pieces_are_split_from_several_searches() {
     println!("cube sphere, {} vertices: {per_vertex:.0} multiply-adds per vertex", mesh.vertex_count());
     // Measured 4,689 (5,336 from the pseudo-peripheral search alone, or with one more search).
     assert!(per_vertex < 5_000.0, "{per_vertex} multiply-adds per vertex");
+}
+
+/// A dense matrix has no fill to reduce and one supernode: its factor stores
+/// the n (n + 1) / 2 entries of the lower triangle, and its column with c
+/// entries below the diagonal costs c (c + 1) / 2 multiply-adds, in all
+/// (n − 1) n (n + 1) / 6. The complex form of a dense Hermitian matrix
+/// counts complex entries, so the same numbers. The bordered solves weigh a
+/// border against this count of a refactorization.
+#[test]
+fn a_dense_factor_counts_its_triangle_and_its_updates() {
+    let n = 7;
+    let coupling = |i: usize, j: usize| if i == j { n as f64 + 1.0 } else { 1.0 / (1.0 + (i + j) as f64) };
+    let mut tri = sprs::TriMatI::<f64, u32>::new((n, n));
+    let mut hermitian = sprs::TriMatI::<f64, u32>::new((2 * n, 2 * n));
+    for i in 0..n {
+        for j in 0..n {
+            tri.add_triplet(i, j, coupling(i, j));
+            // α + iβ with β antisymmetric: Hermitian, as 2×2 blocks αI + βJ.
+            let (alpha, beta) = (coupling(i, j), if i == j { 0.0 } else { 0.1 * (i as f64 - j as f64) });
+            for (r, c, v) in [(0, 0, alpha), (1, 1, alpha), (0, 1, -beta), (1, 0, beta)] {
+                hermitian.add_triplet(2 * i + r, 2 * j + c, v);
+            }
+        }
+    }
+    let expected = (n * (n + 1) / 2, ((n - 1) * n * (n + 1) / 6) as f64);
+    for (name, a) in [("real", tri.to_csr::<u32>()), ("complex", hermitian.to_csr::<u32>())] {
+        let factor = SparseCholesky::new(&a).unwrap();
+        assert_eq!(factor.is_complex(), name == "complex");
+        assert_eq!((factor.factor_nnz(), factor.multiply_adds()), expected, "{name}");
+        let b = rhs(a.rows());
+        assert!(relative_residual(&a, &factor.solve(&b).unwrap(), &b) < 1e-14, "{name}");
+    }
 }
