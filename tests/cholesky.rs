@@ -174,6 +174,26 @@ fn what_cannot_be_factored_is_named() {
     let mut b = vec![0.0; a.rows()];
     b[2] = f64::NAN;
     assert!(matches!(factor.solve(&b), Err(SolveError::NonFinite(_))));
+    // One coupling changed in one triangle only: refused with its place,
+    // since a factorization reads one triangle and would solve another
+    // matrix; a rounding-level difference is accepted and solved.
+    let column = a.outer_view(5).unwrap().indices().iter().map(|&j| j as usize).find(|&j| j != 5).unwrap();
+    for (relative, refused) in [(1e-2, true), (1e-15, false)] {
+        let mut skewed = a.clone();
+        *skewed.get_mut(5, column).unwrap() *= 1.0 + relative;
+        match SparseCholesky::new(&skewed) {
+            Err(SolveError::NotSymmetric { row, col, .. }) => {
+                assert!(refused, "{relative}");
+                assert_eq!((row.min(col), row.max(col)), (5.min(column), 5.max(column)));
+            }
+            Ok(factor) => {
+                assert!(!refused, "{relative}: factored a matrix that is not symmetric");
+                let b = rhs(a.rows());
+                assert!(relative_residual(&skewed, &factor.solve(&b).unwrap(), &b) < 1e-13);
+            }
+            Err(e) => panic!("{relative}: {e}"),
+        }
+    }
     // A NaN or infinite coupling (both triangles) is named as such, not as
     // a failed pivot, by a new factor and by a refactorization.
     for bad in [f64::NAN, f64::INFINITY] {
