@@ -89,6 +89,37 @@ fn boundary_chains_where_orientations_disagree_keep_every_boundary_vertex() {
     assert_eq!(mesh.topology().boundary_vertices(4), [true; 4]);
 }
 
+/// Three quads sharing one edge (a book of three pages): the spine has three
+/// faces and is no boundary edge, so the boundary chains run along the
+/// pages' nine free edges and never step along the spine.
+#[test]
+fn an_edge_of_three_faces_is_not_on_a_boundary_loop() {
+    let mut positions = vec![Vector3::new(0.0, 0.0, 0.0), Vector3::new(0.0, 0.0, 1.0)];
+    let mut faces = Vec::new();
+    for k in 0..3usize {
+        let angle = 2.0 * std::f64::consts::PI * k as f64 / 3.0;
+        let out = Vector3::new(angle.cos(), angle.sin(), 0.0);
+        positions.push(out);
+        positions.push(out + Vector3::z());
+        faces.push(vec![0, 2 + 2 * k, 3 + 2 * k, 1]);
+    }
+    let mesh = PolyMesh::new(positions, &faces).unwrap();
+    let topology = mesh.topology();
+    let edge_of = |a: u32, b: u32| topology.edges().iter().position(|e| *e == [a.min(b), a.max(b)]).unwrap();
+    assert_eq!((0..topology.edge_count()).filter(|&e| topology.is_boundary_edge(e)).count(), 9);
+    assert!(!topology.is_boundary_edge(edge_of(0, 1)));
+    let mut stepped = Vec::new();
+    for chain in topology.boundary_loops() {
+        for w in chain.windows(2) {
+            assert!(topology.is_boundary_edge(edge_of(w[0], w[1])), "the chain {chain:?} steps along {w:?}");
+            stepped.push(edge_of(w[0], w[1]));
+        }
+    }
+    stepped.sort_unstable();
+    stepped.dedup();
+    assert_eq!(stepped.len(), 9, "{:?}", topology.boundary_loops());
+}
+
 #[test]
 fn components_union_find_keeps_links_when_the_first_root_moves() {
     // Regression: the union-find once compared against a stale root of the

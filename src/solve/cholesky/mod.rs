@@ -231,15 +231,16 @@ pub(super) fn square(rows: usize, cols: usize) -> Result<(), SolveError> {
     Ok(())
 }
 
-/// Refuses a complex matrix that is not exactly Hermitian or not finite.
+/// Refuses a complex matrix that is not finite or not exactly Hermitian
+/// (in that order: a NaN is not equal to its own conjugate).
 fn check_hermitian(a: &ComplexCsr) -> Result<(), SolveError> {
+    if a.data().iter().any(|v| !(v.re.is_finite() && v.im.is_finite())) {
+        return Err(SolveError::NonFinite("matrix"));
+    }
     if !crate::sparse::is_hermitian(a) {
         return Err(SolveError::DimensionMismatch(
             "a Hermitian factorization needs a square matrix equal to its conjugate transpose".into(),
         ));
-    }
-    if a.data().iter().any(|v| !(v.re.is_finite() && v.im.is_finite())) {
-        return Err(SolveError::NonFinite("matrix"));
     }
     Ok(())
 }
@@ -443,5 +444,40 @@ impl<T: dense::Tile> Numeric<T> {
             x[old as usize] = y[new];
         }
         x
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A 3×3 complex tridiagonal matrix with diagonal 4 and couplings `above`
+    /// (row i, column i + 1) and `below` (row i + 1, column i).
+    fn tridiagonal(above: Complex, below: Complex) -> ComplexCsr {
+        let mut tri = sprs::TriMatI::<Complex, u32>::new((3, 3));
+        for i in 0..3 {
+            tri.add_triplet(i, i, Complex::new(4.0, 0.0));
+        }
+        for i in 0..2 {
+            tri.add_triplet(i, i + 1, above);
+            tri.add_triplet(i + 1, i, below);
+        }
+        tri.to_csr()
+    }
+
+    /// The Hermitian factorization reads one triangle, so a complex matrix
+    /// whose triangles are not conjugate (a transpose instead, as a complex
+    /// symmetric matrix has) is refused, new and refactored, before it
+    /// would solve another matrix; a NaN coupling is named as such.
+    #[test]
+    fn a_complex_matrix_that_is_not_hermitian_is_refused() {
+        let z = Complex::new(1.0, 0.5);
+        let mut factor = SparseCholesky::hermitian(&tridiagonal(z, z.conj())).unwrap();
+        let symmetric = tridiagonal(z, z);
+        assert!(matches!(SparseCholesky::hermitian(&symmetric), Err(SolveError::DimensionMismatch(_))));
+        assert!(matches!(factor.refactor_hermitian(&symmetric), Err(SolveError::DimensionMismatch(_))));
+        let nan = Complex::new(f64::NAN, 0.0);
+        assert!(matches!(SparseCholesky::hermitian(&tridiagonal(nan, nan)), Err(SolveError::NonFinite("matrix"))));
+        factor.refactor_hermitian(&tridiagonal(z.conj(), z)).unwrap();
     }
 }
