@@ -50,14 +50,20 @@ fn fig4_poisson_on_the_sphere_converges_quadratically_and_lambda_one_is_best() {
 
 #[test]
 fn fig2_triangulating_a_hexagonal_torus_hurts_mean_curvature() {
-    for row in experiments::fig2_mean_curvature(&standard::HEXAGONAL_TORI).unwrap() {
+    // Measured ratios 0.039 and 0.022; polygon errors 0.1453 and 0.0918 (a
+    // deterministic computation, so the bounds sit just above them: an
+    // exact mean curvature off by 5% of its cos v term moves them to 0.151
+    // and 0.097).
+    let bounds = [0.148, 0.094];
+    let rows = experiments::fig2_mean_curvature(&standard::HEXAGONAL_TORI).unwrap();
+    assert_eq!(rows.len(), bounds.len());
+    for (row, bound) in rows.iter().zip(bounds) {
         eprintln!(
-            "hexagonal torus {} faces: L∞ error {:.3} (polygons) vs {:.3} (fan triangles)",
+            "hexagonal torus {} faces: L∞ error {:.4} (polygons) vs {:.3} (fan triangles)",
             row.faces, row.polygons, row.fan_triangles
         );
-        // Measured ratios 0.039 and 0.022; polygon errors 0.145 and 0.092.
         assert!(row.polygons <= 0.08 * row.fan_triangles, "polygon L∞ {} not ≤ 0.08 of fan L∞ {}", row.polygons, row.fan_triangles);
-        assert!(row.polygons < 0.2, "polygon L∞ {}", row.polygons);
+        assert!(row.polygons < bound, "polygon L∞ {}", row.polygons);
     }
 }
 

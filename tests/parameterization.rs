@@ -118,6 +118,22 @@ fn opened(name: &str, mesh: &PolyMesh, fraction: f64) -> (String, PolyMesh) {
     (format!("{name} with a hole"), cut)
 }
 
+/// The stabilization λ counts in the Dirichlet energy but measures no area,
+/// so a larger λ pulls the map off conformal on non-planar faces; the
+/// accuracy report's λ table, and the default λ = 0.01, rest on it.
+/// Measured mean σ₁/σ₂ − 1 on the cube sphere with a 20% hole: 1.13e-2,
+/// 1.8e-3 and 4.3e-4 at λ = 1, 0.1 and 0.01.
+#[test]
+fn a_smaller_stabilization_keeps_the_map_more_conformal() {
+    let (_, disk) = opened("cube sphere", &generate::cube_sphere(16), 0.2);
+    let by = polyddg::experiments::conformal_distortion_by_lambda(&disk, &[1.0, 0.1, 0.01]).unwrap();
+    eprintln!("mean σ₁/σ₂ at λ = 1, 0.1, 0.01: {by:?}");
+    let excess: Vec<f64> = by.iter().map(|q| q - 1.0).collect();
+    assert!(excess[0] > 3.0 * excess[1] && excess[1] > 3.0 * excess[2] && excess[2] > 0.0, "{excess:?}");
+    let default = spectral_conformal(&disk, &SpectralOptions::default()).unwrap();
+    assert_eq!(by[2], mean_conformal_distortion(&disk, &default.uv).unwrap());
+}
+
 #[test]
 fn spectral_conformal_is_conformal_within_one_percent_and_beats_triangulations() {
     // Fig. 10: the paper reports an area-weighted mean σ₁/σ₂ of 1.0014 on
@@ -141,6 +157,8 @@ fn spectral_conformal_is_conformal_within_one_percent_and_beats_triangulations()
         assert!(flipped_faces(&mesh, &polygons.uv).is_empty(), "{name}: flipped faces");
         assert!(qc - 1.0 < bound, "{name}: mean quasi-conformal distortion {qc}");
         assert!(qc < qc_triangles, "{name}: polygons {qc} should beat the fan triangulation {qc_triangles}");
+        // The accuracy report's Fig. 10 table reads the same two numbers.
+        assert_eq!(polyddg::experiments::fig10_conformal_distortion(&mesh).unwrap(), (qc, qc_triangles), "{name}");
         // Multigrid CG reaches the same eigenpair as the factored solves (the map up to a rotation).
         let multigrid =
             spectral_conformal(&mesh, &SpectralOptions { solver: LinearSolver::Multigrid, ..SpectralOptions::default() }).unwrap();
