@@ -456,6 +456,30 @@ mod tests {
         }
     }
 
+    /// The small Hermitian eigenproblem of every Rayleigh–Ritz step returns
+    /// an eigenvector of the matrix itself, not of its conjugate (which has
+    /// the same eigenvalues): H = Q diag(1, 2, 3, 4) Qᴴ with Q a product of
+    /// complex plane rotations, so θ = 1 and H c = c.
+    #[test]
+    fn the_ritz_pair_of_a_complex_matrix_is_its_own_eigenpair() {
+        let d = 4;
+        let mut q = DMatrix::<Complex>::identity(d, d);
+        for (i, j, angle, phase) in [(0, 1, 0.7, 0.9f64), (1, 2, -0.4, 2.1), (0, 3, 1.1, -1.3), (2, 3, 0.5, 0.4)] {
+            let mut g = DMatrix::<Complex>::identity(d, d);
+            let (c, s) = (f64::cos(angle), f64::sin(angle));
+            let e = Complex::new(phase.cos(), phase.sin());
+            (g[(i, i)], g[(i, j)], g[(j, i)], g[(j, j)]) = (Complex::new(c, 0.0), -e.conj() * s, e * s, Complex::new(c, 0.0));
+            q *= g;
+        }
+        let h = &q * DMatrix::from_diagonal(&nalgebra::DVector::from_fn(d, |i, _| Complex::new(i as f64 + 1.0, 0.0))) * q.adjoint();
+        assert!(h.iter().any(|z| z.im.abs() > 0.1), "a matrix with complex entries");
+        let (theta, c) = smallest_hermitian_pair(&h);
+        let c = nalgebra::DVector::from_vec(c);
+        let residual = (&h * &c - &c * Complex::new(theta, 0.0)).norm();
+        assert!((theta - 1.0).abs() < 1e-13 && (c.norm() - 1.0).abs() < 1e-13, "θ = {theta}, ‖c‖ = {}", c.norm());
+        assert!(residual < 1e-13, "‖H c − θ c‖ = {residual:.1e}");
+    }
+
     /// Three trial vectors of a diagonal Hermitian operator, and their products.
     fn trials(n: usize, third: impl Fn(&[f64], &[f64]) -> Vec<f64>) -> (Vec<f64>, Vec<Trial>) {
         let m: Vec<f64> = (0..n).map(|i| 0.5 + (i % 5) as f64).collect();
