@@ -135,3 +135,32 @@ fn a_search_direction_that_repeats_is_dropped_cleanly() {
     assert!((norm - 1.0).abs() < 1e-10, "xᴴ M x = {norm}");
     assert!(pair.value > reference);
 }
+
+/// A preconditioner of one's own may offer start vectors that do not fit:
+/// of another length, or not finite. They are left out, and the iteration
+/// is the one from the good modes alone.
+struct OddModes(Amg);
+
+impl polyddg::solve::Preconditioner for OddModes {
+    fn apply(&self, r: &[f64], z: &mut [f64]) {
+        self.0.apply(r, z);
+    }
+
+    fn eigen_start(&self, mass: &[f64], count: usize) -> Vec<Vec<f64>> {
+        let mut modes = self.0.eigen_start(mass, count);
+        let n = modes.first().map_or(0, Vec::len);
+        modes.insert(0, vec![1.0; n + 2]);
+        modes.push(vec![f64::NAN; n]);
+        modes
+    }
+}
+
+#[test]
+fn start_vectors_that_do_not_fit_are_left_out() {
+    let problem = problem();
+    let amg = problem.multigrid(1e-6 * problem.converged_minimum());
+    let options = EigenOptions { tolerance: 1e-9, ..EigenOptions::default() };
+    let plain = smallest_hermitian_eigenpair(&problem.lower, &problem.areas, &options, &amg).unwrap();
+    let odd = smallest_hermitian_eigenpair(&problem.lower, &problem.areas, &options, &OddModes(amg)).unwrap();
+    assert_eq!((odd.value, odd.iterations), (plain.value, plain.iterations));
+}
