@@ -123,3 +123,45 @@ fn poisson_input_errors_are_clear() {
         assert!(u[part].iter().any(|x| x.abs() > 0.1));
     }
 }
+
+/// Where elimination makes no fill (a tridiagonal matrix in its own order),
+/// IC(0) drops nothing: it is the exact Cholesky factor, without a shift,
+/// and CG preconditioned by it converges in one iteration.
+#[test]
+fn ic0_is_the_exact_factor_where_elimination_makes_no_fill() {
+    let n = 300;
+    let mut tri = sprs::TriMatI::<f64, u32>::new((n, n));
+    for i in 0..n {
+        let coupling = 0.5 + (i * 37 % 11) as f64 / 10.0;
+        tri.add_triplet(i, i, 2.0 * coupling + 0.1 + (i % 3) as f64);
+        if i + 1 < n {
+            tri.add_triplet(i, i + 1, -coupling);
+            tri.add_triplet(i + 1, i, -coupling);
+        }
+    }
+    let a: Csr = tri.to_csr();
+    let ic0 = IncompleteCholesky::new(&a).unwrap();
+    assert_eq!(ic0.shift(), 0.0);
+    let b: Vec<f64> = (0..n).map(|i| ((i * 7919) % 101) as f64 / 50.0 - 1.0).collect();
+    let s = pcg(&a, &b, None, &ic0, &PcgOptions { tolerance: 1e-12, ..PcgOptions::default() }).unwrap();
+    assert_eq!(s.iterations, 1);
+    assert!(residual(&a, &s.x, &b) < 1e-13);
+}
+
+/// The unstabilized (λ = 0) Laplacian of concave zigzag octagons plus
+/// 10⁻³ M is positive definite, but IC(0) breaks down on it: the diagonal
+/// is scaled by 1 + s for s = 10⁻³, 4·10⁻³, … until every pivot is
+/// positive, here at s = 0.064, and CG still converges with it (a hard
+/// system: measured 1,023 iterations to 10⁻⁸, Jacobi 1,138).
+#[test]
+fn ic0_shifts_the_diagonal_until_it_factors() {
+    let mesh = generate::grid_zigzag(20, 20, 0.45);
+    let a = &dec::laplacian(&mesh, 0.0).unwrap() + &(&dec::star0(&mesh) * 1e-3);
+    let ic0 = IncompleteCholesky::new(&a).unwrap();
+    assert_eq!(ic0.shift(), 0.064);
+    let b: Vec<f64> = (0..a.rows()).map(|i| ((i * 7919) % 101) as f64 / 50.0 - 1.0).collect();
+    let options = PcgOptions { tolerance: 1e-8, ..PcgOptions::default() };
+    let with_ic0 = pcg(&a, &b, None, &ic0, &options).unwrap();
+    eprintln!("IC(0) with shift {}: {} iterations", ic0.shift(), with_ic0.iterations);
+    assert!(residual(&a, &with_ic0.x, &b) < 1e-7);
+}
