@@ -165,3 +165,19 @@ fn ic0_shifts_the_diagonal_until_it_factors() {
     eprintln!("IC(0) with shift {}: {} iterations", ic0.shift(), with_ic0.iterations);
     assert!(residual(&a, &with_ic0.x, &b) < 1e-7);
 }
+
+/// Jacobi is the exact inverse of a diagonal matrix: CG converges in one
+/// iteration, where without a preconditioner it needs up to one per
+/// distinct diagonal value (50 here; measured 41 to 10⁻¹²).
+#[test]
+fn jacobi_is_the_exact_inverse_of_a_diagonal_matrix() {
+    let d: Vec<f64> = (0..200).map(|i| 1.0 + (i % 50) as f64 * 0.37).collect();
+    let a = diagonal(&d);
+    let b: Vec<f64> = (0..d.len()).map(|i| ((i * 7919) % 101) as f64 / 50.0 - 1.0).collect();
+    let options = PcgOptions { tolerance: 1e-12, ..PcgOptions::default() };
+    let s = pcg(&a, &b, None, &Jacobi::new(&a), &options).unwrap();
+    assert_eq!(s.iterations, 1);
+    assert!(residual(&a, &s.x, &b) < 1e-14);
+    let plain = pcg(&a, &b, None, &polyddg::solve::Identity, &options).unwrap();
+    assert!(plain.iterations > 20, "{} iterations without a preconditioner", plain.iterations);
+}
