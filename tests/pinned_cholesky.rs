@@ -143,6 +143,14 @@ fn a_complex_factor_takes_whole_vertices_added_and_freed_as_a_border() {
         let difference = relative_difference(&x, &fresh);
         // Measured 8.9e-16 with either form given.
         assert!(difference < 1e-14, "{difference:.1e} from a fresh factor");
+        // The stroke grows by two vertices: the border keeps the columns and
+        // the (complex) Gram entries of the five it had and adds two.
+        let longer = whole(&|vertex| (vertex % 11 == 0 && vertex > 11) || (5..10).contains(&vertex));
+        let fresh_longer = PinnedCholesky::new(a.clone()).unwrap().solve(&b, &longer).unwrap();
+        let difference = relative_difference(&solver.solve(&b, &longer).unwrap(), &fresh_longer);
+        // Measured 1.1e-15 with either form given (1.6e-1 with the kept
+        // entries read transposed, conjugated for a complex factor).
+        assert!(difference < 1e-14, "grown stroke: {difference:.1e} from a fresh factor");
         // Back to the base set: the factor itself.
         let y = solver.solve(&b, &base).unwrap();
         assert!(free_residual(&a, &y, &b, &base) < 1e-13);
