@@ -174,10 +174,12 @@ fn what_cannot_be_factored_is_named() {
     let mut b = vec![0.0; a.rows()];
     b[2] = f64::NAN;
     assert!(matches!(factor.solve(&b), Err(SolveError::NonFinite(_))));
+    // The first column coupled to `row`.
+    let neighbour = |row: usize| a.outer_view(row).unwrap().indices().iter().map(|&j| j as usize).find(|&j| j != row).unwrap();
     // One coupling changed in one triangle only: refused with its place,
     // since a factorization reads one triangle and would solve another
     // matrix; a rounding-level difference is accepted and solved.
-    let column = a.outer_view(5).unwrap().indices().iter().map(|&j| j as usize).find(|&j| j != 5).unwrap();
+    let column = neighbour(5);
     for (relative, refused) in [(1e-2, true), (1e-15, false)] {
         let mut skewed = a.clone();
         *skewed.get_mut(5, column).unwrap() *= 1.0 + relative;
@@ -198,7 +200,7 @@ fn what_cannot_be_factored_is_named() {
     // a failed pivot, by a new factor and by a refactorization.
     for bad in [f64::NAN, f64::INFINITY] {
         let mut poisoned = a.clone();
-        let (row, column) = (3, poisoned.outer_view(3).unwrap().indices().iter().copied().find(|&j| j != 3).unwrap() as usize);
+        let (row, column) = (3, neighbour(3));
         *poisoned.get_mut(row, column).unwrap() = bad;
         *poisoned.get_mut(column, row).unwrap() = bad;
         assert!(matches!(SparseCholesky::new(&poisoned), Err(SolveError::NonFinite("matrix"))), "{bad}");

@@ -1,14 +1,16 @@
 //! Our preconditioned conjugate gradient and the Poisson problems built on it.
 
+mod common;
+
+use common::relative_residual;
 use polyddg::apps::poisson::solve_poisson;
 use polyddg::solve::{pcg, solve_symmetric, IncompleteCholesky, Jacobi, PcgOptions, PreconditionerKind};
-use polyddg::sparse::{diagonal, mul_vec, Csr};
+use polyddg::sparse::{diagonal, Csr};
 use polyddg::{dec, generate, SolveError};
 
-fn residual(a: &Csr, x: &[f64], b: &[f64]) -> f64 {
-    let ax = mul_vec(a, x);
-    let r: f64 = ax.iter().zip(b).map(|(p, q)| (p - q).powi(2)).sum::<f64>().sqrt();
-    r / b.iter().map(|v| v * v).sum::<f64>().sqrt()
+/// A right-hand side of n entries spread over [−1, 1], every frequency present.
+fn rhs(n: usize) -> Vec<f64> {
+    (0..n).map(|i| ((i * 7919) % 101) as f64 / 50.0 - 1.0).collect()
 }
 
 /// L + εM on a bumpy hexagon sphere: SPD, not an M-matrix.
@@ -21,10 +23,10 @@ fn shifted_laplacian() -> Csr {
 #[test]
 fn converges_on_spd_systems_with_every_preconditioner() {
     let a = shifted_laplacian();
-    let b: Vec<f64> = (0..a.rows()).map(|i| ((i * 7919) % 101) as f64 / 50.0 - 1.0).collect();
+    let b = rhs(a.rows());
     for kind in [PreconditionerKind::None, PreconditionerKind::Jacobi, PreconditionerKind::IncompleteCholesky] {
         let s = solve_symmetric(&a, &b, None, kind, &PcgOptions::default()).unwrap();
-        assert!(residual(&a, &s.x, &b) < 1e-9, "{kind:?}");
+        assert!(relative_residual(&a, &s.x, &b) < 1e-9, "{kind:?}");
         assert!(s.residual <= 1e-10 && s.iterations > 0);
     }
 }
@@ -83,7 +85,7 @@ fn ic0_needs_fewer_iterations_than_jacobi_on_a_100k_vertex_laplacian() {
     assert!(ic0.iterations * 2 < jacobi.iterations, "IC(0) {} vs Jacobi {}", ic0.iterations, jacobi.iterations);
     let mean: f64 = b.iter().sum::<f64>() / b.len() as f64;
     let projected: Vec<f64> = b.iter().map(|v| v - mean).collect();
-    assert!(residual(&l, &ic0.x, &projected) < 1e-7);
+    assert!(relative_residual(&l, &ic0.x, &projected) < 1e-7);
     assert!(ic0.x.iter().sum::<f64>().abs() < 1e-8 * ic0.x.iter().map(|v| v.abs()).sum::<f64>());
 }
 
@@ -142,10 +144,10 @@ fn ic0_is_the_exact_factor_where_elimination_makes_no_fill() {
     let a: Csr = tri.to_csr();
     let ic0 = IncompleteCholesky::new(&a).unwrap();
     assert_eq!(ic0.shift(), 0.0);
-    let b: Vec<f64> = (0..n).map(|i| ((i * 7919) % 101) as f64 / 50.0 - 1.0).collect();
+    let b = rhs(n);
     let s = pcg(&a, &b, None, &ic0, &PcgOptions { tolerance: 1e-12, ..PcgOptions::default() }).unwrap();
     assert_eq!(s.iterations, 1);
-    assert!(residual(&a, &s.x, &b) < 1e-13);
+    assert!(relative_residual(&a, &s.x, &b) < 1e-13);
 }
 
 /// The unstabilized (λ = 0) Laplacian of concave zigzag octagons plus
@@ -159,11 +161,11 @@ fn ic0_shifts_the_diagonal_until_it_factors() {
     let a = &dec::laplacian(&mesh, 0.0).unwrap() + &(&dec::star0(&mesh) * 1e-3);
     let ic0 = IncompleteCholesky::new(&a).unwrap();
     assert_eq!(ic0.shift(), 0.064);
-    let b: Vec<f64> = (0..a.rows()).map(|i| ((i * 7919) % 101) as f64 / 50.0 - 1.0).collect();
+    let b = rhs(a.rows());
     let options = PcgOptions { tolerance: 1e-8, ..PcgOptions::default() };
     let with_ic0 = pcg(&a, &b, None, &ic0, &options).unwrap();
     eprintln!("IC(0) with shift {}: {} iterations", ic0.shift(), with_ic0.iterations);
-    assert!(residual(&a, &with_ic0.x, &b) < 1e-7);
+    assert!(relative_residual(&a, &with_ic0.x, &b) < 1e-7);
 }
 
 /// Jacobi is the exact inverse of a diagonal matrix: CG converges in one
@@ -173,11 +175,11 @@ fn ic0_shifts_the_diagonal_until_it_factors() {
 fn jacobi_is_the_exact_inverse_of_a_diagonal_matrix() {
     let d: Vec<f64> = (0..200).map(|i| 1.0 + (i % 50) as f64 * 0.37).collect();
     let a = diagonal(&d);
-    let b: Vec<f64> = (0..d.len()).map(|i| ((i * 7919) % 101) as f64 / 50.0 - 1.0).collect();
+    let b = rhs(d.len());
     let options = PcgOptions { tolerance: 1e-12, ..PcgOptions::default() };
     let s = pcg(&a, &b, None, &Jacobi::new(&a), &options).unwrap();
     assert_eq!(s.iterations, 1);
-    assert!(residual(&a, &s.x, &b) < 1e-14);
+    assert!(relative_residual(&a, &s.x, &b) < 1e-14);
     let plain = pcg(&a, &b, None, &polyddg::solve::Identity, &options).unwrap();
     assert!(plain.iterations > 20, "{} iterations without a preconditioner", plain.iterations);
 }
